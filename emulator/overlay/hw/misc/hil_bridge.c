@@ -1,0 +1,225 @@
+/* SPDX-License-Identifier: GPL-2.0-or-later */
+/*
+ * hil-bridge: forwards a bus window to a dlopen()ed peripherals library
+ * (hilbench, peripherals/include/hil/bridge_abi.h) and gives that library
+ * NVIC lines, a virtual-clock timer and the guest PC.  It models nothing
+ * itself: every register lives in the library.
+ */
+#include "qemu/osdep.h"
+#include "qapi/error.h"
+#include "qemu/log.h"
+#include "qemu/timer.h"
+#include "qemu/main-loop.h"
+#include "hw/sysbus.h"
+#include "hw/irq.h"
+#include "hw/qdev-properties.h"
+#include "hw/qdev-clock.h"
+#include "hw/clock.h"
+#include "hw/core/cpu.h"
+#include "exec/exec-all.h"
+#include "sysemu/runstate.h"
+#include "hw/misc/hil_bridge.h"
+#include <dlfcn.h>
+
+/* Bus windows forwarded to the library, absolute guest addresses. */
+static const struct {
+    hwaddr base;
+    uint64_t size;
+    const char *name;
+} hil_windows[HIL_BRIDGE_NUM_WINDOWS] = {
+    { 0x1FFFF000u, 0x1000u, "hil-bridge.sysmem" },      /* UID, flash size, option bytes */
+    { 0x40000000u, 0x08002000u, "hil-bridge.periph" },  /* APB, AHB1, AHB2 (GPIO) */
+};
+
+static void hil_set_irq(void *ctx, unsigned line, int level)
+{
+    HilBridgeState *s = ctx;
+    if (line < HIL_BRIDGE_NUM_IRQS) {
+        qemu_set_irq(s->irq[line], level);
+    }
+}
+
+static void hil_call_me_at(void *ctx, int64_t when_ns)
+{
+    HilBridgeState *s = ctx;
+    timer_mod(s->timer, when_ns);
+}
+
+static uint32_t hil_guest_pc(void *ctx)
+{
+    uint64_t data[TARGET_INSN_START_WORDS];
+    if (current_cpu && current_cpu->mem_io_pc &&
+        cpu_unwind_state_data(current_cpu, current_cpu->mem_io_pc, data)) {
+        return (uint32_t)data[0];
+    }
+    return 0;
+}
+
+static void hil_set_cpu_clock_hz(void *ctx, uint64_t hz)
+{
+    HilBridgeState *s = ctx;
+    if (s->cpuclk) {
+        clock_update_hz(s->cpuclk, hz);
+    }
+}
+
+static void hil_request_reset(void *ctx)
+{
+    qemu_system_reset_request(SHUTDOWN_CAUSE_GUEST_RESET);
+}
+
+static void hil_request_shutdown(void *ctx)
+{
+    qemu_system_shutdown_request(SHUTDOWN_CAUSE_GUEST_SHUTDOWN);
+}
+
+static MemTxResult hil_read(void *opaque, hwaddr offset, uint64_t *data,
+                            unsigned size, MemTxAttrs attrs)
+{
+    HilWindow *w = opaque;
+    HilBridgeState *s = w->bridge;
+    uint32_t value = 0;
+    int rc = s->lib->read(s->inst, (uint32_t)(w->base + offset), size,
+                          qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL), &value);
+    *data = value;
+    return rc == HIL_BUS_OK ? MEMTX_OK : MEMTX_ERROR;
+}
+
+static MemTxResult hil_write(void *opaque, hwaddr offset, uint64_t data,
+                             unsigned size, MemTxAttrs attrs)
+{
+    HilWindow *w = opaque;
+    HilBridgeState *s = w->bridge;
+    int rc = s->lib->write(s->inst, (uint32_t)(w->base + offset), size,
+                           (uint32_t)data, qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL));
+    return rc == HIL_BUS_OK ? MEMTX_OK : MEMTX_ERROR;
+}
+
+static const MemoryRegionOps hil_ops = {
+    .read_with_attrs = hil_read,
+    .write_with_attrs = hil_write,
+    .endianness = DEVICE_LITTLE_ENDIAN,
+    .valid.min_access_size = 1,
+    .valid.max_access_size = 4,
+    .impl.min_access_size = 1,
+    .impl.max_access_size = 4,
+};
+
+static void hil_timer_cb(void *opaque)
+{
+    HilBridgeState *s = opaque;
+    s->lib->on_timer(s->inst, qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL));
+}
+
+static void hil_bridge_reset(DeviceState *dev)
+{
+    HilBridgeState *s = HIL_BRIDGE(dev);
+    if (s->inst) {
+        s->lib->on_reset(s->inst, qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL));
+    }
+}
+
+static void hil_bridge_realize(DeviceState *dev, Error **errp)
+{
+    HilBridgeState *s = HIL_BRIDGE(dev);
+    char err[512] = "";
+
+    if (!s->lib_path || !*s->lib_path) {
+        error_setg(errp, "hil-bridge: property 'lib' (peripherals library) is required");
+        return;
+    }
+    s->dl = dlopen(s->lib_path, RTLD_NOW | RTLD_LOCAL);
+    if (!s->dl) {
+        error_setg(errp, "hil-bridge: cannot load %s: %s", s->lib_path, dlerror());
+        return;
+    }
+    hil_bridge_entry_fn entry = (hil_bridge_entry_fn)dlsym(s->dl, HIL_BRIDGE_ENTRY);
+    if (!entry) {
+        error_setg(errp, "hil-bridge: %s has no %s()", s->lib_path, HIL_BRIDGE_ENTRY);
+        return;
+    }
+    s->lib = entry();
+    if (!s->lib || s->lib->abi_version != HIL_BRIDGE_ABI_VERSION) {
+        error_setg(errp, "hil-bridge: %s speaks ABI %u, this QEMU speaks %u",
+                   s->lib_path, s->lib ? s->lib->abi_version : 0u,
+                   HIL_BRIDGE_ABI_VERSION);
+        return;
+    }
+    s->host = (hil_host){
+        .ctx = s,
+        .set_irq = hil_set_irq,
+        .call_me_at = hil_call_me_at,
+        .guest_pc = hil_guest_pc,
+        .set_cpu_clock_hz = hil_set_cpu_clock_hz,
+        .request_reset = hil_request_reset,
+        .request_shutdown = hil_request_shutdown,
+    };
+    s->timer = timer_new_ns(QEMU_CLOCK_VIRTUAL, hil_timer_cb, s);
+    s->inst = s->lib->create(&s->host, s->config ? s->config : "", err, sizeof(err));
+    if (!s->inst) {
+        error_setg(errp, "hil-bridge: %s", err[0] ? err : "library refused to start");
+        return;
+    }
+}
+
+static void hil_bridge_init(Object *obj)
+{
+    HilBridgeState *s = HIL_BRIDGE(obj);
+    SysBusDevice *sbd = SYS_BUS_DEVICE(obj);
+
+    for (int i = 0; i < HIL_BRIDGE_NUM_WINDOWS; i++) {
+        s->window[i].bridge = s;
+        s->window[i].base = hil_windows[i].base;
+        memory_region_init_io(&s->window[i].mr, obj, &hil_ops, &s->window[i],
+                              hil_windows[i].name, hil_windows[i].size);
+        sysbus_init_mmio(sbd, &s->window[i].mr);
+    }
+    for (int i = 0; i < HIL_BRIDGE_NUM_IRQS; i++) {
+        sysbus_init_irq(sbd, &s->irq[i]);
+    }
+}
+
+hwaddr hil_bridge_window_base(int n)
+{
+    return hil_windows[n].base;
+}
+
+static void hil_bridge_finalize(Object *obj)
+{
+    HilBridgeState *s = HIL_BRIDGE(obj);
+    if (s->inst) {
+        s->lib->destroy(s->inst);
+        s->inst = NULL;
+    }
+}
+
+static Property hil_bridge_properties[] = {
+    DEFINE_PROP_STRING("lib", HilBridgeState, lib_path),
+    DEFINE_PROP_STRING("config", HilBridgeState, config),
+    DEFINE_PROP_END_OF_LIST(),
+};
+
+static void hil_bridge_class_init(ObjectClass *klass, void *data)
+{
+    DeviceClass *dc = DEVICE_CLASS(klass);
+    dc->realize = hil_bridge_realize;
+    dc->reset = hil_bridge_reset;
+    dc->desc = "hilbench peripherals bridge";
+    device_class_set_props(dc, hil_bridge_properties);
+}
+
+static const TypeInfo hil_bridge_info = {
+    .name = TYPE_HIL_BRIDGE,
+    .parent = TYPE_SYS_BUS_DEVICE,
+    .instance_size = sizeof(HilBridgeState),
+    .instance_init = hil_bridge_init,
+    .instance_finalize = hil_bridge_finalize,
+    .class_init = hil_bridge_class_init,
+};
+
+static void hil_bridge_register_types(void)
+{
+    type_register_static(&hil_bridge_info);
+}
+
+type_init(hil_bridge_register_types)

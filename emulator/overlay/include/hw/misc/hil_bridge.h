@@ -1,0 +1,38 @@
+/* SPDX-License-Identifier: GPL-2.0-or-later */
+/* hil-bridge: QEMU side of the hilbench peripherals library interface. */
+#ifndef HW_MISC_HIL_BRIDGE_H
+#define HW_MISC_HIL_BRIDGE_H
+
+#include "hw/sysbus.h"
+#include "qom/object.h"
+#include "hw/misc/hil_bridge_abi.h"
+
+#define TYPE_HIL_BRIDGE "hil-bridge"
+OBJECT_DECLARE_SIMPLE_TYPE(HilBridgeState, HIL_BRIDGE)
+
+#define HIL_BRIDGE_NUM_WINDOWS 2
+
+typedef struct HilWindow {
+    MemoryRegion mr;
+    hwaddr base;
+    struct HilBridgeState *bridge;
+} HilWindow;
+
+struct HilBridgeState {
+    SysBusDevice parent_obj;
+    HilWindow window[HIL_BRIDGE_NUM_WINDOWS];
+    qemu_irq irq[HIL_BRIDGE_NUM_IRQS];
+    QEMUTimer *timer;
+    Clock *cpuclk;          /* set by the board: the clock SysTick counts */
+    char *lib_path;
+    char *config;
+    void *dl;
+    const hil_library *lib;
+    void *inst;
+    hil_host host;
+};
+
+/* Guest address at which MMIO window n must be mapped. */
+hwaddr hil_bridge_window_base(int n);
+
+#endif

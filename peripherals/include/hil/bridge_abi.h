@@ -1,0 +1,64 @@
+/* SPDX-License-Identifier: MIT */
+/* hil-bridge ABI: the small, versioned C interface between QEMU's hil-bridge
+ * device (emulator/overlay) and the peripherals library it dlopen()s.
+ *
+ * The bridge owns one MMIO window per bus range, 32 interrupt lines into the
+ * NVIC and one virtual-clock timer.  The library owns every register model.
+ * All times are QEMU_CLOCK_VIRTUAL nanoseconds (icount-driven, deterministic).
+ *
+ * Bump HIL_BRIDGE_ABI_VERSION on any change to these structs; the bridge
+ * refuses a library whose version differs. */
+#ifndef HIL_BRIDGE_ABI_H
+#define HIL_BRIDGE_ABI_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HIL_BRIDGE_ABI_VERSION 1u
+#define HIL_BRIDGE_NUM_IRQS 32u
+#define HIL_BRIDGE_ENTRY "hil_bridge_entry"
+
+/* Result of a bus access, mapped to MemTxResult by the bridge. */
+enum hil_bus_result { HIL_BUS_OK = 0, HIL_BUS_ERROR = 1 };
+
+/* Services the bridge offers the library. */
+typedef struct hil_host {
+    void *ctx;
+    /* Drive NVIC input `line` (0..31) to `level` (0/1). */
+    void (*set_irq)(void *ctx, unsigned line, int level);
+    /* Call the library's on_timer at virtual time `when_ns` (replaces any
+     * earlier request; a time in the past fires as soon as possible). */
+    void (*call_me_at)(void *ctx, int64_t when_ns);
+    /* Guest PC of the instruction doing the current bus access (0 if unknown). */
+    uint32_t (*guest_pc)(void *ctx);
+    /* The CPU core clock (SysTick cpuclk; refclk follows at /8). */
+    void (*set_cpu_clock_hz)(void *ctx, uint64_t hz);
+    /* Ask QEMU for a system reset (as NVIC SYSRESETREQ does). */
+    void (*request_reset)(void *ctx);
+    /* End the run: QEMU exits after the current instruction. */
+    void (*request_shutdown)(void *ctx);
+} hil_host;
+
+/* What the library offers the bridge. */
+typedef struct hil_library {
+    uint32_t abi_version;
+    /* Build one instance; `config` is the machine's config= string (a path).
+     * Returns NULL and fills err[0..errlen) on failure. */
+    void *(*create)(const hil_host *host, const char *config, char *err, unsigned errlen);
+    int (*read)(void *inst, uint32_t addr, unsigned size, int64_t now_ns, uint32_t *value);
+    int (*write)(void *inst, uint32_t addr, unsigned size, uint32_t value, int64_t now_ns);
+    void (*on_timer)(void *inst, int64_t now_ns);
+    /* System reset (power-on at start, then every SYSRESETREQ or watchdog). */
+    void (*on_reset)(void *inst, int64_t now_ns);
+    void (*destroy)(void *inst);
+} hil_library;
+
+typedef const hil_library *(*hil_bridge_entry_fn)(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
