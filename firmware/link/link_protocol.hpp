@@ -6,7 +6,7 @@
 #include <stdint.h>
 #include <string.h>
 
-namespace link {
+namespace hlink {
 
 constexpr uint8_t kProtocolVersion = 1;
 constexpr uint8_t kStartOfFrame = 0xA5;
@@ -47,6 +47,8 @@ enum Fault : uint8_t {
     FaultI2C = 1u << 2,
     FaultOverrun = 1u << 3,
     FaultLinkRx = 1u << 4,
+    FaultClock = 1u << 5,       // Boot only: PLL/48 MHz set-up failed, running on HSI, motors not driven
+    FaultCrashReset = 1u << 6,  // Boot only: the previous reset came from the fault handler
 };
 
 #pragma pack(push, 1)
@@ -146,4 +148,4 @@ private:
     uint32_t accepted_ = 0;
 };
 
-}  // namespace link
+}  // namespace hlink

@@ -1,0 +1,57 @@
+# SPDX-License-Identifier: MIT
+# hilbench: a hardware-in-the-loop bench in software.
+cmake_minimum_required(VERSION 3.20)
+project(hilbench VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+add_compile_options(-Wall -Wextra)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+
+# QEMU 7.2 with our overlay, built from Debian's source package and cached outside the tree.
+add_custom_target(qemu ALL
+  COMMAND ${CMAKE_SOURCE_DIR}/emulator/build-qemu.sh > ${CMAKE_BINARY_DIR}/qemu-path.txt
+  COMMAND sh -c "ln -sf \"$(tail -n 1 ${CMAKE_BINARY_DIR}/qemu-path.txt)\" ${CMAKE_BINARY_DIR}/bin/qemu-system-arm"
+  COMMENT "qemu-system-arm 7.2 + hilbench overlay (cached by overlay hash)"
+  VERBATIM USES_TERMINAL)
+
+# The flight firmware, cross-built for the chip: build/firmware/flight.{elf,bin,hex}.
+include(ExternalProject)
+find_program(ARM_GCC arm-none-eabi-gcc REQUIRED)
+ExternalProject_Add(firmware
+  SOURCE_DIR ${CMAKE_SOURCE_DIR}/firmware
+  BINARY_DIR ${CMAKE_BINARY_DIR}/firmware
+  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_SOURCE_DIR}/firmware/toolchain-arm-none-eabi.cmake
+             -DCMAKE_BUILD_TYPE=MinSizeRel
+  BUILD_ALWAYS ON
+  INSTALL_COMMAND ""
+  USES_TERMINAL_BUILD ON)
+
+# Register-level test images for the emulator tests: build/test-images/*.elf.
+ExternalProject_Add(test_images
+  SOURCE_DIR ${CMAKE_SOURCE_DIR}/tests/firmware
+  BINARY_DIR ${CMAKE_BINARY_DIR}/test-images
+  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_SOURCE_DIR}/firmware/toolchain-arm-none-eabi.cmake
+             -DCMAKE_BUILD_TYPE=MinSizeRel
+  BUILD_ALWAYS ON
+  INSTALL_COMMAND "")
+
+add_subdirectory(peripherals)
+add_subdirectory(plant)
+add_subdirectory(harness)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

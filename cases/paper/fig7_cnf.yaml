@@ -1,0 +1,22 @@
+# Fig. 7 of the paper: step 0 -> 1 rad with the CNF law (9)-(10), observer off,
+# printed gains (kp 0.1, kdu 0.01, kdd 0.1, beta 35, gamma pi/4).
+name: fig7_cnf
+description: CNF step response 0 -> 1 rad on the paper-450 rig, printed gains, no observer
+labels: [paper, walking-skeleton]
+rig: paper-450
+duration_s: 10
+seed: 1
+mode: cnf
+params: {kp: 0.1, kdu: 0.01, kdd: 0.1, beta: 35, gamma: 0.7853982}
+arm_at_s: 1.5
+reference:
+  - {type: step, at_s: 2.0, value_rad: 1.0}
+criteria:
+  rise_time_s: {max: 2.5}
+  overshoot_pct: {max: 10}
+  settling_time_5pct_s: {max: 5.0}
+  steady_state_error_rad: {max: 0.05}
+  deadline.missed_periods: {max: 0}
+  deadline.worst_latency_us: {max: 5000}
+  guest_errors: {max: 0}
+  resets: {max: 0}

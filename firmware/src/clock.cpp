@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: MIT
+// System clock set-up: RM0091 §6.2 (clocks: PLL, system clock selection) and §3 (flash wait states).
+#include "clock.hpp"
+
+#include "board.hpp"
+#include "bounded_wait.hpp"
+#include "regs/flash.hpp"
+#include "regs/rcc.hpp"
+
+namespace clock {
+namespace {
+
+using rcc::Cfgr;
+using rcc::Cr;
+
+// Ready bits settle within the PLL lock time (datasheet: t_LOCK <= 200 us, i.e.
+// 1600 HSI cycles); each poll is several cycles, so this bound is >= 10x the need.
+constexpr uint32_t kReadyWaitIterations = 20'000;
+
+bool wait_sws(uint32_t source) {
+    auto &r = rcc::regs();
+    return wait_until([&] { return Cfgr::SWS::get(r.cfgr.read()) == source; }, kReadyWaitIterations);
+}
+
+// Every failure leaves SYSCLK on HSI.
+constexpr ClockResult failed(ClockError error) { return {error, board::kHsiHz}; }
+
+bool switch_sysclk(uint32_t source) {
+    rcc::regs().cfgr.modify(Cfgr::SW::mask, Cfgr::SW::of(source));
+    return wait_sws(source);
+}
+
+}  // namespace
+
+ClockResult configure_sysclk_48mhz() {
+    auto &r = rcc::regs();
+    // Known start: HSI running and selected, PLL off (the PLL may only be configured
+    // while it is off, RM0091 §6.2 "PLL"). After a reset this is already the state.
+    if (!wait_until([&] { return r.cr.read().any(Cr::HSIRDY); }, kReadyWaitIterations))
+        return failed(ClockError::HsiNotReady);
+    if (Cfgr::SWS::get(r.cfgr.read()) != Cfgr::kClockHsi && !switch_sysclk(Cfgr::kClockHsi))
+        return failed(ClockError::SwitchToHsi);
+    if (r.cr.read().any(Cr::PLLON)) {
+        r.cr.clear(Cr::PLLON);
+        if (!wait_until([&] { return !r.cr.read().any(Cr::PLLRDY); }, kReadyWaitIterations))
+            return failed(ClockError::PllNotStopped);
+    }
+
+    // One wait state and prefetch before SYSCLK exceeds 24 MHz; the new latency must
+    // be read back before the switch (RM0091 §3 "Read operations", §3.5.1).
+    auto &f = flash::regs();
+    f.acr.modify(flash::Acr::LATENCY::mask | flash::Acr::PRFTBE,
+                 flash::Acr::LATENCY::of(flash::Acr::kOneWaitState) | flash::Acr::PRFTBE);
+    if (!wait_until([&] { return flash::Acr::LATENCY::get(f.acr.read()) == flash::Acr::kOneWaitState; },
+                    kReadyWaitIterations))
+        return failed(ClockError::FlashLatency);
+
+    // PLL input HSI/2 = 4 MHz, x12 = 48 MHz; AHB and APB undivided.
+    constexpr uint32_t kPllFactor = board::kSysclkHz / (board::kHsiHz / 2u);
+    static_assert(kPllFactor == 12, "48 MHz from HSI/2 needs PLLMUL x12");
+    static_assert(Cfgr::pllmul(kPllFactor) == 0b1010, "RM0091 §6.4.2: PLLMUL 1010 = x12");
+    r.cfgr.modify(Cfgr::PLLSRC::mask | Cfgr::PLLXTPRE | Cfgr::PLLMUL::mask | Cfgr::HPRE::mask | Cfgr::PPRE::mask,
+                  Cfgr::PLLSRC::of(Cfgr::kPllSrcHsiDiv2) | Cfgr::PLLMUL::of(Cfgr::pllmul(kPllFactor)) |
+                      Cfgr::HPRE::of(Cfgr::kHpreDiv1) | Cfgr::PPRE::of(Cfgr::kPpreDiv1));
+
+    r.cr.set(Cr::PLLON);
+    if (!wait_until([&] { return r.cr.read().any(Cr::PLLRDY); }, kReadyWaitIterations)) {
+        r.cr.clear(Cr::PLLON);
+        return failed(ClockError::PllNotLocked);
+    }
+
+    if (!switch_sysclk(Cfgr::kClockPll)) {
+        // Leave the ambiguous state: back to HSI; the caller treats SYSCLK as 8 MHz.
+        switch_sysclk(Cfgr::kClockHsi);
+        return failed(ClockError::SwitchToPll);
+    }
+    return {ClockError::None, board::kSysclkHz};
+}
+
+void enable_peripheral_clocks() {
+    auto &r = rcc::regs();
+    r.ahbenr.set(rcc::Ahbenr::IOPAEN | rcc::Ahbenr::IOPBEN);
+    r.apb1enr.set(rcc::Apb1enr::TIM3EN | rcc::Apb1enr::I2C1EN);
+    r.apb2enr.set(rcc::Apb2enr::USART1EN | rcc::Apb2enr::SYSCFGCOMPEN);
+    // Read back: the enable has reached the RCC before the first peripheral access.
+    (void)r.ahbenr.read();
+    (void)r.apb1enr.read();
+    (void)r.apb2enr.read();
+}
+
+}  // namespace clock

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+// System clock (HSI/2 x 12 PLL = 48 MHz) and peripheral clock enables: RM0091 §6.2, §6.4.
+#pragma once
+#include <stdint.h>
+
+namespace clock {
+
+enum class ClockError : uint8_t {
+    None = 0,
+    HsiNotReady,      // HSIRDY never set
+    SwitchToHsi,      // could not return SYSCLK to HSI before touching the PLL
+    PllNotStopped,    // PLLRDY stayed set after PLLON was cleared
+    FlashLatency,     // FLASH_ACR.LATENCY did not read back as 1 wait state
+    PllNotLocked,     // PLLRDY never set
+    SwitchToPll,      // SWS never reported the PLL
+};
+
+struct ClockResult {
+    ClockError error;
+    uint32_t sysclk_hz;  // the clock actually in effect (HSI 8 MHz after a failure)
+};
+
+// Sets SYSCLK = HCLK = PCLK = 48 MHz. On any failure SYSCLK is left on (or returned
+// to) HSI at 8 MHz and the error says which step failed.
+ClockResult configure_sysclk_48mhz();
+
+// GPIOA, GPIOB, TIM3, I2C1, USART1, SYSCFG/COMP.
+void enable_peripheral_clocks();
+
+}  // namespace clock

@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: MIT
+// Rig controller implementation (paper eqs. 2, 9-11, 14 with errata E5/E6 from
+// shared/spec/controller.md). Pure C++: float only, no registers, no heap.
+#include "control.hpp"
+
+#include <math.h>
+
+namespace control {
+namespace {
+
+constexpr float kReferenceLimit_rad = kPi;
+
+const ParamSpec kParamSpecs[] = {
+    {hlink::ParamId::Kp, "kp", "1/rad", 0.1f, 0.0f, 10.0f, false, "proportional gain on e = r - y"},
+    {hlink::ParamId::KdPD, "kd", "s/rad", 0.02f, 0.0f, 10.0f, false, "PD derivative gain on the gyro rate"},
+    {hlink::ParamId::KduCNF, "kdu", "s/rad", 0.01f, 0.0f, 10.0f, false, "CNF undamped derivative gain"},
+    {hlink::ParamId::KddCNF, "kdd", "s/rad", 0.1f, 0.0f, 10.0f, false, "CNF added (damped) derivative gain"},
+    {hlink::ParamId::BetaCNF, "beta", "1/rad", 35.0f, 0.0f, 1000.0f, false, "CNF switching sharpness"},
+    {hlink::ParamId::GammaCNF, "gamma", "rad", kPi / 4, 0.0f, 2 * kPi, false, "CNF switching error"},
+    {hlink::ParamId::FilterP, "p", "-", 0.99f, 0.0f, 1.0f, true, "complementary filter coefficient"},
+    {hlink::ParamId::Hover, "hover", "-", 0.5f, 0.0f, 1.0f, false, "collective command vz"},
+};
+static_assert(sizeof kParamSpecs / sizeof kParamSpecs[0] == static_cast<unsigned>(hlink::ParamId::Count),
+              "one schema entry per hlink::ParamId");
+
+bool in_range(const ParamSpec &spec, float v) {
+    return spec.exclusive ? (v > spec.min && v < spec.max) : (v >= spec.min && v <= spec.max);
+}
+
+float *param_slot(Params &p, hlink::ParamId id) {
+    switch (id) {
+    case hlink::ParamId::Kp: return &p.kp;
+    case hlink::ParamId::KdPD: return &p.kd;
+    case hlink::ParamId::KduCNF: return &p.kdu;
+    case hlink::ParamId::KddCNF: return &p.kdd;
+    case hlink::ParamId::BetaCNF: return &p.beta;
+    case hlink::ParamId::GammaCNF: return &p.gamma;
+    case hlink::ParamId::FilterP: return &p.p;
+    case hlink::ParamId::Hover: return &p.hover;
+    case hlink::ParamId::Count: break;
+    }
+    return nullptr;
+}
+
+}  // namespace
+
+const ParamSpec *param_spec(uint8_t id) {
+    for (const ParamSpec &spec : kParamSpecs)
+        if (static_cast<uint8_t>(spec.id) == id) return &spec;
+    return nullptr;
+}
+
+float accel_angle_theta(float ax, float ay, float az) { return atan2f(ay, sqrtf(ax * ax + az * az)); }
+
+float cnf_gamma(float e_rad, float beta, float gamma) {
+    // expf overflows to +inf for large arguments, which gives Gamma = 1 exactly.
+    return 1.0f - 1.0f / (1.0f + expf(beta * (gamma - fabsf(e_rad))));
+}
+
+float control_law(hlink::Mode mode, const Params &params, float e_rad, float yd_rad_s) {
+    switch (mode) {
+    case hlink::Mode::PD: return params.kp * e_rad - params.kd * yd_rad_s;
+    case hlink::Mode::CNF:
+        return params.kp * e_rad - yd_rad_s * (params.kdu + params.kdd * cnf_gamma(e_rad, params.beta, params.gamma));
+    case hlink::Mode::MotorsOff: break;
+    }
+    return 0.0f;
+}
+
+uint16_t pulse_from_command(float v) {
+    float c = v;
+    if (!(c > 0.0f)) c = 0.0f;  // also NaN
+    if (c > 1.0f) c = 1.0f;
+    return static_cast<uint16_t>(static_cast<float>(kPulseSafe_us) + static_cast<float>(kPulseSpan_us) * c + 0.5f);
+}
+
+void mix(float hover, float u, uint16_t pulse_us[kMotors]) {
+    const float vz = hover, vtheta = u, vphi = 0.0f, vpsi = 0.0f;
+    pulse_us[0] = pulse_from_command(vz + vtheta + vpsi);  // v1
+    pulse_us[1] = pulse_from_command(vz - vphi - vpsi);    // v2
+    pulse_us[2] = pulse_from_command(vz - vtheta + vpsi);  // v3
+    pulse_us[3] = pulse_from_command(vz + vphi - vpsi);    // v4
+}
+
+CommandError Controller::set_reference(float r_rad) {
+    if (!isfinite(r_rad)) return CommandError::NotFinite;
+    if (r_rad < -kReferenceLimit_rad || r_rad > kReferenceLimit_rad) return CommandError::OutOfRange;
+    reference_rad_ = r_rad;
+    return CommandError::None;
+}
+
+CommandError Controller::set_mode(uint8_t mode) {
+    switch (static_cast<hlink::Mode>(mode)) {
+    case hlink::Mode::MotorsOff:
+    case hlink::Mode::PD:
+    case hlink::Mode::CNF: mode_ = static_cast<hlink::Mode>(mode); return CommandError::None;
+    }
+    return CommandError::OutOfRange;
+}
+
+CommandError Controller::set_arm(uint8_t arm) {
+    if (arm > 1) return CommandError::OutOfRange;
+    armed_ = arm == 1;
+    return CommandError::None;
+}
+
+CommandError Controller::set_param(uint8_t id, float value) {
+    const ParamSpec *spec = param_spec(id);
+    if (spec == nullptr) return CommandError::UnknownId;
+    if (!isfinite(value)) return CommandError::NotFinite;
+    if (!in_range(*spec, value)) return CommandError::OutOfRange;
+    float *slot = param_slot(params_, spec->id);
+    if (slot == nullptr) return CommandError::UnknownId;
+    *slot = value;
+    return CommandError::None;
+}
+
+Output Controller::step(const Sample &sample, bool hardware_ok) {
+    Output out{};
+    for (uint16_t &pulse : out.pulse_us) pulse = kPulseSafe_us;
+    out.angle_rad = angle_rad_;
+    if (!sample.valid) return out;  // estimate held, motors safe for this period
+
+    const float ya = accel_angle_theta(sample.accel_x, sample.accel_y, sample.accel_z);
+
+    if (!bias_done()) {
+        // Start-up: average the resting gyro rate; the angle is the running mean of
+        // the accelerometer angle, so the filter starts from it.
+        ++bias_samples_;
+        gyro_sum_rad_s_ += sample.gyro_x_rad_s;
+        accel_angle_sum_rad_ += ya;
+        const float n = static_cast<float>(bias_samples_);
+        angle_rad_ = accel_angle_sum_rad_ / n;
+        if (bias_done()) gyro_bias_rad_s_ = gyro_sum_rad_s_ / n;
+        out.angle_rad = angle_rad_;
+        out.rate_rad_s = sample.gyro_x_rad_s;
+        return out;
+    }
+
+    const float yd = sample.gyro_x_rad_s - gyro_bias_rad_s_;
+    const float p = params_.p;
+    angle_rad_ = p * angle_rad_ + (1.0f - p) * ya + p * kPeriod_s * yd;  // (14)
+    const float e = reference_rad_ - angle_rad_;                          // E5: e = r - y
+    const float u = control_law(mode_, params_, e, yd);
+
+    out.angle_rad = angle_rad_;
+    out.rate_rad_s = yd;
+    out.command = u;
+    out.motors_driven = armed_ && mode_ != hlink::Mode::MotorsOff && hardware_ok && isfinite(u);
+    if (out.motors_driven) mix(params_.hover, u, out.pulse_us);
+    return out;
+}
+
+}  // namespace control

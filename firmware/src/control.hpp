@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: MIT
+// Rig controller, pure C++ (no registers, compiles for the host): accelerometer angle (11),
+// complementary filter (14), PD and CNF laws (9)-(10), mixer (2); shared/spec/controller.md.
+#pragma once
+#include <stdint.h>
+#include "link_protocol.hpp"
+
+namespace control {
+
+constexpr float kPi = 3.14159265358979f;
+constexpr float kPeriod_s = 0.005f;       // T, one control period
+constexpr uint16_t kBiasPeriods = 200;    // 1 s of gyro samples for the rate bias
+constexpr unsigned kMotors = 4;
+constexpr uint16_t kPulseSafe_us = 1000;  // ESC stop; also the minimum of the ESC range
+constexpr uint16_t kPulseSpan_us = 1000;  // command 1.0 -> 2000 us
+
+// Run-time parameters. Units as in hlink::ParamId: y in rad, yd in rad/s, u normalised.
+struct Params {
+    float kp = 0.1f;        // [1/rad]
+    float kd = 0.02f;       // [s/rad]  PD
+    float kdu = 0.01f;      // [s/rad]  CNF undamped
+    float kdd = 0.1f;       // [s/rad]  CNF added damping
+    float beta = 35.0f;     // [1/rad]  CNF switching sharpness
+    float gamma = kPi / 4;  // [rad]    CNF switching error
+    float p = 0.99f;        // [-]      complementary filter coefficient
+    float hover = 0.5f;     // [-]      collective command vz
+};
+
+// One schema entry per parameter: unit, default, range, description (style.md habit 9).
+struct ParamSpec {
+    hlink::ParamId id;
+    const char *name;
+    const char *unit;
+    float default_value;
+    float min;
+    float max;
+    bool exclusive;  // range is (min, max) instead of [min, max]
+    const char *description;
+};
+// nullptr for an unknown id.
+const ParamSpec *param_spec(uint8_t id);
+
+enum class CommandError : uint8_t { None = 0, UnknownId, NotFinite, OutOfRange };
+
+// (11) for the theta axis: atan2(ay, sqrt(ax^2 + az^2)) [rad]; any consistent accel unit.
+float accel_angle_theta(float ax, float ay, float az);
+// Gamma(e) = 1 - 1 / (1 + exp(beta * (gamma - |e|))), in [0, 1].
+float cnf_gamma(float e_rad, float beta, float gamma);
+// u for the mode: PD u = kp e - kd yd; CNF u = kp e - yd (kdu + kdd Gamma(e)); MotorsOff 0.
+float control_law(hlink::Mode mode, const Params &params, float e_rad, float yd_rad_s);
+// 1000 + 1000 * clamp(v, 0, 1), rounded to the nearest microsecond; NaN maps to 1000.
+uint16_t pulse_from_command(float v);
+// (2) with vz = hover, vtheta = u, vphi = vpsi = 0.
+void mix(float hover, float u, uint16_t pulse_us[kMotors]);
+
+// One period's sensor sample, bias not yet removed.
+struct Sample {
+    bool valid;            // false if any sensor read failed this period
+    float gyro_x_rad_s;    // body X rate
+    float accel_x, accel_y, accel_z;
+};
+
+struct Output {
+    uint16_t pulse_us[kMotors];
+    float angle_rad;       // filter estimate y
+    float rate_rad_s;      // yd with the bias removed (raw rate while the bias is estimated)
+    float command;         // u (0 while not computed)
+    bool motors_driven;
+};
+
+class Controller {
+public:
+    CommandError set_reference(float r_rad);
+    CommandError set_mode(uint8_t mode);  // hlink::Mode
+    CommandError set_arm(uint8_t arm);    // 0 or 1
+    CommandError set_param(uint8_t id, float value);
+
+    // One control period. hardware_ok is false when a sensor failed its identity or
+    // configuration check at boot: the motors are then never driven.
+    Output step(const Sample &sample, bool hardware_ok);
+
+    hlink::Mode mode() const { return mode_; }
+    bool armed() const { return armed_; }
+    float reference_rad() const { return reference_rad_; }
+    bool bias_done() const { return bias_samples_ >= kBiasPeriods; }
+    float gyro_bias_rad_s() const { return gyro_bias_rad_s_; }
+    const Params &params() const { return params_; }
+
+private:
+    Params params_;
+    hlink::Mode mode_ = hlink::Mode::MotorsOff;
+    bool armed_ = false;
+    float reference_rad_ = 0.0f;
+    float angle_rad_ = 0.0f;
+    uint16_t bias_samples_ = 0;
+    float gyro_sum_rad_s_ = 0.0f;
+    float accel_angle_sum_rad_ = 0.0f;
+    float gyro_bias_rad_s_ = 0.0f;
+};
+
+}  // namespace control

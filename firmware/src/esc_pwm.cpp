@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: MIT
+// TIM3 ESC PWM and control-period clock: RM0091 §18.3 (TIM2/TIM3 functional description), §18.4.
+#include "esc_pwm.hpp"
+
+#include "board.hpp"
+#include "regs/tim.hpp"
+
+namespace esc_pwm {
+namespace {
+
+using tim::Ccer;
+using tim::Ccmr;
+using tim::Cr1;
+using tim::Dier;
+using tim::Sr;
+
+constexpr uint32_t kPrescaler = board::kTimerClockHz / kTickHz - 1u;  // PSC = 47
+constexpr uint32_t kAutoReload = kTickHz / kPwmHz - 1u;              // ARR = 2499
+static_assert(kPrescaler == 47 && kAutoReload == 2499, "bench contract: PSC 47, ARR 2499");
+static_assert(kPulseMax_us <= kAutoReload, "a full ESC pulse fits in one PWM frame");
+
+// PWM mode 1 with preload for both channels of one CCMR register.
+constexpr reg::Bits<Ccmr> kPwmPreloadBothChannels = Ccmr::CC1S::of(Ccmr::kCcOutput) |
+                                                     Ccmr::OC1M::of(Ccmr::kOcPwmMode1) | Ccmr::OC1PE |
+                                                     Ccmr::CC2S::of(Ccmr::kCcOutput) |
+                                                     Ccmr::OC2M::of(Ccmr::kOcPwmMode1) | Ccmr::OC2PE;
+
+volatile uint32_t g_updates = 0;
+volatile bool g_started = false;
+volatile bool g_due = false;
+volatile bool g_running = false;
+volatile uint16_t g_overruns = 0;
+
+uint16_t clamp_pulse(uint16_t us) {
+    if (us < kPulseMin_us) return kPulseMin_us;
+    if (us > kPulseMax_us) return kPulseMax_us;
+    return us;
+}
+
+}  // namespace
+
+void init() {
+    auto &t = tim::tim3();
+    t.psc.write(tim::Psc::PSC::of(kPrescaler));
+    t.arr.write(tim::Arr::ARR::of(kAutoReload));
+    for (unsigned ch = 0; ch < kChannels; ++ch) t.ccr[ch].write(tim::Ccr::CCR::of(kPulseMin_us));
+    t.ccmr1.write(kPwmPreloadBothChannels);  // CH1, CH2
+    t.ccmr2.write(kPwmPreloadBothChannels);  // CH3, CH4
+    t.cr1.write(Cr1::ARPE);                  // edge-aligned, up-counting, ARR preloaded
+    // UG loads PSC, ARR and CCRx into their shadow registers (RM0091 §18.3.1); the
+    // update flag it raises is cleared before the interrupt is enabled.
+    t.egr.write(tim::Egr::UG);
+    t.sr.write(Sr::kAllFlags & ~Sr::UIF);
+    t.ccer.write(Ccer::CC1E | Ccer::CC2E | Ccer::CC3E | Ccer::CC4E);  // active high
+    t.dier.write(Dier::UIE);
+    t.cr1.write(Cr1::ARPE | Cr1::CEN);
+}
+
+void write_pulses(const uint16_t pulse_us[kChannels]) {
+    auto &t = tim::tim3();
+    for (unsigned ch = 0; ch < kChannels; ++ch) t.ccr[ch].write(tim::Ccr::CCR::of(clamp_pulse(pulse_us[ch])));
+}
+
+void start_periods() { g_started = true; }
+bool period_due() { return g_due; }
+
+void begin_period() {
+    // Running is raised before due is dropped, so the ISR never sees the period as free.
+    g_running = true;
+    g_due = false;
+}
+
+void end_period() { g_running = false; }
+uint16_t overrun_count() { return g_overruns; }
+
+}  // namespace esc_pwm
+
+extern "C" void TIM3_IRQHandler() {
+    using namespace esc_pwm;
+    auto &t = tim::tim3();
+    if (!t.sr.read().any(Sr::UIF)) return;
+    t.sr.write(Sr::kAllFlags & ~Sr::UIF);  // rc_w0: clears UIF only
+    const uint32_t updates = g_updates + 1u;
+    g_updates = updates;
+    if (!g_started || updates % kUpdatesPerPeriod != 0u) return;
+    if ((g_due || g_running) && g_overruns != UINT16_MAX) g_overruns = static_cast<uint16_t>(g_overruns + 1u);
+    g_due = true;
+}

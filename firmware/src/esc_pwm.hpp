@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: MIT
+// TIM3 ESC PWM (400 Hz, 1 us resolution) and the 5 ms control-period clock derived
+// from its update interrupt: RM0091 §18.3.9 (PWM mode), §18.4.
+#pragma once
+#include <stdint.h>
+
+namespace esc_pwm {
+
+constexpr unsigned kChannels = 4;
+constexpr uint32_t kTickHz = 1'000'000;        // 1 count = 1 us
+constexpr uint32_t kPwmHz = 400;               // ESC frame 2.5 ms
+constexpr unsigned kUpdatesPerPeriod = 2;      // control period 5 ms
+constexpr uint16_t kPulseMin_us = 1000;        // ESC range; also the safe (motors stopped) pulse
+constexpr uint16_t kPulseMax_us = 2000;
+
+// Configures TIM3 CH1..CH4 at the safe pulse and starts it with the update interrupt
+// enabled. The caller enables the IRQ in the NVIC.
+void init();
+
+// Writes CCR1..CCR4 (preloaded: they take effect at the next update event).
+// Values are clamped to [kPulseMin_us, kPulseMax_us].
+void write_pulses(const uint16_t pulse_us[kChannels]);
+
+// Control-period hand-over between the TIM3 ISR and the main loop.
+void start_periods();       // from now on every 2nd update signals a period
+bool period_due();          // a period has been signalled and not yet taken
+void begin_period();        // main loop takes the signalled period
+void end_period();          // its work is done
+uint16_t overrun_count();   // periods signalled while the previous one was due or running (saturating)
+
+}  // namespace esc_pwm
+
+extern "C" void TIM3_IRQHandler();

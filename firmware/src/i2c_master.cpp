@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: MIT
+// I2C1 master transfers: RM0091 §26.4.8 (master transmitter/receiver), §26.4.5 (software reset).
+#include "i2c_master.hpp"
+
+#include "bounded_wait.hpp"
+#include "regs/i2c.hpp"
+
+namespace {
+
+using i2c::Cr1;
+using i2c::Cr2;
+using i2c::Icr;
+using i2c::Isr;
+
+// One byte at 400 kHz lasts 22.5 us (~1100 cycles at 48 MHz); the longest single
+// wait (address + sub-address until TC) is ~50 us. A poll costs >= 8 cycles, so
+// 10000 polls allow >= 1.6 ms: >30x margin, and a dead bus still leaves most of
+// the 5 ms period.
+constexpr uint32_t kFlagWaitIterations = 10'000;
+// PE must read back 0 before it is set again (RM0091 §26.4.5: >= 3 APB cycles).
+constexpr uint32_t kResetWaitIterations = 100;
+
+// RM0091 §26.4 table "Examples of timings settings for fI2CCLK = 8 MHz", Fm 400 kHz.
+constexpr reg::Bits<i2c::Timingr> kTiming400kHzAt8MHz =
+    i2c::Timingr::PRESC::of(0x0) | i2c::Timingr::SCLDEL::of(0x3) | i2c::Timingr::SDADEL::of(0x1) |
+    i2c::Timingr::SCLH::of(0x03) | i2c::Timingr::SCLL::of(0x09);
+static_assert(kTiming400kHzAt8MHz.raw() == 0x00310309, "TIMINGR for 400 kHz at 8 MHz");
+
+constexpr reg::Bits<Icr> kClearAll =
+    Icr::NACKCF | Icr::STOPCF | Icr::BERRCF | Icr::ARLOCF | Icr::OVRCF | Icr::ADDRCF;
+
+// Waits for any of `flags`; an error flag ends the wait early with its error.
+I2cError wait_flag(reg::Bits<Isr> flags) {
+    auto &bus = i2c::i2c1();
+    I2cError result = I2cError::Timeout;
+    wait_until(
+        [&] {
+            const reg::Bits<Isr> isr = bus.isr.read();
+            if (isr.any(Isr::NACKF)) result = I2cError::Nack;
+            else if (isr.any(Isr::BERR)) result = I2cError::BusError;
+            else if (isr.any(Isr::ARLO)) result = I2cError::ArbitrationLost;
+            else if (isr.any(flags)) result = I2cError::None;
+            else return false;
+            return true;
+        },
+        kFlagWaitIterations);
+    return result;
+}
+
+I2cError wait_bus_free() {
+    auto &bus = i2c::i2c1();
+    return wait_until([&] { return !bus.isr.read().any(Isr::BUSY); }, kFlagWaitIterations) ? I2cError::None
+                                                                                             : I2cError::BusBusy;
+}
+
+I2cError wait_stop_and_clear() {
+    const I2cError e = wait_flag(Isr::STOPF);
+    if (e == I2cError::None) i2c::i2c1().icr.write(Icr::STOPCF);
+    return e;
+}
+
+reg::Bits<Cr2> transfer(uint8_t address7, unsigned nbytes) {
+    return Cr2::SADD7::of(address7) | Cr2::NBYTES::of(nbytes) | Cr2::START;
+}
+
+}  // namespace
+
+void I2cMaster::init() {
+    auto &bus = i2c::i2c1();
+    // TIMINGR may only change while the peripheral is disabled (RM0091 §26.7.5).
+    bus.cr1.clear(Cr1::PE);
+    wait_until([&] { return !bus.cr1.read().any(Cr1::PE); }, kResetWaitIterations);
+    bus.timingr.write(kTiming400kHzAt8MHz);
+    bus.cr1.set(Cr1::PE);
+}
+
+I2cError I2cMaster::fail(I2cError error) {
+    auto &bus = i2c::i2c1();
+    ++errors_;
+    // After a NACK the master sends STOP by itself (RM0091 §26.4.8); let it finish.
+    if (error == I2cError::Nack) wait_until([&] { return bus.isr.read().any(Isr::STOPF); }, kFlagWaitIterations);
+    bus.icr.write(kClearAll);
+    // Software reset (RM0091 §26.4.5): PE = 0, check PE = 0, PE = 1. Releases the
+    // lines and resets the state machine and ISR flags, so the next transfer starts clean.
+    bus.cr1.clear(Cr1::PE);
+    wait_until([&] { return !bus.cr1.read().any(Cr1::PE); }, kResetWaitIterations);
+    bus.cr1.set(Cr1::PE);
+    return error;
+}
+
+I2cError I2cMaster::write_reg(uint8_t address7, uint8_t reg, uint8_t value) {
+    auto &bus = i2c::i2c1();
+    if (const I2cError e = wait_bus_free(); e != I2cError::None) return fail(e);
+
+    bus.cr2.write(transfer(address7, 2) | Cr2::AUTOEND);
+    const uint8_t bytes[2] = {reg, value};
+    for (uint8_t byte : bytes) {
+        if (const I2cError e = wait_flag(Isr::TXIS); e != I2cError::None) return fail(e);
+        bus.txdr.write(i2c::Txdr::TXDATA::of(byte));
+    }
+    if (const I2cError e = wait_stop_and_clear(); e != I2cError::None) return fail(e);
+    return I2cError::None;
+}
+
+I2cError I2cMaster::read(uint8_t address7, uint8_t sub_address, uint8_t *out, unsigned n) {
+    auto &bus = i2c::i2c1();
+    if (n == 0 || n > i2c::Cr2::NBYTES::kMax) return I2cError::BadLength;
+    if (const I2cError e = wait_bus_free(); e != I2cError::None) return fail(e);
+
+    // Write phase without AUTOEND: TC is set after the sub-address, SCL is stretched.
+    bus.cr2.write(transfer(address7, 1));
+    if (const I2cError e = wait_flag(Isr::TXIS); e != I2cError::None) return fail(e);
+    bus.txdr.write(i2c::Txdr::TXDATA::of(sub_address));
+    if (const I2cError e = wait_flag(Isr::TC); e != I2cError::None) return fail(e);
+
+    // Repeated START in read direction; AUTOEND sends NACK + STOP after the last byte.
+    bus.cr2.write(transfer(address7, n) | Cr2::RD_WRN | Cr2::AUTOEND);
+    for (unsigned i = 0; i < n; ++i) {
+        if (const I2cError e = wait_flag(Isr::RXNE); e != I2cError::None) return fail(e);
+        out[i] = static_cast<uint8_t>(i2c::Rxdr::RXDATA::get(bus.rxdr.read()));
+    }
+    if (const I2cError e = wait_stop_and_clear(); e != I2cError::None) return fail(e);
+    return I2cError::None;
+}

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: MIT
+// ST L3GD20 3-axis gyroscope over I2C: register map and driver (L3GD20 datasheet,
+// sections "I2C serial interface", "Register mapping", "Register description").
+#pragma once
+#include <stdint.h>
+#include "i2c_master.hpp"
+#include "regs/reg.hpp"
+
+namespace l3gd20 {
+
+constexpr uint8_t kAddress7 = 0x6B;          // SAD 110101x with SDO/SA0 high
+constexpr uint8_t kAutoIncrement = 0x80;     // MSb of SUB: auto-increment the sub-address
+constexpr uint8_t kWhoAmIValue = 0xD4;
+
+enum class Reg : uint8_t {
+    WhoAmI = 0x0F,
+    CtrlReg1 = 0x20,
+    CtrlReg4 = 0x23,
+    OutXL = 0x28,  // OUT_X_L .. OUT_Z_H = 0x28 .. 0x2D, little-endian (BLE = 0)
+};
+
+// CTRL_REG1 (0x20).
+struct CtrlReg1 {
+    static constexpr reg::Bits<CtrlReg1> Xen = reg::bit<CtrlReg1>(0);
+    static constexpr reg::Bits<CtrlReg1> Yen = reg::bit<CtrlReg1>(1);
+    static constexpr reg::Bits<CtrlReg1> Zen = reg::bit<CtrlReg1>(2);
+    static constexpr reg::Bits<CtrlReg1> PD = reg::bit<CtrlReg1>(3);  // 1 = normal mode
+    using BW = reg::Field<CtrlReg1, 4, 2>;
+    using DR = reg::Field<CtrlReg1, 6, 2>;  // DR = 10: ODR 380 Hz; with BW = 10: cut-off 50 Hz
+};
+// CTRL_REG4 (0x23).
+struct CtrlReg4 {
+    static constexpr reg::Bits<CtrlReg4> SIM = reg::bit<CtrlReg4>(0);
+    using FS = reg::Field<CtrlReg4, 4, 2>;  // 00 = 250, 01 = 500, 10/11 = 2000 dps
+    static constexpr reg::Bits<CtrlReg4> BLE = reg::bit<CtrlReg4>(6);
+    static constexpr reg::Bits<CtrlReg4> BDU = reg::bit<CtrlReg4>(7);  // no update between MSB and LSB reads
+};
+
+constexpr reg::Bits<CtrlReg1> kCtrlReg1 = CtrlReg1::DR::of(0b10) | CtrlReg1::BW::of(0b10) | CtrlReg1::PD |
+                                           CtrlReg1::Zen | CtrlReg1::Yen | CtrlReg1::Xen;
+constexpr reg::Bits<CtrlReg4> kCtrlReg4 = CtrlReg4::BDU | CtrlReg4::FS::of(0b01);
+static_assert(kCtrlReg1.raw() == 0xAF, "380 Hz, BW 10, normal mode, XYZ");
+static_assert(kCtrlReg4.raw() == 0x90, "BDU, 500 dps");
+
+// Datasheet "Mechanical characteristics", sensitivity So at FS = 500 dps.
+constexpr float kMilliDpsPerDigit = 17.5f;
+
+struct Rates {
+    float x_rad_s, y_rad_s, z_rad_s;
+};
+
+enum class InitStatus : uint8_t { Ok, BusError, WrongIdentity, ConfigMismatch };
+
+class Gyro {
+public:
+    constexpr explicit Gyro(I2cMaster &bus) : bus_(bus) {}
+    // Checks WHO_AM_I, writes CTRL_REG4 then CTRL_REG1 (power-up last), reads both back.
+    InitStatus init();
+    // One burst read of OUT_X_L..OUT_Z_H.
+    I2cError read_rates(Rates &out);
+
+private:
+    I2cMaster &bus_;
+};
+
+}  // namespace l3gd20

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: MIT
+// USART1 byte transport for the link: interrupt-driven RX and TX rings, 8N1,
+// oversampling 16 (RM0091 §27.5). Framing lives in link/link_protocol.hpp.
+#pragma once
+#include <stdint.h>
+
+namespace uart_link {
+
+constexpr unsigned kTxRingBytes = 256;
+constexpr unsigned kRxRingBytes = 128;
+
+// BRR from the actual USART kernel clock (PCLK, RCC_CFGR3.USART1SW reset default).
+constexpr uint32_t brr_for(uint32_t pclk_hz, uint32_t baud) { return (pclk_hz + baud / 2u) / baud; }
+
+// Programs BRR, enables TE, RE, RXNEIE, then UE. The caller enables the IRQ in the NVIC.
+void init(uint32_t pclk_hz, uint32_t baud);
+
+// Queues a whole frame, or nothing: false (and counted) if the ring lacks room.
+bool send_frame(const uint8_t *bytes, unsigned n);
+
+// Takes one received byte; false when none is waiting.
+bool receive(uint8_t &byte);
+bool rx_pending();
+
+// Counters since boot.
+uint32_t tx_frames_dropped();
+uint32_t rx_errors();  // overrun, framing or noise errors and RX ring overflows
+
+}  // namespace uart_link
+
+extern "C" void USART1_IRQHandler();

@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: MIT
+# The run configuration, shared by the CLI and the in-emulator session.
+add_library(hil_runconfig STATIC src/run_config.cpp)
+target_include_directories(hil_runconfig PUBLIC include)
+target_link_libraries(hil_runconfig PUBLIC hil_plant nlohmann_json::nlohmann_json)
+
+# The library QEMU's hil-bridge loads: chip models + sensors + rig + recorder.
+add_library(hilrig SHARED src/session.cpp src/bridge_entry.cpp)
+target_link_libraries(hilrig PRIVATE hil_runconfig)
+set_target_properties(hilrig PROPERTIES CXX_VISIBILITY_PRESET hidden)
+
+# The harness CLI.
+add_executable(hil src/hil_main.cpp src/case_file.cpp src/image.cpp src/evaluate.cpp src/runner.cpp)
+target_include_directories(hil PRIVATE src ${CMAKE_SOURCE_DIR}/firmware/link)
+target_link_libraries(hil PRIVATE hil_runconfig yaml-cpp Eigen3::Eigen)
+target_compile_definitions(hil PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(hil hilrig qemu)

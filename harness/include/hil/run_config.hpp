@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+// The resolved run: everything the in-emulator side of the bench needs, as
+// the harness writes it into the bundle (run.json) and the session reads it.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hil/hinge_rig.hpp"
+#include "hil/l3gd20.hpp"
+#include "hil/lsm303dlhc.hpp"
+
+namespace hil {
+
+struct TimedBytes {
+    int64_t t_ns;                 // when the first byte's start bit begins
+    std::vector<uint8_t> bytes;
+    std::string what;             // for the event log ("set_reference 1.0")
+};
+
+struct TimedValue {
+    double t_s;
+    double value;
+};
+
+struct RunConfig {
+    std::string bundle_dir;
+    double duration_s = 10.0;
+    uint64_t seed = 1;
+    RigParams rig;
+    double initial_angle_rad = 0.0;
+    L3gd20Params gyro;
+    Lsm303Params imu;             // LSM303DLHC accelerometer and magnetometer
+    double link_baud = 230400;    // the bench's side of USART1
+    std::vector<TimedBytes> link_tx;
+    std::vector<TimedValue> reference_rad;   // for the trace: what the harness commanded
+    std::vector<TimedValue> disturbance_N_m; // torque about the hinge, piecewise constant
+    bool record_irqs = false;
+};
+
+std::string to_json(const RunConfig &c);
+// Throws std::runtime_error naming the field at fault.
+RunConfig run_config_from_json(const std::string &text);
+
+}  // namespace hil

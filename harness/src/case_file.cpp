@@ -1,0 +1,264 @@
+// SPDX-License-Identifier: MIT
+// Case files: YAML -> Case, against the schema in docs/CASES.md. Unknown keys,
+// wrong types and out-of-range values are errors naming file, line and key.
+#include "case_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "link_protocol.hpp"
+
+namespace hil {
+namespace fs = std::filesystem;
+
+const std::vector<FirmwareParamSpec> &firmware_param_specs() {
+    using hlink::ParamId;
+    static const std::vector<FirmwareParamSpec> specs = {
+        {"kp", static_cast<uint8_t>(ParamId::Kp), "1/rad", 0.0, 10.0, "proportional gain on e = r - y"},
+        {"kd", static_cast<uint8_t>(ParamId::KdPD), "s/rad", 0.0, 10.0, "PD derivative gain on the gyro rate"},
+        {"kdu", static_cast<uint8_t>(ParamId::KduCNF), "s/rad", 0.0, 10.0, "CNF undamped derivative gain"},
+        {"kdd", static_cast<uint8_t>(ParamId::KddCNF), "s/rad", 0.0, 10.0, "CNF added (damped) derivative gain"},
+        {"beta", static_cast<uint8_t>(ParamId::BetaCNF), "1/rad", 0.0, 1000.0, "CNF switching sharpness"},
+        {"gamma", static_cast<uint8_t>(ParamId::GammaCNF), "rad", 0.0, 3.2, "CNF switching error"},
+        {"p", static_cast<uint8_t>(ParamId::FilterP), "-", 0.0, 0.99999, "complementary filter coefficient"},
+        {"hover", static_cast<uint8_t>(ParamId::Hover), "-", 0.0, 1.0, "collective command vz"},
+    };
+    return specs;
+}
+
+namespace {
+
+class Reader {
+public:
+    explicit Reader(std::string file) : file_(std::move(file)) {}
+
+    [[noreturn]] void fail(const YAML::Node &n, const std::string &msg) const {
+        std::ostringstream os;
+        os << file_ << ":" << (n.Mark().line >= 0 ? n.Mark().line + 1 : 0) << ": " << msg;
+        throw InputError(os.str());
+    }
+
+    void only(const YAML::Node &map, const std::string &where, std::initializer_list<const char *> keys) const {
+        if (!map.IsMap()) fail(map, where + " must be a mapping");
+        std::set<std::string> allowed(keys.begin(), keys.end());
+        for (const auto &kv : map) {
+            const std::string k = kv.first.as<std::string>();
+            if (!allowed.count(k)) {
+                std::string list;
+                for (const auto &a : allowed) list += (list.empty() ? "" : ", ") + a;
+                fail(kv.first, "unknown key '" + k + "' in " + where + " (allowed: " + list + ")");
+            }
+        }
+    }
+
+    double number(const YAML::Node &n, const std::string &key, double min, double max) const {
+        if (!n.IsScalar()) fail(n, "'" + key + "' must be a number");
+        double v;
+        try {
+            v = n.as<double>();
+        } catch (const YAML::Exception &) {
+            fail(n, "'" + key + "' must be a number, got '" + n.Scalar() + "'");
+        }
+        if (!std::isfinite(v) || v < min || v > max) {
+            std::ostringstream os;
+            os << "'" << key << "' = " << n.Scalar() << " is out of range [" << min << ", " << max << "]";
+            fail(n, os.str());
+        }
+        return v;
+    }
+
+    double number(const YAML::Node &map, const char *key, double min, double max, double dflt) const {
+        const YAML::Node n = map[key];
+        return n ? number(n, key, min, max) : dflt;
+    }
+
+    std::string text(const YAML::Node &n, const std::string &key, size_t max_len = 4096) const {
+        if (!n.IsScalar()) fail(n, "'" + key + "' must be a string");
+        if (n.Scalar().size() > max_len) fail(n, "'" + key + "' is longer than " + std::to_string(max_len) + " characters");
+        return n.Scalar();
+    }
+
+    bool boolean(const YAML::Node &n, const std::string &key) const {
+        try {
+            return n.as<bool>();
+        } catch (const YAML::Exception &) {
+            fail(n, "'" + key + "' must be true or false");
+        }
+    }
+
+    const std::string &file() const { return file_; }
+
+private:
+    std::string file_;
+};
+
+YAML::Node load_yaml(const std::string &path) {
+    if (!fs::is_regular_file(path)) throw InputError(path + ": no such case file");
+    if (fs::file_size(path) > (1u << 20)) throw InputError(path + ": larger than 1 MiB; not a case file");
+    try {
+        return YAML::LoadFile(path);
+    } catch (const YAML::Exception &e) {
+        std::ostringstream os;
+        os << path << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg;
+        throw InputError(os.str());
+    }
+}
+
+void apply_rig(const Reader &r, const YAML::Node &map, const std::string &where, RigParams &rig) {
+    if (!map.IsMap()) r.fail(map, where + " must be a mapping");
+    for (const auto &kv : map) {
+        const std::string k = kv.first.as<std::string>();
+        const RigParamSpec *spec = nullptr;
+        for (const auto &s : rig_param_specs())
+            if (k == s.name) spec = &s;
+        if (!spec) r.fail(kv.first, "unknown rig parameter '" + k + "' in " + where + " (see docs/CASES.md)");
+        rig.*(spec->field) = r.number(kv.second, k, spec->min, spec->max);
+    }
+}
+
+void load_sensors(const Reader &r, const YAML::Node &n, Case &c) {
+    r.only(n, "sensors", {"gyro_bias_dps", "gyro_noise_density_dps_rtHz", "gyro_scale_error",
+                          "accel_bias_g", "accel_noise_density_g_rtHz"});
+    const auto triple = [&](const char *key, auto set) {
+        const YAML::Node v = n[key];
+        if (!v) return;
+        if (!v.IsSequence() || v.size() != 3) r.fail(v, std::string("'") + key + "' must be a list of 3 numbers [x, y, z]");
+        for (int a = 0; a < 3; ++a) set(a, r.number(v[a], key, -100.0, 100.0));
+    };
+    triple("gyro_bias_dps", [&](int a, double v) { c.gyro.axis[a].bias = v; });
+    triple("accel_bias_g", [&](int a, double v) { c.imu.accel[a].bias = v; });
+    for (int a = 0; a < 3; ++a) {
+        c.gyro.axis[a].noise_density = r.number(n, "gyro_noise_density_dps_rtHz", 0.0, 10.0, c.gyro.axis[a].noise_density);
+        c.gyro.axis[a].scale_error = r.number(n, "gyro_scale_error", -0.5, 0.5, c.gyro.axis[a].scale_error);
+        c.imu.accel[a].noise_density = r.number(n, "accel_noise_density_g_rtHz", 0.0, 1.0, c.imu.accel[a].noise_density);
+    }
+}
+
+}  // namespace
+
+Case load_case(const std::string &path, const std::string &presets_dir) {
+    const Reader r(path);
+    const YAML::Node root = load_yaml(path);
+    r.only(root, "the case", {"name", "description", "labels", "image", "rig", "rig_overrides", "sensors",
+                              "initial_angle_rad", "duration_s", "seed", "wall_timeout_s", "mode", "params",
+                              "setup_at_s", "arm_at_s", "reference", "disturbance", "criteria"});
+    Case c;
+    c.path = path;
+    c.name = root["name"] ? r.text(root["name"], "name", 200) : fs::path(path).stem().string();
+    if (root["description"]) c.description = r.text(root["description"], "description");
+    if (const YAML::Node l = root["labels"]) {
+        if (!l.IsSequence()) r.fail(l, "'labels' must be a list of words");
+        for (const auto &x : l) c.labels.push_back(r.text(x, "labels", 64));
+    }
+    if (const YAML::Node img = root["image"]) {
+        const fs::path p = r.text(img, "image");
+        c.image = p.is_absolute() ? p.string() : (fs::path(path).parent_path() / p).lexically_normal().string();
+    }
+    // Rig: preset first, then the case's overrides.
+    c.rig_preset = root["rig"] ? r.text(root["rig"], "rig", 100) : "paper-450";
+    {
+        const std::string preset_path = presets_dir + "/" + c.rig_preset + ".yaml";
+        if (!fs::is_regular_file(preset_path)) r.fail(root["rig"] ? root["rig"] : root, "unknown rig preset '" + c.rig_preset + "' (no " + preset_path + ")");
+        const Reader pr(preset_path);
+        const YAML::Node preset = load_yaml(preset_path);
+        pr.only(preset, "the rig preset", {"name", "description", "params"});
+        if (preset["params"]) apply_rig(pr, preset["params"], "params", c.rig);
+    }
+    if (root["rig_overrides"]) apply_rig(r, root["rig_overrides"], "rig_overrides", c.rig);
+    // Default sensor errors: a realistic zero-rate offset that the firmware must estimate.
+    c.gyro.axis[0].bias = 0.5;
+    c.gyro.axis[1].bias = -0.3;
+    c.gyro.axis[2].bias = 0.2;
+    if (root["sensors"]) load_sensors(r, root["sensors"], c);
+
+    c.initial_angle_rad = r.number(root, "initial_angle_rad", -1.5, 1.5, 0.0);
+    c.duration_s = r.number(root, "duration_s", 0.01, 3600.0, 10.0);
+    c.seed = static_cast<uint64_t>(r.number(root, "seed", 0.0, 4294967295.0, 1.0));
+    c.gyro.seed = c.seed * 2 + 1;
+    c.imu.seed = c.seed * 2 + 2;
+    c.wall_timeout_s = r.number(root, "wall_timeout_s", 1.0, 36000.0, 60.0 + c.duration_s * 10.0);
+    if (root["mode"]) {
+        c.mode = r.text(root["mode"], "mode", 16);
+        if (c.mode != "off" && c.mode != "pd" && c.mode != "cnf") r.fail(root["mode"], "'mode' must be one of off, pd, cnf");
+    }
+    if (const YAML::Node p = root["params"]) {
+        if (!p.IsMap()) r.fail(p, "'params' must be a mapping of firmware parameters");
+        for (const auto &kv : p) {
+            const std::string k = kv.first.as<std::string>();
+            const FirmwareParamSpec *spec = nullptr;
+            for (const auto &s : firmware_param_specs())
+                if (k == s.name) spec = &s;
+            if (!spec) r.fail(kv.first, "unknown firmware parameter '" + k + "' (kp, kd, kdu, kdd, beta, gamma, p, hover)");
+            c.params[k] = r.number(kv.second, k, spec->min, spec->max);
+        }
+    }
+    c.setup_at_s = r.number(root, "setup_at_s", 0.0, c.duration_s, c.setup_at_s);
+    if (const YAML::Node a = root["arm_at_s"]) {
+        if (a.IsNull()) c.arm_at_s.reset();
+        else c.arm_at_s = r.number(a, "arm_at_s", 0.0, c.duration_s);
+    }
+    if (const YAML::Node ref = root["reference"]) {
+        if (!ref.IsSequence()) r.fail(ref, "'reference' must be a list of steps");
+        for (const auto &s : ref) {
+            r.only(s, "a reference step", {"type", "at_s", "value_rad"});
+            if (!s["type"] || r.text(s["type"], "type") != "step") r.fail(s, "reference 'type' must be 'step'");
+            if (!s["at_s"] || !s["value_rad"]) r.fail(s, "a reference step needs 'at_s' and 'value_rad'");
+            c.reference.push_back({r.number(s["at_s"], "at_s", 0.0, c.duration_s), r.number(s["value_rad"], "value_rad", -1.5, 1.5)});
+        }
+    }
+    if (const YAML::Node d = root["disturbance"]) {
+        if (!d.IsSequence()) r.fail(d, "'disturbance' must be a list");
+        for (const auto &s : d) {
+            r.only(s, "a disturbance", {"type", "at_s", "torque_N_m"});
+            if (!s["type"] || r.text(s["type"], "type") != "torque_step") r.fail(s, "disturbance 'type' must be 'torque_step'");
+            if (!s["at_s"] || !s["torque_N_m"]) r.fail(s, "a torque step needs 'at_s' and 'torque_N_m'");
+            c.disturbance.push_back({r.number(s["at_s"], "at_s", 0.0, c.duration_s), r.number(s["torque_N_m"], "torque_N_m", -10.0, 10.0)});
+        }
+    }
+    if (const YAML::Node cr = root["criteria"]) {
+        if (!cr.IsMap()) r.fail(cr, "'criteria' must be a mapping of metric: {min: X, max: Y}");
+        static const std::set<std::string> known = {
+            "rise_time_s", "overshoot_pct", "settling_time_s", "settling_time_5pct_s", "steady_state_error_rad",
+            "iae_rad_s", "peak_command", "deadline.missed_periods", "deadline.worst_latency_us",
+            "deadline.periods", "guest_errors", "resets", "console"};
+        for (const auto &kv : cr) {
+            const std::string k = kv.first.as<std::string>();
+            if (k == "console") {
+                r.only(kv.second, "criterion console", {"match", "never"});
+                Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, kv.first.Mark().line + 1};
+                for (const char *which : {"match", "never"}) {
+                    if (!kv.second[which]) continue;
+                    const std::string re = r.text(kv.second[which], std::string("console.") + which, 1000);
+                    try {
+                        std::regex check(re);
+                    } catch (const std::regex_error &e) {
+                        r.fail(kv.second[which], std::string("console.") + which + ": bad regular expression: " + e.what());
+                    }
+                    (std::string(which) == "match" ? c1.match : c1.never) = re;
+                }
+                if (!c1.match && !c1.never) r.fail(kv.second, "criterion console needs 'match' or 'never'");
+                c.criteria.push_back(c1);
+                continue;
+            }
+            if (!known.count(k)) {
+                std::string list;
+                for (const auto &a : known) list += (list.empty() ? "" : ", ") + a;
+                r.fail(kv.first, "unknown criterion '" + k + "' (known: " + list + ")");
+            }
+            r.only(kv.second, "criterion " + k, {"min", "max"});
+            Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, kv.first.Mark().line + 1};
+            if (kv.second["min"]) c1.min = r.number(kv.second["min"], k + ".min", -1e12, 1e12);
+            if (kv.second["max"]) c1.max = r.number(kv.second["max"], k + ".max", -1e12, 1e12);
+            if (!c1.min && !c1.max) r.fail(kv.second, "criterion " + k + " needs 'min' or 'max'");
+            c.criteria.push_back(c1);
+        }
+    }
+    return c;
+}
+
+}  // namespace hil

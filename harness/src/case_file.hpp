@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: MIT
+// A test case as the user writes it (YAML), validated against its schema:
+// every key known, every value typed and in range; errors name file and line.
+#pragma once
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "hil/run_config.hpp"
+
+namespace hil {
+
+// A user error in an input file: "file:line: message".
+class InputError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct ReferenceStep {
+    double at_s;
+    double value_rad;
+};
+
+struct TorqueStep {
+    double at_s;
+    double torque_N_m;
+};
+
+struct Criterion {
+    std::string metric;               // a key of metrics.json (dots for nested: deadline.missed_periods)
+    std::optional<double> min, max;   // the limit(s)
+    std::optional<std::string> match, never;  // console: a regex that must / must not appear on USART1
+    int line = 0;
+};
+
+struct Case {
+    std::string path;                 // the case file
+    std::string name;
+    std::string description;
+    std::vector<std::string> labels;
+    std::string image;                // resolved path; empty = the project's flight firmware
+    std::string rig_preset;
+    RigParams rig;
+    L3gd20Params gyro;
+    Lsm303Params imu;
+    double initial_angle_rad = 0;
+    double duration_s = 10;
+    uint64_t seed = 1;
+    double wall_timeout_s = 120;
+    std::string mode = "cnf";         // off | pd | cnf
+    std::map<std::string, double> params;  // firmware parameters (link ParamId names)
+    double setup_at_s = 0.05;         // when mode and parameters are sent
+    std::optional<double> arm_at_s = 1.5;
+    std::vector<ReferenceStep> reference;
+    std::vector<TorqueStep> disturbance;
+    std::vector<Criterion> criteria;
+};
+
+// presets_dir: where `rig: NAME` finds NAME.yaml.
+Case load_case(const std::string &path, const std::string &presets_dir);
+
+// The firmware parameters a case may set, with their link ids, units and ranges.
+struct FirmwareParamSpec {
+    const char *name;
+    uint8_t id;
+    const char *unit;
+    double min, max;
+    const char *description;
+};
+const std::vector<FirmwareParamSpec> &firmware_param_specs();
+
+}  // namespace hil

@@ -1,0 +1,317 @@
+// SPDX-License-Identifier: MIT
+// Response metrics (rise 10-90 %, overshoot, 2 % and 5 % settling, steady-state
+// error, IAE, peak command) from the trace; deadline metrics from what the
+// bench saw at the pins (gyro sample read on I2C -> CCR written -> update
+// event loading it onto the ESC pins), never from the firmware's own word.
+#include "evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+namespace hil {
+using nlohmann::json;
+
+namespace {
+
+struct Trace {
+    std::map<std::string, std::vector<double>> col;
+    size_t rows = 0;
+};
+
+Trace read_trace(const std::string &path) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path + ": missing (the emulator did not record a trace)");
+    Trace t;
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> names;
+    {
+        std::stringstream ss(line);
+        std::string n;
+        while (std::getline(ss, n, ',')) names.push_back(n);
+    }
+    for (auto &n : names) t.col[n];
+    while (std::getline(in, line)) {
+        std::stringstream ss(line);
+        std::string v;
+        size_t i = 0;
+        while (std::getline(ss, v, ',') && i < names.size()) t.col[names[i++]].push_back(std::strtod(v.c_str(), nullptr));
+        if (i != names.size()) break;  // a torn last line if the emulator died mid-write
+        ++t.rows;
+    }
+    for (auto &kv : t.col) kv.second.resize(t.rows);
+    return t;
+}
+
+struct Event {
+    int64_t t_ns;
+    std::string kind;
+};
+
+std::vector<Event> read_events(const std::string &path) {
+    std::ifstream in(path);
+    std::vector<Event> ev;
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+        const size_t a = line.find('\t');
+        const size_t b = a == std::string::npos ? a : line.find('\t', a + 1);
+        if (b == std::string::npos) continue;
+        ev.push_back({std::strtoll(line.c_str(), nullptr, 10), line.substr(a + 1, b - a - 1)});
+    }
+    std::stable_sort(ev.begin(), ev.end(), [](const Event &x, const Event &y) { return x.t_ns < y.t_ns; });
+    return ev;
+}
+
+// What the firmware printed on USART1, as text (non-printable bytes as '.').
+std::string read_console(const std::string &path) {
+    std::ifstream in(path);
+    std::string line, text;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+        const size_t a = line.find('\t');
+        if (a == std::string::npos || a + 3 > line.size()) continue;
+        const int b = static_cast<int>(std::strtol(line.substr(a + 1, 2).c_str(), nullptr, 16));
+        text += (b == '\n' || (b >= 0x20 && b < 0x7F)) ? static_cast<char>(b) : '.';
+    }
+    return text;
+}
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json response_metrics(const Trace &tr, const Case &c) {
+    json m = {{"rise_time_s", nullptr}, {"overshoot_pct", nullptr}, {"settling_time_s", nullptr},
+              {"settling_time_5pct_s", nullptr}, {"steady_state_error_rad", nullptr}, {"iae_rad_s", nullptr},
+              {"peak_command", nullptr}};
+    if (c.reference.empty() || tr.rows < 2) return m;
+    // The first reference step, judged until the next one (or the end of the run).
+    const double t0 = c.reference[0].at_s;
+    const double r1 = c.reference[0].value_rad;
+    const double r0 = 0.0;
+    const double t_end = c.reference.size() > 1 ? c.reference[1].at_s : c.duration_s;
+    const double span = r1 - r0;
+    const auto &t = tr.col.at("t_s");
+    const auto &y = tr.col.at("angle_rad");
+    const auto &u = tr.col.at("fw_command");
+    double t10 = NAN, t90 = NAN, peak = -INFINITY, iae = 0, peak_u = 0;
+    double last_out2 = t0, last_out5 = t0;
+    double tail_sum = 0;
+    int tail_n = 0;
+    for (size_t i = 1; i < tr.rows; ++i) {
+        if (t[i] <= t0 || t[i] > t_end + 1e-9) continue;
+        const double yn = span != 0 ? (y[i] - r0) / span : 0;
+        if (std::isnan(t10) && yn >= 0.1) t10 = t[i];
+        if (std::isnan(t90) && yn >= 0.9) t90 = t[i];
+        peak = std::max(peak, yn);
+        if (std::fabs(yn - 1.0) > 0.02) last_out2 = t[i];
+        if (std::fabs(yn - 1.0) > 0.05) last_out5 = t[i];
+        iae += std::fabs(r1 - y[i]) * (t[i] - t[i - 1]);
+        peak_u = std::max(peak_u, std::fabs(u[i]));
+        if (t[i] > t_end - 0.5) { tail_sum += y[i]; ++tail_n; }
+    }
+    const double t_last = std::min(t_end, t[tr.rows - 1]);
+    m["rise_time_s"] = number_or_null(t90 - t10);
+    m["overshoot_pct"] = number_or_null(std::isfinite(peak) ? std::max(0.0, (peak - 1.0) * 100.0) : NAN);
+    // Still outside the band at the end of the window: not settled.
+    m["settling_time_s"] = number_or_null(last_out2 >= t_last - 1e-9 ? NAN : last_out2 - t0);
+    m["settling_time_5pct_s"] = number_or_null(last_out5 >= t_last - 1e-9 ? NAN : last_out5 - t0);
+    m["steady_state_error_rad"] = number_or_null(tail_n ? std::fabs(tail_sum / tail_n - r1) : NAN);
+    m["iae_rad_s"] = iae;
+    m["peak_command"] = peak_u;
+    return m;
+}
+
+json deadline_metrics(const std::vector<Event> &ev, double duration_s) {
+    // An actuation is a CCR load onto the pins; the periods start with the first one
+    // that follows a sensor sample (before it the firmware is still booting).
+    std::vector<double> latencies_us;
+    std::vector<int64_t> actuations;
+    int64_t last_sample = -1, pending = -1;
+    for (const auto &e : ev) {
+        if (e.kind == "gyro_read") last_sample = e.t_ns;
+        else if (e.kind == "ccr_write") { if (pending < 0) pending = last_sample; }
+        else if (e.kind == "pwm_load") {
+            if (pending >= 0) {
+                actuations.push_back(e.t_ns);
+                latencies_us.push_back(static_cast<double>(e.t_ns - pending) * 1e-3);
+            } else if (!actuations.empty()) {
+                actuations.push_back(e.t_ns);
+            }
+            pending = -1;
+        }
+    }
+    json d = {{"period_us", kLoopPeriodS * 1e6}, {"periods", 0}, {"missed_periods", 0},
+              {"worst_latency_us", nullptr}, {"mean_latency_us", nullptr}, {"p99_latency_us", nullptr},
+              {"actuations", actuations.size()}};
+    if (actuations.empty()) {
+        d["missed_periods"] = static_cast<int64_t>(duration_s / kLoopPeriodS);
+        d["periods"] = d["missed_periods"];
+        return d;
+    }
+    // Windows of one period centred on the nominal actuation times after the first one.
+    const int64_t T = static_cast<int64_t>(kLoopPeriodS * 1e9);
+    const int64_t t_a0 = actuations.front();
+    const int64_t end = static_cast<int64_t>(duration_s * 1e9);
+    const int64_t periods = (end - t_a0) / T;
+    int64_t missed = 0;
+    size_t j = 0;
+    for (int64_t k = 0; k < periods; ++k) {
+        const int64_t lo = t_a0 + k * T - T / 2, hi = lo + T;
+        while (j < actuations.size() && actuations[j] < lo) ++j;
+        if (j >= actuations.size() || actuations[j] >= hi) ++missed;
+    }
+    d["periods"] = periods;
+    d["missed_periods"] = missed;
+    if (!latencies_us.empty()) {
+        std::vector<double> s = latencies_us;
+        std::sort(s.begin(), s.end());
+        double sum = 0;
+        for (double v : s) sum += v;
+        d["worst_latency_us"] = s.back();
+        d["mean_latency_us"] = sum / static_cast<double>(s.size());
+        d["p99_latency_us"] = s[std::min(s.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(s.size())))];
+    }
+    return d;
+}
+
+const json *lookup(const json &m, const std::string &key) {
+    const json *p = &m;
+    std::stringstream ss(key);
+    std::string part;
+    while (std::getline(ss, part, '.')) {
+        if (!p->is_object() || !p->contains(part)) return nullptr;
+        p = &(*p)[part];
+    }
+    return p;
+}
+
+std::string xml_escape(const std::string &s) {
+    std::string o;
+    for (char ch : s) {
+        switch (ch) {
+        case '<': o += "&lt;"; break;
+        case '>': o += "&gt;"; break;
+        case '&': o += "&amp;"; break;
+        case '"': o += "&quot;"; break;
+        default: o += ch;
+        }
+    }
+    return o;
+}
+
+void write_file(const std::string &path, const std::string &text) {
+    std::ofstream out(path);
+    if (!out) throw InputError("cannot write " + path);
+    out << text;
+}
+
+void write_junit(const std::string &dir, const Case &c, const json &criteria, const std::string &error) {
+    std::ostringstream x;
+    size_t failures = 0;
+    for (const auto &cr : criteria) failures += cr["pass"].get<bool>() ? 0 : 1;
+    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n";
+    x << " <testsuite name=\"" << xml_escape(c.name) << "\" tests=\"" << (error.empty() ? criteria.size() : 1)
+      << "\" failures=\"" << failures << "\" errors=\"" << (error.empty() ? 0 : 1) << "\">\n";
+    if (!error.empty()) {
+        x << "  <testcase classname=\"" << xml_escape(c.name) << "\" name=\"run\">\n   <error message=\""
+          << xml_escape(error) << "\"/>\n  </testcase>\n";
+    }
+    for (const auto &cr : criteria) {
+        x << "  <testcase classname=\"" << xml_escape(c.name) << "\" name=\"" << xml_escape(cr["name"]) << "\">";
+        if (!cr["pass"].get<bool>())
+            x << "\n   <failure message=\"" << xml_escape(cr["message"].get<std::string>()) << "\"/>\n  ";
+        x << "</testcase>\n";
+    }
+    x << " </testsuite>\n</testsuites>\n";
+    write_file(dir + "/junit.xml", x.str());
+}
+
+std::string fmt(double v) {
+    std::ostringstream os;
+    os.precision(6);
+    os << v;
+    return os.str();
+}
+
+}  // namespace
+
+json compute_metrics(const std::string &dir, const Case &c) {
+    const Trace tr = read_trace(dir + "/trace.csv");
+    json status = json::object();
+    {
+        std::ifstream in(dir + "/status.json");
+        if (in) status = json::parse(in, nullptr, false);
+    }
+    json m = response_metrics(tr, c);
+    m["deadline"] = deadline_metrics(read_events(dir + "/events.tsv"), c.duration_s);
+    m["guest_errors"] = status.value("guest_errors", 0);
+    m["resets"] = status.value("resets", 0);
+    m["virtual_s"] = status.value("virtual_s", 0.0);
+    m["telemetry_frames"] = status.value("telemetry_frames", 0);
+    m["case"] = c.name;
+    return m;
+}
+
+Verdict judge(const json &m, const std::string &console, const Case &c) {
+    Verdict v;
+    v.pass = true;
+    json list = json::array();
+    for (const auto &cr : c.criteria) {
+        const json *p = lookup(m, cr.metric);
+        json row = {{"name", cr.metric}, {"min", cr.min ? json(*cr.min) : json(nullptr)},
+                    {"max", cr.max ? json(*cr.max) : json(nullptr)}};
+        std::string limit = cr.min && cr.max ? "in [" + fmt(*cr.min) + ", " + fmt(*cr.max) + "]"
+                            : cr.min         ? ">= " + fmt(*cr.min)
+                            : cr.max         ? "<= " + fmt(*cr.max)
+                                             : "";
+        bool pass;
+        if (cr.match || cr.never) {
+            const std::string &text = console;
+            const bool seen_match = !cr.match || std::regex_search(text, std::regex(*cr.match));
+            const bool seen_never = cr.never && std::regex_search(text, std::regex(*cr.never));
+            pass = seen_match && !seen_never;
+            limit = std::string(cr.match ? "matches /" + *cr.match + "/" : "") + (cr.match && cr.never ? " and " : "") +
+                    (cr.never ? "never /" + *cr.never + "/" : "");
+            row["measured"] = nullptr;
+            row["message"] = std::string("console (USART1) ") + (pass ? "" : "does not satisfy: ") + limit;
+        } else if (!p || !p->is_number()) {
+            pass = false;
+            row["measured"] = nullptr;
+            row["message"] = cr.metric + " could not be measured (response never reached it), limit " + limit;
+        } else {
+            const double x = p->get<double>();
+            pass = (!cr.min || x >= *cr.min) && (!cr.max || x <= *cr.max);
+            row["measured"] = x;
+            row["message"] = cr.metric + " = " + fmt(x) + ", limit " + limit;
+        }
+        row["limit"] = limit;
+        row["pass"] = pass;
+        v.pass = v.pass && pass;
+        list.push_back(row);
+    }
+    v.json = {{"case", c.name}, {"pass", v.pass}, {"criteria", list}, {"harness_error", nullptr}};
+    return v;
+}
+
+Verdict evaluate_bundle(const std::string &dir, const Case &c) {
+    const json m = compute_metrics(dir, c);
+    write_file(dir + "/metrics.json", m.dump(2) + "\n");
+    const std::string console = read_console(dir + "/uart1_tx.tsv");
+    write_file(dir + "/console.txt", console);
+    Verdict v = judge(m, console, c);
+    write_file(dir + "/verdict.json", v.json.dump(2) + "\n");
+    write_junit(dir, c, v.json["criteria"], "");
+    return v;
+}
+
+void write_error_verdict(const std::string &dir, const Case &c, const std::string &error) {
+    const json v = {{"case", c.name}, {"pass", false}, {"criteria", json::array()}, {"harness_error", error}};
+    write_file(dir + "/verdict.json", v.dump(2) + "\n");
+    write_junit(dir, c, json::array(), error);
+}
+
+}  // namespace hil

@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: MIT
+// hil: the bench's command line. `hil run CASE` runs one case on the emulated
+// rig and judges it; `hil evaluate BUNDLE` re-judges a stored bundle.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "case_file.hpp"
+#include "evaluate.hpp"
+#include "image.hpp"
+#include "runner.hpp"
+
+namespace fs = std::filesystem;
+using namespace hil;
+
+namespace {
+
+// Exit codes: the contract with ctest and CI.
+enum Exit : int { kPass = 0, kFail = 1, kHarnessError = 2, kUsage = 64 };
+
+const char *kUsageText =
+    "usage: hil <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  run CASE.yaml [--out DIR] [--image FILE] [--quiet]\n"
+    "        run one case on the emulated rig, write the bundle to DIR\n"
+    "        (default out/<case name>) and judge it\n"
+    "  evaluate BUNDLE_DIR\n"
+    "        re-judge a stored bundle against the case copy inside it (no emulator)\n"
+    "  help [COMMAND]\n"
+    "\n"
+    "exit status: 0 every criterion passed, 1 a criterion failed,\n"
+    "             2 harness error (bad case, bad image, emulator died or hung), 64 usage error\n";
+
+const char *kRunHelp =
+    "usage: hil run CASE.yaml [--out DIR] [--image FILE] [--quiet]\n"
+    "\n"
+    "Runs the firmware image on qemu-system-arm -M stm32f072-rig with the case's rig,\n"
+    "references, disturbances and link commands, then evaluates the case's criteria.\n"
+    "\n"
+    "  --out DIR     bundle folder (created; existing files are replaced)\n"
+    "  --image FILE  ELF, Intel HEX or raw binary to run instead of the case's image\n"
+    "  --quiet       print only the verdict line\n"
+    "\n"
+    "The bundle holds: case.yaml (copy), run.json (resolved run), image.bin, trace.csv,\n"
+    "events.tsv, uart1_tx.tsv, qemu.log, status.json, metrics.json, verdict.json, junit.xml.\n";
+
+void print_summary(const nlohmann::json &m, const Verdict &v, const std::string &dir, double wall_s, bool quiet) {
+    if (!quiet) {
+        const auto show = [&](const char *k, const nlohmann::json &x) {
+            if (x.is_null()) std::printf("  %-26s -\n", k);
+            else if (x.is_number_float()) std::printf("  %-26s %.6g\n", k, x.get<double>());
+            else std::printf("  %-26s %s\n", k, x.dump().c_str());
+        };
+        std::printf("metrics:\n");
+        for (const char *k : {"rise_time_s", "overshoot_pct", "settling_time_s", "settling_time_5pct_s",
+                              "steady_state_error_rad", "iae_rad_s", "peak_command", "guest_errors", "resets"})
+            show(k, m[k]);
+        const auto &d = m["deadline"];
+        for (const char *k : {"periods", "missed_periods", "worst_latency_us", "p99_latency_us", "mean_latency_us"})
+            show((std::string("deadline.") + k).c_str(), d[k]);
+        std::printf("criteria:\n");
+        for (const auto &c : v.json["criteria"])
+            std::printf("  %s %s\n", c["pass"].get<bool>() ? "PASS" : "FAIL", c["message"].get<std::string>().c_str());
+        const double virt = m.value("virtual_s", 0.0);
+        std::printf("run: %.3f s virtual in %.3f s wall (%.1fx real time)\n", virt, wall_s, wall_s > 0 ? virt / wall_s : 0.0);
+        std::printf("bundle: %s\n", dir.c_str());
+    }
+    std::printf("%s: %s\n", v.json["case"].get<std::string>().c_str(), v.pass ? "PASS" : "FAIL");
+}
+
+int cmd_run(const std::vector<std::string> &args) {
+    std::string case_path, out, image_override;
+    bool quiet = false;
+    for (size_t i = 0; i < args.size(); ++i) {
+        const std::string &a = args[i];
+        if (a == "--help" || a == "-h") { std::fputs(kRunHelp, stdout); return kPass; }
+        else if (a == "--out" && i + 1 < args.size()) out = args[++i];
+        else if (a == "--image" && i + 1 < args.size()) image_override = args[++i];
+        else if (a == "--quiet") quiet = true;
+        else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "hil run: unknown option %s\n%s", a.c_str(), kRunHelp); return kUsage; }
+        else if (case_path.empty()) case_path = a;
+        else { std::fprintf(stderr, "hil run: one case at a time (got %s and %s)\n", case_path.c_str(), a.c_str()); return kUsage; }
+    }
+    if (case_path.empty()) { std::fputs(kRunHelp, stderr); return kUsage; }
+    const Installation inst = Installation::locate();
+    Case c;
+    try {
+        c = load_case(case_path, inst.rigs_dir);
+    } catch (const InputError &e) {
+        std::fprintf(stderr, "hil: bad case: %s\n", e.what());
+        return kHarnessError;
+    }
+    if (out.empty()) out = "out/" + c.name;
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec) { std::fprintf(stderr, "hil: cannot create bundle folder %s: %s\n", out.c_str(), ec.message().c_str()); return kHarnessError; }
+    out = fs::absolute(out).lexically_normal().string();
+    fs::copy_file(case_path, out + "/case.yaml", fs::copy_options::overwrite_existing, ec);
+    for (const char *f : {"metrics.json", "verdict.json", "junit.xml"}) fs::remove(out + "/" + f, ec);
+    const std::string image_path = !image_override.empty() ? image_override : (!c.image.empty() ? c.image : inst.firmware);
+    FlashImage image;
+    try {
+        image = load_image(image_path);
+    } catch (const InputError &e) {
+        std::fprintf(stderr, "hil: bad image: %s\n", e.what());
+        write_error_verdict(out, c, std::string("bad image: ") + e.what());
+        return kHarnessError;
+    }
+    if (!quiet) std::printf("case %s: image %s (%s, %zu bytes, sha256 %.16s...)\n", c.name.c_str(), image_path.c_str(),
+                            image.format.c_str(), image.flash.size(), image.sha256.c_str());
+    const RunOutcome run = run_emulator(inst, c, image, out);
+    if (!run.ok) {
+        std::fprintf(stderr, "hil: %s\n", run.error.c_str());
+        write_error_verdict(out, c, run.error);
+        return kHarnessError;
+    }
+    try {
+        const Verdict v = evaluate_bundle(out, c);
+        nlohmann::json m;
+        std::ifstream(out + "/metrics.json") >> m;
+        print_summary(m, v, out, run.wall_s, quiet);
+        return v.pass ? kPass : kFail;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "hil: evaluation failed: %s\n", e.what());
+        write_error_verdict(out, c, std::string("evaluation failed: ") + e.what());
+        return kHarnessError;
+    }
+}
+
+int cmd_evaluate(const std::vector<std::string> &args) {
+    if (args.size() != 1 || args[0] == "--help") {
+        std::fputs("usage: hil evaluate BUNDLE_DIR\n  re-judge a stored bundle (uses BUNDLE_DIR/case.yaml)\n", args.size() == 1 ? stdout : stderr);
+        return args.size() == 1 ? kPass : kUsage;
+    }
+    const std::string dir = args[0];
+    try {
+        const Case c = load_case(dir + "/case.yaml", Installation::locate().rigs_dir);
+        const Verdict v = evaluate_bundle(dir, c);
+        nlohmann::json m;
+        std::ifstream(dir + "/metrics.json") >> m;
+        print_summary(m, v, dir, 0, false);
+        return v.pass ? kPass : kFail;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "hil evaluate: %s\n", e.what());
+        return kHarnessError;
+    }
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || (args[0] == "help" && args.size() == 1)) {
+        std::fputs(kUsageText, args.empty() ? stderr : stdout);
+        return args.empty() ? kUsage : kPass;
+    }
+    if (args[0] == "--version") { std::puts("hil 0.1 (hilbench)"); return kPass; }
+    const std::string cmd = args[0];
+    std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (cmd == "help") rest = {"--help"}, args[0] = args[1];
+    if (args[0] == "run") return cmd_run(rest);
+    if (args[0] == "evaluate") return cmd_evaluate(rest);
+    std::fprintf(stderr, "hil: unknown command '%s'\n%s", cmd.c_str(), kUsageText);
+    return kUsage;
+}

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// run.json: the resolved run, written by `hil run`, read inside QEMU.
+#include "hil/run_config.hpp"
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace hil {
+using nlohmann::json;
+
+namespace {
+json axis_json(const AxisErrorModel &a) {
+    return {{"bias", a.bias}, {"scale_error", a.scale_error}, {"noise_density", a.noise_density}};
+}
+AxisErrorModel axis_from(const json &j) {
+    return {j.at("bias").get<double>(), j.at("scale_error").get<double>(), j.at("noise_density").get<double>()};
+}
+json timed_json(const std::vector<TimedValue> &v) {
+    json a = json::array();
+    for (const auto &x : v) a.push_back({x.t_s, x.value});
+    return a;
+}
+std::vector<TimedValue> timed_from(const json &j) {
+    std::vector<TimedValue> v;
+    for (const auto &x : j) v.push_back({x.at(0).get<double>(), x.at(1).get<double>()});
+    return v;
+}
+}  // namespace
+
+std::string to_json(const RunConfig &c) {
+    json rig = json::object();
+    for (const auto &s : rig_param_specs()) rig[s.name] = c.rig.*(s.field);
+    json gyro = json::array(), accel = json::array(), mag = json::array();
+    for (int a = 0; a < 3; ++a) {
+        gyro.push_back(axis_json(c.gyro.axis[a]));
+        accel.push_back(axis_json(c.imu.accel[a]));
+        mag.push_back(axis_json(c.imu.mag[a]));
+    }
+    json tx = json::array();
+    for (const auto &t : c.link_tx) tx.push_back({{"t_ns", t.t_ns}, {"bytes", t.bytes}, {"what", t.what}});
+    json j = {
+        {"bundle_dir", c.bundle_dir},
+        {"duration_s", c.duration_s},
+        {"seed", c.seed},
+        {"rig", rig},
+        {"initial_angle_rad", c.initial_angle_rad},
+        {"gyro", {{"axis", gyro}, {"seed", c.gyro.seed}}},
+        {"imu", {{"accel", accel}, {"mag", mag}, {"seed", c.imu.seed}}},
+        {"link_baud", c.link_baud},
+        {"link_tx", tx},
+        {"reference_rad", timed_json(c.reference_rad)},
+        {"disturbance_N_m", timed_json(c.disturbance_N_m)},
+        {"record_irqs", c.record_irqs},
+    };
+    return j.dump(1);
+}
+
+RunConfig run_config_from_json(const std::string &text) {
+    try {
+        const json j = json::parse(text);
+        RunConfig c;
+        c.bundle_dir = j.at("bundle_dir").get<std::string>();
+        c.duration_s = j.at("duration_s").get<double>();
+        c.seed = j.at("seed").get<uint64_t>();
+        for (const auto &s : rig_param_specs()) c.rig.*(s.field) = j.at("rig").at(s.name).get<double>();
+        c.initial_angle_rad = j.at("initial_angle_rad").get<double>();
+        for (int a = 0; a < 3; ++a) {
+            c.gyro.axis[a] = axis_from(j.at("gyro").at("axis").at(a));
+            c.imu.accel[a] = axis_from(j.at("imu").at("accel").at(a));
+            c.imu.mag[a] = axis_from(j.at("imu").at("mag").at(a));
+        }
+        c.gyro.seed = j.at("gyro").at("seed").get<uint64_t>();
+        c.imu.seed = j.at("imu").at("seed").get<uint64_t>();
+        c.link_baud = j.at("link_baud").get<double>();
+        for (const auto &t : j.at("link_tx"))
+            c.link_tx.push_back({t.at("t_ns").get<int64_t>(), t.at("bytes").get<std::vector<uint8_t>>(), t.at("what").get<std::string>()});
+        c.reference_rad = timed_from(j.at("reference_rad"));
+        c.disturbance_N_m = timed_from(j.at("disturbance_N_m"));
+        c.record_irqs = j.at("record_irqs").get<bool>();
+        return c;
+    } catch (const json::exception &e) {
+        throw std::runtime_error(std::string("run.json: ") + e.what());
+    }
+}
+
+}  // namespace hil

@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: MIT
+// Spawns qemu-system-arm -M stm32f072-rig for one case and waits for it with a
+// wall-clock watchdog. Nothing here reads the guest's time: QEMU's icount
+// clock is the only clock of the run.
+#include "runner.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "link_protocol.hpp"
+
+namespace hil {
+namespace fs = std::filesystem;
+
+Installation Installation::locate() {
+    const fs::path exe = fs::read_symlink("/proc/self/exe");
+    const fs::path bin = exe.parent_path(), build = bin.parent_path();
+    const auto env = [](const char *name, const std::string &dflt) {
+        const char *v = std::getenv(name);
+        return v && *v ? std::string(v) : dflt;
+    };
+    Installation i;
+    i.qemu = env("HIL_QEMU", (bin / "qemu-system-arm").string());
+    i.rig_library = env("HIL_RIG_LIB", (build / "lib" / "libhilrig.so").string());
+    i.firmware = env("HIL_FIRMWARE", (build / "firmware" / "flight.elf").string());
+    i.rigs_dir = env("HIL_RIGS_DIR", std::string(HIL_SOURCE_DIR) + "/cases/rigs");
+    return i;
+}
+
+namespace {
+int64_t ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+
+TimedBytes frame(double t_s, hlink::MsgType type, const void *payload, uint8_t len, std::string what) {
+    uint8_t buf[hlink::kMaxPayload + hlink::kOverhead];
+    const unsigned n = hlink::encode(type, payload, len, buf);
+    return {ns(t_s), std::vector<uint8_t>(buf, buf + n), std::move(what)};
+}
+}  // namespace
+
+RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
+    RunConfig r;
+    r.bundle_dir = bundle_dir;
+    r.duration_s = c.duration_s;
+    r.seed = c.seed;
+    r.rig = c.rig;
+    r.initial_angle_rad = c.initial_angle_rad;
+    r.gyro = c.gyro;
+    r.imu = c.imu;
+    for (const auto &[name, value] : c.params) {
+        for (const auto &spec : firmware_param_specs()) {
+            if (name != spec.name) continue;
+            uint8_t p[5];
+            p[0] = spec.id;
+            const float f = static_cast<float>(value);
+            std::memcpy(p + 1, &f, 4);
+            r.link_tx.push_back(frame(c.setup_at_s, hlink::MsgType::SetParam, p, 5, "set_param " + name + " " + std::to_string(value)));
+        }
+    }
+    const hlink::Mode mode = c.mode == "pd" ? hlink::Mode::PD : c.mode == "cnf" ? hlink::Mode::CNF : hlink::Mode::MotorsOff;
+    const uint8_t m[2] = {static_cast<uint8_t>(mode), 0};
+    r.link_tx.push_back(frame(c.setup_at_s, hlink::MsgType::SetMode, m, 2, "set_mode " + c.mode));
+    if (c.arm_at_s) {
+        const uint8_t a = 1;
+        r.link_tx.push_back(frame(*c.arm_at_s, hlink::MsgType::Arm, &a, 1, "arm"));
+    }
+    for (const auto &s : c.reference) {
+        const float f = static_cast<float>(s.value_rad);
+        r.link_tx.push_back(frame(s.at_s, hlink::MsgType::SetReference, &f, 4, "set_reference " + std::to_string(s.value_rad)));
+        r.reference_rad.push_back({s.at_s, s.value_rad});
+    }
+    for (const auto &d : c.disturbance) r.disturbance_N_m.push_back({d.at_s, d.torque_N_m});
+    return r;
+}
+
+RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImage &image, const std::string &dir) {
+    RunOutcome out;
+    for (const auto &[what, path] : {std::pair{"emulator", inst.qemu}, std::pair{"rig library", inst.rig_library}}) {
+        if (!fs::exists(path)) {
+            out.error = std::string(what) + " not found at " + path + " (build the project first: see README)";
+            return out;
+        }
+    }
+    const std::string image_path = dir + "/image.bin";
+    {
+        std::ofstream img(image_path, std::ios::binary);
+        img.write(reinterpret_cast<const char *>(image.flash.data()), static_cast<std::streamsize>(image.flash.size()));
+        std::ofstream cfg(dir + "/run.json");
+        cfg << to_json(make_run_config(c, dir)) << "\n";
+        if (!img || !cfg) {
+            out.error = "cannot write into bundle " + dir;
+            return out;
+        }
+    }
+    fs::remove(dir + "/status.json");
+    const std::string machine = "stm32f072-rig,lib=" + inst.rig_library + ",config=" + dir + "/run.json";
+    const std::string icount = "shift=" + std::to_string(kIcountShift) + ",sleep=off";
+    std::vector<std::string> args = {inst.qemu, "-M", machine, "-kernel", image_path, "-icount", icount,
+                                     "-nographic", "-nodefaults", "-monitor", "none", "-serial", "none"};
+    const auto t_start = std::chrono::steady_clock::now();
+    std::fflush(nullptr);  // the child must not inherit unwritten output
+    const pid_t pid = fork();
+    if (pid < 0) {
+        out.error = std::string("fork failed: ") + std::strerror(errno);
+        return out;
+    }
+    if (pid == 0) {
+        const std::string log = dir + "/qemu.log";
+        FILE *f = std::freopen(log.c_str(), "w", stdout);
+        if (f) dup2(fileno(stdout), fileno(stderr));
+        std::vector<char *> argv;
+        for (auto &a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(argv[0], argv.data());
+        std::fprintf(stderr, "exec %s: %s\n", argv[0], std::strerror(errno));
+        _exit(127);
+    }
+    int status = 0;
+    bool done = false;
+    auto delay = std::chrono::microseconds(200);
+    while (!done) {
+        const pid_t r = waitpid(pid, &status, WNOHANG);
+        if (r == pid) break;
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        if (elapsed > c.wall_timeout_s) {
+            kill(pid, SIGKILL);
+            waitpid(pid, &status, 0);
+            out.wall_s = elapsed;
+            out.error = "emulator did not finish within the wall-time limit of " + std::to_string(c.wall_timeout_s) +
+                        " s (wall_timeout_s); killed. The bundle so far is kept.";
+            return out;
+        }
+        std::this_thread::sleep_for(delay);
+        delay = std::min(delay * 2, std::chrono::microseconds(20000));
+    }
+    out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    std::string tail;
+    {
+        std::ifstream log(dir + "/qemu.log");
+        std::string line;
+        while (std::getline(log, line)) tail = line;
+    }
+    if (!fs::exists(dir + "/status.json")) {
+        out.error = "emulator exited before the end of the case (" +
+                    (WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status)) : "exit code " + std::to_string(WEXITSTATUS(status))) +
+                    "): " + (tail.empty() ? "no message" : tail) + " (see " + dir + "/qemu.log)";
+        return out;
+    }
+    out.ok = true;
+    return out;
+}
+
+}  // namespace hil

@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: MIT
+// The bench inside the emulator: the STM32F072 models, the sensor chips on
+// I2C1, the rig at the pins, the link partner on USART1 and the recorder, all
+// in lockstep with QEMU's virtual clock.
+#pragma once
+#include <cstdio>
+#include <deque>
+#include <memory>
+#include <string>
+
+#include "../../firmware/link/link_protocol.hpp"
+#include "hil/bridge_abi.h"
+#include "hil/hinge_rig.hpp"
+#include "hil/l3gd20.hpp"
+#include "hil/lsm303dlhc.hpp"
+#include "hil/run_config.hpp"
+#include "hil/stm32f072.hpp"
+
+namespace hil {
+
+// Watches one I2C target's traffic the way a bus analyser would.
+class I2cProbe : public I2cTarget {
+public:
+    I2cProbe(I2cTarget &inner, std::function<void(Time, uint8_t reg)> on_data_read)
+        : inner_(inner), on_data_read_(std::move(on_data_read)) {}
+    bool start(Time t, bool read) override {
+        if (!read) sub_pending_ = true;
+        first_read_ = read;
+        return inner_.start(t, read);
+    }
+    bool write(Time t, uint8_t b) override {
+        if (sub_pending_) { sub_ = b; sub_pending_ = false; }
+        return inner_.write(t, b);
+    }
+    uint8_t read(Time t) override {
+        if (first_read_) { on_data_read_(t, sub_); first_read_ = false; }
+        return inner_.read(t);
+    }
+    void stop(Time t) override { inner_.stop(t); }
+
+private:
+    I2cTarget &inner_;
+    std::function<void(Time, uint8_t)> on_data_read_;
+    uint8_t sub_ = 0;
+    bool sub_pending_ = false, first_read_ = false;
+};
+
+class Session : public EventSink {
+public:
+    Session(const hil_host &host, const std::string &config_path);
+    ~Session() override;
+    int read(uint32_t addr, unsigned size, Time now, uint32_t &value);
+    int write(uint32_t addr, unsigned size, uint32_t value, Time now);
+    void on_timer(Time now);
+    void on_reset(Time now);
+
+    void event(Time t, const char *kind, const std::string &text) override;
+    void guest_error(Time t, uint32_t addr, const std::string &what) override;
+
+private:
+    void after_activity();
+    void advance_plant(Time t);
+    SensorTruth truth_at(Time t);
+    void apply_esc_inputs();
+    void deliver_link_byte(Time t);
+    void on_uart_tx(Time t, uint8_t byte);
+    void finish(Time now, const char *why);
+    static double value_at(const std::vector<TimedValue> &v, double t_s, double initial);
+
+    hil_host host_;
+    RunConfig cfg_;
+    Scheduler sched_;
+    I2cBus i2c1_bus_;
+    std::unique_ptr<Stm32f072> chip_;
+    std::unique_ptr<HingeRig> rig_;
+    std::unique_ptr<L3gd20> gyro_;
+    std::unique_ptr<Lsm303Accel> accel_;
+    std::unique_ptr<Lsm303Mag> mag_;
+    std::unique_ptr<I2cProbe> gyro_probe_, accel_probe_;
+
+    // Plant in lockstep: fixed steps, a short history for sensors sampling the recent past.
+    Time step_ns_ = 1'000'000;
+    Time plant_t_ = 0;
+    std::deque<RigState> history_;
+
+    // Link partner: bytes queued for the firmware's RX pin.
+    std::deque<std::pair<Time, uint8_t>> rx_queue_;
+    Scheduler::Id rx_event_ = 0, end_event_ = 0;
+    hlink::Parser tx_parser_;
+    hlink::Telemetry telemetry_{};
+    uint32_t telemetry_frames_ = 0, boot_frames_ = 0;
+
+    FILE *trace_ = nullptr, *events_ = nullptr, *uart_ = nullptr;
+    uint64_t accesses_ = 0, guest_errors_ = 0, resets_ = 0, timer_calls_ = 0;
+    bool powered_ = false, finished_ = false;
+};
+
+}  // namespace hil

@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: MIT
+# Register-level models of the STM32F072 and its sensor chips.
+add_library(hil_peripherals STATIC
+  src/stm32f0_rcc.cpp
+  src/stm32f0_flash.cpp
+  src/stm32f0_gpio.cpp
+  src/stm32f0_i2c.cpp
+  src/stm32f0_tim.cpp
+  src/stm32f0_usart.cpp
+  src/stm32f072.cpp
+  src/l3gd20.cpp
+  src/lsm303dlhc.cpp)
+target_include_directories(hil_peripherals PUBLIC include)

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+// An I2C bus as the controller sees it: targets answer START/address, bytes and STOP.
+#pragma once
+#include <cstdint>
+#include <map>
+
+#include "hil/periph.hpp"
+
+namespace hil {
+
+class I2cTarget {
+public:
+    virtual ~I2cTarget() = default;
+    // Address phase; `read` is the R/W bit. Returns ACK.
+    virtual bool start(Time t, bool read) = 0;
+    // Controller writes a byte; returns ACK.
+    virtual bool write(Time t, uint8_t byte) = 0;
+    // Controller reads a byte (it ACKs all but the last; the target need not care).
+    virtual uint8_t read(Time t) = 0;
+    virtual void stop(Time t) = 0;
+};
+
+class I2cBus {
+public:
+    void attach(uint8_t address7, I2cTarget *target) { targets_[address7] = target; }
+    // Returns the target that ACKs `address7`, or nullptr (NACK).
+    I2cTarget *find(uint8_t address7) const {
+        auto it = targets_.find(address7);
+        return it == targets_.end() ? nullptr : it->second;
+    }
+
+private:
+    std::map<uint8_t, I2cTarget *> targets_;
+};
+
+}  // namespace hil

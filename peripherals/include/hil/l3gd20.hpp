@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: MIT
+// ST L3GD20 three-axis gyroscope on I2C (datasheet DocID022116, sections 5-7).
+#pragma once
+#include "hil/i2c_bus.hpp"
+#include "hil/sensor_truth.hpp"
+
+namespace hil {
+
+namespace l3gd20 {
+enum Reg : uint8_t {
+    WHO_AM_I = 0x0F, CTRL_REG1 = 0x20, CTRL_REG2 = 0x21, CTRL_REG3 = 0x22, CTRL_REG4 = 0x23,
+    CTRL_REG5 = 0x24, REFERENCE = 0x25, OUT_TEMP = 0x26, STATUS_REG = 0x27, OUT_X_L = 0x28,
+    OUT_Z_H = 0x2D, FIFO_CTRL_REG = 0x2E, FIFO_SRC_REG = 0x2F, INT1_CFG = 0x30, INT1_SRC = 0x31,
+    INT1_THS_XH = 0x32, INT1_DURATION = 0x38,
+};
+constexpr uint8_t kWhoAmI = 0xD4;
+constexpr uint8_t kAutoIncrement = 0x80;  // sub-address MSB (datasheet 5.1.1)
+// CTRL_REG1 (7.2): DR[7:6] BW[5:4] PD[3] Zen Yen Xen
+constexpr Field DR{6, 2}, BW{4, 2}, PD{3}, ZEN{2}, YEN{1}, XEN{0};
+// CTRL_REG4 (7.5): BDU[7] BLE[6] FS[5:4] SIM[0]
+constexpr Field BDU{7}, BLE{6}, FS{4, 2};
+// CTRL_REG5 (7.6)
+constexpr Field BOOT{7}, FIFO_EN{6}, HPEN{4};
+// STATUS_REG (7.9)
+constexpr uint8_t ZYXOR = 0x80, ZYXDA = 0x08;
+}  // namespace l3gd20
+
+struct L3gd20Params {
+    AxisErrorModel axis[3] = {{0.0, 0.0, 0.03}, {0.0, 0.0, 0.03}, {0.0, 0.0, 0.03}};  // dps, -, dps/sqrt(Hz) (datasheet table 4: Rn 0.03)
+    uint64_t seed = 1;
+};
+
+class L3gd20 : public I2cTarget {
+public:
+    L3gd20(EventSink &sink, TruthFn truth, L3gd20Params params);
+    bool start(Time t, bool read) override;
+    bool write(Time t, uint8_t byte) override;
+    uint8_t read(Time t) override;
+    void stop(Time t) override;
+    void power_on_reset(Time t);
+    // Output data rate and sensitivity as configured (datasheet tables 4 and 21).
+    double odr_hz() const;
+    double dps_per_digit() const;
+
+private:
+    void sample(Time t);
+    uint8_t read_reg(uint8_t reg, Time t);
+    void write_reg(uint8_t reg, uint8_t v, Time t);
+
+    EventSink &sink_;
+    TruthFn truth_;
+    L3gd20Params params_;
+    uint8_t regs_[0x40] = {};
+    int16_t out_[3] = {0, 0, 0};
+    uint8_t status_ = 0;
+    bool partial_[3] = {false, false, false};  // BDU: LSB read, MSB not yet
+    Time on_since_ = kNever;
+    int64_t last_index_ = -1;
+    uint8_t sub_ = 0;
+    bool expect_sub_ = false;
+};
+
+}  // namespace hil

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+// Common ground for the register models: virtual time, the event sink, the
+// bus-block interface and the one-shot event scheduler.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace hil {
+
+using Time = int64_t;  // QEMU_CLOCK_VIRTUAL nanoseconds
+constexpr Time kNsPerS = 1'000'000'000;
+constexpr Time kNever = INT64_MAX;
+
+inline double to_seconds(Time t) { return static_cast<double>(t) * 1e-9; }
+// Time of `cycles` periods of a clock of `hz`, rounded down to whole ns.
+inline Time cycles_to_ns(uint64_t cycles, uint64_t hz) {
+    return hz ? static_cast<Time>((static_cast<unsigned __int128>(cycles) * kNsPerS) / hz) : kNever;
+}
+
+// A register field: bit position and width, so code names fields, not masks.
+struct Field {
+    unsigned shift;
+    unsigned width = 1;
+    constexpr uint32_t mask() const { return (width >= 32 ? 0xFFFFFFFFu : ((1u << width) - 1u)) << shift; }
+    constexpr uint32_t get(uint32_t reg) const { return (reg & mask()) >> shift; }
+    constexpr bool on(uint32_t reg) const { return (reg & mask()) != 0; }
+    constexpr uint32_t put(uint32_t reg, uint32_t v) const { return (reg & ~mask()) | ((v << shift) & mask()); }
+    constexpr uint32_t bit() const { return mask(); }
+};
+
+// Where models report what a logic analyser or a debugger would see.
+class EventSink {
+public:
+    virtual ~EventSink() = default;
+    // kind: short tag ("i2c", "pwm", "uart_tx", "guest_error", ...); text: details.
+    virtual void event(Time t, const char *kind, const std::string &text) = 0;
+    // An access the models do not implement, or one the manual calls invalid.
+    virtual void guest_error(Time t, uint32_t addr, const std::string &what) = 0;
+};
+
+// A block of registers on the system bus.
+class BusBlock {
+public:
+    virtual ~BusBlock() = default;
+    virtual const char *name() const = 0;
+    // offset from the block's base; size 1, 2 or 4 bytes.
+    virtual uint32_t read(uint32_t offset, unsigned size, Time now) = 0;
+    virtual void write(uint32_t offset, unsigned size, uint32_t value, Time now) = 0;
+    virtual void reset(Time now) = 0;
+};
+
+// One-shot callbacks at virtual times; the owner asks the host for a call at next().
+class Scheduler {
+public:
+    using Id = uint32_t;
+    Id add(std::function<void(Time)> fn) {
+        slots_.push_back({kNever, std::move(fn)});
+        return static_cast<Id>(slots_.size() - 1);
+    }
+    void at(Id id, Time t) { slots_[id].when = t; }
+    void cancel(Id id) { slots_[id].when = kNever; }
+    Time next() const {
+        Time t = kNever;
+        for (const auto &s : slots_) t = s.when < t ? s.when : t;
+        return t;
+    }
+    // Runs every callback due at or before now, earliest first (ties: lowest id).
+    void run_due(Time now) {
+        for (;;) {
+            Id best = 0;
+            Time t = kNever;
+            for (Id i = 0; i < slots_.size(); ++i)
+                if (slots_[i].when < t) { t = slots_[i].when; best = i; }
+            if (t > now) return;
+            slots_[best].when = kNever;
+            slots_[best].fn(t);
+        }
+    }
+
+private:
+    struct Slot {
+        Time when;
+        std::function<void(Time)> fn;
+    };
+    std::vector<Slot> slots_;
+};
+
+// Which IRQ line a model drives, and the one function that drives it.
+using IrqFn = std::function<void(bool level)>;
+
+}  // namespace hil

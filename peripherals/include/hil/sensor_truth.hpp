@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+// What a sensor chip physically experiences, in SI units, and its error model.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <functional>
+
+#include "hil/periph.hpp"
+
+namespace hil {
+
+// Physical quantities at the sensor, in the chip's own axes.
+struct SensorTruth {
+    double rate_rad_s[3] = {0, 0, 0};          // angular rate
+    double specific_force_m_s2[3] = {0, 0, 9.80665};  // acceleration minus gravity (what an accelerometer reads)
+    double field_gauss[3] = {0.2, 0, -0.4};    // magnetic flux density
+    double temperature_c = 25;
+};
+using TruthFn = std::function<SensorTruth(Time)>;
+
+// Per-axis error model, applied in physical units before quantisation.
+struct AxisErrorModel {
+    double bias = 0;            // in the sensor's physical unit (dps, g, gauss)
+    double scale_error = 0;     // fraction, e.g. 0.01 = +1 %
+    double noise_density = 0;   // unit/sqrt(Hz); white noise over the output bandwidth
+};
+
+// Deterministic Gaussian noise: a pure function of (seed, stream, index), so a
+// sample's noise does not depend on when or how often the firmware reads.
+inline uint64_t splitmix64(uint64_t x) {
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+}
+inline double gaussian(uint64_t seed, uint64_t stream, uint64_t index) {
+    const uint64_t a = splitmix64(seed ^ splitmix64(stream * 0x100000001B3ull ^ splitmix64(index)));
+    const uint64_t b = splitmix64(a);
+    const double u1 = (static_cast<double>(a >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
+    const double u2 = static_cast<double>(b >> 11) * 0x1.0p-53;
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+inline double apply_errors(double truth, const AxisErrorModel &e, double bandwidth_hz, uint64_t seed,
+                           uint64_t stream, uint64_t index) {
+    const double sigma = e.noise_density * std::sqrt(bandwidth_hz);
+    return truth * (1.0 + e.scale_error) + e.bias + sigma * gaussian(seed, stream, index);
+}
+
+inline int16_t saturate16(double counts) {
+    const double r = std::nearbyint(counts);
+    return static_cast<int16_t>(r > 32767.0 ? 32767.0 : (r < -32768.0 ? -32768.0 : r));
+}
+
+}  // namespace hil

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// The STM32F072RB's peripherals behind the hil-bridge: address and IRQ map
+// (RM0091 2.2.2 memory map, 11.1.3 vector table), clock enables, resets.
+#pragma once
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "hil/i2c_bus.hpp"
+#include "hil/periph.hpp"
+#include "hil/stm32f0_flash.hpp"
+#include "hil/stm32f0_gpio.hpp"
+#include "hil/stm32f0_i2c.hpp"
+#include "hil/stm32f0_rcc.hpp"
+#include "hil/stm32f0_tim.hpp"
+#include "hil/stm32f0_usart.hpp"
+
+namespace hil {
+
+// NVIC lines of the blocks modelled here (RM0091 table 37).
+enum Stm32f072Irq : unsigned { kIrqTim3 = 16, kIrqI2c1 = 23, kIrqUsart1 = 27 };
+
+class Stm32f072 {
+public:
+    struct Host {
+        std::function<void(unsigned line, bool level)> set_irq;
+        std::function<void(uint64_t hz)> set_cpu_clock_hz;
+    };
+    Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host host, RccTiming rcc_timing = {});
+    // Bus entry point: false means a bus error (the core takes a HardFault).
+    bool read(uint32_t addr, unsigned size, Time now, uint32_t &value);
+    bool write(uint32_t addr, unsigned size, uint32_t value, Time now);
+    void system_reset(Time now, Stm32f0Rcc::ResetCause cause);
+
+    // Sink adapter: turns a block-relative offset into the absolute bus address.
+    class BlockSink : public EventSink {
+    public:
+        BlockSink(EventSink &up, uint32_t base) : up_(up), base_(base) {}
+        void event(Time t, const char *kind, const std::string &text) override { up_.event(t, kind, text); }
+        void guest_error(Time t, uint32_t offset, const std::string &what) override { up_.guest_error(t, base_ + offset, what); }
+    private:
+        EventSink &up_;
+        uint32_t base_;
+    };
+
+private:
+    struct Mapping {
+        uint32_t base;
+        uint32_t size;
+        BusBlock *block;           // nullptr: known block, not modelled
+        const char *name;
+        std::function<bool()> clocked;
+    };
+    const Mapping *find(uint32_t addr) const;
+    bool system_read(uint32_t addr, unsigned size, Time now, uint32_t &value);
+
+    EventSink &sink_;
+    Host host_;
+    std::vector<std::unique_ptr<BlockSink>> sinks_;
+    EventSink &sink_at(uint32_t base);
+
+public:
+    Stm32f0Rcc rcc;
+    Stm32f0Flash flash;
+    std::array<std::unique_ptr<Stm32f0Gpio>, 6> gpio;
+    Stm32f0I2c i2c1;
+    Stm32f0Tim tim3;
+    Stm32f0Usart usart1;
+
+private:
+    std::vector<Mapping> map_;
+    std::vector<Stm32f0Tim *> timers_;
+};
+
+}  // namespace hil

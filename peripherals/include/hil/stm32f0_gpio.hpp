@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: MIT
+// STM32F0 general-purpose I/O port (GPIOA..GPIOF), RM0091 section 8.
+#pragma once
+#include "hil/periph.hpp"
+
+namespace hil {
+
+namespace gpio {
+enum Offset : uint32_t {
+    MODER = 0x00, OTYPER = 0x04, OSPEEDR = 0x08, PUPDR = 0x0C, IDR = 0x10, ODR = 0x14,
+    BSRR = 0x18, LCKR = 0x1C, AFRL = 0x20, AFRH = 0x24, BRR = 0x28,
+};
+enum Mode : uint32_t { kInput = 0, kOutput = 1, kAlternate = 2, kAnalog = 3 };
+enum Pull : uint32_t { kNoPull = 0, kPullUp = 1, kPullDown = 2 };
+constexpr Field LCKK{16};
+}  // namespace gpio
+
+class Stm32f0Gpio : public BusBlock {
+public:
+    // port: 'A'..'F'. Reset values differ for port A (SWD pins) and B (RM0091 8.4).
+    Stm32f0Gpio(EventSink &sink, char port);
+    const char *name() const override { return name_; }
+    uint32_t read(uint32_t offset, unsigned size, Time now) override;
+    void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
+    void reset(Time now) override;
+
+    gpio::Mode mode(unsigned pin) const { return static_cast<gpio::Mode>((moder_ >> (2 * pin)) & 3u); }
+    unsigned alternate(unsigned pin) const {
+        return pin < 8 ? (afrl_ >> (4 * pin)) & 0xFu : (afrh_ >> (4 * (pin - 8))) & 0xFu;
+    }
+    // True when `pin` is routed to alternate function `af`: the only way a peripheral reaches the pin.
+    bool routed(unsigned pin, unsigned af) const { return mode(pin) == gpio::kAlternate && alternate(pin) == af; }
+    // Level of an input pin driven from outside (the bench); undriven pins follow their pull.
+    void drive(unsigned pin, int level) { external_[pin] = level; }
+    uint32_t input_levels() const;
+
+private:
+    EventSink &sink_;
+    char port_;
+    char name_[6];
+    uint32_t moder_ = 0, otyper_ = 0, ospeedr_ = 0, pupdr_ = 0, odr_ = 0, afrl_ = 0, afrh_ = 0;
+    uint32_t lckr_ = 0, lock_seq_ = 0;
+    bool locked_ = false;
+    int external_[16];
+};
+
+}  // namespace hil

@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+// STM32F0 I2C v2 controller (I2C1/I2C2) in master mode, RM0091 section 26.
+#pragma once
+#include "hil/i2c_bus.hpp"
+#include "hil/periph.hpp"
+
+namespace hil {
+
+namespace i2c {
+enum Offset : uint32_t {
+    CR1 = 0x00, CR2 = 0x04, OAR1 = 0x08, OAR2 = 0x0C, TIMINGR = 0x10, TIMEOUTR = 0x14,
+    ISR = 0x18, ICR = 0x1C, PECR = 0x20, RXDR = 0x24, TXDR = 0x28,
+};
+// I2C_CR1 (26.7.1)
+constexpr Field PE{0}, TXIE{1}, RXIE{2}, ADDRIE{3}, NACKIE{4}, STOPIE{5}, TCIE{6}, ERRIE{7}, DNF{8, 4},
+    ANFOFF{12}, TXDMAEN{14}, RXDMAEN{15}, SBC{16}, NOSTRETCH{17}, GCEN{19}, PECEN{23};
+// I2C_CR2 (26.7.2)
+constexpr Field SADD{0, 10}, RD_WRN{10}, ADD10{11}, HEAD10R{12}, START{13}, STOP{14}, NACK{15},
+    NBYTES{16, 8}, RELOAD{24}, AUTOEND{25}, PECBYTE{26};
+// I2C_TIMINGR (26.7.5)
+constexpr Field SCLL{0, 8}, SCLH{8, 8}, SDADEL{16, 4}, SCLDEL{20, 4}, PRESC{28, 4};
+// I2C_ISR (26.7.7) and I2C_ICR (26.7.8)
+constexpr Field TXE{0}, TXIS{1}, RXNE{2}, ADDR{3}, NACKF{4}, STOPF{5}, TC{6}, TCR{7}, BERR{8}, ARLO{9},
+    OVR{10}, PECERR{11}, TIMEOUT{12}, ALERT{13}, BUSY{15}, DIR{16};
+}  // namespace i2c
+
+class Stm32f0I2c : public BusBlock {
+public:
+    // kernel_hz: the I2CCLK (RCC_CFGR3.I2C1SW selects HSI or SYSCLK).
+    Stm32f0I2c(const char *name, EventSink &sink, Scheduler &sched, I2cBus &bus, IrqFn irq,
+               std::function<uint64_t()> kernel_hz);
+    const char *name() const override { return name_; }
+    uint32_t read(uint32_t offset, unsigned size, Time now) override;
+    void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
+    void reset(Time now) override;
+    // One SCL period as TIMINGR and I2CCLK give it (RM0091 26.4.9).
+    Time scl_period() const;
+    // Bench observer: called at the start of each address phase (address, read bit).
+    std::function<void(Time, uint8_t, bool)> on_address;
+
+private:
+    enum class Phase { Idle, Address, WaitTx, Send, Receive, Held, WaitTc, Stopping };
+    void advance(Time now);
+    void finish_phase(Time t);
+    void begin_address(Time now);
+    void start_send(Time at);
+    void end_of_transfer(Time t);
+    void begin_stop(Time t);
+    void update_irq();
+    void schedule();
+
+    const char *name_;
+    EventSink &sink_;
+    Scheduler &sched_;
+    I2cBus &bus_;
+    IrqFn irq_;
+    std::function<uint64_t()> kernel_hz_;
+    Scheduler::Id event_;
+    uint32_t cr1_ = 0, cr2_ = 0, oar1_ = 0, oar2_ = 0, timingr_ = 0, timeoutr_ = 0;
+    uint32_t isr_ = 0;  // flags only: TXE/TXIS/RXNE/BUSY are derived below
+    Phase phase_ = Phase::Idle;
+    Time phase_end_ = kNever;
+    I2cTarget *target_ = nullptr;
+    unsigned remaining_ = 0;
+    bool txdr_full_ = false;
+    uint8_t txdr_ = 0, shift_ = 0, rxdr_ = 0, held_ = 0;
+    bool rxne_ = false;
+    bool irq_level_ = false;
+};
+
+}  // namespace hil

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+// STM32F0 reset and clock control (RCC), RM0091 section 6.
+#pragma once
+#include "hil/periph.hpp"
+
+namespace hil {
+
+namespace rcc {
+// Register offsets, RM0091 6.4.
+enum Offset : uint32_t {
+    CR = 0x00, CFGR = 0x04, CIR = 0x08, APB2RSTR = 0x0C, APB1RSTR = 0x10, AHBENR = 0x14,
+    APB2ENR = 0x18, APB1ENR = 0x1C, BDCR = 0x20, CSR = 0x24, AHBRSTR = 0x28, CFGR2 = 0x2C,
+    CFGR3 = 0x30, CR2 = 0x34,
+};
+// RCC_CR (6.4.1)
+constexpr Field HSION{0}, HSIRDY{1}, HSITRIM{3, 5}, HSICAL{8, 8}, HSEON{16}, HSERDY{17}, HSEBYP{18},
+    CSSON{19}, PLLON{24}, PLLRDY{25};
+// RCC_CFGR (6.4.2)
+constexpr Field SW{0, 2}, SWS{2, 2}, HPRE{4, 4}, PPRE{8, 3}, ADCPRE{14}, PLLSRC{15, 2}, PLLXTPRE{17},
+    PLLMUL{18, 4}, MCO{24, 4}, MCOPRE{28, 3}, PLLNODIV{31};
+// RCC_CFGR2 (6.4.12)
+constexpr Field PREDIV{0, 4};
+// RCC_CFGR3 (6.4.13)
+constexpr Field USART1SW{0, 2}, I2C1SW{4}, CECSW{6}, USBSW{7}, ADCSW{8}, USART2SW{16, 2};
+// RCC_CR2 (6.4.14)
+constexpr Field HSI14ON{0}, HSI14RDY{1}, HSI48ON{16}, HSI48RDY{17};
+// RCC_CSR (6.4.10)
+constexpr Field LSION{0}, LSIRDY{1}, RMVF{24}, OBLRSTF{25}, PINRSTF{26}, PORRSTF{27}, SFTRSTF{28},
+    IWDGRSTF{29}, WWDGRSTF{30}, LPWRRSTF{31};
+// SYSCLK sources as SW/SWS encode them.
+enum Source : uint32_t { kHsi = 0, kHse = 1, kPll = 2, kHsi48 = 3 };
+}  // namespace rcc
+
+// Oscillator and PLL start-up times, STM32F072 datasheet 6.3.7-6.3.10 (maximum values).
+struct RccTiming {
+    Time hsi_startup = 2'000;        // tsu(HSI) 2 us
+    Time hsi14_startup = 1'000;      // tsu(HSI14) 1 us
+    Time hsi48_startup = 6'000;      // tsu(HSI48) 6 us
+    Time lsi_startup = 85'000;       // tsu(LSI) 85 us
+    Time hse_startup = 2'000'000;    // tsu(HSE) 2 ms, 8 MHz crystal
+    Time pll_lock = 200'000;         // tLOCK 200 us
+    uint64_t hse_hz = 8'000'000;     // crystal on OSC_IN/OSC_OUT
+};
+
+class Stm32f0Rcc : public BusBlock {
+public:
+    // clocks_changed is called after SYSCLK, HCLK or PCLK change (now = time of change).
+    Stm32f0Rcc(EventSink &sink, Scheduler &sched, std::function<void(Time)> clocks_changed, RccTiming timing = {});
+    const char *name() const override { return "RCC"; }
+    uint32_t read(uint32_t offset, unsigned size, Time now) override;
+    void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
+    void reset(Time now) override;
+    // Why the last reset happened, for CSR (RM0091 6.4.10).
+    enum class ResetCause { PowerOn, Pin, Software, Iwdg, Wwdg, LowPower };
+    void system_reset(Time now, ResetCause cause);
+
+    uint64_t sysclk_hz() const;
+    uint64_t hclk_hz() const;
+    uint64_t pclk_hz() const;
+    // Timer kernel clock: PCLK, doubled when the APB prescaler is not 1 (RM0091 6.2, fig. 12).
+    uint64_t timclk_hz() const;
+    uint64_t i2c1_clk_hz() const;
+    uint64_t usart1_clk_hz() const;
+    bool enabled_ahb(unsigned bit) const { return (ahbenr_ >> bit) & 1u; }
+    bool enabled_apb1(unsigned bit) const { return (apb1enr_ >> bit) & 1u; }
+    bool enabled_apb2(unsigned bit) const { return (apb2enr_ >> bit) & 1u; }
+    // Called with (register offset, bit) when software pulses a peripheral reset bit.
+    std::function<void(uint32_t, unsigned, Time)> on_peripheral_reset;
+
+private:
+    bool ready(rcc::Source s, Time now) const;
+    void settle(Time now);
+    void try_switch(Time now);
+    uint64_t pll_hz() const;
+    uint64_t source_hz(uint32_t sws) const;
+
+    EventSink &sink_;
+    Scheduler &sched_;
+    std::function<void(Time)> clocks_changed_;
+    RccTiming timing_;
+    Scheduler::Id switch_event_;
+    // Time at which each oscillator was switched on (kNever = off).
+    Time hsi_on_ = 0, hse_on_ = kNever, pll_on_ = kNever, hsi48_on_ = kNever, hsi14_on_ = kNever, lsi_on_ = kNever;
+    uint32_t cr_bits_ = 0;   // stored writable bits of CR (trim)
+    uint32_t cfgr_ = 0, cfgr2_ = 0, cfgr3_ = 0, cir_ = 0;
+    uint32_t ahbenr_ = 0, apb1enr_ = 0, apb2enr_ = 0, ahbrstr_ = 0, apb1rstr_ = 0, apb2rstr_ = 0, bdcr_ = 0;
+    uint32_t csr_flags_ = 0;
+    uint32_t sws_ = rcc::kHsi;
+    bool hse_bypass_ = false;
+};
+
+}  // namespace hil

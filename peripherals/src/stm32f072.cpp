@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: MIT
+// STM32F072RB peripheral composition: one address/IRQ/clock-enable table;
+// every known but unmodelled block logs each access; addresses that decode to
+// nothing are bus errors. RM0091 2.2.2 (memory map), 6.4.6-6.4.8 (enables).
+#include "hil/stm32f072.hpp"
+
+#include <cstdio>
+
+namespace hil {
+
+namespace {
+// AHBENR / APB1ENR / APB2ENR bits (RM0091 6.4.6-6.4.8).
+enum : unsigned { kIopaEn = 17, kTim3En = 1, kI2c1En = 21, kUsart1En = 14 };
+constexpr uint32_t kDbgmcuBase = 0x40015800u;
+constexpr uint32_t kUidBase = 0x1FFFF7ACu;
+constexpr uint32_t kFlashSizeAddr = 0x1FFFF7CCu;
+
+struct KnownBlock {
+    uint32_t base;
+    const char *name;
+};
+// Blocks of the STM32F072 that the models do not implement yet (RM0091 table 1).
+constexpr KnownBlock kUnmodelled[] = {
+    {0x40000000, "TIM2"}, {0x40001000, "TIM6"}, {0x40001400, "TIM7"}, {0x40002000, "TIM14"},
+    {0x40002800, "RTC"}, {0x40002C00, "WWDG"}, {0x40003000, "IWDG"}, {0x40003800, "SPI2"},
+    {0x40004400, "USART2"}, {0x40004800, "USART3"}, {0x40004C00, "USART4"}, {0x40005800, "I2C2"},
+    {0x40005C00, "USB"}, {0x40006000, "USB_SRAM"}, {0x40006400, "CAN"}, {0x40006C00, "CRS"},
+    {0x40007000, "PWR"}, {0x40007400, "DAC"}, {0x40007800, "CEC"}, {0x40010000, "SYSCFG"},
+    {0x40010400, "EXTI"}, {0x40012400, "ADC"}, {0x40012C00, "TIM1"}, {0x40013000, "SPI1"},
+    {0x40014000, "TIM15"}, {0x40014400, "TIM16"}, {0x40014800, "TIM17"}, {0x40020000, "DMA1"},
+    {0x40023000, "CRC"}, {0x40024000, "TSC"},
+};
+
+std::string access_text(const char *dir, uint32_t addr, unsigned size, uint32_t value) {
+    char b[96];
+    std::snprintf(b, sizeof b, "%s 0x%08X size %u value 0x%08X", dir, addr, size, value);
+    return b;
+}
+}  // namespace
+
+EventSink &Stm32f072::sink_at(uint32_t base) {
+    sinks_.push_back(std::make_unique<BlockSink>(sink_, base));
+    return *sinks_.back();
+}
+
+Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host host, RccTiming rcc_timing)
+    : sink_(sink),
+      host_(std::move(host)),
+      rcc(sink_at(0x40021000), sched,
+          [this](Time now) {
+              for (auto *t : timers_) t->clock_changed(now);
+              host_.set_cpu_clock_hz(rcc.hclk_hz());
+          },
+          rcc_timing),
+      flash(sink_at(0x40022000)),
+      i2c1("I2C1", sink_at(0x40005400), sched, i2c1_bus, [this](bool l) { host_.set_irq(kIrqI2c1, l); },
+           [this] { return rcc.i2c1_clk_hz(); }),
+      tim3("TIM3", sink_at(0x40000400), sched, [this](bool l) { host_.set_irq(kIrqTim3, l); },
+           [this] { return rcc.timclk_hz(); }),
+      usart1("USART1", sink_at(0x40013800), sched, [this](bool l) { host_.set_irq(kIrqUsart1, l); },
+             [this] { return rcc.usart1_clk_hz(); }) {
+    for (int p = 0; p < 6; ++p) {
+        const uint32_t base = 0x48000000u + 0x400u * static_cast<uint32_t>(p);
+        gpio[p] = std::make_unique<Stm32f0Gpio>(sink_at(base), static_cast<char>('A' + p));
+        const unsigned bit = kIopaEn + static_cast<unsigned>(p);
+        map_.push_back({base, 0x400, gpio[p].get(), gpio[p]->name(), [this, bit] { return rcc.enabled_ahb(bit); }});
+    }
+    map_.push_back({0x40021000, 0x400, &rcc, "RCC", nullptr});
+    map_.push_back({0x40022000, 0x400, &flash, "FLASH", nullptr});
+    map_.push_back({0x40000400, 0x400, &tim3, "TIM3", [this] { return rcc.enabled_apb1(kTim3En); }});
+    map_.push_back({0x40005400, 0x400, &i2c1, "I2C1", [this] { return rcc.enabled_apb1(kI2c1En); }});
+    map_.push_back({0x40013800, 0x400, &usart1, "USART1", [this] { return rcc.enabled_apb2(kUsart1En); }});
+    for (const auto &k : kUnmodelled) map_.push_back({k.base, 0x400, nullptr, k.name, nullptr});
+    timers_.push_back(&tim3);
+    rcc.on_peripheral_reset = [this](uint32_t reg, unsigned bit, Time now) {
+        if (reg == rcc::APB1RSTR && bit == kTim3En) tim3.reset(now);
+        else if (reg == rcc::APB1RSTR && bit == kI2c1En) i2c1.reset(now);
+        else if (reg == rcc::APB2RSTR && bit == kUsart1En) usart1.reset(now);
+        else if (reg == rcc::AHBRSTR && bit >= kIopaEn && bit < kIopaEn + 6) gpio[bit - kIopaEn]->reset(now);
+    };
+}
+
+const Stm32f072::Mapping *Stm32f072::find(uint32_t addr) const {
+    for (const auto &m : map_)
+        if (addr >= m.base && addr - m.base < m.size) return &m;
+    return nullptr;
+}
+
+void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
+    flash.reset(now);
+    for (auto &g : gpio) g->reset(now);
+    i2c1.reset(now);
+    tim3.reset(now);
+    usart1.reset(now);
+    rcc.system_reset(now, cause);
+}
+
+bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
+    // System memory: unique ID (RM0091 33.1) and flash size (33.2), read-only.
+    const uint32_t word = addr & ~3u;
+    const unsigned shift = 8 * (addr & 3u);
+    uint32_t w = 0;
+    if (word >= kUidBase && word < kUidBase + 12) w = Stm32f0Identity::kUid[(word - kUidBase) / 4];
+    else if (word == kFlashSizeAddr) w = 0xFFFF0000u | Stm32f0Identity::kFlashKiB;
+    else {
+        sink_.guest_error(now, addr, "system memory read outside UID/flash-size registers (bootloader ROM not modelled)");
+        value = 0;
+        return true;
+    }
+    value = size == 4 ? w : (w >> shift) & (size == 2 ? 0xFFFFu : 0xFFu);
+    return true;
+}
+
+bool Stm32f072::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
+    if (addr < 0x40000000u) return system_read(addr, size, now, value);
+    if (addr >= kDbgmcuBase && addr < kDbgmcuBase + 0x400) {
+        value = addr == kDbgmcuBase ? Stm32f0Identity::kIdcode : 0;  // DBGMCU_IDCODE; freeze bits read 0
+        return true;
+    }
+    const Mapping *m = find(addr);
+    if (!m) {
+        sink_.guest_error(now, addr, "bus error: " + access_text("read", addr, size, 0) + " decodes to no peripheral");
+        value = 0;
+        return false;
+    }
+    if (!m->block) {
+        sink_.guest_error(now, addr, std::string(m->name) + " not modelled: " + access_text("read", addr, size, 0));
+        value = 0;
+        return true;
+    }
+    if (m->clocked && !m->clocked()) {
+        // A peripheral whose bus clock is off reads as zero and ignores writes.
+        sink_.guest_error(now, addr, std::string(m->name) + " accessed with its RCC clock disabled: " + access_text("read", addr, size, 0));
+        value = 0;
+        return true;
+    }
+    const uint32_t offset = addr - m->base;
+    const unsigned shift = 8 * (offset & 3u);
+    const uint32_t v = m->block->read(offset & ~3u, size, now);
+    value = size == 4 ? v : (v >> shift) & (size == 2 ? 0xFFFFu : 0xFFu);
+    return true;
+}
+
+bool Stm32f072::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
+    if (addr < 0x40000000u) {
+        sink_.guest_error(now, addr, "write to read-only system memory: " + access_text("write", addr, size, value));
+        return true;
+    }
+    if (addr >= kDbgmcuBase && addr < kDbgmcuBase + 0x400) {
+        if (value) sink_.guest_error(now, addr, "DBGMCU freeze/debug bits not modelled: " + access_text("write", addr, size, value));
+        return true;
+    }
+    const Mapping *m = find(addr);
+    if (!m) {
+        sink_.guest_error(now, addr, "bus error: " + access_text("write", addr, size, value) + " decodes to no peripheral");
+        return false;
+    }
+    if (!m->block) {
+        sink_.guest_error(now, addr, std::string(m->name) + " not modelled: " + access_text("write", addr, size, value));
+        return true;
+    }
+    if (m->clocked && !m->clocked()) {
+        sink_.guest_error(now, addr, std::string(m->name) + " written with its RCC clock disabled; ignored: " + access_text("write", addr, size, value));
+        return true;
+    }
+    const uint32_t offset = addr - m->base;
+    // Narrow writes land in their byte lanes; the model sees the register with the other lanes zero.
+    m->block->write(offset & ~3u, size, value << (8 * (offset & 3u)), now);
+    return true;
+}
+
+}  // namespace hil

@@ -1,0 +1,283 @@
+// SPDX-License-Identifier: MIT
+// STM32F0 I2C v2 controller, master mode: START/address/NBYTES/AUTOEND/STOP,
+// TXIS/TXE/RXNE/TC/NACKF/STOPF/BUSY with bus timing from TIMINGR, clock
+// stretching while RXDR is full, and the combined interrupt line.
+// RM0091 section 26 (26.4.8 master mode, 26.4.9 timing, 26.7 registers).
+#include "hil/stm32f0_i2c.hpp"
+
+#include <cstdio>
+
+namespace hil {
+using namespace i2c;
+
+namespace {
+constexpr uint32_t kCr1Writable = 0x00FFDFFFu;
+constexpr uint32_t kIcrClearable = ADDR.mask() | NACKF.mask() | STOPF.mask() | BERR.mask() | ARLO.mask() |
+                                   OVR.mask() | PECERR.mask() | TIMEOUT.mask() | ALERT.mask();
+// Clock cycles of I2CCLK spent synchronising SCL edges (tSYNC1 + tSYNC2 >= 4 tI2CCLK, RM0091 26.4.9).
+constexpr uint32_t kSyncCycles = 4;
+constexpr unsigned kBitsPerByte = 9;  // 8 data bits and the ACK
+}  // namespace
+
+Stm32f0I2c::Stm32f0I2c(const char *name, EventSink &sink, Scheduler &sched, I2cBus &bus, IrqFn irq,
+                       std::function<uint64_t()> kernel_hz)
+    : name_(name), sink_(sink), sched_(sched), bus_(bus), irq_(std::move(irq)), kernel_hz_(std::move(kernel_hz)) {
+    event_ = sched_.add([this](Time t) {
+        advance(t);
+        update_irq();
+        schedule();
+    });
+    reset(0);
+}
+
+void Stm32f0I2c::reset(Time) {
+    cr1_ = cr2_ = oar1_ = oar2_ = timingr_ = timeoutr_ = 0;
+    isr_ = 0;
+    phase_ = Phase::Idle;
+    phase_end_ = kNever;
+    target_ = nullptr;
+    remaining_ = 0;
+    txdr_full_ = rxne_ = false;
+    txdr_ = shift_ = rxdr_ = held_ = 0;
+    sched_.cancel(event_);
+    if (irq_level_) irq_(false);
+    irq_level_ = false;
+}
+
+Time Stm32f0I2c::scl_period() const {
+    const uint64_t presc = PRESC.get(timingr_) + 1;
+    const uint64_t cycles = (SCLL.get(timingr_) + 1 + SCLH.get(timingr_) + 1) * presc + kSyncCycles;
+    return cycles_to_ns(cycles, kernel_hz_());
+}
+
+void Stm32f0I2c::begin_address(Time now) {
+    if (ADD10.on(cr2_)) sink_.guest_error(now, CR2, std::string(name_) + "_CR2.ADD10: 10-bit addressing not modelled");
+    if (RELOAD.on(cr2_)) sink_.guest_error(now, CR2, std::string(name_) + "_CR2.RELOAD not modelled; treated as 0");
+    isr_ &= ~(TC.bit() | TCR.bit());
+    remaining_ = NBYTES.get(cr2_);
+    phase_ = Phase::Address;
+    // START condition plus 8 address bits and the ACK bit.
+    phase_end_ = now + (1 + kBitsPerByte) * scl_period();
+    const uint8_t addr = static_cast<uint8_t>((SADD.get(cr2_) >> 1) & 0x7F);
+    if (on_address) on_address(now, addr, RD_WRN.on(cr2_));
+}
+
+void Stm32f0I2c::begin_stop(Time t) {
+    isr_ &= ~TXIS.bit();
+    phase_ = Phase::Stopping;
+    phase_end_ = t + scl_period();
+}
+
+void Stm32f0I2c::start_send(Time at) {
+    shift_ = txdr_;
+    txdr_full_ = false;
+    if (remaining_ > 1) isr_ |= TXIS.bit();  // TXDR empty and another byte is due
+    phase_ = Phase::Send;
+    phase_end_ = at + kBitsPerByte * scl_period();
+}
+
+void Stm32f0I2c::end_of_transfer(Time t) {
+    if (AUTOEND.on(cr2_)) {
+        begin_stop(t);
+    } else {
+        isr_ |= TC.bit();  // SCL stretched low until software writes START or STOP
+        phase_ = Phase::WaitTc;
+        phase_end_ = kNever;
+    }
+}
+
+void Stm32f0I2c::finish_phase(Time t) {
+    phase_end_ = kNever;
+    switch (phase_) {
+    case Phase::Address: {
+        cr2_ &= ~START.bit();  // cleared by hardware after the address is sent
+        const bool rd = RD_WRN.on(cr2_);
+        const uint8_t addr = static_cast<uint8_t>((SADD.get(cr2_) >> 1) & 0x7F);
+        target_ = bus_.find(addr);
+        const bool ack = target_ && target_->start(t, rd);
+        char msg[64];
+        std::snprintf(msg, sizeof msg, "%s addr 0x%02X %s %s", name_, addr, rd ? "R" : "W", ack ? "ACK" : "NACK");
+        sink_.event(t, "i2c", msg);
+        if (!ack) {
+            isr_ |= NACKF.bit();  // RM0091 26.4.8: a NACK ends the transfer with an automatic STOP
+            begin_stop(t);
+        } else if (remaining_ == 0) {
+            end_of_transfer(t);
+        } else if (rd) {
+            phase_ = Phase::Receive;
+            phase_end_ = t + kBitsPerByte * scl_period();
+        } else if (txdr_full_) {
+            start_send(t);
+        } else {
+            isr_ |= TXIS.bit();
+            phase_ = Phase::WaitTx;
+        }
+        return;
+    }
+    case Phase::Send: {
+        const bool ack = target_->write(t, shift_);
+        --remaining_;
+        if (!ack) {
+            isr_ |= NACKF.bit();
+            begin_stop(t);
+        } else if (remaining_ == 0) {
+            end_of_transfer(t);
+        } else if (txdr_full_) {
+            start_send(t);
+        } else {
+            isr_ |= TXIS.bit();
+            phase_ = Phase::WaitTx;
+        }
+        return;
+    }
+    case Phase::Receive: {
+        const uint8_t b = target_->read(t);
+        if (rxne_) {  // RXDR still full: the byte waits in the shift register, SCL is stretched
+            held_ = b;
+            phase_ = Phase::Held;
+            return;
+        }
+        rxdr_ = b;
+        rxne_ = true;
+        if (--remaining_ > 0) phase_end_ = t + kBitsPerByte * scl_period();
+        else end_of_transfer(t);
+        return;
+    }
+    case Phase::Stopping:
+        if (target_) target_->stop(t);
+        target_ = nullptr;
+        isr_ |= STOPF.bit();
+        cr2_ &= ~STOP.bit();
+        phase_ = Phase::Idle;
+        return;
+    case Phase::Idle:
+    case Phase::WaitTx:
+    case Phase::Held:
+    case Phase::WaitTc:
+        return;
+    }
+}
+
+void Stm32f0I2c::advance(Time now) {
+    while (phase_end_ <= now) finish_phase(phase_end_);
+}
+
+void Stm32f0I2c::update_irq() {
+    const uint32_t s = isr_ | (rxne_ ? RXNE.bit() : 0);
+    const bool level = PE.on(cr1_) &&
+                       ((TXIS.on(s) && TXIE.on(cr1_)) || (RXNE.on(s) && RXIE.on(cr1_)) ||
+                        (NACKF.on(s) && NACKIE.on(cr1_)) || (STOPF.on(s) && STOPIE.on(cr1_)) ||
+                        ((TC.on(s) || TCR.on(s)) && TCIE.on(cr1_)) ||
+                        ((s & (BERR.mask() | ARLO.mask() | OVR.mask() | TIMEOUT.mask())) && ERRIE.on(cr1_)));
+    if (level != irq_level_) {
+        irq_level_ = level;
+        irq_(level);
+    }
+}
+
+void Stm32f0I2c::schedule() {
+    if (phase_end_ == kNever) sched_.cancel(event_);
+    else sched_.at(event_, phase_end_);
+}
+
+uint32_t Stm32f0I2c::read(uint32_t offset, unsigned, Time now) {
+    advance(now);
+    uint32_t v = 0;
+    switch (offset) {
+    case CR1: v = cr1_; break;
+    case CR2: v = cr2_; break;
+    case OAR1: v = oar1_; break;
+    case OAR2: v = oar2_; break;
+    case TIMINGR: v = timingr_; break;
+    case TIMEOUTR: v = timeoutr_; break;
+    case ISR:
+        v = isr_ | (txdr_full_ ? 0 : TXE.bit()) | (rxne_ ? RXNE.bit() : 0) | (phase_ != Phase::Idle ? BUSY.bit() : 0);
+        break;
+    case ICR: v = 0; break;  // write-only
+    case PECR: v = 0; break;
+    case RXDR:
+        v = rxdr_;
+        rxne_ = false;
+        if (phase_ == Phase::Held) {  // release SCL: the held byte moves into RXDR
+            rxdr_ = held_;
+            rxne_ = true;
+            if (--remaining_ > 0) {
+                phase_ = Phase::Receive;
+                phase_end_ = now + kBitsPerByte * scl_period();
+            } else {
+                end_of_transfer(now);
+            }
+        }
+        break;
+    case TXDR: v = txdr_; break;
+    default: sink_.guest_error(now, offset, std::string(name_) + " read of reserved offset"); break;
+    }
+    update_irq();
+    schedule();
+    return v;
+}
+
+void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
+    advance(now);
+    switch (offset) {
+    case CR1: {
+        const bool was_on = PE.on(cr1_);
+        cr1_ = v & kCr1Writable;
+        if (was_on && !PE.on(cr1_)) {
+            // RM0091 26.4.5: software reset releases the lines and clears the state flags.
+            isr_ = 0;
+            txdr_full_ = rxne_ = false;
+            phase_ = Phase::Idle;
+            phase_end_ = kNever;
+            target_ = nullptr;
+        }
+        if (DNF.get(cr1_) || TXDMAEN.on(cr1_) || RXDMAEN.on(cr1_) || SBC.on(cr1_) || PECEN.on(cr1_))
+            sink_.guest_error(now, offset, std::string(name_) + "_CR1: digital filter/DMA/SBC/PEC not modelled");
+        break;
+    }
+    case CR2: {
+        if (!PE.on(cr1_)) { cr2_ = v & ~(START.bit() | STOP.bit()); break; }
+        cr2_ = v;
+        if (START.on(v) && (phase_ == Phase::Idle || phase_ == Phase::WaitTc)) {
+            begin_address(now);
+        } else if (STOP.on(v) && phase_ == Phase::WaitTc) {
+            isr_ &= ~TC.bit();
+            begin_stop(now);
+        } else if (START.on(v) || STOP.on(v)) {
+            sink_.guest_error(now, offset, std::string(name_) + "_CR2: START/STOP while a byte is in flight not modelled");
+        }
+        break;
+    }
+    case OAR1: oar1_ = v & 0x87FFu; break;
+    case OAR2: oar2_ = v & 0x87FEu; break;
+    case TIMINGR:
+        if (PE.on(cr1_)) sink_.guest_error(now, offset, std::string(name_) + "_TIMINGR written while PE=1 (RM0091: configure with PE=0)");
+        timingr_ = v & 0xF0FFFFFFu;
+        break;
+    case TIMEOUTR:
+        timeoutr_ = v;
+        if (v & 0x80008000u) sink_.guest_error(now, offset, std::string(name_) + "_TIMEOUTR: timeouts not modelled");
+        break;
+    case ISR:
+        // TXE may be set by software to flush TXDR; TXIS only with NOSTRETCH (RM0091 26.7.7).
+        if (TXE.on(v)) txdr_full_ = false;
+        break;
+    case ICR: isr_ &= ~(v & kIcrClearable); break;
+    case TXDR:
+        if (txdr_full_) {
+            sink_.guest_error(now, offset, std::string(name_) + "_TXDR written while TXE=0; byte lost");
+            break;
+        }
+        txdr_ = static_cast<uint8_t>(v);
+        txdr_full_ = true;
+        isr_ &= ~TXIS.bit();
+        if (phase_ == Phase::WaitTx) start_send(now);
+        break;
+    case RXDR: case PECR: sink_.guest_error(now, offset, std::string(name_) + " write of read-only register"); break;
+    default: sink_.guest_error(now, offset, std::string(name_) + " write of reserved offset"); break;
+    }
+    update_irq();
+    schedule();
+}
+
+}  // namespace hil

@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: MIT
+// STM32F0 RCC: oscillators with start-up times, PLL, SYSCLK switch, bus
+// prescalers, clock enables and reset flags. RM0091 section 6.
+#include "hil/stm32f0_rcc.hpp"
+
+#include <cstdio>
+
+namespace hil {
+using namespace rcc;
+
+namespace {
+constexpr uint64_t kHsiHz = 8'000'000;    // RM0091 6.2.2
+constexpr uint64_t kHsi48Hz = 48'000'000; // RM0091 6.2.3
+constexpr uint32_t kHsiTrimReset = 16;    // RM0091 6.4.1: HSITRIM reset value
+constexpr uint32_t kHsiCalFactory = 0x6A; // any factory calibration byte; read-only
+constexpr uint32_t kAhbEnrReset = 0x14;   // SRAMEN | FLITFEN (RM0091 6.4.6)
+// Bits of CFGR that software may write (SWS is read-only).
+constexpr uint32_t kCfgrWritable = SW.mask() | HPRE.mask() | PPRE.mask() | ADCPRE.mask() | PLLSRC.mask() |
+                                   PLLXTPRE.mask() | PLLMUL.mask() | MCO.mask() | MCOPRE.mask() | PLLNODIV.mask();
+constexpr uint32_t kPllConfig = PLLSRC.mask() | PLLXTPRE.mask() | PLLMUL.mask();
+
+uint32_t hpre_divider(uint32_t hpre) {
+    static const uint32_t div[8] = {2, 4, 8, 16, 64, 128, 256, 512};
+    return hpre & 0x8 ? div[hpre & 0x7] : 1;
+}
+uint32_t ppre_divider(uint32_t ppre) { return ppre & 0x4 ? (2u << (ppre & 0x3)) : 1; }
+
+std::string hex(uint32_t v) {
+    char b[16];
+    std::snprintf(b, sizeof b, "0x%08X", v);
+    return b;
+}
+}  // namespace
+
+Stm32f0Rcc::Stm32f0Rcc(EventSink &sink, Scheduler &sched, std::function<void(Time)> clocks_changed, RccTiming timing)
+    : sink_(sink), sched_(sched), clocks_changed_(std::move(clocks_changed)), timing_(timing) {
+    switch_event_ = sched_.add([this](Time t) { try_switch(t); });
+    reset(0);
+    csr_flags_ = PORRSTF.bit() | PINRSTF.bit();
+}
+
+void Stm32f0Rcc::reset(Time now) {
+    // RM0091 6.4: values after a system reset; CSR flags survive (power-on only).
+    hsi_on_ = now - timing_.hsi_startup;  // HSI runs out of reset
+    hse_on_ = pll_on_ = hsi48_on_ = hsi14_on_ = kNever;
+    cr_bits_ = HSITRIM.put(0, kHsiTrimReset);
+    cfgr_ = cfgr2_ = cfgr3_ = cir_ = 0;
+    ahbenr_ = kAhbEnrReset;
+    apb1enr_ = apb2enr_ = ahbrstr_ = apb1rstr_ = apb2rstr_ = 0;
+    hse_bypass_ = false;
+    sws_ = kHsi;
+    sched_.cancel(switch_event_);
+}
+
+void Stm32f0Rcc::system_reset(Time now, ResetCause cause) {
+    reset(now);
+    // Every internal reset also drives NRST low, so PINRSTF is set too (RM0091 6.1.2).
+    switch (cause) {
+    case ResetCause::PowerOn: csr_flags_ = PORRSTF.bit() | PINRSTF.bit(); break;
+    case ResetCause::Pin: csr_flags_ |= PINRSTF.bit(); break;
+    case ResetCause::Software: csr_flags_ |= SFTRSTF.bit() | PINRSTF.bit(); break;
+    case ResetCause::Iwdg: csr_flags_ |= IWDGRSTF.bit() | PINRSTF.bit(); break;
+    case ResetCause::Wwdg: csr_flags_ |= WWDGRSTF.bit() | PINRSTF.bit(); break;
+    case ResetCause::LowPower: csr_flags_ |= LPWRRSTF.bit() | PINRSTF.bit(); break;
+    }
+    clocks_changed_(now);
+}
+
+bool Stm32f0Rcc::ready(Source s, Time now) const {
+    switch (s) {
+    case kHsi: return hsi_on_ != kNever && now >= hsi_on_ + timing_.hsi_startup;
+    case kHse: return hse_on_ != kNever && now >= hse_on_ + timing_.hse_startup;
+    case kPll: return pll_on_ != kNever && now >= pll_on_ + timing_.pll_lock;
+    case kHsi48: return hsi48_on_ != kNever && now >= hsi48_on_ + timing_.hsi48_startup;
+    }
+    return false;
+}
+
+uint64_t Stm32f0Rcc::pll_hz() const {
+    const uint32_t mul = PLLMUL.get(cfgr_) + 2 > 16 ? 16 : PLLMUL.get(cfgr_) + 2;
+    const uint32_t prediv = PREDIV.get(cfgr2_) + 1;
+    switch (PLLSRC.get(cfgr_)) {
+    case 0: return kHsiHz / 2 * mul;
+    case 1: return kHsiHz / prediv * mul;
+    case 2: return timing_.hse_hz / prediv * mul;
+    default: return kHsi48Hz / prediv * mul;
+    }
+}
+
+uint64_t Stm32f0Rcc::source_hz(uint32_t sws) const {
+    switch (sws) {
+    case kHsi: return kHsiHz;
+    case kHse: return timing_.hse_hz;
+    case kPll: return pll_hz();
+    default: return kHsi48Hz;
+    }
+}
+
+uint64_t Stm32f0Rcc::sysclk_hz() const { return source_hz(sws_); }
+uint64_t Stm32f0Rcc::hclk_hz() const { return sysclk_hz() / hpre_divider(HPRE.get(cfgr_)); }
+uint64_t Stm32f0Rcc::pclk_hz() const { return hclk_hz() / ppre_divider(PPRE.get(cfgr_)); }
+uint64_t Stm32f0Rcc::timclk_hz() const { return ppre_divider(PPRE.get(cfgr_)) == 1 ? pclk_hz() : 2 * pclk_hz(); }
+uint64_t Stm32f0Rcc::i2c1_clk_hz() const { return I2C1SW.on(cfgr3_) ? sysclk_hz() : kHsiHz; }
+uint64_t Stm32f0Rcc::usart1_clk_hz() const {
+    switch (USART1SW.get(cfgr3_)) {
+    case 0: return pclk_hz();
+    case 1: return sysclk_hz();
+    case 2: return 32'768;  // LSE
+    default: return kHsiHz;
+    }
+}
+
+void Stm32f0Rcc::try_switch(Time now) {
+    const auto want = static_cast<Source>(SW.get(cfgr_));
+    if (want == sws_) return;
+    if (ready(want, now)) {
+        sws_ = want;
+        sink_.event(now, "clock", "SYSCLK source " + std::to_string(want) + " at " + std::to_string(sysclk_hz()) + " Hz");
+        clocks_changed_(now);
+        return;
+    }
+    // RM0091 6.2.6: the switch happens once the selected source is ready.
+    Time on = want == kHse ? hse_on_ : want == kPll ? pll_on_ : want == kHsi48 ? hsi48_on_ : hsi_on_;
+    Time startup = want == kHse ? timing_.hse_startup : want == kPll ? timing_.pll_lock
+                                                      : want == kHsi48 ? timing_.hsi48_startup : timing_.hsi_startup;
+    if (on != kNever) sched_.at(switch_event_, on + startup);
+}
+
+uint32_t Stm32f0Rcc::read(uint32_t offset, unsigned, Time now) {
+    switch (offset) {
+    case CR: {
+        uint32_t v = cr_bits_ | HSICAL.put(0, kHsiCalFactory);
+        if (hsi_on_ != kNever) v |= HSION.bit();
+        if (ready(kHsi, now)) v |= HSIRDY.bit();
+        if (hse_on_ != kNever) v |= HSEON.bit();
+        if (ready(kHse, now)) v |= HSERDY.bit();
+        if (hse_bypass_) v |= HSEBYP.bit();
+        if (pll_on_ != kNever) v |= PLLON.bit();
+        if (ready(kPll, now)) v |= PLLRDY.bit();
+        return v;
+    }
+    case CFGR: return SWS.put(cfgr_, sws_);
+    case CIR: return cir_;
+    case APB2RSTR: return apb2rstr_;
+    case APB1RSTR: return apb1rstr_;
+    case AHBENR: return ahbenr_;
+    case APB2ENR: return apb2enr_;
+    case APB1ENR: return apb1enr_;
+    case BDCR: return bdcr_;
+    case CSR: {
+        uint32_t v = csr_flags_;
+        if (lsi_on_ != kNever) v |= LSION.bit();
+        if (lsi_on_ != kNever && now >= lsi_on_ + timing_.lsi_startup) v |= LSIRDY.bit();
+        return v;
+    }
+    case AHBRSTR: return ahbrstr_;
+    case CFGR2: return cfgr2_;
+    case CFGR3: return cfgr3_;
+    case CR2: {
+        uint32_t v = 0;
+        if (hsi14_on_ != kNever) v |= HSI14ON.bit();
+        if (hsi14_on_ != kNever && now >= hsi14_on_ + timing_.hsi14_startup) v |= HSI14RDY.bit();
+        if (hsi48_on_ != kNever) v |= HSI48ON.bit();
+        if (ready(kHsi48, now)) v |= HSI48RDY.bit();
+        return v;
+    }
+    }
+    sink_.guest_error(now, offset, "RCC read of reserved offset");
+    return 0;
+}
+
+void Stm32f0Rcc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
+    const auto pll_uses = [&](uint32_t src) { return PLLSRC.get(cfgr_) == src || (src == 0 && PLLSRC.get(cfgr_) == 1); };
+    const auto switch_osc = [&](Time &on, bool want, bool in_use, const char *what) {
+        if (want && on == kNever) on = now;
+        if (!want && on != kNever) {
+            if (in_use) sink_.guest_error(now, offset, std::string(what) + " cannot be stopped while it clocks SYSCLK or the PLL");
+            else on = kNever;
+        }
+    };
+    switch (offset) {
+    case CR: {
+        cr_bits_ = HSITRIM.put(cr_bits_, HSITRIM.get(v));
+        const bool pll_running = pll_on_ != kNever;
+        switch_osc(hsi_on_, HSION.on(v), sws_ == kHsi || (pll_running && pll_uses(0)), "HSI");
+        if (hse_on_ == kNever) hse_bypass_ = HSEBYP.on(v);  // RM0091 6.4.1: HSEBYP is written only while HSE is off
+        switch_osc(hse_on_, HSEON.on(v), sws_ == kHse || (pll_running && PLLSRC.get(cfgr_) == 2), "HSE");
+        switch_osc(pll_on_, PLLON.on(v), sws_ == kPll, "PLL");
+        if (CSSON.on(v)) sink_.guest_error(now, offset, "RCC_CR.CSSON: clock security system not modelled");
+        try_switch(now);
+        return;
+    }
+    case CFGR: {
+        uint32_t next = (cfgr_ & ~kCfgrWritable) | (v & kCfgrWritable);
+        if (pll_on_ != kNever && ((next ^ cfgr_) & kPllConfig)) {
+            // RM0091 6.4.2: PLLMUL, PLLSRC, PLLXTPRE are written only while the PLL is off.
+            sink_.guest_error(now, offset, "RCC_CFGR PLL configuration written while PLLON=1; ignored");
+            next = (next & ~kPllConfig) | (cfgr_ & kPllConfig);
+        }
+        const bool bus_changed = ((next ^ cfgr_) & (HPRE.mask() | PPRE.mask())) != 0;
+        cfgr_ = next;
+        if (bus_changed) clocks_changed_(now);
+        try_switch(now);
+        return;
+    }
+    case CIR: cir_ = v & 0x00001F00u; return;  // ready-interrupt enables kept, not modelled as IRQs
+    case APB2RSTR:
+    case APB1RSTR:
+    case AHBRSTR: {
+        uint32_t &reg = offset == APB2RSTR ? apb2rstr_ : offset == APB1RSTR ? apb1rstr_ : ahbrstr_;
+        const uint32_t rising = v & ~reg;
+        reg = v;
+        for (unsigned b = 0; b < 32; ++b)
+            if (((rising >> b) & 1u) && on_peripheral_reset) on_peripheral_reset(offset, b, now);
+        return;
+    }
+    case AHBENR: ahbenr_ = v; return;
+    case APB2ENR: apb2enr_ = v; return;
+    case APB1ENR: apb1enr_ = v; return;
+    case BDCR:
+        bdcr_ = v;
+        if (v) sink_.guest_error(now, offset, "RCC_BDCR (LSE/RTC) not modelled: " + hex(v));
+        return;
+    case CSR:
+        if (RMVF.on(v)) csr_flags_ = 0;  // RM0091 6.4.10: RMVF clears the reset flags
+        if (LSION.on(v) && lsi_on_ == kNever) lsi_on_ = now;
+        if (!LSION.on(v)) lsi_on_ = kNever;
+        return;
+    case CFGR2:
+        if (pll_on_ != kNever && PREDIV.get(v) != PREDIV.get(cfgr2_)) {
+            sink_.guest_error(now, offset, "RCC_CFGR2.PREDIV written while PLLON=1; ignored");
+            return;
+        }
+        cfgr2_ = v & PREDIV.mask();
+        return;
+    case CFGR3: cfgr3_ = v & (USART1SW.mask() | I2C1SW.mask() | CECSW.mask() | USBSW.mask() | ADCSW.mask() | USART2SW.mask()); return;
+    case CR2: {
+        if (HSI14ON.on(v) && hsi14_on_ == kNever) hsi14_on_ = now;
+        if (!HSI14ON.on(v)) hsi14_on_ = kNever;
+        switch_osc(hsi48_on_, HSI48ON.on(v), sws_ == kHsi48 || (pll_on_ != kNever && PLLSRC.get(cfgr_) == 3), "HSI48");
+        try_switch(now);
+        return;
+    }
+    }
+    sink_.guest_error(now, offset, "RCC write of reserved offset: " + hex(v));
+}
+
+}  // namespace hil

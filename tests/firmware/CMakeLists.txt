@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: MIT
+# Register-level test images (not the flight firmware): each checks documented
+# behaviour of the emulated chip and reports over USART1 at 115200 baud.
+cmake_minimum_required(VERSION 3.20)
+project(hilbench_test_images C)
+set(CMAKE_EXECUTABLE_SUFFIX .elf)
+set(common_flags -Os -g -ffunction-sections -fdata-sections -Wall -Wextra -Werror)
+set(link_flags -nostartfiles -Wl,--gc-sections -T${CMAKE_CURRENT_SOURCE_DIR}/test_image.ld --specs=nano.specs --specs=nosys.specs)
+foreach(image systick_wfi)
+  add_executable(${image} ${image}.c testlib.c)
+  target_compile_options(${image} PRIVATE ${common_flags})
+  target_link_options(${image} PRIVATE ${link_flags})
+endforeach()

@@ -1,0 +1,76 @@
+/* SPDX-License-Identifier: MIT */
+/* Start-up, vector table and UART reporting shared by the test images. */
+#include "testlib.h"
+
+extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+void reset_handler(void);
+void default_handler(void);
+void SysTick_Handler(void) __attribute__((weak, alias("default_handler")));
+void TIM3_IRQHandler(void) __attribute__((weak, alias("default_handler")));
+void I2C1_IRQHandler(void) __attribute__((weak, alias("default_handler")));
+void USART1_IRQHandler(void) __attribute__((weak, alias("default_handler")));
+void HardFault_Handler(void) __attribute__((weak, alias("default_handler")));
+
+__attribute__((section(".vectors"), used)) static void (*const vectors[16 + 32])(void) = {
+    (void (*)(void))&_estack, reset_handler, default_handler, HardFault_Handler,
+    [11] = default_handler, [14] = default_handler, [15] = SysTick_Handler,
+    [16 + 16] = TIM3_IRQHandler, [16 + 23] = I2C1_IRQHandler, [16 + 27] = USART1_IRQHandler,
+};
+
+void reset_handler(void) {
+    uint32_t *src = &_sidata, *dst = &_sdata;
+    while (dst < &_edata) *dst++ = *src++;
+    for (dst = &_sbss; dst < &_ebss;) *dst++ = 0;
+    main();
+    idle_forever();
+}
+
+void default_handler(void) {
+    uart_puts("FAIL unexpected exception\n");
+    idle_forever();
+}
+
+void idle_forever(void) {
+    for (;;) __asm volatile("wfi");
+}
+
+#define USART1_BASE 0x40013800u
+#define USART1_CR1 REG32(USART1_BASE + 0x00)
+#define USART1_BRR REG32(USART1_BASE + 0x0C)
+#define USART1_ISR REG32(USART1_BASE + 0x1C)
+#define USART1_TDR REG32(USART1_BASE + 0x28)
+#define USART_CR1_UE (1u << 0)
+#define USART_CR1_TE (1u << 3)
+#define USART_ISR_TXE (1u << 7)
+
+void uart_init(uint32_t pclk_hz) {
+    RCC_AHBENR |= RCC_AHBENR_IOPAEN;
+    RCC_APB2ENR |= RCC_APB2ENR_USART1EN;
+    GPIO_MODER(GPIOA_BASE) = (GPIO_MODER(GPIOA_BASE) & ~(3u << 18)) | (2u << 18);  /* PA9 alternate */
+    GPIO_AFRH(GPIOA_BASE) = (GPIO_AFRH(GPIOA_BASE) & ~(0xFu << 4)) | (1u << 4);    /* PA9 AF1 = USART1_TX */
+    USART1_BRR = (pclk_hz + 115200u / 2) / 115200u;
+    USART1_CR1 = USART_CR1_TE | USART_CR1_UE;
+}
+
+void uart_puts(const char *s) {
+    for (; *s; ++s) {
+        for (uint32_t n = 0; !(USART1_ISR & USART_ISR_TXE); ++n)
+            if (n > 100000u) return;  /* bounded: a stuck transmitter ends the report */
+        USART1_TDR = (uint8_t)*s;
+    }
+}
+
+void uart_putu(uint32_t v) {
+    char b[11];
+    int i = 10;
+    b[i] = 0;
+    do { b[--i] = (char)('0' + v % 10); v /= 10; } while (v && i > 0);
+    uart_puts(&b[i]);
+}
+
+void report(int ok, const char *name, const char *detail) {
+    uart_puts(ok ? "PASS " : "FAIL ");
+    uart_puts(name);
+    if (detail && *detail) { uart_puts(": "); uart_puts(detail); }
+    uart_puts("\n");
+}

@@ -1,0 +1,62 @@
+/* SPDX-License-Identifier: MIT */
+/* Minimal register access and reporting for test images (RM0091 register map). */
+#ifndef TESTLIB_H
+#define TESTLIB_H
+#include <stdint.h>
+
+#define REG32(addr) (*(volatile uint32_t *)(addr))
+
+/* RCC (RM0091 6.4) */
+#define RCC_BASE 0x40021000u
+#define RCC_CR REG32(RCC_BASE + 0x00)
+#define RCC_CFGR REG32(RCC_BASE + 0x04)
+#define RCC_AHBENR REG32(RCC_BASE + 0x14)
+#define RCC_APB2ENR REG32(RCC_BASE + 0x18)
+#define RCC_APB1ENR REG32(RCC_BASE + 0x1C)
+#define RCC_CSR REG32(RCC_BASE + 0x24)
+#define RCC_AHBENR_IOPAEN (1u << 17)
+#define RCC_AHBENR_IOPBEN (1u << 18)
+#define RCC_APB2ENR_USART1EN (1u << 14)
+#define RCC_APB1ENR_TIM3EN (1u << 1)
+#define RCC_APB1ENR_I2C1EN (1u << 21)
+
+/* GPIO (RM0091 8.4) */
+#define GPIOA_BASE 0x48000000u
+#define GPIOB_BASE 0x48000400u
+#define GPIO_MODER(b) REG32((b) + 0x00)
+#define GPIO_OTYPER(b) REG32((b) + 0x04)
+#define GPIO_AFRL(b) REG32((b) + 0x20)
+#define GPIO_AFRH(b) REG32((b) + 0x24)
+
+/* TIM3 (RM0091 18.4) */
+#define TIM3_BASE 0x40000400u
+#define TIM3_CR1 REG32(TIM3_BASE + 0x00)
+#define TIM3_DIER REG32(TIM3_BASE + 0x0C)
+#define TIM3_SR REG32(TIM3_BASE + 0x10)
+#define TIM3_EGR REG32(TIM3_BASE + 0x14)
+#define TIM3_CNT REG32(TIM3_BASE + 0x24)
+#define TIM3_PSC REG32(TIM3_BASE + 0x28)
+#define TIM3_ARR REG32(TIM3_BASE + 0x2C)
+#define TIM_CR1_CEN (1u << 0)
+#define TIM_SR_UIF (1u << 0)
+#define TIM_EGR_UG (1u << 0)
+
+/* SysTick and SCB (ARMv6-M ARM B3.3) */
+#define SYST_CSR REG32(0xE000E010u)
+#define SYST_RVR REG32(0xE000E014u)
+#define SYST_CVR REG32(0xE000E018u)
+#define SYST_CSR_ENABLE (1u << 0)
+#define SYST_CSR_TICKINT (1u << 1)
+#define SYST_CSR_CLKSOURCE (1u << 2)
+#define SCB_AIRCR REG32(0xE000ED0Cu)
+
+/* USART1 at 115200 baud on PA9/PA10 (AF1), clocked from PCLK. */
+void uart_init(uint32_t pclk_hz);
+void uart_puts(const char *s);
+void uart_putu(uint32_t v);
+/* Print "PASS name" or "FAIL name: detail" lines; the case checks them with console criteria. */
+void report(int ok, const char *name, const char *detail);
+/* Spin forever (the case ends on its own virtual-time limit). */
+void idle_forever(void) __attribute__((noreturn));
+int main(void);
+#endif
