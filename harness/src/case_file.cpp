@@ -145,7 +145,7 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
     const Reader r(path);
     const YAML::Node root = load_yaml(path);
     r.only(root, "the case", {"name", "description", "labels", "image", "rig", "rig_overrides", "sensors",
-                              "initial_angle_rad", "duration_s", "seed", "wall_timeout_s", "mode", "params",
+                              "initial_angle_rad", "duration_s", "seed", "wall_timeout_s", "link", "mode", "params",
                               "setup_at_s", "arm_at_s", "reference", "disturbance", "criteria"});
     Case c;
     c.path = path;
@@ -182,6 +182,7 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
     c.gyro.seed = c.seed * 2 + 1;
     c.imu.seed = c.seed * 2 + 2;
     c.wall_timeout_s = r.number(root, "wall_timeout_s", 1.0, 36000.0, 60.0 + c.duration_s * 10.0);
+    if (root["link"]) c.link = r.boolean(root["link"], "link");
     if (root["mode"]) {
         c.mode = r.text(root["mode"], "mode", 16);
         if (c.mode != "off" && c.mode != "pd" && c.mode != "cnf") r.fail(root["mode"], "'mode' must be one of off, pd, cnf");

@@ -49,6 +49,7 @@ struct Case {
     double duration_s = 10;
     uint64_t seed = 1;
     double wall_timeout_s = 120;
+    bool link = true;                 // the bench talks to the firmware over USART1
     std::string mode = "cnf";         // off | pd | cnf
     std::map<std::string, double> params;  // firmware parameters (link ParamId names)
     double setup_at_s = 0.05;         // when mode and parameters are sent

@@ -54,6 +54,9 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     r.initial_angle_rad = c.initial_angle_rad;
     r.gyro = c.gyro;
     r.imu = c.imu;
+    for (const auto &s : c.reference) r.reference_rad.push_back({s.at_s, s.value_rad});
+    for (const auto &d : c.disturbance) r.disturbance_N_m.push_back({d.at_s, d.torque_N_m});
+    if (!c.link) return r;
     for (const auto &[name, value] : c.params) {
         for (const auto &spec : firmware_param_specs()) {
             if (name != spec.name) continue;
@@ -74,9 +77,7 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     for (const auto &s : c.reference) {
         const float f = static_cast<float>(s.value_rad);
         r.link_tx.push_back(frame(s.at_s, hlink::MsgType::SetReference, &f, 4, "set_reference " + std::to_string(s.value_rad)));
-        r.reference_rad.push_back({s.at_s, s.value_rad});
     }
-    for (const auto &d : c.disturbance) r.disturbance_N_m.push_back({d.at_s, d.torque_N_m});
     return r;
 }
 
