@@ -1,1 +1,76 @@
+# SPDX-License-Identifier: MIT
+# Unit tests per part, emulator tests with register-level test images, and
+# every case under cases/ as a ctest test with its labels.
+add_executable(unit_tests
+  unit/test_stm32f0_rcc.cpp unit/test_stm32f0_i2c.cpp unit/test_stm32f0_tim.cpp
+  unit/test_stm32f0_usart.cpp unit/test_link_protocol.cpp unit/test_inputs.cpp unit/test_hinge_rig.cpp)
+target_include_directories(unit_tests PRIVATE unit ${CMAKE_SOURCE_DIR}/harness/src ${CMAKE_SOURCE_DIR}/firmware/link)
+target_link_libraries(unit_tests PRIVATE hil_core GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+include(GoogleTest)
+gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
+set(HIL $<TARGET_FILE:hil>)
+set(TEST_OUT ${CMAKE_BINARY_DIR}/test-out)
+
+# hil_add_case(FILE [IMAGE path] [NAME name] [LABELS ...]): one ctest per case file;
+# labels come from the case's `labels: [...]` line plus the extra LABELS.
+function(hil_add_case file)
+  cmake_parse_arguments(A "" "IMAGE;NAME" "LABELS" ${ARGN})
+  get_filename_component(stem ${file} NAME_WE)
+  if(NOT A_NAME)
+    set(A_NAME case.${stem})
+  endif()
+  file(STRINGS ${file} label_line REGEX "^labels:")
+  set(labels ${A_LABELS})
+  if(label_line)
+    string(REGEX REPLACE "^labels:[ ]*\\[(.*)\\].*" "\\1" l "${label_line}")
+    string(REPLACE "," ";" l "${l}")
+    foreach(x ${l})
+      string(STRIP "${x}" x)
+      list(APPEND labels ${x})
+    endforeach()
+  endif()
+  set(cmd ${HIL} run ${file} --out ${TEST_OUT}/${A_NAME})
+  if(A_IMAGE)
+    list(APPEND cmd --image ${A_IMAGE})
+  endif()
+  add_test(NAME ${A_NAME} COMMAND ${cmd})
+  set_tests_properties(${A_NAME} PROPERTIES LABELS "${labels}" TIMEOUT 600)
+endfunction()
+
+file(GLOB_RECURSE case_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/*.yaml)
+list(FILTER case_files EXCLUDE REGEX "/cases/rigs/")
+foreach(f ${case_files})
+  hil_add_case(${f})
+endforeach()
+
+# Emulator tests: register-level test images (tests/firmware) on their cases.
+set(IMAGES ${CMAKE_BINARY_DIR}/test-images)
+foreach(image systick_wfi)
+  hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
+endforeach()
+
+# The verdict contract: a criterion that cannot hold fails with exit 1 and names itself.
+add_test(NAME harness.failing_criterion_exits_1
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/impossible_rise.yaml;--out;${TEST_OUT}/impossible_rise"
+          -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL rise_time_s = [0-9.]+, limit <= 0.01"
+          -DEXPECT_FILE=${TEST_OUT}/impossible_rise/junit.xml -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+add_test(NAME harness.unknown_key_exits_2
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/unknown_key.yaml;--out;${TEST_OUT}/unknown_key"
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=unknown_key.yaml:4: unknown key 'refrence'" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+add_test(NAME harness.out_of_range_exits_2
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/out_of_range.yaml;--out;${TEST_OUT}/out_of_range"
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=out_of_range.yaml:4: 'inertia_kg_m2' = -3 is out of range" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+add_test(NAME harness.truncated_elf_exits_2
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/short_step.yaml;--image;${CMAKE_CURRENT_SOURCE_DIR}/cases/truncated.elf;--out;${TEST_OUT}/truncated"
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=bad image: .*truncated.elf: segment 0 data .* truncated ELF"
+          -DEXPECT_FILE=${TEST_OUT}/truncated/verdict.json -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(harness.failing_criterion_exits_1 harness.unknown_key_exits_2 harness.out_of_range_exits_2
+  harness.truncated_elf_exits_2 PROPERTIES LABELS harness)
+
+# Determinism: same firmware + same case = byte-identical trace.
+add_test(NAME determinism.fig7_cnf
+  COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_SOURCE_DIR}/cases/paper/fig7_cnf.yaml -DOUT=${TEST_OUT}/determinism
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
+set_tests_properties(determinism.fig7_cnf PROPERTIES LABELS determinism TIMEOUT 600)

@@ -1,0 +1,4 @@
+name: out_of_range
+duration_s: 1
+rig_overrides:
+  inertia_kg_m2: -3

@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: MIT
+// I2C v2 master per RM0091 26.4.8: NACK on an absent address sets NACKF then
+// STOPF; a 6-byte auto-increment read returns the L3GD20's sample.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hil/l3gd20.hpp"
+#include "hil/stm32f0_i2c.hpp"
+#include "test_sink.hpp"
+
+using namespace hil;
+using namespace hil::i2c;
+
+namespace {
+constexpr uint32_t kTiming400k = 0x00310309;  // RM0091 table 83, I2CCLK 8 MHz, Fm
+
+struct I2cTest : ::testing::Test {
+    TestSink sink;
+    Scheduler sched;
+    I2cBus bus;
+    bool irq = false;
+    Stm32f0I2c i2c{"I2C1", sink, sched, bus, [this](bool l) { irq = l; }, [] { return uint64_t{8'000'000}; }};
+    Time now = 0;
+    void setup() {
+        i2c.write(TIMINGR, 4, kTiming400k, now);
+        i2c.write(CR1, 4, PE.bit(), now);
+    }
+    uint32_t isr() { return i2c.read(ISR, 4, now); }
+    // Poll ISR until `flag`, advancing time in 1 us steps; returns false after 10 ms.
+    bool wait(Field flag) {
+        for (int i = 0; i < 10000; ++i, now += 1000) {
+            sched.run_due(now);
+            if (flag.on(isr())) return true;
+        }
+        return false;
+    }
+};
+}  // namespace
+
+TEST_F(I2cTest, SclPeriodFromTimingr) {
+    setup();
+    // (SCLL+1 + SCLH+1) * (PRESC+1) + 4 sync cycles = 18 cycles of 125 ns.
+    EXPECT_EQ(i2c.scl_period(), 2250);
+}
+
+TEST_F(I2cTest, AbsentAddressNacksThenStops) {
+    setup();
+    i2c.write(CR2, 4, SADD.put(0, 0x50 << 1) | NBYTES.put(0, 1) | AUTOEND.bit() | START.bit(), now);
+    EXPECT_TRUE(BUSY.on(isr()));
+    const Time start = now;
+    ASSERT_TRUE(wait(NACKF)) << "no NACKF for an absent address";
+    EXPECT_GE(now - start, 10 * i2c.scl_period()) << "NACK before START + 9 bits";
+    EXPECT_FALSE(TXIS.on(isr())) << "TXIS must not be set after a NACK";
+    ASSERT_TRUE(wait(STOPF)) << "the NACK must be followed by an automatic STOP";
+    EXPECT_FALSE(BUSY.on(isr()));
+    i2c.write(ICR, 4, NACKF.bit() | STOPF.bit(), now);
+    EXPECT_EQ(isr() & (NACKF.bit() | STOPF.bit()), 0u);
+}
+
+TEST_F(I2cTest, SixByteAutoIncrementReadOfGyroSample) {
+    SensorTruth truth;
+    truth.rate_rad_s[0] = 1.0;   // 57.3 dps
+    truth.rate_rad_s[1] = -0.5;
+    truth.rate_rad_s[2] = 0.25;
+    L3gd20Params p;
+    for (auto &a : p.axis) a = {};  // no noise, no bias: exact counts
+    L3gd20 gyro(sink, [&](Time) { return truth; }, p);
+    bus.attach(0x6B, &gyro);
+    setup();
+    const auto write_reg = [&](uint8_t reg, uint8_t v) {
+        i2c.write(CR2, 4, SADD.put(0, 0x6B << 1) | NBYTES.put(0, 2) | AUTOEND.bit() | START.bit(), now);
+        ASSERT_TRUE(wait(TXIS));
+        i2c.write(TXDR, 4, reg, now);
+        ASSERT_TRUE(wait(TXIS));
+        i2c.write(TXDR, 4, v, now);
+        ASSERT_TRUE(wait(STOPF));
+        i2c.write(ICR, 4, STOPF.bit(), now);
+    };
+    write_reg(l3gd20::CTRL_REG4, 0x90);  // BDU, 500 dps
+    write_reg(l3gd20::CTRL_REG1, 0xAF);  // 380 Hz, power on
+    now += 10'000'000;                   // several samples later
+    i2c.write(CR2, 4, SADD.put(0, 0x6B << 1) | NBYTES.put(0, 1) | START.bit(), now);
+    ASSERT_TRUE(wait(TXIS));
+    i2c.write(TXDR, 4, l3gd20::OUT_X_L | l3gd20::kAutoIncrement, now);
+    ASSERT_TRUE(wait(TC));
+    i2c.write(CR2, 4, SADD.put(0, 0x6B << 1) | RD_WRN.bit() | NBYTES.put(0, 6) | AUTOEND.bit() | START.bit(), now);
+    uint8_t b[6];
+    for (auto &x : b) {
+        ASSERT_TRUE(wait(RXNE));
+        x = static_cast<uint8_t>(i2c.read(RXDR, 4, now));
+    }
+    ASSERT_TRUE(wait(STOPF));
+    const auto axis = [&](int i) { return static_cast<int16_t>(b[2 * i] | b[2 * i + 1] << 8); };
+    EXPECT_EQ(axis(0), static_cast<int16_t>(std::nearbyint(57.29577951308232 / 17.5e-3)));
+    EXPECT_EQ(axis(1), static_cast<int16_t>(std::nearbyint(-0.5 * 57.29577951308232 / 17.5e-3)));
+    EXPECT_EQ(axis(2), static_cast<int16_t>(std::nearbyint(0.25 * 57.29577951308232 / 17.5e-3)));
+    EXPECT_TRUE(sink.errors.empty()) << sink.errors.front();
+}
+
+TEST_F(I2cTest, BduHoldsOutputsUntilMsbRead) {
+    SensorTruth truth;
+    L3gd20Params p;
+    for (auto &a : p.axis) a = {};
+    L3gd20 gyro(sink, [&](Time) { return truth; }, p);
+    gyro.start(0, false);
+    gyro.write(0, l3gd20::CTRL_REG4);
+    gyro.write(0, 0x80);  // BDU, 250 dps
+    gyro.stop(0);
+    gyro.start(0, false);
+    gyro.write(0, l3gd20::CTRL_REG1);
+    gyro.write(0, 0x0F);  // 95 Hz, on
+    gyro.stop(0);
+    truth.rate_rad_s[0] = 0.1;
+    gyro.start(20'000'000, false);
+    gyro.write(20'000'000, l3gd20::OUT_X_L);
+    gyro.start(20'000'000, true);
+    const uint8_t lo = gyro.read(20'000'000);  // LSB of sample n
+    truth.rate_rad_s[0] = -0.1;                // the world changes; several ODR periods pass
+    gyro.stop(20'000'000);
+    gyro.start(60'000'000, false);
+    gyro.write(60'000'000, l3gd20::OUT_X_H);
+    gyro.start(60'000'000, true);
+    const uint8_t hi = gyro.read(60'000'000);  // MSB must still belong to sample n
+    const int16_t v = static_cast<int16_t>(lo | hi << 8);
+    EXPECT_GT(v, 0) << "BDU: MSB came from a newer sample than the LSB";
+}

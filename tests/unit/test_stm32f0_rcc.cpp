@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+// RCC per RM0091 section 6: ready bits follow enables after the start-up time,
+// the SYSCLK switch waits for its source, PLL configuration is locked while on.
+#include <gtest/gtest.h>
+
+#include "hil/stm32f0_rcc.hpp"
+#include "test_sink.hpp"
+
+using namespace hil;
+using namespace hil::rcc;
+
+struct RccTest : ::testing::Test {
+    TestSink sink;
+    Scheduler sched;
+    int clock_changes = 0;
+    Stm32f0Rcc rcc{sink, sched, [this](Time) { ++clock_changes; }};
+};
+
+TEST_F(RccTest, ResetStateIsHsiReady) {
+    const uint32_t cr = rcc.read(CR, 4, 0);
+    EXPECT_TRUE(HSION.on(cr));
+    EXPECT_TRUE(HSIRDY.on(cr));
+    EXPECT_FALSE(PLLRDY.on(cr));
+    EXPECT_EQ(SWS.get(rcc.read(CFGR, 4, 0)), kHsi);
+    EXPECT_EQ(rcc.sysclk_hz(), 8'000'000u);
+    EXPECT_EQ(rcc.read(AHBENR, 4, 0), 0x14u);  // SRAMEN | FLITFEN
+}
+
+TEST_F(RccTest, PllReadyOnlyAfterLockTime) {
+    rcc.write(CFGR, 4, PLLMUL.put(0, 10), 1000);  // HSI/2 x12
+    rcc.write(CR, 4, rcc.read(CR, 4, 1000) | PLLON.bit(), 1000);
+    EXPECT_FALSE(PLLRDY.on(rcc.read(CR, 4, 1000 + 199'000))) << "PLLRDY before tLOCK = 200 us";
+    EXPECT_TRUE(PLLRDY.on(rcc.read(CR, 4, 1000 + 200'000)));
+}
+
+TEST_F(RccTest, SwitchWaitsForPllThenClocksAre48MHz) {
+    rcc.write(CFGR, 4, PLLMUL.put(0, 10), 0);
+    rcc.write(CR, 4, rcc.read(CR, 4, 0) | PLLON.bit(), 0);
+    rcc.write(CFGR, 4, SW.put(PLLMUL.put(0, 10), kPll), 10'000);
+    EXPECT_EQ(SWS.get(rcc.read(CFGR, 4, 10'000)), kHsi) << "switched before the PLL locked";
+    run_until(sched, 300'000);
+    EXPECT_EQ(SWS.get(rcc.read(CFGR, 4, 300'000)), kPll);
+    EXPECT_EQ(rcc.sysclk_hz(), 48'000'000u);
+    EXPECT_EQ(rcc.timclk_hz(), 48'000'000u);
+    EXPECT_GE(clock_changes, 1);
+}
+
+TEST_F(RccTest, PllConfigurationIgnoredWhilePllOn) {
+    rcc.write(CFGR, 4, PLLMUL.put(0, 4), 0);
+    rcc.write(CR, 4, rcc.read(CR, 4, 0) | PLLON.bit(), 0);
+    rcc.write(CFGR, 4, PLLMUL.put(0, 10), 1000);
+    EXPECT_EQ(PLLMUL.get(rcc.read(CFGR, 4, 1000)), 4u);
+    ASSERT_EQ(sink.errors.size(), 1u);
+}
+
+TEST_F(RccTest, ApbPrescalerDoublesTimerClock) {
+    rcc.write(CFGR, 4, PPRE.put(0, 4), 0);  // APB /2
+    EXPECT_EQ(rcc.pclk_hz(), 4'000'000u);
+    EXPECT_EQ(rcc.timclk_hz(), 8'000'000u);
+}
