@@ -57,6 +57,9 @@ struct Case {
     std::vector<ReferenceStep> reference;
     std::vector<TorqueStep> disturbance;
     std::vector<Criterion> criteria;
+    // Benchmark baselines, set from the command line only.
+    bool record = true;
+    bool null_plant = false;
 };
 
 // presets_dir: where `rig: NAME` finds NAME.yaml.

@@ -12,10 +12,18 @@
 #include <regex>
 #include <sstream>
 
+#include "plot.hpp"
+
 namespace hil {
 using nlohmann::json;
 
 namespace {
+
+void write_file(const std::string &path, const std::string &text) {
+    std::ofstream out(path);
+    if (!out) throw InputError("cannot write " + path);
+    out << text;
+}
 
 struct Trace {
     std::map<std::string, std::vector<double>> col;
@@ -125,11 +133,17 @@ json response_metrics(const Trace &tr, const Case &c) {
     return m;
 }
 
-json deadline_metrics(const std::vector<Event> &ev, double duration_s) {
-    // An actuation is a CCR load onto the pins; the periods start with the first one
-    // that follows a sensor sample (before it the firmware is still booting).
+struct PinTiming {
     std::vector<double> latencies_us;
     std::vector<int64_t> actuations;
+};
+
+PinTiming pin_timing(const std::vector<Event> &ev) {
+    // An actuation is a CCR load onto the pins; the periods start with the first one
+    // that follows a sensor sample (before it the firmware is still booting).
+    PinTiming pt;
+    auto &latencies_us = pt.latencies_us;
+    auto &actuations = pt.actuations;
     int64_t last_sample = -1, pending = -1;
     for (const auto &e : ev) {
         if (e.kind == "gyro_read") last_sample = e.t_ns;
@@ -144,6 +158,12 @@ json deadline_metrics(const std::vector<Event> &ev, double duration_s) {
             pending = -1;
         }
     }
+    return pt;
+}
+
+json deadline_metrics(const PinTiming &pt, double duration_s) {
+    const auto &latencies_us = pt.latencies_us;
+    const auto &actuations = pt.actuations;
     json d = {{"period_us", kLoopPeriodS * 1e6}, {"periods", 0}, {"missed_periods", 0},
               {"worst_latency_us", nullptr}, {"mean_latency_us", nullptr}, {"p99_latency_us", nullptr},
               {"actuations", actuations.size()}};
@@ -203,11 +223,6 @@ std::string xml_escape(const std::string &s) {
     return o;
 }
 
-void write_file(const std::string &path, const std::string &text) {
-    std::ofstream out(path);
-    if (!out) throw InputError("cannot write " + path);
-    out << text;
-}
 
 void write_junit(const std::string &dir, const Case &c, const json &criteria, const std::string &error) {
     std::ostringstream x;
@@ -237,6 +252,27 @@ std::string fmt(double v) {
     return os.str();
 }
 
+void write_plots(const std::string &dir, const Case &c, const Trace &tr, const PinTiming &pt) {
+    if (tr.rows == 0) return;
+    const auto &t = tr.col.at("t_s");
+    const auto col = [&](const char *n) { return tr.col.at(n); };
+    std::vector<Panel> panels = {
+        {"Angle about the hinge", "rad",
+         {{"reference", "#222222", t, col("reference_rad"), true},
+          {"true angle (rig)", "#4477aa", t, col("angle_rad")},
+          {"firmware estimate y", "#ee7733", t, col("fw_angle_rad")}}},
+        {"Command", "u (normalised)", {{"firmware u", "#228833", t, col("fw_command")}}},
+        {"ESC pulses at the pins", "us",
+         {{"ESC1", "#4477aa", t, col("esc1_us")}, {"ESC3", "#cc3311", t, col("esc3_us")}}},
+    };
+    if (!c.disturbance.empty())
+        panels.push_back({"Disturbance torque", "N m", {{"disturbance", "#aa3377", t, col("disturbance_N_m")}}});
+    write_file(dir + "/response.svg", svg_line_panels(c.name + ": response", "time [s]", panels));
+    write_file(dir + "/latency.svg", svg_histogram(c.name + ": sample-to-actuation latency per period",
+                                                   "latency [us] (gyro read on I2C -> CCR loaded on the ESC pins)",
+                                                   pt.latencies_us, 50, kLoopPeriodS * 1e6));
+}
+
 }  // namespace
 
 json compute_metrics(const std::string &dir, const Case &c) {
@@ -247,7 +283,9 @@ json compute_metrics(const std::string &dir, const Case &c) {
         if (in) status = json::parse(in, nullptr, false);
     }
     json m = response_metrics(tr, c);
-    m["deadline"] = deadline_metrics(read_events(dir + "/events.tsv"), c.duration_s);
+    const PinTiming pt = pin_timing(read_events(dir + "/events.tsv"));
+    m["deadline"] = deadline_metrics(pt, c.duration_s);
+    write_plots(dir, c, tr, pt);
     m["guest_errors"] = status.value("guest_errors", 0);
     m["resets"] = status.value("resets", 0);
     m["virtual_s"] = status.value("virtual_s", 0.0);

@@ -45,6 +45,8 @@ const char *kRunHelp =
     "  --out DIR     bundle folder (created; existing files are replaced)\n"
     "  --image FILE  ELF, Intel HEX or raw binary to run instead of the case's image\n"
     "  --quiet       print only the verdict line\n"
+    "  --null-plant  benchmark baseline: no rig dynamics (sensors at rest)\n"
+    "  --no-record   benchmark baseline: write no trace or event log (no verdict)\n"
     "\n"
     "The bundle holds: case.yaml (copy), run.json (resolved run), image.bin, trace.csv,\n"
     "events.tsv, uart1_tx.tsv, qemu.log, status.json, metrics.json, verdict.json, junit.xml.\n";
@@ -75,13 +77,15 @@ void print_summary(const nlohmann::json &m, const Verdict &v, const std::string 
 
 int cmd_run(const std::vector<std::string> &args) {
     std::string case_path, out, image_override;
-    bool quiet = false;
+    bool quiet = false, null_plant = false, no_record = false;
     for (size_t i = 0; i < args.size(); ++i) {
         const std::string &a = args[i];
         if (a == "--help" || a == "-h") { std::fputs(kRunHelp, stdout); return kPass; }
         else if (a == "--out" && i + 1 < args.size()) out = args[++i];
         else if (a == "--image" && i + 1 < args.size()) image_override = args[++i];
         else if (a == "--quiet") quiet = true;
+        else if (a == "--null-plant") null_plant = true;
+        else if (a == "--no-record") no_record = true;
         else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "hil run: unknown option %s\n%s", a.c_str(), kRunHelp); return kUsage; }
         else if (case_path.empty()) case_path = a;
         else { std::fprintf(stderr, "hil run: one case at a time (got %s and %s)\n", case_path.c_str(), a.c_str()); return kUsage; }
@@ -95,6 +99,8 @@ int cmd_run(const std::vector<std::string> &args) {
         std::fprintf(stderr, "hil: bad case: %s\n", e.what());
         return kHarnessError;
     }
+    c.null_plant = null_plant;
+    c.record = !no_record;
     if (out.empty()) out = "out/" + c.name;
     std::error_code ec;
     fs::create_directories(out, ec);
@@ -118,6 +124,11 @@ int cmd_run(const std::vector<std::string> &args) {
         std::fprintf(stderr, "hil: %s\n", run.error.c_str());
         write_error_verdict(out, c, run.error);
         return kHarnessError;
+    }
+    if (!c.record) {
+        std::printf("run: %.3f s virtual in %.3f s wall (%.1fx real time), not recorded\n", c.duration_s, run.wall_s,
+                    c.duration_s / run.wall_s);
+        return kPass;
     }
     try {
         const Verdict v = evaluate_bundle(out, c);

@@ -51,6 +51,8 @@ std::string to_json(const RunConfig &c) {
         {"reference_rad", timed_json(c.reference_rad)},
         {"disturbance_N_m", timed_json(c.disturbance_N_m)},
         {"record_irqs", c.record_irqs},
+        {"record", c.record},
+        {"null_plant", c.null_plant},
     };
     return j.dump(1);
 }
@@ -77,6 +79,8 @@ RunConfig run_config_from_json(const std::string &text) {
         c.reference_rad = timed_from(j.at("reference_rad"));
         c.disturbance_N_m = timed_from(j.at("disturbance_N_m"));
         c.record_irqs = j.at("record_irqs").get<bool>();
+        c.record = j.at("record").get<bool>();
+        c.null_plant = j.at("null_plant").get<bool>();
         return c;
     } catch (const json::exception &e) {
         throw std::runtime_error(std::string("run.json: ") + e.what());

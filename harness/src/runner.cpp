@@ -54,6 +54,8 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     r.initial_angle_rad = c.initial_angle_rad;
     r.gyro = c.gyro;
     r.imu = c.imu;
+    r.record = c.record;
+    r.null_plant = c.null_plant;
     for (const auto &s : c.reference) r.reference_rad.push_back({s.at_s, s.value_rad});
     for (const auto &d : c.disturbance) r.disturbance_N_m.push_back({d.at_s, d.torque_N_m});
     if (!c.link) return r;

@@ -43,13 +43,12 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
     cfg_ = run_config_from_json(ss.str());
     step_ns_ = static_cast<Time>(std::llround(cfg_.rig.step_s * 1e9));
 
-    trace_ = open_or_throw(cfg_.bundle_dir + "/trace.csv");
-    events_ = open_or_throw(cfg_.bundle_dir + "/events.tsv");
-    uart_ = open_or_throw(cfg_.bundle_dir + "/uart1_tx.tsv");
-    std::fprintf(trace_, "t_s,reference_rad,angle_rad,rate_rad_s,disturbance_N_m,esc1_us,esc2_us,esc3_us,esc4_us,"
-                         "fw_reference_rad,fw_angle_rad,fw_rate_rad_s,fw_command,fw_mode,fw_faults,fw_loop\n");
-    std::fprintf(events_, "t_ns\tkind\tdetail\n");
-    std::fprintf(uart_, "t_ns\tbyte\tchar\n");
+    if (cfg_.record) {
+        trace_ = open_or_throw(cfg_.bundle_dir + "/trace.csv");
+        events_ = open_or_throw(cfg_.bundle_dir + "/events.tsv");
+        uart_ = open_or_throw(cfg_.bundle_dir + "/uart1_tx.tsv");
+        write_headers();
+    }
 
     rig_ = std::make_unique<HingeRig>(cfg_.rig, cfg_.initial_angle_rad);
     history_.push_back(rig_->state());
@@ -104,6 +103,13 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
     sched_.at(end_event_, static_cast<Time>(std::llround(cfg_.duration_s * 1e9)));
 }
 
+void Session::write_headers() {
+    std::fprintf(trace_, "t_s,reference_rad,angle_rad,rate_rad_s,disturbance_N_m,esc1_us,esc2_us,esc3_us,esc4_us,"
+                         "fw_reference_rad,fw_angle_rad,fw_rate_rad_s,fw_command,fw_mode,fw_faults,fw_loop\n");
+    std::fprintf(events_, "t_ns\tkind\tdetail\n");
+    std::fprintf(uart_, "t_ns\tbyte\tchar\n");
+}
+
 Session::~Session() { finish(plant_t_, "emulator exit"); }
 
 double Session::value_at(const std::vector<TimedValue> &v, double t_s, double initial) {
@@ -124,6 +130,10 @@ void Session::apply_esc_inputs() {
 }
 
 void Session::advance_plant(Time t) {
+    if (cfg_.null_plant) {  // benchmark baseline: time passes, nothing moves, nothing is written
+        if (t > plant_t_) plant_t_ = t - (t - plant_t_) % step_ns_;
+        return;
+    }
     while (plant_t_ + step_ns_ <= t) {
         const double t_s = to_seconds(plant_t_);
         rig_->set_disturbance(value_at(cfg_.disturbance_N_m, t_s, 0.0));
@@ -132,6 +142,7 @@ void Session::advance_plant(Time t) {
         const RigState &s = rig_->state();
         history_.push_back(s);
         if (history_.size() > kHistorySteps) history_.pop_front();
+        if (!trace_) continue;
         const double now_s = to_seconds(plant_t_);
         std::fprintf(trace_, "%.6f,%.6g,%.9g,%.9g,%.6g,%.3f,%.3f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%u,%u,%" PRIu32 "\n",
                      now_s, value_at(cfg_.reference_rad, now_s, 0.0), s.angle_rad, s.rate_rad_s, s.disturbance_N_m,
@@ -164,7 +175,7 @@ void Session::deliver_link_byte(Time t) {
 
 void Session::on_uart_tx(Time t, uint8_t byte) {
     if (!chip_->gpio[0]->routed(kUsart1TxPin, kUsart1Af)) return;  // the pin is not driven by USART1_TX
-    std::fprintf(uart_, "%" PRId64 "\t%02X\t%c\n", t, byte, (byte >= 0x20 && byte < 0x7F) ? byte : '.');
+    if (uart_) std::fprintf(uart_, "%" PRId64 "\t%02X\t%c\n", t, byte, (byte >= 0x20 && byte < 0x7F) ? byte : '.');
     hlink::Frame f;
     if (!tx_parser_.feed(byte, f)) return;
     if (f.type == hlink::MsgType::Telemetry && f.len == sizeof(hlink::Telemetry)) {

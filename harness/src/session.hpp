@@ -58,6 +58,7 @@ public:
     void guest_error(Time t, uint32_t addr, const std::string &what) override;
 
 private:
+    void write_headers();
     void after_activity();
     void advance_plant(Time t);
     SensorTruth truth_at(Time t);

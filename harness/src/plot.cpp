@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+// Minimal SVG charts for reports: axes with ticks, polylines, legend, histogram.
+#include "plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace hil {
+
+namespace {
+constexpr double kWidth = 900, kPanelHeight = 260, kLeft = 70, kRight = 20, kTop = 40, kGap = 50;
+
+std::string num(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return b;
+}
+
+// "Nice" tick spacing for a range.
+double tick_step(double span, int target = 6) {
+    const double raw = span / target;
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    for (double m : {1.0, 2.0, 5.0, 10.0})
+        if (raw <= m * mag) return m * mag;
+    return 10 * mag;
+}
+
+struct Frame {
+    double x0, x1, y0, y1;  // data range
+    double px, py, pw, ph;  // pixel box
+    double sx(double x) const { return px + (x - x0) / (x1 - x0) * pw; }
+    double sy(double y) const { return py + ph - (y - y0) / (y1 - y0) * ph; }
+};
+
+void axes(std::ostringstream &o, const Frame &f, const std::string &title, const std::string &ylabel, bool xlabels) {
+    o << "<rect x='" << f.px << "' y='" << f.py << "' width='" << f.pw << "' height='" << f.ph
+      << "' fill='white' stroke='#888'/>\n";
+    const double xs = tick_step(f.x1 - f.x0), ys = tick_step(f.y1 - f.y0, 5);
+    for (double x = std::ceil(f.x0 / xs) * xs; x <= f.x1 + 1e-12; x += xs) {
+        o << "<line x1='" << f.sx(x) << "' y1='" << f.py << "' x2='" << f.sx(x) << "' y2='" << f.py + f.ph
+          << "' stroke='#eee'/>\n";
+        if (xlabels)
+            o << "<text x='" << f.sx(x) << "' y='" << f.py + f.ph + 16 << "' font-size='12' text-anchor='middle'>"
+              << num(x) << "</text>\n";
+    }
+    for (double y = std::ceil(f.y0 / ys) * ys; y <= f.y1 + 1e-12; y += ys) {
+        o << "<line x1='" << f.px << "' y1='" << f.sy(y) << "' x2='" << f.px + f.pw << "' y2='" << f.sy(y)
+          << "' stroke='#eee'/>\n<text x='" << f.px - 6 << "' y='" << f.sy(y) + 4
+          << "' font-size='12' text-anchor='end'>" << num(std::fabs(y) < 1e-12 ? 0 : y) << "</text>\n";
+    }
+    o << "<text x='" << f.px << "' y='" << f.py - 8 << "' font-size='14' font-weight='bold'>" << title << "</text>\n";
+    o << "<text transform='translate(" << 16 << "," << f.py + f.ph / 2 << ") rotate(-90)' font-size='12' "
+      << "text-anchor='middle'>" << ylabel << "</text>\n";
+}
+}  // namespace
+
+std::string svg_line_panels(const std::string &title, const std::string &x_label, const std::vector<Panel> &panels) {
+    const double height = kTop + panels.size() * (kPanelHeight + kGap) + 10;
+    std::ostringstream o;
+    o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kWidth << "' height='" << height
+      << "' font-family='sans-serif'>\n<rect width='100%' height='100%' fill='#fafafa'/>\n";
+    o << "<text x='" << kLeft << "' y='22' font-size='16'>" << title << "</text>\n";
+    double x0 = INFINITY, x1 = -INFINITY;
+    for (const auto &p : panels)
+        for (const auto &s : p.series)
+            for (double x : s.x) { x0 = std::min(x0, x); x1 = std::max(x1, x); }
+    if (!(x1 > x0)) { x0 = 0; x1 = 1; }
+    for (size_t i = 0; i < panels.size(); ++i) {
+        const Panel &p = panels[i];
+        double y0 = INFINITY, y1 = -INFINITY;
+        for (const auto &s : p.series)
+            for (double y : s.y) if (std::isfinite(y)) { y0 = std::min(y0, y); y1 = std::max(y1, y); }
+        if (!(y1 > y0)) { y0 -= 1; y1 += 1; }
+        const double pad = 0.06 * (y1 - y0);
+        Frame f{x0, x1, y0 - pad, y1 + pad, kLeft, kTop + i * (kPanelHeight + kGap) + 20, kWidth - kLeft - kRight, kPanelHeight};
+        axes(o, f, p.title, p.y_label, true);
+        double lx = f.px + 10;
+        for (const auto &s : p.series) {
+            o << "<polyline fill='none' stroke='" << s.color << "' stroke-width='1.5'"
+              << (s.dashed ? " stroke-dasharray='6,4'" : "") << " points='";
+            // Decimate to at most ~2 points per pixel column.
+            const size_t n = s.x.size(), stride = std::max<size_t>(1, n / 1800);
+            for (size_t k = 0; k < n; k += stride) o << f.sx(s.x[k]) << "," << f.sy(s.y[k]) << " ";
+            o << "'/>\n<rect x='" << lx << "' y='" << f.py + 8 << "' width='14' height='3' fill='" << s.color
+              << "'/><text x='" << lx + 18 << "' y='" << f.py + 14 << "' font-size='12'>" << s.name << "</text>\n";
+            lx += 30 + 7.0 * s.name.size();
+        }
+    }
+    o << "<text x='" << kLeft + (kWidth - kLeft - kRight) / 2 << "' y='" << height - 6
+      << "' font-size='12' text-anchor='middle'>" << x_label << "</text>\n</svg>\n";
+    return o.str();
+}
+
+std::string svg_histogram(const std::string &title, const std::string &x_label, const std::vector<double> &values,
+                          int bins, double limit) {
+    std::ostringstream o;
+    const double height = kTop + kPanelHeight + 60;
+    o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kWidth << "' height='" << height
+      << "' font-family='sans-serif'>\n<rect width='100%' height='100%' fill='#fafafa'/>\n";
+    double lo = 0, hi = limit;
+    for (double v : values) hi = std::max(hi, v);
+    std::vector<int> count(static_cast<size_t>(bins), 0);
+    for (double v : values) {
+        int b = static_cast<int>((v - lo) / (hi - lo) * bins);
+        count[static_cast<size_t>(std::clamp(b, 0, bins - 1))]++;
+    }
+    const int top = std::max(1, *std::max_element(count.begin(), count.end()));
+    Frame f{lo, hi, 0, top * 1.1, kLeft, kTop, kWidth - kLeft - kRight, kPanelHeight};
+    axes(o, f, title, "periods", true);
+    for (int b = 0; b < bins; ++b) {
+        const double xa = f.sx(lo + (hi - lo) * b / bins), xb = f.sx(lo + (hi - lo) * (b + 1) / bins);
+        o << "<rect x='" << xa << "' y='" << f.sy(count[static_cast<size_t>(b)]) << "' width='" << std::max(1.0, xb - xa - 1)
+          << "' height='" << f.sy(0) - f.sy(count[static_cast<size_t>(b)]) << "' fill='#4477aa'/>\n";
+    }
+    o << "<line x1='" << f.sx(limit) << "' y1='" << f.py << "' x2='" << f.sx(limit) << "' y2='" << f.py + f.ph
+      << "' stroke='#cc3311' stroke-width='2' stroke-dasharray='6,4'/><text x='" << f.sx(limit) - 4 << "' y='"
+      << f.py + 14 << "' font-size='12' text-anchor='end' fill='#cc3311'>deadline</text>\n";
+    o << "<text x='" << kLeft + (kWidth - kLeft - kRight) / 2 << "' y='" << height - 10
+      << "' font-size='12' text-anchor='middle'>" << x_label << "</text>\n</svg>\n";
+    return o.str();
+}
+
+}  // namespace hil
