@@ -47,7 +47,7 @@ endforeach()
 
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)
-foreach(image systick_wfi)
+foreach(image systick_wfi unmodelled_access)
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
 
@@ -68,6 +68,13 @@ add_test(NAME harness.truncated_elf_exits_2
           -DEXPECT_FILE=${TEST_OUT}/truncated/verdict.json -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(harness.failing_criterion_exits_1 harness.unknown_key_exits_2 harness.out_of_range_exits_2
   harness.truncated_elf_exits_2 PROPERTIES LABELS harness)
+
+# An unmodelled access names its address and the guest PC of the instruction.
+add_test(NAME emulator.unmodelled_access_names_pc
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/unmodelled_access.yaml;--image;${IMAGES}/unmodelled_access.elf;--out;${TEST_OUT}/unmodelled_pc"
+          -DEXPECT_EXIT=0 "-DEXPECT_REGEX=guest error: addr 0x40007000 pc 0x080[0-9A-F]+: PWR not modelled.*guest error: addr 0x40000428 pc 0x080[0-9A-F]+: TIM3 written with its RCC clock disabled"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(emulator.unmodelled_access_names_pc PROPERTIES LABELS emulator)
 
 # Determinism: same firmware + same case = byte-identical trace.
 add_test(NAME determinism.fig7_cnf

@@ -65,6 +65,16 @@ void print_summary(const nlohmann::json &m, const Verdict &v, const std::string 
         const auto &d = m["deadline"];
         for (const char *k : {"periods", "missed_periods", "worst_latency_us", "p99_latency_us", "mean_latency_us"})
             show((std::string("deadline.") + k).c_str(), d[k]);
+        if (m.value("guest_errors", 0) > 0) {
+            std::ifstream ev(dir + "/events.tsv");
+            std::string line;
+            int shown = 0;
+            while (std::getline(ev, line) && shown < 5)
+                if (line.find("\tguest_error\t") != std::string::npos) {
+                    std::printf("  guest error: %s\n", line.substr(line.find("\tguest_error\t") + 13).c_str());
+                    ++shown;
+                }
+        }
         std::printf("criteria:\n");
         for (const auto &c : v.json["criteria"])
             std::printf("  %s %s\n", c["pass"].get<bool>() ? "PASS" : "FAIL", c["message"].get<std::string>().c_str());
