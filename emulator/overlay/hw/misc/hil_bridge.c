@@ -17,6 +17,7 @@
 #include "hw/clock.h"
 #include "hw/core/cpu.h"
 #include "exec/exec-all.h"
+#include "cpu.h"
 #include "sysemu/runstate.h"
 #include "hw/misc/hil_bridge.h"
 #include <dlfcn.h>
@@ -42,6 +43,10 @@ static void hil_set_irq(void *ctx, unsigned line, int level)
 static void hil_call_me_at(void *ctx, int64_t when_ns)
 {
     HilBridgeState *s = ctx;
+    /* The library asks after every access; re-arming an unchanged timer costs a list update. */
+    if (timer_pending(s->timer) && timer_expire_time_ns(s->timer) == when_ns) {
+        return;
+    }
     timer_mod(s->timer, when_ns);
 }
 
@@ -50,6 +55,11 @@ static uint32_t hil_guest_pc(void *ctx)
     uint64_t data[TARGET_INSN_START_WORDS];
     if (current_cpu && current_cpu->mem_io_pc &&
         cpu_unwind_state_data(current_cpu, current_cpu->mem_io_pc, data)) {
+        /* As arm_restore_state_to_opc: PC-relative TBs record only the page offset. */
+        if (TARGET_TB_PCREL) {
+            CPUARMState *env = &ARM_CPU(current_cpu)->env;
+            return (uint32_t)((env->regs[15] & TARGET_PAGE_MASK) | data[0]);
+        }
         return (uint32_t)data[0];
     }
     return 0;
