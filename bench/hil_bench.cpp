@@ -86,12 +86,13 @@ int main(int argc, char **argv) {
         {"null plant, no recording", {hil, "run", case_file, "--out", out + "/null", "--null-plant", "--no-record"}},
     };
     std::vector<std::vector<Sample>> samples(configs.size());
-    for (int r = 0; r < repeats; ++r)
+    for (int r = 0; r < repeats; ++r) {
         for (size_t c = 0; c < configs.size(); ++c) {
             const std::string bundle = configs[c].second[4];
             samples[c].push_back(run_once(configs[c].second, bundle));
-            std::fprintf(stderr, "\rhil_bench: run %d/%d", r + 1, repeats);
         }
+        std::fprintf(stderr, "\rhil_bench: repeat %d/%d", r + 1, repeats);
+    }
     std::fprintf(stderr, "\n");
     std::printf("case: %s, %d repeats each, interleaved\n", case_file.c_str(), repeats);
     std::printf("%-26s %10s %10s %10s %10s %14s %14s %10s\n", "configuration", "wall min", "median", "max", "RTF med",

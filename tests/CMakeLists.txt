@@ -47,7 +47,7 @@ endforeach()
 
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)
-foreach(image systick_wfi unmodelled_access)
+foreach(image systick_wfi unmodelled_access spin_irq_off)
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
 
@@ -75,6 +75,13 @@ add_test(NAME emulator.unmodelled_access_names_pc
           -DEXPECT_EXIT=0 "-DEXPECT_REGEX=guest error: addr 0x40007000 pc 0x080[0-9A-F]+: PWR not modelled.*guest error: addr 0x40000428 pc 0x080[0-9A-F]+: TIM3 written with its RCC clock disabled"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(emulator.unmodelled_access_names_pc PROPERTIES LABELS emulator)
+
+# A locked-up core is a harness error that says so, not a hang or a pass.
+add_test(NAME emulator.lockup_is_a_harness_error
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/lockup.yaml;--image;${IMAGES}/lockup.elf;--out;${TEST_OUT}/lockup"
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=[Ll]ockup" -DEXPECT_FILE=${TEST_OUT}/lockup/verdict.json
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(emulator.lockup_is_a_harness_error PROPERTIES LABELS emulator TIMEOUT 120)
 
 # Determinism: same firmware + same case = byte-identical trace.
 add_test(NAME determinism.fig7_cnf

@@ -144,11 +144,16 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
         delay = std::min(delay * 2, std::chrono::microseconds(20000));
     }
     out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    // QEMU's own diagnosis ("qemu: fatal: Lockup ...", "qemu-system-arm: ...") beats its register dump.
     std::string tail;
     {
         std::ifstream log(dir + "/qemu.log");
-        std::string line;
-        while (std::getline(log, line)) tail = line;
+        std::string line, fatal;
+        while (std::getline(log, line)) {
+            if (fatal.empty() && (line.rfind("qemu", 0) == 0)) fatal = line;
+            tail = line;
+        }
+        if (!fatal.empty()) tail = fatal;
     }
     if (!fs::exists(dir + "/status.json")) {
         out.error = "emulator exited before the end of the case (" +
