@@ -1,7 +1,13 @@
 // SPDX-License-Identifier: MIT
 // hil: the bench's command line. `hil run CASE` runs one case on the emulated
 // rig and judges it; `hil evaluate BUNDLE` re-judges a stored bundle.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +35,9 @@ const char *kUsageText =
     "  run CASE.yaml [--out DIR] [--image FILE] [--quiet]\n"
     "        run one case on the emulated rig, write the bundle to DIR\n"
     "        (default out/<case name>) and judge it\n"
+    "  suite DIR [--out DIR] [--jobs N]\n"
+    "        run every case under DIR (rig presets excluded) in parallel, with progress;\n"
+    "        writes OUT/suite.json and OUT/junit.xml; exit 0 only if every case passed\n"
     "  evaluate BUNDLE_DIR\n"
     "        re-judge a stored bundle against the case copy inside it (no emulator)\n"
     "  help [COMMAND]\n"
@@ -172,6 +181,90 @@ int cmd_evaluate(const std::vector<std::string> &args) {
     }
 }
 
+// Runs every case under a folder, `jobs` at a time, each as its own `hil run`.
+int cmd_suite(const std::vector<std::string> &args) {
+    std::string dir, out = "out/suite";
+    unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+    for (size_t i = 0; i < args.size(); ++i) {
+        if (args[i] == "--help") {
+            std::puts("usage: hil suite DIR [--out DIR] [--jobs N]\n  runs every *.yaml case under DIR (not cases/rigs) "
+                      "with N cases at a time (default: all cores)");
+            return kPass;
+        } else if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
+        else if (args[i] == "--jobs" && i + 1 < args.size()) jobs = static_cast<unsigned>(std::max(1, std::atoi(args[++i].c_str())));
+        else if (dir.empty()) dir = args[i];
+        else { std::fprintf(stderr, "hil suite: unexpected argument %s\n", args[i].c_str()); return kUsage; }
+    }
+    if (dir.empty() || !fs::is_directory(dir)) {
+        std::fprintf(stderr, "hil suite: %s is not a folder of cases\n", dir.empty() ? "(none)" : dir.c_str());
+        return kUsage;
+    }
+    std::vector<std::string> cases;
+    for (const auto &e : fs::recursive_directory_iterator(dir))
+        if (e.is_regular_file() && e.path().extension() == ".yaml" && e.path().parent_path().filename() != "rigs")
+            cases.push_back(e.path().string());
+    std::sort(cases.begin(), cases.end());
+    if (cases.empty()) { std::fprintf(stderr, "hil suite: no cases under %s\n", dir.c_str()); return kHarnessError; }
+    fs::create_directories(out);
+    const std::string self = fs::read_symlink("/proc/self/exe").string();
+    const auto bundle_of = [&](size_t i) { return out + "/" + fs::path(cases[i]).stem().string(); };
+    struct Running { pid_t pid; size_t index; std::chrono::steady_clock::time_point start; };
+    std::vector<Running> running;
+    std::vector<int> codes(cases.size(), -1);
+    std::vector<double> walls(cases.size(), 0);
+    size_t next = 0, done = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (done < cases.size()) {
+        while (running.size() < jobs && next < cases.size()) {
+            const std::string bundle = bundle_of(next);
+            fs::create_directories(bundle);
+            std::fflush(nullptr);
+            const pid_t pid = fork();
+            if (pid == 0) {
+                if (!std::freopen((bundle + "/hil.log").c_str(), "w", stdout)) _exit(kHarnessError);
+                dup2(fileno(stdout), fileno(stderr));
+                execl(self.c_str(), self.c_str(), "run", cases[next].c_str(), "--out", bundle.c_str(), static_cast<char *>(nullptr));
+                _exit(kHarnessError);
+            }
+            running.push_back({pid, next++, std::chrono::steady_clock::now()});
+        }
+        int status = 0;
+        const pid_t pid = wait(&status);
+        for (auto it = running.begin(); it != running.end(); ++it) {
+            if (it->pid != pid) continue;
+            const int code = WIFEXITED(status) ? WEXITSTATUS(status) : kHarnessError;
+            codes[it->index] = code;
+            walls[it->index] = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
+            ++done;
+            std::printf("[%zu/%zu] %-32s %-5s %5.1f s  %s\n", done, cases.size(), fs::path(cases[it->index]).stem().c_str(),
+                        code == kPass ? "PASS" : code == kFail ? "FAIL" : "ERROR", walls[it->index],
+                        (bundle_of(it->index) + "/hil.log").c_str());
+            std::fflush(stdout);
+            running.erase(it);
+            break;
+        }
+    }
+    nlohmann::json suite = {{"dir", dir}, {"cases", nlohmann::json::array()}};
+    std::string junit = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n";
+    int passed = 0, failed = 0, errors = 0;
+    for (size_t i = 0; i < cases.size(); ++i) {
+        const char *verdict = codes[i] == kPass ? "pass" : codes[i] == kFail ? "fail" : "error";
+        (codes[i] == kPass ? passed : codes[i] == kFail ? failed : errors)++;
+        suite["cases"].push_back({{"case", cases[i]}, {"bundle", bundle_of(i)}, {"verdict", verdict}, {"exit", codes[i]}, {"wall_s", walls[i]}});
+        std::ifstream j(bundle_of(i) + "/junit.xml");
+        std::string line;
+        while (std::getline(j, line))
+            if (line.rfind("<?xml", 0) != 0 && line.find("testsuites>") == std::string::npos) junit += line + "\n";
+    }
+    junit += "</testsuites>\n";
+    std::ofstream(out + "/suite.json") << suite.dump(2) << "\n";
+    std::ofstream(out + "/junit.xml") << junit;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("suite %s: %d passed, %d failed, %d errors in %.1f s on %u jobs; bundles in %s\n", dir.c_str(), passed,
+                failed, errors, wall, jobs, out.c_str());
+    return errors ? kHarnessError : failed ? kFail : kPass;
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -186,6 +279,7 @@ int main(int argc, char **argv) {
     if (cmd == "help") rest = {"--help"}, args[0] = args[1];
     if (args[0] == "run") return cmd_run(rest);
     if (args[0] == "evaluate") return cmd_evaluate(rest);
+    if (args[0] == "suite") return cmd_suite(rest);
     std::fprintf(stderr, "hil: unknown command '%s'\n%s", cmd.c_str(), kUsageText);
     return kUsage;
 }

@@ -1,0 +1,20 @@
+# Fig. 7/8 comparison: linear PD u = kp*e - kd*yd with kd 0.09, step 0 -> 1 rad.
+name: fig7_pd_kd009
+description: PD with kp 0.1 and kd 0.09 on the paper-450 rig
+labels: [paper]
+rig: paper-450
+duration_s: 10
+seed: 1
+mode: pd
+params: {kp: 0.1, kd: 0.09}
+arm_at_s: 1.5
+reference:
+  - {type: step, at_s: 2.0, value_rad: 1.0}
+criteria:
+# The paper's "damped" PD: no overshoot, paid for with a slow rise.
+  rise_time_s: {min: 1.0}
+  overshoot_pct: {max: 2}
+  settling_time_s: {max: 5.0}
+  steady_state_error_rad: {max: 0.02}
+  deadline.missed_periods: {max: 0}
+  guest_errors: {max: 0}
