@@ -34,6 +34,7 @@ add_executable(flight
     src/board.cpp
     src/clock.cpp
     src/control.cpp
+    src/observer.cpp
     src/esc_pwm.cpp
     src/i2c_master.cpp
     src/l3gd20.cpp

@@ -3,8 +3,12 @@
 # every case under cases/ as a ctest test with its labels.
 add_executable(unit_tests
   unit/test_stm32f0_rcc.cpp unit/test_stm32f0_i2c.cpp unit/test_stm32f0_tim.cpp
-  unit/test_stm32f0_usart.cpp unit/test_link_protocol.cpp unit/test_inputs.cpp unit/test_hinge_rig.cpp)
-target_include_directories(unit_tests PRIVATE unit ${CMAKE_SOURCE_DIR}/harness/src ${CMAKE_SOURCE_DIR}/firmware/link)
+  unit/test_stm32f0_usart.cpp unit/test_link_protocol.cpp unit/test_inputs.cpp unit/test_hinge_rig.cpp
+  unit/test_control.cpp
+  # the firmware's pure control code, compiled for the host
+  ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp)
+target_include_directories(unit_tests PRIVATE unit ${CMAKE_SOURCE_DIR}/harness/src ${CMAKE_SOURCE_DIR}/firmware/link
+  ${CMAKE_SOURCE_DIR}/firmware/src)
 target_link_libraries(unit_tests PRIVATE hil_core GTest::gtest_main)
 target_compile_definitions(unit_tests PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(GoogleTest)

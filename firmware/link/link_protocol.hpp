@@ -8,7 +8,7 @@
 
 namespace hlink {
 
-constexpr uint8_t kProtocolVersion = 1;
+constexpr uint8_t kProtocolVersion = 2;  // 2: observer parameters and estimate
 constexpr uint8_t kStartOfFrame = 0xA5;
 constexpr uint8_t kMaxPayload = 64;
 // SOF, TYPE, LEN, payload, CRC16 (little-endian)
@@ -37,6 +37,10 @@ enum class ParamId : uint8_t {
     GammaCNF = 5,    // [rad] CNF switching error
     FilterP = 6,     // [-] complementary filter coefficient p in (0, 1)
     Hover = 7,       // [-] collective command vz in [0, 1]
+    ObserverHz = 8,  // [Hz] bandwidth omega_Q of the observer's Q filter
+    ModelB0 = 9,     // [rad/s] rate model (7) numerator b0
+    ModelA1 = 10,    // [-] rate model (7) a1
+    ModelA0 = 11,    // [-] rate model (7) a0
     Count
 };
 
@@ -61,9 +65,10 @@ struct Telemetry {
     uint8_t mode;
     uint8_t faults;
     uint16_t overruns;    // periods whose work did not finish in time
+    float disturbance;    // observer estimate dhat (normalised command units; 0 when off)
 };
 #pragma pack(pop)
-static_assert(sizeof(Telemetry) == 24, "telemetry layout is part of the protocol");
+static_assert(sizeof(Telemetry) == 28, "telemetry layout is part of the protocol");
 
 // CRC-16/CCITT-FALSE: poly 0x1021, init 0xFFFF, no reflection, no xorout.
 inline uint16_t crc16(const uint8_t *data, unsigned n, uint16_t crc = 0xFFFF) {

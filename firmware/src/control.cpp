@@ -19,6 +19,10 @@ const ParamSpec kParamSpecs[] = {
     {hlink::ParamId::GammaCNF, "gamma", "rad", kPi / 4, 0.0f, 2 * kPi, false, "CNF switching error"},
     {hlink::ParamId::FilterP, "p", "-", 0.99f, 0.0f, 1.0f, true, "complementary filter coefficient"},
     {hlink::ParamId::Hover, "hover", "-", 0.5f, 0.0f, 1.0f, false, "collective command vz"},
+    {hlink::ParamId::ObserverHz, "observer_hz", "Hz", 20.0f, 0.0f, 100.0f, true, "observer Q bandwidth omega_Q (< Nyquist)"},
+    {hlink::ParamId::ModelB0, "model_b0", "rad/s", 0.0231f, 0.0f, 10.0f, true, "rate model (7) numerator b0"},
+    {hlink::ParamId::ModelA1, "model_a1", "-", -1.9776f, -2.0f, 0.0f, false, "rate model (7) a1"},
+    {hlink::ParamId::ModelA0, "model_a0", "-", 0.9778f, 0.0f, 1.0f, false, "rate model (7) a0"},
 };
 static_assert(sizeof kParamSpecs / sizeof kParamSpecs[0] == static_cast<unsigned>(hlink::ParamId::Count),
               "one schema entry per hlink::ParamId");
@@ -37,6 +41,10 @@ float *param_slot(Params &p, hlink::ParamId id) {
     case hlink::ParamId::GammaCNF: return &p.gamma;
     case hlink::ParamId::FilterP: return &p.p;
     case hlink::ParamId::Hover: return &p.hover;
+    case hlink::ParamId::ObserverHz: return &p.observer_hz;
+    case hlink::ParamId::ModelB0: return &p.model.b0;
+    case hlink::ParamId::ModelA1: return &p.model.a1;
+    case hlink::ParamId::ModelA0: return &p.model.a0;
     case hlink::ParamId::Count: break;
     }
     return nullptr;
@@ -89,11 +97,18 @@ CommandError Controller::set_reference(float r_rad) {
     return CommandError::None;
 }
 
-CommandError Controller::set_mode(uint8_t mode) {
+CommandError Controller::set_mode(uint8_t mode, uint8_t observer_on) {
+    if (observer_on > 1) return CommandError::OutOfRange;
     switch (static_cast<hlink::Mode>(mode)) {
     case hlink::Mode::MotorsOff:
     case hlink::Mode::PD:
-    case hlink::Mode::CNF: mode_ = static_cast<hlink::Mode>(mode); return CommandError::None;
+    case hlink::Mode::CNF:
+        mode_ = static_cast<hlink::Mode>(mode);
+        if (observer_on && !observer_on_) {
+            observer_.configure(params_.model, design_q(params_.observer_hz, kPeriod_s));
+        }
+        observer_on_ = observer_on == 1;
+        return CommandError::None;
     }
     return CommandError::OutOfRange;
 }
@@ -112,6 +127,7 @@ CommandError Controller::set_param(uint8_t id, float value) {
     float *slot = param_slot(params_, spec->id);
     if (slot == nullptr) return CommandError::UnknownId;
     *slot = value;
+    // The observer takes new model or bandwidth values when it is next switched on.
     return CommandError::None;
 }
 
@@ -141,12 +157,20 @@ Output Controller::step(const Sample &sample, bool hardware_ok) {
     const float p = params_.p;
     angle_rad_ = p * angle_rad_ + (1.0f - p) * ya + p * kPeriod_s * yd;  // (14)
     const float e = reference_rad_ - angle_rad_;                          // E5: e = r - y
-    const float u = control_law(mode_, params_, e, yd);
+    float u = control_law(mode_, params_, e, yd);
+    out.motors_driven = armed_ && mode_ != hlink::Mode::MotorsOff && hardware_ok && isfinite(u);
+    if (observer_on_ && out.motors_driven) {
+        // Largest differential command the mixer can apply around the hover point.
+        const float limit = params_.hover < 1.0f - params_.hover ? params_.hover : 1.0f - params_.hover;
+        u = observer_.step(yd, u, limit);
+        out.disturbance = observer_.estimate();
+    } else {
+        observer_.reset();  // no estimate carried over periods in which nothing was applied
+    }
 
     out.angle_rad = angle_rad_;
     out.rate_rad_s = yd;
     out.command = u;
-    out.motors_driven = armed_ && mode_ != hlink::Mode::MotorsOff && hardware_ok && isfinite(u);
     if (out.motors_driven) mix(params_.hover, u, out.pulse_us);
     return out;
 }

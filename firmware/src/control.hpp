@@ -4,6 +4,7 @@
 #pragma once
 #include <stdint.h>
 #include "link_protocol.hpp"
+#include "observer.hpp"
 
 namespace control {
 
@@ -24,6 +25,8 @@ struct Params {
     float gamma = kPi / 4;  // [rad]    CNF switching error
     float p = 0.99f;        // [-]      complementary filter coefficient
     float hover = 0.5f;     // [-]      collective command vz
+    float observer_hz = 20.0f;  // [Hz] Q bandwidth omega_Q (controller.md E4)
+    RateModel model;        // Ghat of the observer, paper (7) by default
 };
 
 // One schema entry per parameter: unit, default, range, description (style.md habit 9).
@@ -64,14 +67,15 @@ struct Output {
     uint16_t pulse_us[kMotors];
     float angle_rad;       // filter estimate y
     float rate_rad_s;      // yd with the bias removed (raw rate while the bias is estimated)
-    float command;         // u (0 while not computed)
+    float command;         // u as applied (after the observer), 0 while not computed
+    float disturbance;     // observer estimate dhat, 0 when the observer is off
     bool motors_driven;
 };
 
 class Controller {
 public:
     CommandError set_reference(float r_rad);
-    CommandError set_mode(uint8_t mode);  // hlink::Mode
+    CommandError set_mode(uint8_t mode, uint8_t observer_on = 0);  // hlink::Mode
     CommandError set_arm(uint8_t arm);    // 0 or 1
     CommandError set_param(uint8_t id, float value);
 
@@ -80,6 +84,7 @@ public:
     Output step(const Sample &sample, bool hardware_ok);
 
     hlink::Mode mode() const { return mode_; }
+    bool observer_on() const { return observer_on_; }
     bool armed() const { return armed_; }
     float reference_rad() const { return reference_rad_; }
     bool bias_done() const { return bias_samples_ >= kBiasPeriods; }
@@ -90,6 +95,8 @@ private:
     Params params_;
     hlink::Mode mode_ = hlink::Mode::MotorsOff;
     bool armed_ = false;
+    bool observer_on_ = false;
+    DisturbanceObserver observer_;
     float reference_rad_ = 0.0f;
     float angle_rad_ = 0.0f;
     uint16_t bias_samples_ = 0;

@@ -65,10 +65,7 @@ bool handle_command(const hlink::Frame &frame) {
     case hlink::MsgType::SetReference:
         return frame.len == 4 && g_controller.set_reference(payload_f32(frame.payload)) == CommandError::None;
     case hlink::MsgType::SetMode:
-        // The disturbance observer is not part of this firmware version: a request to
-        // switch it on is refused rather than silently ignored.
-        return frame.len == 2 && frame.payload[1] == 0 &&
-               g_controller.set_mode(frame.payload[0]) == CommandError::None;
+        return frame.len == 2 && g_controller.set_mode(frame.payload[0], frame.payload[1]) == CommandError::None;
     case hlink::MsgType::Arm:
         return frame.len == 1 && g_controller.set_arm(frame.payload[0]) == CommandError::None;
     case hlink::MsgType::SetParam:
@@ -122,6 +119,7 @@ void run_period() {
     t.mode = static_cast<uint8_t>(g_controller.mode());
     t.faults = faults;
     t.overruns = overruns;
+    t.disturbance = out.disturbance;
     uint8_t frame[sizeof t + hlink::kOverhead];
     const unsigned n = hlink::encode(hlink::MsgType::Telemetry, &t, sizeof t, frame);
     uart_link::send_frame(frame, n);

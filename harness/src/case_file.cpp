@@ -27,6 +27,10 @@ const std::vector<FirmwareParamSpec> &firmware_param_specs() {
         {"gamma", static_cast<uint8_t>(ParamId::GammaCNF), "rad", 0.0, 3.2, "CNF switching error"},
         {"p", static_cast<uint8_t>(ParamId::FilterP), "-", 0.0, 0.99999, "complementary filter coefficient"},
         {"hover", static_cast<uint8_t>(ParamId::Hover), "-", 0.0, 1.0, "collective command vz"},
+        {"observer_hz", static_cast<uint8_t>(ParamId::ObserverHz), "Hz", 0.1, 99.0, "observer Q bandwidth omega_Q"},
+        {"model_b0", static_cast<uint8_t>(ParamId::ModelB0), "rad/s", 1e-6, 10.0, "rate model (7) numerator b0"},
+        {"model_a1", static_cast<uint8_t>(ParamId::ModelA1), "-", -2.0, 0.0, "rate model (7) a1"},
+        {"model_a0", static_cast<uint8_t>(ParamId::ModelA0), "-", 0.0, 1.0, "rate model (7) a0"},
     };
     return specs;
 }
@@ -145,7 +149,7 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
     const Reader r(path);
     const YAML::Node root = load_yaml(path);
     r.only(root, "the case", {"name", "description", "labels", "image", "rig", "rig_overrides", "sensors",
-                              "initial_angle_rad", "duration_s", "seed", "wall_timeout_s", "link", "mode", "params",
+                              "initial_angle_rad", "duration_s", "seed", "wall_timeout_s", "link", "mode", "observer", "params",
                               "setup_at_s", "arm_at_s", "reference", "disturbance", "criteria"});
     Case c;
     c.path = path;
@@ -183,6 +187,7 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
     c.imu.seed = c.seed * 2 + 2;
     c.wall_timeout_s = r.number(root, "wall_timeout_s", 1.0, 36000.0, 60.0 + c.duration_s * 10.0);
     if (root["link"]) c.link = r.boolean(root["link"], "link");
+    if (root["observer"]) c.observer = r.boolean(root["observer"], "observer");
     if (root["mode"]) {
         c.mode = r.text(root["mode"], "mode", 16);
         if (c.mode != "off" && c.mode != "pd" && c.mode != "cnf") r.fail(root["mode"], "'mode' must be one of off, pd, cnf");
@@ -194,7 +199,7 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
             const FirmwareParamSpec *spec = nullptr;
             for (const auto &s : firmware_param_specs())
                 if (k == s.name) spec = &s;
-            if (!spec) r.fail(kv.first, "unknown firmware parameter '" + k + "' (kp, kd, kdu, kdd, beta, gamma, p, hover)");
+            if (!spec) r.fail(kv.first, "unknown firmware parameter '" + k + "' (kp, kd, kdu, kdd, beta, gamma, p, hover, observer_hz, model_b0, model_a1, model_a0)");
             c.params[k] = r.number(kv.second, k, spec->min, spec->max);
         }
     }

@@ -70,8 +70,8 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
         }
     }
     const hlink::Mode mode = c.mode == "pd" ? hlink::Mode::PD : c.mode == "cnf" ? hlink::Mode::CNF : hlink::Mode::MotorsOff;
-    const uint8_t m[2] = {static_cast<uint8_t>(mode), 0};
-    r.link_tx.push_back(frame(c.setup_at_s, hlink::MsgType::SetMode, m, 2, "set_mode " + c.mode));
+    const uint8_t m[2] = {static_cast<uint8_t>(mode), static_cast<uint8_t>(c.observer ? 1 : 0)};
+    r.link_tx.push_back(frame(c.setup_at_s, hlink::MsgType::SetMode, m, 2, "set_mode " + c.mode + (c.observer ? " + observer" : "")));
     if (c.arm_at_s) {
         const uint8_t a = 1;
         r.link_tx.push_back(frame(*c.arm_at_s, hlink::MsgType::Arm, &a, 1, "arm"));

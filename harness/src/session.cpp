@@ -105,7 +105,7 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
 
 void Session::write_headers() {
     std::fprintf(trace_, "t_s,reference_rad,angle_rad,rate_rad_s,disturbance_N_m,esc1_us,esc2_us,esc3_us,esc4_us,"
-                         "fw_reference_rad,fw_angle_rad,fw_rate_rad_s,fw_command,fw_mode,fw_faults,fw_loop\n");
+                         "fw_reference_rad,fw_angle_rad,fw_rate_rad_s,fw_command,fw_disturbance,fw_mode,fw_faults,fw_loop\n");
     std::fprintf(events_, "t_ns\tkind\tdetail\n");
     std::fprintf(uart_, "t_ns\tbyte\tchar\n");
 }
@@ -144,11 +144,12 @@ void Session::advance_plant(Time t) {
         if (history_.size() > kHistorySteps) history_.pop_front();
         if (!trace_) continue;
         const double now_s = to_seconds(plant_t_);
-        std::fprintf(trace_, "%.6f,%.6g,%.9g,%.9g,%.6g,%.3f,%.3f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%u,%u,%" PRIu32 "\n",
+        std::fprintf(trace_, "%.6f,%.6g,%.9g,%.9g,%.6g,%.3f,%.3f,%.3f,%.3f,%.6g,%.6g,%.6g,%.6g,%.6g,%u,%u,%" PRIu32 "\n",
                      now_s, value_at(cfg_.reference_rad, now_s, 0.0), s.angle_rad, s.rate_rad_s, s.disturbance_N_m,
                      s.pulse_s[0] * 1e6, s.pulse_s[1] * 1e6, s.pulse_s[2] * 1e6, s.pulse_s[3] * 1e6,
                      static_cast<double>(telemetry_.reference_rad), static_cast<double>(telemetry_.angle_rad),
                      static_cast<double>(telemetry_.rate_rad_s), static_cast<double>(telemetry_.command),
+                     static_cast<double>(telemetry_.disturbance),
                      telemetry_.mode, telemetry_.faults, telemetry_.loop_count);
     }
 }
