@@ -72,6 +72,11 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
             host_.set_irq(host_.ctx, line, level ? 1 : 0);
         },
         [this](uint64_t hz) { host_.set_cpu_clock_hz(host_.ctx, hz); },
+        [this](Time t, Stm32f0Rcc::ResetCause cause, const char *why) {
+            event(t, "reset_request", why);
+            pending_reset_ = cause;
+            host_.request_reset(host_.ctx);
+        },
     };
     chip_ = std::make_unique<Stm32f072>(*this, sched_, i2c1_bus_, chip_host);
     chip_->tim3.on_wave = [this](Time t, unsigned ch, PwmWave w) {
@@ -234,8 +239,10 @@ void Session::on_timer(Time now) {
 void Session::on_reset(Time now) {
     if (powered_) {
         ++resets_;
-        event(now, "reset", "system reset (SYSRESETREQ or watchdog)");
-        chip_->system_reset(now, Stm32f0Rcc::ResetCause::Software);
+        const bool watchdog = pending_reset_ == Stm32f0Rcc::ResetCause::Iwdg;
+        event(now, "reset", watchdog ? "system reset by the independent watchdog" : "system reset (SYSRESETREQ)");
+        chip_->system_reset(now, pending_reset_);
+        pending_reset_ = Stm32f0Rcc::ResetCause::Software;
     } else {
         powered_ = true;
         event(now, "reset", "power-on");

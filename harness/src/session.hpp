@@ -94,6 +94,8 @@ private:
     FILE *trace_ = nullptr, *events_ = nullptr, *uart_ = nullptr;
     uint64_t accesses_ = 0, guest_errors_ = 0, resets_ = 0, timer_calls_ = 0;
     bool powered_ = false, finished_ = false;
+    // Why the next QEMU reset happens: SYSRESETREQ (software) unless a model asked for it.
+    Stm32f0Rcc::ResetCause pending_reset_ = Stm32f0Rcc::ResetCause::Software;
 };
 
 }  // namespace hil

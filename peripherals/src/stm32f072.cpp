@@ -22,7 +22,7 @@ struct KnownBlock {
 // Blocks of the STM32F072 that the models do not implement yet (RM0091 table 1).
 constexpr KnownBlock kUnmodelled[] = {
     {0x40000000, "TIM2"}, {0x40001000, "TIM6"}, {0x40001400, "TIM7"}, {0x40002000, "TIM14"},
-    {0x40002800, "RTC"}, {0x40002C00, "WWDG"}, {0x40003000, "IWDG"}, {0x40003800, "SPI2"},
+    {0x40002800, "RTC"}, {0x40002C00, "WWDG"}, {0x40003800, "SPI2"},
     {0x40004400, "USART2"}, {0x40004800, "USART3"}, {0x40004C00, "USART4"}, {0x40005800, "I2C2"},
     {0x40005C00, "USB"}, {0x40006000, "USB_SRAM"}, {0x40006400, "CAN"}, {0x40006C00, "CRS"},
     {0x40007000, "PWR"}, {0x40007400, "DAC"}, {0x40007800, "CEC"}, {0x40010000, "SYSCFG"},
@@ -58,7 +58,9 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
       tim3("TIM3", sink_at(0x40000400), sched, [this](bool l) { host_.set_irq(kIrqTim3, l); },
            [this] { return rcc.timclk_hz(); }),
       usart1("USART1", sink_at(0x40013800), sched, [this](bool l) { host_.set_irq(kIrqUsart1, l); },
-             [this] { return rcc.usart1_clk_hz(); }) {
+             [this] { return rcc.usart1_clk_hz(); }),
+      iwdg(sink_at(0x40003000), sched,
+           [this](Time t, const char *why) { host_.request_reset(t, Stm32f0Rcc::ResetCause::Iwdg, why); }) {
     for (int p = 0; p < 6; ++p) {
         const uint32_t base = 0x48000000u + 0x400u * static_cast<uint32_t>(p);
         gpio[p] = std::make_unique<Stm32f0Gpio>(sink_at(base), static_cast<char>('A' + p));
@@ -70,6 +72,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     map_.push_back({0x40000400, 0x400, &tim3, "TIM3", [this] { return rcc.enabled_apb1(kTim3En); }});
     map_.push_back({0x40005400, 0x400, &i2c1, "I2C1", [this] { return rcc.enabled_apb1(kI2c1En); }});
     map_.push_back({0x40013800, 0x400, &usart1, "USART1", [this] { return rcc.enabled_apb2(kUsart1En); }});
+    map_.push_back({0x40003000, 0x400, &iwdg, "IWDG", nullptr});  // clocked by LSI, not gated by RCC
     for (const auto &k : kUnmodelled) map_.push_back({k.base, 0x400, nullptr, k.name, nullptr});
     timers_.push_back(&tim3);
     rcc.on_peripheral_reset = [this](uint32_t reg, unsigned bit, Time now) {
@@ -92,6 +95,7 @@ void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
     i2c1.reset(now);
     tim3.reset(now);
     usart1.reset(now);
+    iwdg.reset(now);
     rcc.system_reset(now, cause);
 }
 

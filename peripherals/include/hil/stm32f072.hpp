@@ -11,6 +11,7 @@
 #include "hil/stm32f0_flash.hpp"
 #include "hil/stm32f0_gpio.hpp"
 #include "hil/stm32f0_i2c.hpp"
+#include "hil/stm32f0_iwdg.hpp"
 #include "hil/stm32f0_rcc.hpp"
 #include "hil/stm32f0_tim.hpp"
 #include "hil/stm32f0_usart.hpp"
@@ -25,6 +26,8 @@ public:
     struct Host {
         std::function<void(unsigned line, bool level)> set_irq;
         std::function<void(uint64_t hz)> set_cpu_clock_hz;
+        // A reset from inside the chip (watchdog): the host resets the core, then calls system_reset.
+        std::function<void(Time, Stm32f0Rcc::ResetCause, const char *why)> request_reset;
     };
     Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host host, RccTiming rcc_timing = {});
     // Bus entry point: false means a bus error (the core takes a HardFault).
@@ -66,6 +69,7 @@ public:
     Stm32f0I2c i2c1;
     Stm32f0Tim tim3;
     Stm32f0Usart usart1;
+    Stm32f0Iwdg iwdg;
 
 private:
     std::vector<Mapping> map_;

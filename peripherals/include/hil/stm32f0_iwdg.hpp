@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+// STM32F0 independent watchdog (IWDG), RM0091 section 25.
+#pragma once
+#include "hil/periph.hpp"
+
+namespace hil {
+
+namespace iwdg {
+enum Offset : uint32_t { KR = 0x00, PR = 0x04, RLR = 0x08, SR = 0x0C, WINR = 0x10 };
+constexpr uint32_t kKeyStart = 0xCCCC, kKeyReload = 0xAAAA, kKeyAccess = 0x5555;  // RM0091 25.4.1
+constexpr Field PVU{0}, RVU{1}, WVU{2};
+constexpr Field PRESCALER{0, 3}, RELOAD{0, 12}, WINDOW{0, 12};
+}  // namespace iwdg
+
+class Stm32f0Iwdg : public BusBlock {
+public:
+    // lsi_hz: the LSI the watchdog counts (typically 40 kHz, datasheet 6.3.8: 30-50 kHz).
+    // expire: called when the counter reaches 0, or on a reload outside the window.
+    Stm32f0Iwdg(EventSink &sink, Scheduler &sched, std::function<void(Time, const char *)> expire, double lsi_hz = 40000);
+    const char *name() const override { return "IWDG"; }
+    uint32_t read(uint32_t offset, unsigned size, Time now) override;
+    void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
+    void reset(Time now) override;
+    bool running() const { return running_; }
+    uint32_t counter(Time now) const;
+
+private:
+    Time tick() const;  // one counter decrement
+    void reload(Time now);
+
+    EventSink &sink_;
+    Scheduler &sched_;
+    std::function<void(Time, const char *)> expire_;
+    double lsi_hz_;
+    Scheduler::Id timeout_;
+    bool running_ = false, unlocked_ = false;
+    uint32_t pr_ = 0, rlr_ = 0xFFF, winr_ = 0xFFF;
+    uint32_t active_pr_ = 0;
+    Time reloaded_at_ = 0;
+    Time busy_until_[3] = {0, 0, 0};  // PVU, RVU, WVU: register update in the LSI domain
+};
+
+}  // namespace hil
