@@ -35,6 +35,7 @@ add_executable(flight
     src/clock.cpp
     src/control.cpp
     src/observer.cpp
+    src/watchdog.cpp
     src/esc_pwm.cpp
     src/i2c_master.cpp
     src/l3gd20.cpp

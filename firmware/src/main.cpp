@@ -15,6 +15,7 @@
 #include "lsm303dlhc.hpp"
 #include "regs/nvic.hpp"
 #include "uart_link.hpp"
+#include "watchdog.hpp"
 
 namespace {
 
@@ -179,6 +180,8 @@ int main() {
     send_boot(boot_faults | sensor_faults);
 
     esc_pwm::start_periods();
+    // From here a period that never finishes resets the MCU (the IWDG cannot be stopped).
+    if (!watchdog::start()) g_persistent_faults |= hlink::FaultClock;
     for (;;) {
         // Sleep only if nothing is pending; with PRIMASK set, WFI still wakes on a
         // pending IRQ, so a flag raised between the check and WFI is not missed.
@@ -187,6 +190,9 @@ int main() {
         cortex::irq_enable();
 
         drain_link();
-        if (esc_pwm::period_due()) run_period();
+        if (esc_pwm::period_due()) {
+            run_period();
+            watchdog::refresh();
+        }
     }
 }
