@@ -27,9 +27,7 @@ void L3gd20::power_on_reset(Time) {
     for (auto &r : regs_) r = 0;
     regs_[WHO_AM_I] = kWhoAmI;
     regs_[CTRL_REG1] = 0x07;  // datasheet table 17: power-down, X/Y/Z enabled
-    for (auto &o : out_) o = 0;
-    status_ = 0;
-    for (auto &p : partial_) p = false;
+    out_.clear();
     on_since_ = kNever;
     last_index_ = -1;
     expect_sub_ = false;
@@ -51,45 +49,29 @@ void L3gd20::sample(Time t) {
     const int64_t index = static_cast<int64_t>(to_seconds(t - on_since_) * odr);
     if (index <= last_index_) return;
     // BDU: outputs hold until both bytes of every started axis have been read.
-    if (BDU.on(regs_[CTRL_REG4]) && (partial_[0] || partial_[1] || partial_[2])) return;
+    if (BDU.on(regs_[CTRL_REG4]) && out_.held()) return;
     const Time t_sample = on_since_ + static_cast<Time>(static_cast<double>(index) / odr * 1e9);
     const SensorTruth truth = truth_(t_sample);
     const double bandwidth = odr / 2.0;
     const uint8_t en[3] = {XEN.bit(), YEN.bit(), ZEN.bit()};
-    const bool unread = (status_ & ZYXDA) != 0;
+    const bool unread = out_.unread();
     uint8_t fresh = 0;
     for (int a = 0; a < 3; ++a) {
         if (!(regs_[CTRL_REG1] & en[a])) continue;
         const double dps = apply_errors(truth.rate_rad_s[a] * kRadToDeg, params_.axis[a], bandwidth, params_.seed,
                                         static_cast<uint64_t>(a), static_cast<uint64_t>(index));
-        out_[a] = saturate16(dps / dps_per_digit());
+        out_.set(a, saturate16(dps / dps_per_digit()));
         fresh |= static_cast<uint8_t>(1u << a);
     }
-    if (unread || index > last_index_ + 1) status_ |= ZYXOR | static_cast<uint8_t>(fresh << 4);
-    status_ |= ZYXDA | fresh;
+    out_.publish(fresh, unread || index > last_index_ + 1);
     last_index_ = index;
     regs_[OUT_TEMP] = static_cast<uint8_t>(static_cast<int8_t>(25.0 - truth.temperature_c));  // -1 LSB/degC (table 5)
 }
 
 uint8_t L3gd20::read_reg(uint8_t reg, Time t) {
     sample(t);
-    if (reg >= OUT_X_L && reg <= OUT_Z_H) {
-        const int axis = (reg - OUT_X_L) / 2;
-        const bool high_byte = ((reg - OUT_X_L) & 1) != 0;
-        const bool big_endian = BLE.on(regs_[CTRL_REG4]);
-        const uint16_t v = static_cast<uint16_t>(out_[axis]);
-        const bool msb = high_byte != big_endian;
-        // The second byte of the pair completes the axis read (BDU and data-ready).
-        if (!high_byte) partial_[axis] = true;
-        else {
-            partial_[axis] = false;
-            status_ &= static_cast<uint8_t>(~(1u << axis) & ~(0x10u << axis));
-            if (!(status_ & 0x07)) status_ &= static_cast<uint8_t>(~ZYXDA);
-            if (!(status_ & 0x70)) status_ &= static_cast<uint8_t>(~ZYXOR);
-        }
-        return static_cast<uint8_t>(msb ? v >> 8 : v & 0xFF);
-    }
-    if (reg == STATUS_REG) return status_;
+    if (reg >= OUT_X_L && reg <= OUT_Z_H) return out_.read(reg - OUT_X_L, BLE.on(regs_[CTRL_REG4]));
+    if (reg == STATUS_REG) return out_.status();
     if (reg == FIFO_SRC_REG) return 0x20;  // FIFO empty (EMPTY bit) while in bypass mode
     if (reg < 0x40) return regs_[reg];
     return 0;

@@ -13,7 +13,6 @@ using namespace lsm303;
 
 namespace {
 constexpr double kStandardGravity = 9.80665;
-constexpr uint8_t kZyxda = 0x08, kZyxor = 0x80;
 }  // namespace
 
 Lsm303Accel::Lsm303Accel(EventSink &sink, TruthFn truth, const Lsm303Params &params)
@@ -24,9 +23,7 @@ Lsm303Accel::Lsm303Accel(EventSink &sink, TruthFn truth, const Lsm303Params &par
 void Lsm303Accel::power_on_reset(Time) {
     for (auto &r : regs_) r = 0;
     regs_[CTRL_REG1_A] = 0x07;  // table 18: power-down, X/Y/Z enabled
-    for (auto &o : out_) o = 0;
-    status_ = 0;
-    for (auto &p : partial_) p = false;
+    out_.clear();
     on_since_ = kNever;
     last_index_ = -1;
     expect_sub_ = false;
@@ -58,13 +55,13 @@ void Lsm303Accel::sample(Time t) {
     if (on_since_ == kNever || odr <= 0 || t < on_since_) return;
     const int64_t index = static_cast<int64_t>(to_seconds(t - on_since_) * odr);
     if (index <= last_index_) return;
-    if (BDU.on(regs_[CTRL_REG4_A]) && (partial_[0] || partial_[1] || partial_[2])) return;
+    if (BDU.on(regs_[CTRL_REG4_A]) && out_.held()) return;
     const Time t_sample = on_since_ + static_cast<Time>(static_cast<double>(index) / odr * 1e9);
     const SensorTruth truth = truth_(t_sample);
     const unsigned bits = resolution_bits();
     const double full = static_cast<double>((1 << (bits - 1)) - 1);
     const uint8_t en[3] = {XEN.bit(), YEN.bit(), ZEN.bit()};
-    const bool unread = (status_ & kZyxda) != 0;
+    const bool unread = out_.unread();
     uint8_t fresh = 0;
     for (int a = 0; a < 3; ++a) {
         if (!(regs_[CTRL_REG1_A] & en[a])) continue;
@@ -72,31 +69,17 @@ void Lsm303Accel::sample(Time t) {
                                       params_.seed, static_cast<uint64_t>(a), static_cast<uint64_t>(index));
         double counts = std::nearbyint(g / g_per_digit());
         counts = counts > full ? full : (counts < -full - 1 ? -full - 1 : counts);  // saturation at full scale
-        out_[a] = static_cast<int16_t>(static_cast<int32_t>(counts) * (1 << (16 - bits)));  // left-justified
+        out_.set(a, static_cast<int16_t>(static_cast<int32_t>(counts) * (1 << (16 - bits))));  // left-justified
         fresh |= static_cast<uint8_t>(1u << a);
     }
-    if (unread || index > last_index_ + 1) status_ |= kZyxor | static_cast<uint8_t>(fresh << 4);
-    status_ |= kZyxda | fresh;
+    out_.publish(fresh, unread || index > last_index_ + 1);
     last_index_ = index;
 }
 
 uint8_t Lsm303Accel::read_reg(uint8_t reg, Time t) {
     sample(t);
-    if (reg >= OUT_X_L_A && reg <= OUT_Z_H_A) {
-        const int axis = (reg - OUT_X_L_A) / 2;
-        const bool high_byte = ((reg - OUT_X_L_A) & 1) != 0;
-        const uint16_t v = static_cast<uint16_t>(out_[axis]);
-        const bool msb = high_byte != BLE.on(regs_[CTRL_REG4_A]);
-        if (!high_byte) partial_[axis] = true;
-        else {
-            partial_[axis] = false;
-            status_ &= static_cast<uint8_t>(~(1u << axis) & ~(0x10u << axis));
-            if (!(status_ & 0x07)) status_ &= static_cast<uint8_t>(~kZyxda);
-            if (!(status_ & 0x70)) status_ &= static_cast<uint8_t>(~kZyxor);
-        }
-        return static_cast<uint8_t>(msb ? v >> 8 : v & 0xFF);
-    }
-    if (reg == STATUS_REG_A) return status_;
+    if (reg >= OUT_X_L_A && reg <= OUT_Z_H_A) return out_.read(reg - OUT_X_L_A, BLE.on(regs_[CTRL_REG4_A]));
+    if (reg == STATUS_REG_A) return out_.status();
     if (reg == FIFO_SRC_REG_A) return 0x20;  // EMPTY in bypass mode
     return reg < 0x40 ? regs_[reg] : 0;
 }

@@ -3,6 +3,7 @@
 #pragma once
 #include "hil/i2c_bus.hpp"
 #include "hil/sensor_truth.hpp"
+#include "hil/st_axis_outputs.hpp"
 
 namespace hil {
 
@@ -21,8 +22,6 @@ constexpr Field DR{6, 2}, BW{4, 2}, PD{3}, ZEN{2}, YEN{1}, XEN{0};
 constexpr Field BDU{7}, BLE{6}, FS{4, 2};
 // CTRL_REG5 (7.6)
 constexpr Field BOOT{7}, FIFO_EN{6}, HPEN{4};
-// STATUS_REG (7.9)
-constexpr uint8_t ZYXOR = 0x80, ZYXDA = 0x08;
 }  // namespace l3gd20
 
 struct L3gd20Params {
@@ -51,9 +50,7 @@ private:
     TruthFn truth_;
     L3gd20Params params_;
     uint8_t regs_[0x40] = {};
-    int16_t out_[3] = {0, 0, 0};
-    uint8_t status_ = 0;
-    bool partial_[3] = {false, false, false};  // BDU: LSB read, MSB not yet
+    StAxisOutputs out_;
     Time on_since_ = kNever;
     int64_t last_index_ = -1;
     uint8_t sub_ = 0;

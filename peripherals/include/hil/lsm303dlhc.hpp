@@ -4,6 +4,7 @@
 #pragma once
 #include "hil/i2c_bus.hpp"
 #include "hil/sensor_truth.hpp"
+#include "hil/st_axis_outputs.hpp"
 
 namespace hil {
 
@@ -54,9 +55,7 @@ private:
     TruthFn truth_;
     const Lsm303Params &params_;
     uint8_t regs_[0x40] = {};
-    int16_t out_[3] = {0, 0, 0};  // left-justified register value
-    uint8_t status_ = 0;
-    bool partial_[3] = {false, false, false};
+    StAxisOutputs out_;  // left-justified register values
     Time on_since_ = kNever;
     int64_t last_index_ = -1;
     uint8_t sub_ = 0;
