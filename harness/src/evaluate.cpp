@@ -335,6 +335,42 @@ Verdict judge(const json &m, const std::string &console, const Case &c) {
     return v;
 }
 
+namespace {
+// One self-contained page: verdict, criteria, metrics, and the plots inline.
+void write_report(const std::string &dir, const Case &c, const json &m, const Verdict &v) {
+    const auto slurp = [&](const std::string &f) {
+        std::ifstream in(dir + "/" + f);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    };
+    std::ostringstream h;
+    h << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>" << xml_escape(c.name) << "</title>\n"
+      << "<style>body{font-family:sans-serif;margin:2em;max-width:960px}table{border-collapse:collapse}"
+      << "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.pass{color:#228833}.fail{color:#cc3311}</style>"
+      << "</head><body>\n<h1>" << xml_escape(c.name) << ": <span class='" << (v.pass ? "pass'>PASS" : "fail'>FAIL")
+      << "</span></h1>\n<p>" << xml_escape(c.description) << "</p>\n<h2>Criteria</h2>\n<table><tr><th>criterion</th>"
+      << "<th>measured</th><th>limit</th><th>verdict</th></tr>\n";
+    for (const auto &cr : v.json["criteria"]) {
+        const bool ok = cr["pass"].get<bool>();
+        h << "<tr><td>" << xml_escape(cr["name"]) << "</td><td>"
+          << (cr["measured"].is_null() ? "-" : fmt(cr["measured"].get<double>())) << "</td><td>"
+          << xml_escape(cr["limit"]) << "</td><td class='" << (ok ? "pass'>PASS" : "fail'>FAIL") << "</td></tr>\n";
+    }
+    h << "</table>\n<h2>Metrics</h2>\n<table>\n";
+    for (const auto &[k, val] : m.items()) {
+        if (val.is_object()) {
+            for (const auto &[k2, v2] : val.items()) h << "<tr><td>" << k << "." << k2 << "</td><td>" << v2.dump() << "</td></tr>\n";
+        } else {
+            h << "<tr><td>" << k << "</td><td>" << xml_escape(val.dump()) << "</td></tr>\n";
+        }
+    }
+    h << "</table>\n<h2>Response</h2>\n" << slurp("response.svg") << "\n<h2>Timing at the pins</h2>\n"
+      << slurp("latency.svg") << "\n<p>Bundle: " << xml_escape(dir) << "</p>\n</body></html>\n";
+    write_file(dir + "/report.html", h.str());
+}
+}  // namespace
+
 Verdict evaluate_bundle(const std::string &dir, const Case &c) {
     const json m = compute_metrics(dir, c);
     write_file(dir + "/metrics.json", m.dump(2) + "\n");
@@ -343,6 +379,7 @@ Verdict evaluate_bundle(const std::string &dir, const Case &c) {
     Verdict v = judge(m, console, c);
     write_file(dir + "/verdict.json", v.json.dump(2) + "\n");
     write_junit(dir, c, v.json["criteria"], "");
+    write_report(dir, c, m, v);
     return v;
 }
 
