@@ -148,7 +148,7 @@ void load_sensors(const Reader &r, const YAML::Node &n, Case &c) {
 Case load_case(const std::string &path, const std::string &presets_dir) {
     const Reader r(path);
     const YAML::Node root = load_yaml(path);
-    r.only(root, "the case", {"name", "description", "labels", "image", "rig", "rig_overrides", "sensors",
+    r.only(root, "the case", {"name", "description", "labels", "image", "rig", "rig_overrides", "plant", "linear_model", "sensors",
                               "initial_angle_rad", "duration_s", "seed", "wall_timeout_s", "link", "mode", "observer", "params",
                               "setup_at_s", "arm_at_s", "reference", "disturbance", "criteria"});
     Case c;
@@ -174,6 +174,17 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
         if (preset["params"]) apply_rig(pr, preset["params"], "params", c.rig);
     }
     if (root["rig_overrides"]) apply_rig(r, root["rig_overrides"], "rig_overrides", c.rig);
+    if (root["plant"]) {
+        c.plant = r.text(root["plant"], "plant", 16);
+        if (c.plant != "rig" && c.plant != "linear") r.fail(root["plant"], "'plant' must be rig (Bullet) or linear (rate model)");
+    }
+    if (const YAML::Node lm = root["linear_model"]) {
+        r.only(lm, "linear_model", {"b0", "a1", "a0", "period_s"});
+        c.linear.b0 = r.number(lm, "b0", 1e-9, 100.0, c.linear.b0);
+        c.linear.a1 = r.number(lm, "a1", -2.0, 2.0, c.linear.a1);
+        c.linear.a0 = r.number(lm, "a0", -1.0, 1.0, c.linear.a0);
+        c.linear.period_s = r.number(lm, "period_s", 1e-4, 0.1, c.linear.period_s);
+    }
     // Default sensor errors: a realistic zero-rate offset that the firmware must estimate.
     c.gyro.axis[0].bias = 0.5;
     c.gyro.axis[1].bias = -0.3;

@@ -43,6 +43,8 @@ struct Case {
     std::string image;                // resolved path; empty = the project's flight firmware
     std::string rig_preset;
     RigParams rig;
+    std::string plant = "rig";        // rig (Bullet) | linear (the rate model `linear`)
+    LinearModelParams linear;         // paper (7) unless the case gives another
     L3gd20Params gyro;
     Lsm303Params imu;
     double initial_angle_rad = 0;

@@ -43,6 +43,8 @@ std::string to_json(const RunConfig &c) {
         {"duration_s", c.duration_s},
         {"seed", c.seed},
         {"rig", rig},
+        {"plant", c.plant},
+        {"linear", {{"b0", c.linear.b0}, {"a1", c.linear.a1}, {"a0", c.linear.a0}, {"period_s", c.linear.period_s}}},
         {"initial_angle_rad", c.initial_angle_rad},
         {"gyro", {{"axis", gyro}, {"seed", c.gyro.seed}}},
         {"imu", {{"accel", accel}, {"mag", mag}, {"seed", c.imu.seed}}},
@@ -65,6 +67,10 @@ RunConfig run_config_from_json(const std::string &text) {
         c.duration_s = j.at("duration_s").get<double>();
         c.seed = j.at("seed").get<uint64_t>();
         for (const auto &s : rig_param_specs()) c.rig.*(s.field) = j.at("rig").at(s.name).get<double>();
+        c.plant = j.at("plant").get<std::string>();
+        const json &lin = j.at("linear");
+        c.linear = {lin.at("b0").get<double>(), lin.at("a1").get<double>(), lin.at("a0").get<double>(),
+                    lin.at("period_s").get<double>()};
         c.initial_angle_rad = j.at("initial_angle_rad").get<double>();
         for (int a = 0; a < 3; ++a) {
             c.gyro.axis[a] = axis_from(j.at("gyro").at("axis").at(a));

@@ -51,6 +51,8 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     r.duration_s = c.duration_s;
     r.seed = c.seed;
     r.rig = c.rig;
+    r.plant = c.plant;
+    r.linear = c.linear;
     r.initial_angle_rad = c.initial_angle_rad;
     r.gyro = c.gyro;
     r.imu = c.imu;

@@ -50,7 +50,8 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
         write_headers();
     }
 
-    rig_ = std::make_unique<HingeRig>(cfg_.rig, cfg_.initial_angle_rad);
+    if (cfg_.plant == "linear") rig_ = std::make_unique<LinearModelPlant>(cfg_.rig, cfg_.linear, cfg_.initial_angle_rad);
+    else rig_ = std::make_unique<HingeRig>(cfg_.rig, cfg_.initial_angle_rad);
     history_.push_back(rig_->state());
     const TruthFn truth = [this](Time t) { return truth_at(t); };
     gyro_ = std::make_unique<L3gd20>(*this, truth, cfg_.gyro);

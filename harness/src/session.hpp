@@ -73,7 +73,7 @@ private:
     Scheduler sched_;
     I2cBus i2c1_bus_;
     std::unique_ptr<Stm32f072> chip_;
-    std::unique_ptr<HingeRig> rig_;
+    std::unique_ptr<Plant> rig_;
     std::unique_ptr<L3gd20> gyro_;
     std::unique_ptr<Lsm303Accel> accel_;
     std::unique_ptr<Lsm303Mag> mag_;

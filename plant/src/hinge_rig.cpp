@@ -60,11 +60,16 @@ HingeRig::~HingeRig() {
     w_->world.removeRigidBody(body_);
 }
 
+double esc_command(const RigParams &p, double high_s, double period_s) {
+    const bool signal = period_s > 0 && period_s <= 1.0 / p.esc_min_rate_hz && high_s > 0;
+    const double c = signal ? (high_s - p.esc_min_pulse_s) / (p.esc_max_pulse_s - p.esc_min_pulse_s) : 0.0;
+    return c < 0 ? 0 : (c > 1 ? 1 : c);
+}
+
 void HingeRig::set_esc_input(unsigned motor, double high_s, double period_s) {
     const bool signal = period_s > 0 && period_s <= 1.0 / p_.esc_min_rate_hz && high_s > 0;
     state_.pulse_s[motor] = signal ? high_s : 0.0;
-    double c = signal ? (high_s - p_.esc_min_pulse_s) / (p_.esc_max_pulse_s - p_.esc_min_pulse_s) : 0.0;
-    command_[motor] = c < 0 ? 0 : (c > 1 ? 1 : c);
+    command_[motor] = esc_command(p_, high_s, period_s);
 }
 
 void HingeRig::step() {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "hil/hinge_rig.hpp"
+#include "hil/linear_model_plant.hpp"
 
 using namespace hil;
 
@@ -69,4 +70,29 @@ TEST(HingeRig, Deterministic) {
     }
     EXPECT_EQ(a.state().angle_rad, b.state().angle_rad);
     EXPECT_EQ(a.state().imu.specific_force_m_s2[1], b.state().imu.specific_force_m_s2[1]);
+}
+
+TEST(LinearModelPlant, DcRateGainIsThatOfModel7) {
+    RigParams p;
+    p.angle_limit_rad = 3.1;
+    LinearModelParams m;  // paper (7): DC gain b0 / (1 + a1 + a0) = 115.5 rad/s per unit u
+    LinearModelPlant plant(p, m);
+    plant.set_esc_input(0, 1501e-6, 2500e-6);  // v1 - v3 = 0.002, u = 0.001
+    plant.set_esc_input(2, 1499e-6, 2500e-6);
+    for (int i = 0; i < 4000; ++i) plant.step();  // 4 s: poles at -2.24 +- 1.7j have settled
+    const double dc = m.b0 / (1.0 + m.a1 + m.a0);
+    EXPECT_NEAR(plant.state().rate_rad_s, 0.001 * dc, 0.001 * dc * 0.01);
+    EXPECT_NEAR(plant.state().imu.specific_force_m_s2[1], 9.80665 * std::sin(plant.state().angle_rad), 1e-9);
+}
+
+TEST(LinearModelPlant, TorqueActsLikeTheEquivalentCommand) {
+    RigParams p;
+    p.angle_limit_rad = 3.1;
+    LinearModelPlant a(p, {}), b(p, {});
+    const double u = 0.001;
+    a.set_esc_input(0, 1501e-6, 2500e-6);
+    a.set_esc_input(2, 1499e-6, 2500e-6);
+    b.set_disturbance(u * 2.0 * p.arm_length_m * p.thrust_full_N);
+    for (int i = 0; i < 1000; ++i) { a.step(); b.step(); }
+    EXPECT_NEAR(a.state().angle_rad, b.state().angle_rad, 1e-9);
 }

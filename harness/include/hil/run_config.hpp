@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hil/hinge_rig.hpp"
+#include "hil/linear_model_plant.hpp"
 #include "hil/l3gd20.hpp"
 #include "hil/lsm303dlhc.hpp"
 
@@ -28,6 +29,8 @@ struct RunConfig {
     double duration_s = 10.0;
     uint64_t seed = 1;
     RigParams rig;
+    std::string plant = "rig";    // "rig": the Bullet hinge rig; "linear": the rate model below
+    LinearModelParams linear;
     double initial_angle_rad = 0.0;
     L3gd20Params gyro;
     Lsm303Params imu;             // LSM303DLHC accelerometer and magnetometer
