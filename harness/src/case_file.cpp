@@ -150,7 +150,7 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
     const YAML::Node root = load_yaml(path);
     r.only(root, "the case", {"name", "description", "labels", "image", "rig", "rig_overrides", "plant", "linear_model", "sensors",
                               "initial_angle_rad", "duration_s", "seed", "wall_timeout_s", "link", "mode", "observer", "params",
-                              "setup_at_s", "arm_at_s", "reference", "disturbance", "criteria"});
+                              "setup_at_s", "arm_at_s", "reference", "disturbance", "faults", "criteria"});
     Case c;
     c.path = path;
     c.name = root["name"] ? r.text(root["name"], "name", 200) : fs::path(path).stem().string();
@@ -237,12 +237,32 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
             c.disturbance.push_back({r.number(s["at_s"], "at_s", 0.0, c.duration_s), r.number(s["torque_N_m"], "torque_N_m", -10.0, 10.0)});
         }
     }
+    if (const YAML::Node fl = root["faults"]) {
+        if (!fl.IsSequence()) r.fail(fl, "'faults' must be a list");
+        for (const auto &f : fl) {
+            r.only(f, "a fault", {"type", "target", "start_s", "end_s"});
+            if (!f["type"] || !f["target"] || !f["start_s"]) r.fail(f, "a fault needs 'type', 'target' and 'start_s'");
+            FaultSpec spec{r.text(f["type"], "type", 32), r.text(f["target"], "target", 16),
+                           r.number(f["start_s"], "start_s", 0.0, c.duration_s), c.duration_s};
+            if (f["end_s"]) spec.end_s = r.number(f["end_s"], "end_s", spec.start_s, c.duration_s);
+            const bool sensor = spec.target == "gyro" || spec.target == "accel" || spec.target == "mag";
+            const bool motor = spec.target.size() == 1 && spec.target[0] >= '1' && spec.target[0] <= '4';
+            if (spec.type == "device_absent" || spec.type == "sensor_stuck") {
+                if (!sensor) r.fail(f["target"], "'" + spec.type + "' targets gyro, accel or mag");
+            } else if (spec.type == "motor_out") {
+                if (!motor) r.fail(f["target"], "'motor_out' targets a motor: 1, 2, 3 or 4");
+            } else {
+                r.fail(f["type"], "unknown fault type '" + spec.type + "' (device_absent, sensor_stuck, motor_out)");
+            }
+            c.faults.push_back(spec);
+        }
+    }
     if (const YAML::Node cr = root["criteria"]) {
         if (!cr.IsMap()) r.fail(cr, "'criteria' must be a mapping of metric: {min: X, max: Y}");
         static const std::set<std::string> known = {
             "rise_time_s", "overshoot_pct", "settling_time_s", "settling_time_5pct_s", "steady_state_error_rad",
             "iae_rad_s", "peak_command", "deadline.missed_periods", "deadline.worst_latency_us",
-            "deadline.periods", "guest_errors", "resets", "console"};
+            "deadline.periods", "guest_errors", "resets", "console", "failsafe_latency_ms", "recovery_ms"};
         for (const auto &kv : cr) {
             const std::string k = kv.first.as<std::string>();
             if (k == "console") {

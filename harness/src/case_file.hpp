@@ -59,6 +59,7 @@ struct Case {
     std::optional<double> arm_at_s = 1.5;
     std::vector<ReferenceStep> reference;
     std::vector<TorqueStep> disturbance;
+    std::vector<FaultSpec> faults;
     std::vector<Criterion> criteria;
     // Benchmark baselines, set from the command line only.
     bool record = true;

@@ -161,6 +161,31 @@ PinTiming pin_timing(const std::vector<Event> &ev) {
     return pt;
 }
 
+// For the first fault: how long until every ESC is at its safe (minimum) pulse, and
+// how long after the fault ends until the motors are driven again.
+void fault_metrics(const Trace &tr, const Case &c, json &m) {
+    m["failsafe_latency_ms"] = nullptr;
+    m["recovery_ms"] = nullptr;
+    if (c.faults.empty() || tr.rows == 0) return;
+    const FaultSpec &f = c.faults.front();
+    const auto &t = tr.col.at("t_s");
+    const double safe_us = c.rig.esc_min_pulse_s * 1e6 + 0.5;
+    const char *esc[4] = {"esc1_us", "esc2_us", "esc3_us", "esc4_us"};
+    const auto all_safe = [&](size_t i) {
+        for (const char *e : esc)
+            if (tr.col.at(e)[i] > safe_us) return false;
+        return true;
+    };
+    for (size_t i = 0; i < tr.rows; ++i) {
+        if (t[i] < f.start_s) continue;
+        if (m["failsafe_latency_ms"].is_null() && all_safe(i)) m["failsafe_latency_ms"] = (t[i] - f.start_s) * 1e3;
+        if (t[i] >= f.end_s && !all_safe(i)) {
+            m["recovery_ms"] = (t[i] - f.end_s) * 1e3;
+            break;
+        }
+    }
+}
+
 json deadline_metrics(const PinTiming &pt, double duration_s) {
     const auto &latencies_us = pt.latencies_us;
     const auto &actuations = pt.actuations;
@@ -283,6 +308,7 @@ json compute_metrics(const std::string &dir, const Case &c) {
         if (in) status = json::parse(in, nullptr, false);
     }
     json m = response_metrics(tr, c);
+    fault_metrics(tr, c, m);
     const PinTiming pt = pin_timing(read_events(dir + "/events.tsv"));
     m["deadline"] = deadline_metrics(pt, c.duration_s);
     write_plots(dir, c, tr, pt);

@@ -71,6 +71,8 @@ void print_summary(const nlohmann::json &m, const Verdict &v, const std::string 
         for (const char *k : {"rise_time_s", "overshoot_pct", "settling_time_s", "settling_time_5pct_s",
                               "steady_state_error_rad", "iae_rad_s", "peak_command", "guest_errors", "resets"})
             show(k, m[k]);
+        for (const char *k : {"failsafe_latency_ms", "recovery_ms"})
+            if (!m[k].is_null()) show(k, m[k]);
         const auto &d = m["deadline"];
         for (const char *k : {"periods", "missed_periods", "worst_latency_us", "p99_latency_us", "mean_latency_us"})
             show((std::string("deadline.") + k).c_str(), d[k]);

@@ -36,6 +36,8 @@ std::string to_json(const RunConfig &c) {
         accel.push_back(axis_json(c.imu.accel[a]));
         mag.push_back(axis_json(c.imu.mag[a]));
     }
+    json faults = json::array();
+    for (const auto &f : c.faults) faults.push_back({{"type", f.type}, {"target", f.target}, {"start_s", f.start_s}, {"end_s", f.end_s}});
     json tx = json::array();
     for (const auto &t : c.link_tx) tx.push_back({{"t_ns", t.t_ns}, {"bytes", t.bytes}, {"what", t.what}});
     json j = {
@@ -52,6 +54,7 @@ std::string to_json(const RunConfig &c) {
         {"link_tx", tx},
         {"reference_rad", timed_json(c.reference_rad)},
         {"disturbance_N_m", timed_json(c.disturbance_N_m)},
+        {"faults", faults},
         {"record_irqs", c.record_irqs},
         {"record", c.record},
         {"null_plant", c.null_plant},
@@ -84,6 +87,9 @@ RunConfig run_config_from_json(const std::string &text) {
             c.link_tx.push_back({t.at("t_ns").get<int64_t>(), t.at("bytes").get<std::vector<uint8_t>>(), t.at("what").get<std::string>()});
         c.reference_rad = timed_from(j.at("reference_rad"));
         c.disturbance_N_m = timed_from(j.at("disturbance_N_m"));
+        for (const auto &f : j.at("faults"))
+            c.faults.push_back({f.at("type").get<std::string>(), f.at("target").get<std::string>(),
+                                f.at("start_s").get<double>(), f.at("end_s").get<double>()});
         c.record_irqs = j.at("record_irqs").get<bool>();
         c.record = j.at("record").get<bool>();
         c.null_plant = j.at("null_plant").get<bool>();

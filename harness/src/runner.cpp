@@ -60,6 +60,7 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     r.null_plant = c.null_plant;
     for (const auto &s : c.reference) r.reference_rad.push_back({s.at_s, s.value_rad});
     for (const auto &d : c.disturbance) r.disturbance_N_m.push_back({d.at_s, d.torque_N_m});
+    r.faults = c.faults;
     if (!c.link) return r;
     for (const auto &[name, value] : c.params) {
         for (const auto &spec : firmware_param_specs()) {

@@ -53,19 +53,27 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
     if (cfg_.plant == "linear") rig_ = std::make_unique<LinearModelPlant>(cfg_.rig, cfg_.linear, cfg_.initial_angle_rad);
     else rig_ = std::make_unique<HingeRig>(cfg_.rig, cfg_.initial_angle_rad);
     history_.push_back(rig_->state());
-    const TruthFn truth = [this](Time t) { return truth_at(t); };
-    gyro_ = std::make_unique<L3gd20>(*this, truth, cfg_.gyro);
-    accel_ = std::make_unique<Lsm303Accel>(*this, truth, cfg_.imu);
-    mag_ = std::make_unique<Lsm303Mag>(*this, truth, cfg_.imu);
+    gyro_ = std::make_unique<L3gd20>(*this, [this](Time t) { return sensor_truth("gyro", t); }, cfg_.gyro);
+    accel_ = std::make_unique<Lsm303Accel>(*this, [this](Time t) { return sensor_truth("accel", t); }, cfg_.imu);
+    mag_ = std::make_unique<Lsm303Mag>(*this, [this](Time t) { return sensor_truth("mag", t); }, cfg_.imu);
+    const auto absent = [this](const char *device) {
+        return [this, device](Time t) { return fault_active("device_absent", device, t); };
+    };
     gyro_probe_ = std::make_unique<I2cProbe>(*gyro_, [this](Time t, uint8_t reg) {
         if ((reg & 0x7F) == l3gd20::OUT_X_L) event(t, "gyro_read", "OUT_X_L");
-    });
+    }, absent("gyro"));
     accel_probe_ = std::make_unique<I2cProbe>(*accel_, [this](Time t, uint8_t reg) {
         if ((reg & 0x7F) == lsm303::OUT_X_L_A) event(t, "accel_read", "OUT_X_L_A");
-    });
+    }, absent("accel"));
+    mag_probe_ = std::make_unique<I2cProbe>(*mag_, [](Time, uint8_t) {}, absent("mag"));
     i2c1_bus_.attach(kGyroAddress, gyro_probe_.get());
     i2c1_bus_.attach(kAccelAddress, accel_probe_.get());
-    i2c1_bus_.attach(kMagAddress, mag_.get());
+    i2c1_bus_.attach(kMagAddress, mag_probe_.get());
+    for (const auto &f : cfg_.faults) {
+        const std::string what = f.type + " " + f.target;
+        sched_.at(sched_.add([this, what](Time t) { event(t, "fault_start", what); }), static_cast<Time>(std::llround(f.start_s * 1e9)));
+        sched_.at(sched_.add([this, what](Time t) { event(t, "fault_end", what); }), static_cast<Time>(std::llround(f.end_s * 1e9)));
+    }
 
     Stm32f072::Host chip_host{
         [this](unsigned line, bool level) {
@@ -127,10 +135,30 @@ double Session::value_at(const std::vector<TimedValue> &v, double t_s, double in
     return x;
 }
 
+bool Session::fault_active(const char *type, const std::string &target, Time t) const {
+    const double t_s = to_seconds(t);
+    for (const auto &f : cfg_.faults)
+        if (f.type == type && f.target == target && f.active(t_s)) return true;
+    return false;
+}
+
+SensorTruth Session::sensor_truth(const char *sensor, Time t) {
+    // A stuck sensor keeps reporting what it felt at its first sample inside the fault.
+    for (size_t i = 0; i < cfg_.faults.size(); ++i) {
+        const auto &f = cfg_.faults[i];
+        if (f.type != "sensor_stuck" || f.target != sensor || !f.active(to_seconds(t))) continue;
+        auto it = stuck_truth_.find(i);
+        if (it == stuck_truth_.end()) it = stuck_truth_.emplace(i, truth_at(t)).first;
+        return it->second;
+    }
+    return truth_at(t);
+}
+
 void Session::apply_esc_inputs() {
     for (unsigned m = 0; m < 4; ++m) {
         const auto &pin = kEscPins[m];
-        const PwmWave w = chip_->gpio[pin.port]->routed(pin.pin, kTim3Af) ? chip_->tim3.wave(m) : PwmWave{};
+        PwmWave w = chip_->gpio[pin.port]->routed(pin.pin, kTim3Af) ? chip_->tim3.wave(m) : PwmWave{};
+        if (fault_active("motor_out", std::to_string(m + 1), plant_t_)) w = PwmWave{};  // the ESC sees no signal
         rig_->set_esc_input(m, w.high_s, w.period_s);
     }
 }
@@ -143,6 +171,7 @@ void Session::advance_plant(Time t) {
     while (plant_t_ + step_ns_ <= t) {
         const double t_s = to_seconds(plant_t_);
         rig_->set_disturbance(value_at(cfg_.disturbance_N_m, t_s, 0.0));
+        if (!cfg_.faults.empty()) apply_esc_inputs();
         rig_->step();
         plant_t_ += step_ns_;
         const RigState &s = rig_->state();

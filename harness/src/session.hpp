@@ -5,6 +5,7 @@
 #pragma once
 #include <cstdio>
 #include <deque>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -21,9 +22,11 @@ namespace hil {
 // Watches one I2C target's traffic the way a bus analyser would.
 class I2cProbe : public I2cTarget {
 public:
-    I2cProbe(I2cTarget &inner, std::function<void(Time, uint8_t reg)> on_data_read)
-        : inner_(inner), on_data_read_(std::move(on_data_read)) {}
+    // absent(t): a fault holds the device off the bus (it NACKs its address).
+    I2cProbe(I2cTarget &inner, std::function<void(Time, uint8_t reg)> on_data_read, std::function<bool(Time)> absent)
+        : inner_(inner), on_data_read_(std::move(on_data_read)), absent_(std::move(absent)) {}
     bool start(Time t, bool read) override {
+        if (absent_(t)) return false;
         if (!read) sub_pending_ = true;
         first_read_ = read;
         return inner_.start(t, read);
@@ -41,6 +44,7 @@ public:
 private:
     I2cTarget &inner_;
     std::function<void(Time, uint8_t)> on_data_read_;
+    std::function<bool(Time)> absent_;
     uint8_t sub_ = 0;
     bool sub_pending_ = false, first_read_ = false;
 };
@@ -62,6 +66,9 @@ private:
     void after_activity();
     void advance_plant(Time t);
     SensorTruth truth_at(Time t);
+    // Truth as one sensor sees it, with the faults that target it.
+    SensorTruth sensor_truth(const char *sensor, Time t);
+    bool fault_active(const char *type, const std::string &target, Time t) const;
     void apply_esc_inputs();
     void deliver_link_byte(Time t);
     void on_uart_tx(Time t, uint8_t byte);
@@ -77,12 +84,13 @@ private:
     std::unique_ptr<L3gd20> gyro_;
     std::unique_ptr<Lsm303Accel> accel_;
     std::unique_ptr<Lsm303Mag> mag_;
-    std::unique_ptr<I2cProbe> gyro_probe_, accel_probe_;
+    std::unique_ptr<I2cProbe> gyro_probe_, accel_probe_, mag_probe_;
 
     // Plant in lockstep: fixed steps, a short history for sensors sampling the recent past.
     Time step_ns_ = 1'000'000;
     Time plant_t_ = 0;
     std::deque<RigState> history_;
+    std::map<size_t, SensorTruth> stuck_truth_;  // per sensor_stuck fault: the frozen reading
 
     // Link partner: bytes queued for the firmware's RX pin.
     std::deque<std::pair<Time, uint8_t>> rx_queue_;

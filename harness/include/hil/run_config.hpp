@@ -24,6 +24,15 @@ struct TimedValue {
     double value;
 };
 
+// A fault the bench inserts between the board and the rig, active in [start_s, end_s).
+struct FaultSpec {
+    std::string type;    // device_absent | sensor_stuck | motor_out
+    std::string target;  // gyro | accel | mag (device_absent, sensor_stuck); 1..4 (motor_out)
+    double start_s = 0;
+    double end_s = 0;
+    bool active(double t_s) const { return t_s >= start_s && t_s < end_s; }
+};
+
 struct RunConfig {
     std::string bundle_dir;
     double duration_s = 10.0;
@@ -38,6 +47,7 @@ struct RunConfig {
     std::vector<TimedBytes> link_tx;
     std::vector<TimedValue> reference_rad;   // for the trace: what the harness commanded
     std::vector<TimedValue> disturbance_N_m; // torque about the hinge, piecewise constant
+    std::vector<FaultSpec> faults;
     bool record_irqs = false;
     bool record = true;           // write trace.csv, events.tsv, uart1_tx.tsv
     bool null_plant = false;      // benchmark baseline: no rig dynamics, sensors at rest
