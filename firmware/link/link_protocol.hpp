@@ -53,6 +53,7 @@ enum Fault : uint8_t {
     FaultLinkRx = 1u << 4,
     FaultClock = 1u << 5,       // Boot only: PLL/48 MHz set-up failed, running on HSI, motors not driven
     FaultCrashReset = 1u << 6,  // Boot only: the previous reset came from the fault handler
+    FaultSensorValue = 1u << 7, // Telemetry: gyro stuck (identical samples) or out of range; motors safe
 };
 
 #pragma pack(push, 1)

@@ -138,6 +138,12 @@ Output Controller::step(const Sample &sample, bool hardware_ok) {
     if (!sample.valid) return out;  // estimate held, motors safe for this period
 
     const float ya = accel_angle_theta(sample.accel_x, sample.accel_y, sample.accel_z);
+    // Plausibility of the gyro: a frozen or saturated reading must not steer the motors.
+    same_gyro_periods_ = sample.gyro_x_rad_s == last_gyro_rad_s_
+                             ? static_cast<uint16_t>(same_gyro_periods_ < kStuckPeriods ? same_gyro_periods_ + 1 : kStuckPeriods)
+                             : 0;
+    last_gyro_rad_s_ = sample.gyro_x_rad_s;
+    out.sensor_fault = same_gyro_periods_ >= kStuckPeriods || fabsf(sample.gyro_x_rad_s) > kGyroTrustLimit_rad_s;
 
     if (!bias_done()) {
         // Start-up: average the resting gyro rate; the angle is the running mean of
@@ -158,7 +164,7 @@ Output Controller::step(const Sample &sample, bool hardware_ok) {
     angle_rad_ = p * angle_rad_ + (1.0f - p) * ya + p * kPeriod_s * yd;  // (14)
     const float e = reference_rad_ - angle_rad_;                          // E5: e = r - y
     float u = control_law(mode_, params_, e, yd);
-    out.motors_driven = armed_ && mode_ != hlink::Mode::MotorsOff && hardware_ok && isfinite(u);
+    out.motors_driven = armed_ && mode_ != hlink::Mode::MotorsOff && hardware_ok && isfinite(u) && !out.sensor_fault;
     if (observer_on_ && out.motors_driven) {
         // Largest differential command the mixer can apply around the hover point.
         const float limit = params_.hover < 1.0f - params_.hover ? params_.hover : 1.0f - params_.hover;

@@ -14,6 +14,11 @@ constexpr uint16_t kBiasPeriods = 200;    // 1 s of gyro samples for the rate bi
 constexpr unsigned kMotors = 4;
 constexpr uint16_t kPulseSafe_us = 1000;  // ESC stop; also the minimum of the ESC range
 constexpr uint16_t kPulseSpan_us = 1000;  // command 1.0 -> 2000 us
+// A live gyro never repeats its reading exactly for long: its noise (about 20 LSB rms
+// at 500 dps) changes every sample. 20 identical periods (100 ms) means it is stuck.
+constexpr uint16_t kStuckPeriods = 20;
+// Beyond 95 % of the 500 dps full scale the reading may be saturated: not trusted.
+constexpr float kGyroTrustLimit_rad_s = 0.95f * 500.0f * kPi / 180.0f;
 
 // Run-time parameters. Units as in hlink::ParamId: y in rad, yd in rad/s, u normalised.
 struct Params {
@@ -70,6 +75,7 @@ struct Output {
     float command;         // u as applied (after the observer), 0 while not computed
     float disturbance;     // observer estimate dhat, 0 when the observer is off
     bool motors_driven;
+    bool sensor_fault;     // the gyro value is stuck or out of range: motors held safe
 };
 
 class Controller {
@@ -103,6 +109,8 @@ private:
     float gyro_sum_rad_s_ = 0.0f;
     float accel_angle_sum_rad_ = 0.0f;
     float gyro_bias_rad_s_ = 0.0f;
+    float last_gyro_rad_s_ = 0.0f;
+    uint16_t same_gyro_periods_ = 0;
 };
 
 }  // namespace control

@@ -105,6 +105,7 @@ void run_period() {
 
     uint8_t faults = g_persistent_faults;
     if (!sample.valid) faults |= hlink::FaultI2C;
+    if (out.sensor_fault) faults |= hlink::FaultSensorValue;
     const uint16_t overruns = esc_pwm::overrun_count();
     if (overruns != g_reported.overruns) faults |= hlink::FaultOverrun;
     const uint32_t rx_events = link_rx_events();

@@ -247,8 +247,10 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
             if (f["end_s"]) spec.end_s = r.number(f["end_s"], "end_s", spec.start_s, c.duration_s);
             const bool sensor = spec.target == "gyro" || spec.target == "accel" || spec.target == "mag";
             const bool motor = spec.target.size() == 1 && spec.target[0] >= '1' && spec.target[0] <= '4';
-            if (spec.type == "device_absent" || spec.type == "sensor_stuck") {
-                if (!sensor) r.fail(f["target"], "'" + spec.type + "' targets gyro, accel or mag");
+            if (spec.type == "device_absent") {
+                if (!sensor) r.fail(f["target"], "'device_absent' targets gyro, accel or mag");
+            } else if (spec.type == "sensor_stuck") {
+                if (spec.target != "gyro" && spec.target != "accel") r.fail(f["target"], "'sensor_stuck' targets gyro or accel");
             } else if (spec.type == "motor_out") {
                 if (!motor) r.fail(f["target"], "'motor_out' targets a motor: 1, 2, 3 or 4");
             } else {

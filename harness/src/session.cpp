@@ -53,9 +53,13 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
     if (cfg_.plant == "linear") rig_ = std::make_unique<LinearModelPlant>(cfg_.rig, cfg_.linear, cfg_.initial_angle_rad);
     else rig_ = std::make_unique<HingeRig>(cfg_.rig, cfg_.initial_angle_rad);
     history_.push_back(rig_->state());
-    gyro_ = std::make_unique<L3gd20>(*this, [this](Time t) { return sensor_truth("gyro", t); }, cfg_.gyro);
-    accel_ = std::make_unique<Lsm303Accel>(*this, [this](Time t) { return sensor_truth("accel", t); }, cfg_.imu);
-    mag_ = std::make_unique<Lsm303Mag>(*this, [this](Time t) { return sensor_truth("mag", t); }, cfg_.imu);
+    const TruthFn truth = [this](Time t) { return truth_at(t); };
+    gyro_ = std::make_unique<L3gd20>(*this, truth, cfg_.gyro);
+    accel_ = std::make_unique<Lsm303Accel>(*this, truth, cfg_.imu);
+    mag_ = std::make_unique<Lsm303Mag>(*this, truth, cfg_.imu);
+    // A stuck sensor keeps publishing samples (data-ready set) with its last output.
+    gyro_->output_frozen = [this](Time t) { return fault_active("sensor_stuck", "gyro", t); };
+    accel_->output_frozen = [this](Time t) { return fault_active("sensor_stuck", "accel", t); };
     const auto absent = [this](const char *device) {
         return [this, device](Time t) { return fault_active("device_absent", device, t); };
     };
@@ -140,18 +144,6 @@ bool Session::fault_active(const char *type, const std::string &target, Time t) 
     for (const auto &f : cfg_.faults)
         if (f.type == type && f.target == target && f.active(t_s)) return true;
     return false;
-}
-
-SensorTruth Session::sensor_truth(const char *sensor, Time t) {
-    // A stuck sensor keeps reporting what it felt at its first sample inside the fault.
-    for (size_t i = 0; i < cfg_.faults.size(); ++i) {
-        const auto &f = cfg_.faults[i];
-        if (f.type != "sensor_stuck" || f.target != sensor || !f.active(to_seconds(t))) continue;
-        auto it = stuck_truth_.find(i);
-        if (it == stuck_truth_.end()) it = stuck_truth_.emplace(i, truth_at(t)).first;
-        return it->second;
-    }
-    return truth_at(t);
 }
 
 void Session::apply_esc_inputs() {

@@ -5,7 +5,6 @@
 #pragma once
 #include <cstdio>
 #include <deque>
-#include <map>
 #include <memory>
 #include <string>
 
@@ -66,8 +65,6 @@ private:
     void after_activity();
     void advance_plant(Time t);
     SensorTruth truth_at(Time t);
-    // Truth as one sensor sees it, with the faults that target it.
-    SensorTruth sensor_truth(const char *sensor, Time t);
     bool fault_active(const char *type, const std::string &target, Time t) const;
     void apply_esc_inputs();
     void deliver_link_byte(Time t);
@@ -90,7 +87,6 @@ private:
     Time step_ns_ = 1'000'000;
     Time plant_t_ = 0;
     std::deque<RigState> history_;
-    std::map<size_t, SensorTruth> stuck_truth_;  // per sensor_stuck fault: the frozen reading
 
     // Link partner: bytes queued for the firmware's RX pin.
     std::deque<std::pair<Time, uint8_t>> rx_queue_;

@@ -56,12 +56,14 @@ void L3gd20::sample(Time t) {
     const uint8_t en[3] = {XEN.bit(), YEN.bit(), ZEN.bit()};
     const bool unread = out_.unread();
     uint8_t fresh = 0;
+    const bool frozen = output_frozen && output_frozen(t_sample);
     for (int a = 0; a < 3; ++a) {
         if (!(regs_[CTRL_REG1] & en[a])) continue;
+        fresh |= static_cast<uint8_t>(1u << a);
+        if (frozen) continue;
         const double dps = apply_errors(truth.rate_rad_s[a] * kRadToDeg, params_.axis[a], bandwidth, params_.seed,
                                         static_cast<uint64_t>(a), static_cast<uint64_t>(index));
         out_.set(a, saturate16(dps / dps_per_digit()));
-        fresh |= static_cast<uint8_t>(1u << a);
     }
     out_.publish(fresh, unread || index > last_index_ + 1);
     last_index_ = index;

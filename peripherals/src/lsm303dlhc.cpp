@@ -63,14 +63,16 @@ void Lsm303Accel::sample(Time t) {
     const uint8_t en[3] = {XEN.bit(), YEN.bit(), ZEN.bit()};
     const bool unread = out_.unread();
     uint8_t fresh = 0;
+    const bool frozen = output_frozen && output_frozen(t_sample);
     for (int a = 0; a < 3; ++a) {
         if (!(regs_[CTRL_REG1_A] & en[a])) continue;
+        fresh |= static_cast<uint8_t>(1u << a);
+        if (frozen) continue;
         const double g = apply_errors(truth.specific_force_m_s2[a] / kStandardGravity, params_.accel[a], odr / 2.0,
                                       params_.seed, static_cast<uint64_t>(a), static_cast<uint64_t>(index));
         double counts = std::nearbyint(g / g_per_digit());
         counts = counts > full ? full : (counts < -full - 1 ? -full - 1 : counts);  // saturation at full scale
         out_.set(a, static_cast<int16_t>(static_cast<int32_t>(counts) * (1 << (16 - bits))));  // left-justified
-        fresh |= static_cast<uint8_t>(1u << a);
     }
     out_.publish(fresh, unread || index > last_index_ + 1);
     last_index_ = index;

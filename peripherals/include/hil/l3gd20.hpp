@@ -37,6 +37,8 @@ public:
     uint8_t read(Time t) override;
     void stop(Time t) override;
     void power_on_reset(Time t);
+    // Fault insertion: while it holds, new samples repeat the last output (a stuck value).
+    std::function<bool(Time)> output_frozen;
     // Output data rate and sensitivity as configured (datasheet tables 4 and 21).
     double odr_hz() const;
     double dps_per_digit() const;

@@ -42,6 +42,8 @@ public:
     uint8_t read(Time t) override;
     void stop(Time) override { expect_sub_ = false; }
     void power_on_reset(Time t);
+    // Fault insertion: while it holds, new samples repeat the last output (a stuck value).
+    std::function<bool(Time)> output_frozen;
     double odr_hz() const;       // 0 in power-down
     unsigned resolution_bits() const;  // 8 low-power, 10 normal, 12 high-resolution
     double g_per_digit() const;  // for a count at that resolution
