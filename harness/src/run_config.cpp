@@ -55,7 +55,6 @@ std::string to_json(const RunConfig &c) {
         {"reference_rad", timed_json(c.reference_rad)},
         {"disturbance_N_m", timed_json(c.disturbance_N_m)},
         {"faults", faults},
-        {"record_irqs", c.record_irqs},
         {"record", c.record},
         {"null_plant", c.null_plant},
     };
@@ -90,7 +89,6 @@ RunConfig run_config_from_json(const std::string &text) {
         for (const auto &f : j.at("faults"))
             c.faults.push_back({f.at("type").get<std::string>(), f.at("target").get<std::string>(),
                                 f.at("start_s").get<double>(), f.at("end_s").get<double>()});
-        c.record_irqs = j.at("record_irqs").get<bool>();
         c.record = j.at("record").get<bool>();
         c.null_plant = j.at("null_plant").get<bool>();
         return c;

@@ -81,7 +81,6 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
 
     Stm32f072::Host chip_host{
         [this](unsigned line, bool level) {
-            if (cfg_.record_irqs && level) event(0, "irq", std::to_string(line));
             host_.set_irq(host_.ctx, line, level ? 1 : 0);
         },
         [this](uint64_t hz) { host_.set_cpu_clock_hz(host_.ctx, hz); },

@@ -76,6 +76,18 @@ void Stm32f0I2c::start_send(Time at) {
     phase_end_ = at + kBitsPerByte * scl_period();
 }
 
+// Transmitter: the next byte from TXDR, a request for one (TXIS), or the end of the transfer.
+void Stm32f0I2c::next_tx(Time t) {
+    if (remaining_ == 0) {
+        end_of_transfer(t);
+    } else if (txdr_full_) {
+        start_send(t);
+    } else {
+        isr_ |= TXIS.bit();
+        phase_ = Phase::WaitTx;
+    }
+}
+
 void Stm32f0I2c::end_of_transfer(Time t) {
     if (AUTOEND.on(cr2_)) {
         begin_stop(t);
@@ -106,11 +118,8 @@ void Stm32f0I2c::finish_phase(Time t) {
         } else if (rd) {
             phase_ = Phase::Receive;
             phase_end_ = t + kBitsPerByte * scl_period();
-        } else if (txdr_full_) {
-            start_send(t);
         } else {
-            isr_ |= TXIS.bit();
-            phase_ = Phase::WaitTx;
+            next_tx(t);
         }
         return;
     }
@@ -120,13 +129,8 @@ void Stm32f0I2c::finish_phase(Time t) {
         if (!ack) {
             isr_ |= NACKF.bit();
             begin_stop(t);
-        } else if (remaining_ == 0) {
-            end_of_transfer(t);
-        } else if (txdr_full_) {
-            start_send(t);
         } else {
-            isr_ |= TXIS.bit();
-            phase_ = Phase::WaitTx;
+            next_tx(t);
         }
         return;
     }

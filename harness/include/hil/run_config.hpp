@@ -48,7 +48,6 @@ struct RunConfig {
     std::vector<TimedValue> reference_rad;   // for the trace: what the harness commanded
     std::vector<TimedValue> disturbance_N_m; // torque about the hinge, piecewise constant
     std::vector<FaultSpec> faults;
-    bool record_irqs = false;
     bool record = true;           // write trace.csv, events.tsv, uart1_tx.tsv
     bool null_plant = false;      // benchmark baseline: no rig dynamics, sensors at rest
 };

@@ -44,6 +44,7 @@ private:
     void finish_phase(Time t);
     void begin_address(Time now);
     void start_send(Time at);
+    void next_tx(Time t);
     void end_of_transfer(Time t);
     void begin_stop(Time t);
     void update_irq();
