@@ -87,6 +87,12 @@ add_test(NAME emulator.lockup_is_a_harness_error
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(emulator.lockup_is_a_harness_error PROPERTIES LABELS emulator TIMEOUT 120)
 
+# Identification (Fig. 1): the fitted model matches the one the rig preset implies.
+add_test(NAME paper.identification_matches_rig
+  COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_SOURCE_DIR}/cases/paper/fig1_identification.yaml
+          -DOUT=${TEST_OUT}/identification -P ${CMAKE_CURRENT_SOURCE_DIR}/identify.cmake)
+set_tests_properties(paper.identification_matches_rig PROPERTIES LABELS "paper;identification")
+
 # Determinism: same firmware + same case = byte-identical trace.
 add_test(NAME determinism.fig7_cnf
   COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_SOURCE_DIR}/cases/paper/fig7_cnf.yaml -DOUT=${TEST_OUT}/determinism

@@ -25,7 +25,8 @@ enum class MsgType : uint8_t {
     Telemetry = 0x81,     // struct Telemetry
 };
 
-enum class Mode : uint8_t { MotorsOff = 0, PD = 1, CNF = 2 };
+// Identify: open-loop excitation u(t) for system identification (Fig. 1), no feedback.
+enum class Mode : uint8_t { MotorsOff = 0, PD = 1, CNF = 2, Identify = 3 };
 
 // Run-time parameters settable over the link. Units are in the name.
 enum class ParamId : uint8_t {
@@ -41,6 +42,9 @@ enum class ParamId : uint8_t {
     ModelB0 = 9,     // [rad/s] rate model (7) numerator b0
     ModelA1 = 10,    // [-] rate model (7) a1
     ModelA0 = 11,    // [-] rate model (7) a0
+    IdentAmplitude = 12,  // [-] excitation amplitude in u units
+    IdentUnit = 13,       // [s] duration of one unit of the excitation sequence
+    IdentSequence = 14,   // [-] 0: 3-2-1-1, 1: doublet, 2: PRBS (7-bit)
     Count
 };
 

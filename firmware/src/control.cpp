@@ -23,6 +23,9 @@ const ParamSpec kParamSpecs[] = {
     {hlink::ParamId::ModelB0, "model_b0", "rad/s", 0.0231f, 0.0f, 10.0f, true, "rate model (7) numerator b0"},
     {hlink::ParamId::ModelA1, "model_a1", "-", -1.9776f, -2.0f, 0.0f, false, "rate model (7) a1"},
     {hlink::ParamId::ModelA0, "model_a0", "-", 0.9778f, 0.0f, 1.0f, false, "rate model (7) a0"},
+    {hlink::ParamId::IdentAmplitude, "ident_amplitude", "-", 0.005f, 0.0f, 0.5f, false, "excitation amplitude (u units)"},
+    {hlink::ParamId::IdentUnit, "ident_unit_s", "s", 0.2f, 0.005f, 10.0f, false, "one unit of the excitation sequence"},
+    {hlink::ParamId::IdentSequence, "ident_sequence", "-", 0.0f, 0.0f, 2.0f, false, "0: 3-2-1-1, 1: doublet, 2: PRBS"},
 };
 static_assert(sizeof kParamSpecs / sizeof kParamSpecs[0] == static_cast<unsigned>(hlink::ParamId::Count),
               "one schema entry per hlink::ParamId");
@@ -45,6 +48,9 @@ float *param_slot(Params &p, hlink::ParamId id) {
     case hlink::ParamId::ModelB0: return &p.model.b0;
     case hlink::ParamId::ModelA1: return &p.model.a1;
     case hlink::ParamId::ModelA0: return &p.model.a0;
+    case hlink::ParamId::IdentAmplitude: return &p.ident_amplitude;
+    case hlink::ParamId::IdentUnit: return &p.ident_unit_s;
+    case hlink::ParamId::IdentSequence: return &p.ident_sequence;
     case hlink::ParamId::Count: break;
     }
     return nullptr;
@@ -65,11 +71,32 @@ float cnf_gamma(float e_rad, float beta, float gamma) {
     return 1.0f - 1.0f / (1.0f + expf(beta * (gamma - fabsf(e_rad))));
 }
 
+float excitation(unsigned sequence, float t_s, float unit_s) {
+    if (t_s < 0.0f || unit_s <= 0.0f) return 0.0f;
+    const unsigned unit = static_cast<unsigned>(t_s / unit_s);
+    switch (sequence) {
+    case 0: {  // 3-2-1-1: +3 units, -2, +1, -1
+        static const int8_t pattern[7] = {1, 1, 1, -1, -1, 1, -1};
+        return unit < 7 ? pattern[unit] : 0.0f;
+    }
+    case 1:  // doublet: +1 unit, -1 unit
+        return unit == 0 ? 1.0f : unit == 1 ? -1.0f : 0.0f;
+    case 2: {  // PRBS: x^7 + x^6 + 1, seed 0x7F
+        if (unit >= 127) return 0.0f;
+        uint8_t lfsr = 0x7F;
+        for (unsigned i = 0; i < unit; ++i) lfsr = static_cast<uint8_t>(((lfsr << 1) | (((lfsr >> 6) ^ (lfsr >> 5)) & 1u)) & 0x7F);
+        return (lfsr & 1u) ? 1.0f : -1.0f;
+    }
+    default: return 0.0f;
+    }
+}
+
 float control_law(hlink::Mode mode, const Params &params, float e_rad, float yd_rad_s) {
     switch (mode) {
     case hlink::Mode::PD: return params.kp * e_rad - params.kd * yd_rad_s;
     case hlink::Mode::CNF:
         return params.kp * e_rad - yd_rad_s * (params.kdu + params.kdd * cnf_gamma(e_rad, params.beta, params.gamma));
+    case hlink::Mode::Identify:   // open loop: the excitation is added in Controller::step
     case hlink::Mode::MotorsOff: break;
     }
     return 0.0f;
@@ -103,6 +130,8 @@ CommandError Controller::set_mode(uint8_t mode, uint8_t observer_on) {
     case hlink::Mode::MotorsOff:
     case hlink::Mode::PD:
     case hlink::Mode::CNF:
+    case hlink::Mode::Identify:
+        if (static_cast<hlink::Mode>(mode) == hlink::Mode::Identify) ident_periods_ = 0;  // restart the sequence
         mode_ = static_cast<hlink::Mode>(mode);
         if (observer_on && !observer_on_) {
             observer_.configure(params_.model, design_q(params_.observer_hz, kPeriod_s));
@@ -165,6 +194,12 @@ Output Controller::step(const Sample &sample, bool hardware_ok) {
     const float e = reference_rad_ - angle_rad_;                          // E5: e = r - y
     float u = control_law(mode_, params_, e, yd);
     out.motors_driven = armed_ && mode_ != hlink::Mode::MotorsOff && hardware_ok && isfinite(u) && !out.sensor_fault;
+    if (mode_ == hlink::Mode::Identify && out.motors_driven) {
+        // The sequence starts with the first period in which the motors are driven.
+        u = params_.ident_amplitude * excitation(static_cast<unsigned>(params_.ident_sequence + 0.5f),
+                                                 static_cast<float>(ident_periods_) * kPeriod_s, params_.ident_unit_s);
+        ++ident_periods_;
+    }
     if (observer_on_ && out.motors_driven) {
         // Largest differential command the mixer can apply around the hover point.
         const float limit = params_.hover < 1.0f - params_.hover ? params_.hover : 1.0f - params_.hover;

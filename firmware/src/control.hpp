@@ -32,7 +32,14 @@ struct Params {
     float hover = 0.5f;     // [-]      collective command vz
     float observer_hz = 20.0f;  // [Hz] Q bandwidth omega_Q (controller.md E4)
     RateModel model;        // Ghat of the observer, paper (7) by default
+    float ident_amplitude = 0.005f;  // [-]  excitation amplitude (u units)
+    float ident_unit_s = 0.2f;       // [s]  one unit of the sequence
+    float ident_sequence = 0.0f;     // [-]  0: 3-2-1-1, 1: doublet, 2: PRBS
 };
+
+// The excitation of Fig. 1 at time t [s] since it started, in units of the amplitude:
+// +1, -1 or 0 (before and after the sequence). PRBS: 7-bit maximal LFSR, 127 units.
+float excitation(unsigned sequence, float t_s, float unit_s);
 
 // One schema entry per parameter: unit, default, range, description (style.md habit 9).
 struct ParamSpec {
@@ -111,6 +118,7 @@ private:
     float gyro_bias_rad_s_ = 0.0f;
     float last_gyro_rad_s_ = 0.0f;
     uint16_t same_gyro_periods_ = 0;
+    uint32_t ident_periods_ = 0;  // periods since the excitation started
 };
 
 }  // namespace control

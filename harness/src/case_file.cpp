@@ -31,6 +31,9 @@ const std::vector<FirmwareParamSpec> &firmware_param_specs() {
         {"model_b0", static_cast<uint8_t>(ParamId::ModelB0), "rad/s", 1e-6, 10.0, "rate model (7) numerator b0"},
         {"model_a1", static_cast<uint8_t>(ParamId::ModelA1), "-", -2.0, 0.0, "rate model (7) a1"},
         {"model_a0", static_cast<uint8_t>(ParamId::ModelA0), "-", 0.0, 1.0, "rate model (7) a0"},
+        {"ident_amplitude", static_cast<uint8_t>(ParamId::IdentAmplitude), "-", 0.0, 0.5, "excitation amplitude (u units)"},
+        {"ident_unit_s", static_cast<uint8_t>(ParamId::IdentUnit), "s", 0.005, 10.0, "one unit of the excitation"},
+        {"ident_sequence", static_cast<uint8_t>(ParamId::IdentSequence), "-", 0.0, 2.0, "0: 3-2-1-1, 1: doublet, 2: PRBS"},
     };
     return specs;
 }
@@ -201,7 +204,8 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
     if (root["observer"]) c.observer = r.boolean(root["observer"], "observer");
     if (root["mode"]) {
         c.mode = r.text(root["mode"], "mode", 16);
-        if (c.mode != "off" && c.mode != "pd" && c.mode != "cnf") r.fail(root["mode"], "'mode' must be one of off, pd, cnf");
+        if (c.mode != "off" && c.mode != "pd" && c.mode != "cnf" && c.mode != "identify")
+            r.fail(root["mode"], "'mode' must be one of off, pd, cnf, identify");
     }
     if (const YAML::Node p = root["params"]) {
         if (!p.IsMap()) r.fail(p, "'params' must be a mapping of firmware parameters");
@@ -210,7 +214,7 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
             const FirmwareParamSpec *spec = nullptr;
             for (const auto &s : firmware_param_specs())
                 if (k == s.name) spec = &s;
-            if (!spec) r.fail(kv.first, "unknown firmware parameter '" + k + "' (kp, kd, kdu, kdd, beta, gamma, p, hover, observer_hz, model_b0, model_a1, model_a0)");
+            if (!spec) r.fail(kv.first, "unknown firmware parameter '" + k + "' (see firmware/LINK.md)");
             c.params[k] = r.number(kv.second, k, spec->min, spec->max);
         }
     }

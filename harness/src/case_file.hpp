@@ -52,7 +52,7 @@ struct Case {
     uint64_t seed = 1;
     double wall_timeout_s = 120;
     bool link = true;                 // the bench talks to the firmware over USART1
-    std::string mode = "cnf";         // off | pd | cnf
+    std::string mode = "cnf";         // off | pd | cnf | identify
     bool observer = false;            // the disturbance observer of Fig. 2 on top of the mode
     std::map<std::string, double> params;  // firmware parameters (link ParamId names)
     double setup_at_s = 0.05;         // when mode and parameters are sent

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 #include <cstring>
@@ -17,6 +18,7 @@
 
 #include "case_file.hpp"
 #include "evaluate.hpp"
+#include "identify.hpp"
 #include "image.hpp"
 #include "runner.hpp"
 
@@ -38,6 +40,8 @@ const char *kUsageText =
     "  suite DIR [--out DIR] [--jobs N]\n"
     "        run every case under DIR (rig presets excluded) in parallel, with progress;\n"
     "        writes OUT/suite.json and OUT/junit.xml; exit 0 only if every case passed\n"
+    "  identify BUNDLE_DIR\n"
+    "        fit the rate model of (7) to a run in mode identify (least squares)\n"
     "  evaluate BUNDLE_DIR\n"
     "        re-judge a stored bundle against the case copy inside it (no emulator)\n"
     "  help [COMMAND]\n"
@@ -267,6 +271,49 @@ int cmd_suite(const std::vector<std::string> &args) {
     return errors ? kHarnessError : failed ? kFail : kPass;
 }
 
+// Fits the rate model to an identification run and compares it with the rig and (7).
+int cmd_identify(const std::vector<std::string> &args) {
+    const bool against_rig = args.size() == 2 && args[1] == "--against-rig";
+    if ((args.size() != 1 && !against_rig) || args[0] == "--help") {
+        std::fputs("usage: hil identify BUNDLE_DIR [--against-rig]\n"
+                   "  least-squares fit of yd(k) = -a1 yd(k-1) - a0 yd(k-2) + b0 u(k-2), after the paper's\n"
+                   "  10 Hz zero-phase pre-filter, from a run in mode identify; writes BUNDLE_DIR/identified.json\n"
+                   "  --against-rig: exit 1 unless b0 is within 10 % and a1, a0 within 0.005 of the model\n"
+                   "                the case's rig parameters imply\n", args.empty() || args[0] != "--help" ? stderr : stdout);
+        return !args.empty() && args[0] == "--help" ? kPass : kUsage;
+    }
+    const std::string dir = args[0];
+    try {
+        const Case c = load_case(dir + "/case.yaml", Installation::locate().rigs_dir);
+        const Identified id = identify_bundle(dir);
+        const LinearModelParams rig = model_from_rig(c.rig, 0.005);
+        const LinearModelParams paper;
+        std::printf("identified from %zu periods of %s:\n", id.samples, dir.c_str());
+        std::printf("  %-10s %12s %12s %14s %12s\n", "", "identified", "std error", "rig (E2 map)", "paper (7)");
+        std::printf("  %-10s %12.6f %12.2e %14.6f %12.6f\n", "b0", id.model.b0, id.std_b0, rig.b0, paper.b0);
+        std::printf("  %-10s %12.6f %12.2e %14.6f %12.6f\n", "a1", id.model.a1, id.std_a1, rig.a1, paper.a1);
+        std::printf("  %-10s %12.6f %12.2e %14.6f %12.6f\n", "a0", id.model.a0, id.std_a0, rig.a0, paper.a0);
+        std::printf("  one-step R^2 %.4f, simulated fit %.1f %%\n", id.r2_one_step, id.fit_simulated_pct);
+        std::printf("  as a case key: linear_model: {b0: %.6g, a1: %.6g, a0: %.6g}\n", id.model.b0, id.model.a1, id.model.a0);
+        const nlohmann::json j = {
+            {"samples", id.samples}, {"period_s", id.model.period_s},
+            {"b0", id.model.b0}, {"a1", id.model.a1}, {"a0", id.model.a0},
+            {"std", {{"b0", id.std_b0}, {"a1", id.std_a1}, {"a0", id.std_a0}}},
+            {"r2_one_step", id.r2_one_step}, {"fit_simulated_pct", id.fit_simulated_pct},
+            {"rig_model", {{"b0", rig.b0}, {"a1", rig.a1}, {"a0", rig.a0}}},
+        };
+        std::ofstream(dir + "/identified.json") << j.dump(2) << "\n";
+        if (!against_rig) return kPass;
+        const bool ok = std::fabs(id.model.b0 - rig.b0) <= 0.10 * std::fabs(rig.b0) &&
+                        std::fabs(id.model.a1 - rig.a1) <= 0.005 && std::fabs(id.model.a0 - rig.a0) <= 0.005;
+        std::printf("against the rig: %s\n", ok ? "PASS" : "FAIL (b0 within 10 %, a1 and a0 within 0.005)");
+        return ok ? kPass : kFail;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "hil identify: %s\n", e.what());
+        return kHarnessError;
+    }
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -282,6 +329,7 @@ int main(int argc, char **argv) {
     if (args[0] == "run") return cmd_run(rest);
     if (args[0] == "evaluate") return cmd_evaluate(rest);
     if (args[0] == "suite") return cmd_suite(rest);
+    if (args[0] == "identify") return cmd_identify(rest);
     std::fprintf(stderr, "hil: unknown command '%s'\n%s", cmd.c_str(), kUsageText);
     return kUsage;
 }

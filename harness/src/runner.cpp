@@ -72,7 +72,10 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
             r.link_tx.push_back(frame(c.setup_at_s, hlink::MsgType::SetParam, p, 5, "set_param " + name + " " + std::to_string(value)));
         }
     }
-    const hlink::Mode mode = c.mode == "pd" ? hlink::Mode::PD : c.mode == "cnf" ? hlink::Mode::CNF : hlink::Mode::MotorsOff;
+    const hlink::Mode mode = c.mode == "pd"         ? hlink::Mode::PD
+                             : c.mode == "cnf"      ? hlink::Mode::CNF
+                             : c.mode == "identify" ? hlink::Mode::Identify
+                                                    : hlink::Mode::MotorsOff;
     const uint8_t m[2] = {static_cast<uint8_t>(mode), static_cast<uint8_t>(c.observer ? 1 : 0)};
     r.link_tx.push_back(frame(c.setup_at_s, hlink::MsgType::SetMode, m, 2, "set_mode " + c.mode + (c.observer ? " + observer" : "")));
     if (c.arm_at_s) {
