@@ -45,6 +45,7 @@ enum class ParamId : uint8_t {
     IdentAmplitude = 12,  // [-] excitation amplitude in u units
     IdentUnit = 13,       // [s] duration of one unit of the excitation sequence
     IdentSequence = 14,   // [-] 0: 3-2-1-1, 1: doublet, 2: PRBS (7-bit)
+    LinkTimeout = 15,     // [s] no valid frame for this long holds the motors safe; 0: off
     Count
 };
 
@@ -55,7 +56,8 @@ enum Fault : uint8_t {
     FaultI2C = 1u << 2,
     FaultOverrun = 1u << 3,
     FaultLinkRx = 1u << 4,
-    FaultClock = 1u << 5,       // Boot only: PLL/48 MHz set-up failed, running on HSI, motors not driven
+    FaultClock = 1u << 5,       // in Boot: PLL/48 MHz set-up failed, running on HSI, motors not driven
+    FaultLinkSilent = 1u << 5,  // in Telemetry: no valid frame for LinkTimeout; motors safe
     FaultCrashReset = 1u << 6,  // Boot only: the previous reset came from the fault handler
     FaultSensorValue = 1u << 7, // Telemetry: gyro stuck (identical samples) or out of range; motors safe
 };

@@ -26,6 +26,7 @@ const ParamSpec kParamSpecs[] = {
     {hlink::ParamId::IdentAmplitude, "ident_amplitude", "-", 0.005f, 0.0f, 0.5f, false, "excitation amplitude (u units)"},
     {hlink::ParamId::IdentUnit, "ident_unit_s", "s", 0.2f, 0.005f, 10.0f, false, "one unit of the excitation sequence"},
     {hlink::ParamId::IdentSequence, "ident_sequence", "-", 0.0f, 0.0f, 2.0f, false, "0: 3-2-1-1, 1: doublet, 2: PRBS"},
+    {hlink::ParamId::LinkTimeout, "link_timeout_s", "s", 0.5f, 0.0f, 60.0f, false, "link silence that holds the motors safe; 0: off"},
 };
 static_assert(sizeof kParamSpecs / sizeof kParamSpecs[0] == static_cast<unsigned>(hlink::ParamId::Count),
               "one schema entry per hlink::ParamId");
@@ -51,6 +52,7 @@ float *param_slot(Params &p, hlink::ParamId id) {
     case hlink::ParamId::IdentAmplitude: return &p.ident_amplitude;
     case hlink::ParamId::IdentUnit: return &p.ident_unit_s;
     case hlink::ParamId::IdentSequence: return &p.ident_sequence;
+    case hlink::ParamId::LinkTimeout: return &p.link_timeout_s;
     case hlink::ParamId::Count: break;
     }
     return nullptr;
@@ -163,6 +165,9 @@ CommandError Controller::set_param(uint8_t id, float value) {
 Output Controller::step(const Sample &sample, bool hardware_ok) {
     Output out{};
     for (uint16_t &pulse : out.pulse_us) pulse = kPulseSafe_us;
+    if (periods_since_frame_ < UINT32_MAX) ++periods_since_frame_;
+    out.link_silent = params_.link_timeout_s > 0.0f &&
+                      static_cast<float>(periods_since_frame_) * kPeriod_s > params_.link_timeout_s;
     out.angle_rad = angle_rad_;
     if (!sample.valid) return out;  // estimate held, motors safe for this period
 
@@ -193,7 +198,8 @@ Output Controller::step(const Sample &sample, bool hardware_ok) {
     angle_rad_ = p * angle_rad_ + (1.0f - p) * ya + p * kPeriod_s * yd;  // (14)
     const float e = reference_rad_ - angle_rad_;                          // E5: e = r - y
     float u = control_law(mode_, params_, e, yd);
-    out.motors_driven = armed_ && mode_ != hlink::Mode::MotorsOff && hardware_ok && isfinite(u) && !out.sensor_fault;
+    out.motors_driven = armed_ && mode_ != hlink::Mode::MotorsOff && hardware_ok && isfinite(u) && !out.sensor_fault &&
+                        !out.link_silent;
     if (mode_ == hlink::Mode::Identify && out.motors_driven) {
         // The sequence starts with the first period in which the motors are driven.
         u = params_.ident_amplitude * excitation(static_cast<unsigned>(params_.ident_sequence + 0.5f),

@@ -35,6 +35,7 @@ struct Params {
     float ident_amplitude = 0.005f;  // [-]  excitation amplitude (u units)
     float ident_unit_s = 0.2f;       // [s]  one unit of the sequence
     float ident_sequence = 0.0f;     // [-]  0: 3-2-1-1, 1: doublet, 2: PRBS
+    float link_timeout_s = 0.5f;     // [s]  link silence that holds the motors safe; 0: off
 };
 
 // The excitation of Fig. 1 at time t [s] since it started, in units of the amplitude:
@@ -83,6 +84,7 @@ struct Output {
     float disturbance;     // observer estimate dhat, 0 when the observer is off
     bool motors_driven;
     bool sensor_fault;     // the gyro value is stuck or out of range: motors held safe
+    bool link_silent;      // no valid frame for link_timeout_s: motors held safe
 };
 
 class Controller {
@@ -91,6 +93,8 @@ public:
     CommandError set_mode(uint8_t mode, uint8_t observer_on = 0);  // hlink::Mode
     CommandError set_arm(uint8_t arm);    // 0 or 1
     CommandError set_param(uint8_t id, float value);
+    // A valid frame arrived (any command, accepted or not): the link is alive.
+    void link_alive() { periods_since_frame_ = 0; }
 
     // One control period. hardware_ok is false when a sensor failed its identity or
     // configuration check at boot: the motors are then never driven.
@@ -119,6 +123,7 @@ private:
     float last_gyro_rad_s_ = 0.0f;
     uint16_t same_gyro_periods_ = 0;
     uint32_t ident_periods_ = 0;  // periods since the excitation started
+    uint32_t periods_since_frame_ = 0;
 };
 
 }  // namespace control

@@ -83,7 +83,9 @@ void drain_link() {
     uint8_t byte;
     // At most one ring's worth per call, so a flooded link cannot starve the period.
     for (unsigned i = 0; i < uart_link::kRxRingBytes && uart_link::receive(byte); ++i) {
-        if (g_parser.feed(byte, frame) && !handle_command(frame)) ++g_rejected_commands;
+        if (!g_parser.feed(byte, frame)) continue;
+        g_controller.link_alive();
+        if (!handle_command(frame)) ++g_rejected_commands;
     }
 }
 
@@ -106,6 +108,7 @@ void run_period() {
     uint8_t faults = g_persistent_faults;
     if (!sample.valid) faults |= hlink::FaultI2C;
     if (out.sensor_fault) faults |= hlink::FaultSensorValue;
+    if (out.link_silent) faults |= hlink::FaultLinkSilent;
     const uint16_t overruns = esc_pwm::overrun_count();
     if (overruns != g_reported.overruns) faults |= hlink::FaultOverrun;
     const uint32_t rx_events = link_rx_events();

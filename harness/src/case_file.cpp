@@ -34,6 +34,7 @@ const std::vector<FirmwareParamSpec> &firmware_param_specs() {
         {"ident_amplitude", static_cast<uint8_t>(ParamId::IdentAmplitude), "-", 0.0, 0.5, "excitation amplitude (u units)"},
         {"ident_unit_s", static_cast<uint8_t>(ParamId::IdentUnit), "s", 0.005, 10.0, "one unit of the excitation"},
         {"ident_sequence", static_cast<uint8_t>(ParamId::IdentSequence), "-", 0.0, 2.0, "0: 3-2-1-1, 1: doublet, 2: PRBS"},
+        {"link_timeout_s", static_cast<uint8_t>(ParamId::LinkTimeout), "s", 0.0, 60.0, "link silence that holds the motors safe; 0 off"},
     };
     return specs;
 }
@@ -152,7 +153,7 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
     const Reader r(path);
     const YAML::Node root = load_yaml(path);
     r.only(root, "the case", {"name", "description", "labels", "image", "rig", "rig_overrides", "plant", "linear_model", "sensors",
-                              "initial_angle_rad", "duration_s", "seed", "wall_timeout_s", "link", "mode", "observer", "params",
+                              "initial_angle_rad", "duration_s", "seed", "wall_timeout_s", "link", "link_heartbeat_s", "mode", "observer", "params",
                               "setup_at_s", "arm_at_s", "reference", "disturbance", "faults", "criteria"});
     Case c;
     c.path = path;
@@ -201,6 +202,7 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
     c.imu.seed = c.seed * 2 + 2;
     c.wall_timeout_s = r.number(root, "wall_timeout_s", 1.0, 36000.0, 60.0 + c.duration_s * 10.0);
     if (root["link"]) c.link = r.boolean(root["link"], "link");
+    c.link_heartbeat_s = r.number(root, "link_heartbeat_s", 0.0, 60.0, c.link_heartbeat_s);
     if (root["observer"]) c.observer = r.boolean(root["observer"], "observer");
     if (root["mode"]) {
         c.mode = r.text(root["mode"], "mode", 16);
@@ -257,8 +259,9 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
                 if (spec.target != "gyro" && spec.target != "accel") r.fail(f["target"], "'sensor_stuck' targets gyro or accel");
             } else if (spec.type == "motor_out") {
                 if (!motor) r.fail(f["target"], "'motor_out' targets a motor: 1, 2, 3 or 4");
-            } else {
-                r.fail(f["type"], "unknown fault type '" + spec.type + "' (device_absent, sensor_stuck, motor_out)");
+            } else {  // link_lost
+                if (spec.type != "link_lost") r.fail(f["type"], "unknown fault type '" + spec.type + "' (device_absent, sensor_stuck, motor_out, link_lost)");
+                if (spec.target != "rx") r.fail(f["target"], "'link_lost' targets rx (the bytes the bench sends)");
             }
             c.faults.push_back(spec);
         }

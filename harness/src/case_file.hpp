@@ -52,6 +52,7 @@ struct Case {
     uint64_t seed = 1;
     double wall_timeout_s = 120;
     bool link = true;                 // the bench talks to the firmware over USART1
+    double link_heartbeat_s = 0.1;    // the bench re-sends the reference this often (0: never)
     std::string mode = "cnf";         // off | pd | cnf | identify
     bool observer = false;            // the disturbance observer of Fig. 2 on top of the mode
     std::map<std::string, double> params;  // firmware parameters (link ParamId names)

@@ -86,6 +86,17 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
         const float f = static_cast<float>(s.value_rad);
         r.link_tx.push_back(frame(s.at_s, hlink::MsgType::SetReference, &f, 4, "set_reference " + std::to_string(s.value_rad)));
     }
+    // Heartbeat: the reference in force, re-sent, so the firmware's link-silence failsafe
+    // sees a live link (as a ground station would keep sending set-points).
+    if (c.link_heartbeat_s > 0) {
+        for (double t = c.setup_at_s + c.link_heartbeat_s; t < c.duration_s; t += c.link_heartbeat_s) {
+            double ref = 0;
+            for (const auto &s : c.reference)
+                if (s.at_s <= t) ref = s.value_rad;
+            const float f = static_cast<float>(ref);
+            r.link_tx.push_back(frame(t, hlink::MsgType::SetReference, &f, 4, "heartbeat"));
+        }
+    }
     return r;
 }
 

@@ -194,6 +194,7 @@ void Session::deliver_link_byte(Time t) {
     while (!rx_queue_.empty() && rx_queue_.front().first <= t) {
         const auto [when, byte] = rx_queue_.front();
         rx_queue_.pop_front();
+        if (fault_active("link_lost", "rx", when)) continue;  // the cable is cut: the byte never arrives
         if (chip_->gpio[0]->routed(kUsart1RxPin, kUsart1Af)) chip_->usart1.receive(when, byte, cfg_.link_baud);
         else event(when, "uart_rx_lost", "PA10 not routed to USART1_RX");
     }
