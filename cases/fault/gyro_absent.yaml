@@ -15,6 +15,7 @@ faults:
 criteria:
   failsafe_latency_ms: {max: 12}   # 5 ms period + up to one I2C transaction
   recovery_ms: {max: 12}
+  deadline.unsampled_periods: {min: 99, max: 101}   # 0.5 s of periods without a gyro sample
   steady_state_error_rad: {max: 0.05}
   guest_errors: {max: 0}
   resets: {max: 0}

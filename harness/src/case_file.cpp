@@ -270,7 +270,7 @@ Case load_case(const std::string &path, const std::string &presets_dir) {
         if (!cr.IsMap()) r.fail(cr, "'criteria' must be a mapping of metric: {min: X, max: Y}");
         static const std::set<std::string> known = {
             "rise_time_s", "overshoot_pct", "settling_time_s", "settling_time_5pct_s", "steady_state_error_rad",
-            "iae_rad_s", "peak_command", "deadline.missed_periods", "deadline.worst_latency_us",
+            "iae_rad_s", "peak_command", "deadline.missed_periods", "deadline.worst_latency_us", "deadline.unsampled_periods",
             "deadline.periods", "guest_errors", "resets", "console", "failsafe_latency_ms", "recovery_ms"};
         for (const auto &kv : cr) {
             const std::string k = kv.first.as<std::string>();

@@ -136,6 +136,7 @@ json response_metrics(const Trace &tr, const Case &c) {
 struct PinTiming {
     std::vector<double> latencies_us;
     std::vector<int64_t> actuations;
+    int64_t unsampled = 0;  // actuations with no new gyro sample since the previous one
 };
 
 PinTiming pin_timing(const std::vector<Event> &ev) {
@@ -144,16 +145,21 @@ PinTiming pin_timing(const std::vector<Event> &ev) {
     PinTiming pt;
     auto &latencies_us = pt.latencies_us;
     auto &actuations = pt.actuations;
-    int64_t last_sample = -1, pending = -1;
+    // A sample counts for the first actuation after it only: a period that reads no new
+    // sample (a sensor off the bus) has no sample-to-actuation latency, not a long one.
+    int64_t last_sample = -1, pending = -1, last_used = -1;
     for (const auto &e : ev) {
         if (e.kind == "gyro_read") last_sample = e.t_ns;
-        else if (e.kind == "ccr_write") { if (pending < 0) pending = last_sample; }
+        else if (e.kind == "ccr_write") {
+            if (pending < 0 && last_sample > last_used) pending = last_used = last_sample;
+        }
         else if (e.kind == "pwm_load") {
             if (pending >= 0) {
                 actuations.push_back(e.t_ns);
                 latencies_us.push_back(static_cast<double>(e.t_ns - pending) * 1e-3);
             } else if (!actuations.empty()) {
                 actuations.push_back(e.t_ns);
+                ++pt.unsampled;
             }
             pending = -1;
         }
@@ -191,7 +197,7 @@ json deadline_metrics(const PinTiming &pt, double duration_s) {
     const auto &actuations = pt.actuations;
     json d = {{"period_us", kLoopPeriodS * 1e6}, {"periods", 0}, {"missed_periods", 0},
               {"worst_latency_us", nullptr}, {"mean_latency_us", nullptr}, {"p99_latency_us", nullptr},
-              {"actuations", actuations.size()}};
+              {"actuations", actuations.size()}, {"unsampled_periods", pt.unsampled}};
     if (actuations.empty()) {
         d["missed_periods"] = static_cast<int64_t>(duration_s / kLoopPeriodS);
         d["periods"] = d["missed_periods"];
