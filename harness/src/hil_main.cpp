@@ -19,6 +19,7 @@
 #include "case_file.hpp"
 #include "evaluate.hpp"
 #include "identify.hpp"
+#include "plot.hpp"
 #include "image.hpp"
 #include "runner.hpp"
 
@@ -42,6 +43,8 @@ const char *kUsageText =
     "        writes OUT/suite.json and OUT/junit.xml; exit 0 only if every case passed\n"
     "  identify BUNDLE_DIR\n"
     "        fit the rate model of (7) to a run in mode identify (least squares)\n"
+    "  gamma-plot OUT.svg\n"
+    "        Fig. 5/6: the CNF switching function Gamma(e) for several gamma and beta\n"
     "  evaluate BUNDLE_DIR\n"
     "        re-judge a stored bundle against the case copy inside it (no emulator)\n"
     "  help [COMMAND]\n"
@@ -314,6 +317,38 @@ int cmd_identify(const std::vector<std::string> &args) {
     }
 }
 
+// Fig. 5/6: Gamma(e) = 1 - 1/(1 + exp(beta (gamma - |e|))) for several gamma and beta.
+int cmd_gamma_plot(const std::vector<std::string> &args) {
+    if (args.size() != 1 || args[0] == "--help") {
+        std::fputs("usage: hil gamma-plot OUT.svg\n  Fig. 5/6: the CNF switching function Gamma(e) of (10) for several gamma and beta\n",
+                   args.size() == 1 ? stdout : stderr);
+        return args.size() == 1 ? kPass : kUsage;
+    }
+    const auto curve = [](double gamma, double beta, const char *color, const std::string &name) {
+        Series s{name, color, {}, {}};
+        for (int i = 0; i <= 400; ++i) {
+            const double e = -1.5 + 3.0 * i / 400.0;
+            s.x.push_back(e);
+            s.y.push_back(1.0 - 1.0 / (1.0 + std::exp(beta * (gamma - std::fabs(e)))));
+        }
+        return s;
+    };
+    const double pi = 3.14159265358979;
+    const std::vector<Panel> panels = {
+        {"Fig. 5: beta = 35, gamma varies", "Gamma(e)",
+         {curve(pi / 8, 35, "#4477aa", "gamma pi/8"), curve(pi / 4, 35, "#ee7733", "gamma pi/4 (printed)"),
+          curve(pi / 3, 35, "#228833", "gamma pi/3")}},
+        {"Fig. 6: gamma = pi/4, beta varies", "Gamma(e)",
+         {curve(pi / 4, 5, "#4477aa", "beta 5"), curve(pi / 4, 15, "#ee7733", "beta 15"),
+          curve(pi / 4, 35, "#228833", "beta 35 (printed)")}},
+    };
+    std::ofstream out(args[0]);
+    out << svg_line_panels("CNF switching function (10)", "e = r - y [rad]", panels);
+    if (!out) { std::fprintf(stderr, "hil gamma-plot: cannot write %s\n", args[0].c_str()); return kHarnessError; }
+    std::printf("wrote %s\n", args[0].c_str());
+    return kPass;
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -330,6 +365,7 @@ int main(int argc, char **argv) {
     if (args[0] == "evaluate") return cmd_evaluate(rest);
     if (args[0] == "suite") return cmd_suite(rest);
     if (args[0] == "identify") return cmd_identify(rest);
+    if (args[0] == "gamma-plot") return cmd_gamma_plot(rest);
     std::fprintf(stderr, "hil: unknown command '%s'\n%s", cmd.c_str(), kUsageText);
     return kUsage;
 }

@@ -85,7 +85,7 @@ std::string svg_line_panels(const std::string &title, const std::string &x_label
             for (size_t k = 0; k < n; k += stride) o << f.sx(s.x[k]) << "," << f.sy(s.y[k]) << " ";
             o << "'/>\n<rect x='" << lx << "' y='" << f.py + 8 << "' width='14' height='3' fill='" << s.color
               << "'/><text x='" << lx + 18 << "' y='" << f.py + 14 << "' font-size='12'>" << s.name << "</text>\n";
-            lx += 30 + 7.0 * s.name.size();
+            lx += 34 + 7.5 * static_cast<double>(s.name.size());
         }
     }
     o << "<text x='" << kLeft + (kWidth - kLeft - kRight) / 2 << "' y='" << height - 6
