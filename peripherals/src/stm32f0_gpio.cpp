@@ -73,7 +73,7 @@ void Stm32f0Gpio::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case PUPDR: pupdr_ = keep2(pupdr_, v); return;
     case IDR: sink_.guest_error(now, offset, std::string(name_) + "_IDR is read-only"); return;
     case ODR: odr_ = v & 0xFFFFu; return;
-    case BSRR: odr_ = (odr_ | (v & 0xFFFFu)) & ~(v >> 16); return;  // set wins over reset
+    case BSRR: odr_ = ((odr_ & ~(v >> 16)) | v) & 0xFFFFu; return;  // RM0091 8.4.7: BSx wins over BRx
     case BRR: odr_ &= ~(v & 0xFFFFu); return;
     case AFRL: afrl_ = keep4(afrl_, v, 0); return;
     case AFRH: afrh_ = keep4(afrh_, v, 8); return;
