@@ -51,7 +51,7 @@ endforeach()
 
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)
-foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset)
+foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma)
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
 

@@ -89,6 +89,8 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
             pending_reset_ = cause;
             host_.request_reset(host_.ctx);
         },
+        [this](uint32_t a, void *buf, unsigned n) { return host_.mem_read(host_.ctx, a, buf, n) == 0; },
+        [this](uint32_t a, const void *buf, unsigned n) { return host_.mem_write(host_.ctx, a, buf, n) == 0; },
     };
     chip_ = std::make_unique<Stm32f072>(*this, sched_, i2c1_bus_, chip_host);
     chip_->tim3.on_wave = [this](Time t, unsigned ch, PwmWave w) {
@@ -241,6 +243,7 @@ void Session::after_activity() {
 int Session::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
     ++accesses_;
     const bool ok = chip_->read(addr, size, now, value);
+    chip_->service_dma(now);
     after_activity();
     return ok ? HIL_BUS_OK : HIL_BUS_ERROR;
 }
@@ -248,6 +251,7 @@ int Session::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
 int Session::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
     ++accesses_;
     const bool ok = chip_->write(addr, size, value, now);
+    chip_->service_dma(now);
     after_activity();
     return ok ? HIL_BUS_OK : HIL_BUS_ERROR;
 }
@@ -255,6 +259,7 @@ int Session::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
 void Session::on_timer(Time now) {
     ++timer_calls_;
     sched_.run_due(now);
+    chip_->service_dma(now);
     after_activity();
 }
 

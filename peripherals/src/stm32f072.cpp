@@ -10,7 +10,7 @@ namespace hil {
 
 namespace {
 // AHBENR / APB1ENR / APB2ENR bits (RM0091 6.4.6-6.4.8).
-enum : unsigned { kIopaEn = 17, kTim3En = 1, kI2c1En = 21, kUsart1En = 14 };
+enum : unsigned { kDmaEn = 0, kIopaEn = 17, kTim3En = 1, kI2c1En = 21, kUsart1En = 14 };
 constexpr uint32_t kDbgmcuBase = 0x40015800u;
 constexpr uint32_t kUidBase = 0x1FFFF7ACu;
 constexpr uint32_t kFlashSizeAddr = 0x1FFFF7CCu;
@@ -27,7 +27,7 @@ constexpr KnownBlock kUnmodelled[] = {
     {0x40005C00, "USB"}, {0x40006000, "USB_SRAM"}, {0x40006400, "CAN"}, {0x40006C00, "CRS"},
     {0x40007000, "PWR"}, {0x40007400, "DAC"}, {0x40007800, "CEC"}, {0x40010000, "SYSCFG"},
     {0x40010400, "EXTI"}, {0x40012400, "ADC"}, {0x40012C00, "TIM1"}, {0x40013000, "SPI1"},
-    {0x40014000, "TIM15"}, {0x40014400, "TIM16"}, {0x40014800, "TIM17"}, {0x40020000, "DMA1"},
+    {0x40014000, "TIM15"}, {0x40014400, "TIM16"}, {0x40014800, "TIM17"},
     {0x40023000, "CRC"}, {0x40024000, "TSC"},
 };
 
@@ -60,7 +60,24 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
       usart1("USART1", sink_at(0x40013800), sched, [this](bool l) { host_.set_irq(kIrqUsart1, l); },
              [this] { return rcc.usart1_clk_hz(); }),
       iwdg(sink_at(0x40003000), sched,
-           [this](Time t, const char *why) { host_.request_reset(t, Stm32f0Rcc::ResetCause::Iwdg, why); }) {
+           [this](Time t, const char *why) { host_.request_reset(t, Stm32f0Rcc::ResetCause::Iwdg, why); }),
+      dma(sink_at(0x40020000),
+          DmaBus{[this](uint32_t a, unsigned n, Time t, uint32_t &v) { return dma_read(a, n, t, v); },
+                 [this](uint32_t a, unsigned n, uint32_t v, Time t) { return dma_write(a, n, v, t); }},
+          [this](unsigned ch, bool level) {
+              // RM0091 table 37: channel 1 alone, 2-3 and 4-7 share a line.
+              dma_level_[ch] = level;
+              const unsigned line = ch == 0 ? kIrqDma1Ch1 : ch <= 2 ? kIrqDma1Ch2_3 : kIrqDma1Ch4_7;
+              const unsigned lo = ch == 0 ? 0 : ch <= 2 ? 1 : 3, hi = ch == 0 ? 0 : ch <= 2 ? 2 : 6;
+              bool any = false;
+              for (unsigned c = lo; c <= hi; ++c) any = any || dma_level_[c];
+              host_.set_irq(line, any);
+          }) {
+    // DMA request mapping, STM32F07x without remap (RM0091 table 29): channel 2 serves
+    // USART1_TX and I2C1_TX, channel 3 USART1_RX and I2C1_RX.
+    dma.request[1] = [this] { return usart1.dma_tx_request() || i2c1.dma_tx_request(); };
+    dma.request[2] = [this] { return usart1.dma_rx_request() || i2c1.dma_rx_request(); };
+    map_.push_back({0x40020000, 0x400, &dma, "DMA1", [this] { return rcc.enabled_ahb(kDmaEn); }});
     for (int p = 0; p < 6; ++p) {
         const uint32_t base = 0x48000000u + 0x400u * static_cast<uint32_t>(p);
         gpio[p] = std::make_unique<Stm32f0Gpio>(sink_at(base), static_cast<char>('A' + p));
@@ -96,6 +113,7 @@ void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
     tim3.reset(now);
     usart1.reset(now);
     iwdg.reset(now);
+    dma.reset(now);
     rcc.system_reset(now, cause);
 }
 
@@ -113,6 +131,18 @@ bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &va
     }
     value = size == 4 ? w : (w >> shift) & (size == 2 ? 0xFFFFu : 0xFFu);
     return true;
+}
+
+// The DMA's side of the bus: peripheral registers through the models, memory through the host.
+bool Stm32f072::dma_read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
+    if (addr >= 0x40000000u) return read(addr, size, now, value);
+    value = 0;
+    return host_.mem_read(addr, &value, size);
+}
+
+bool Stm32f072::dma_write(uint32_t addr, unsigned size, uint32_t value, Time now) {
+    if (addr >= 0x40000000u) return write(addr, size, value, now);
+    return host_.mem_write(addr, &value, size);
 }
 
 bool Stm32f072::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {

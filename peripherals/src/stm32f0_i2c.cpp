@@ -235,8 +235,8 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             phase_end_ = kNever;
             target_ = nullptr;
         }
-        if (DNF.get(cr1_) || TXDMAEN.on(cr1_) || RXDMAEN.on(cr1_) || SBC.on(cr1_) || PECEN.on(cr1_))
-            sink_.guest_error(now, offset, std::string(name_) + "_CR1: digital filter/DMA/SBC/PEC not modelled");
+        if (DNF.get(cr1_) || SBC.on(cr1_) || PECEN.on(cr1_))
+            sink_.guest_error(now, offset, std::string(name_) + "_CR1: digital filter/SBC/PEC not modelled");
         break;
     }
     case CR2: {

@@ -157,7 +157,6 @@ void Stm32f0Usart::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         break;
     case CR3:
         cr3_ = v;
-        if (DMAR.on(v) || DMAT.on(v)) sink_.guest_error(now, offset, std::string(name_) + "_CR3: DMA not modelled");
         break;
     case BRR:
         if (UE.on(cr1_)) {  // RM0091 27.8.4: BRR can be written only while UE=0

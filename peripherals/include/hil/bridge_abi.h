@@ -17,7 +17,7 @@
 extern "C" {
 #endif
 
-#define HIL_BRIDGE_ABI_VERSION 1u
+#define HIL_BRIDGE_ABI_VERSION 2u  /* 2: guest memory access for bus masters (DMA) */
 #define HIL_BRIDGE_NUM_IRQS 32u
 #define HIL_BRIDGE_ENTRY "hil_bridge_entry"
 
@@ -40,6 +40,9 @@ typedef struct hil_host {
     void (*request_reset)(void *ctx);
     /* End the run: QEMU exits after the current instruction. */
     void (*request_shutdown)(void *ctx);
+    /* Guest memory (SRAM, flash) as a bus master such as DMA sees it; 0 on success. */
+    int (*mem_read)(void *ctx, uint32_t addr, void *buf, unsigned len);
+    int (*mem_write)(void *ctx, uint32_t addr, const void *buf, unsigned len);
 } hil_host;
 
 /* What the library offers the bridge. */

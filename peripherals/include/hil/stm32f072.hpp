@@ -8,6 +8,7 @@
 
 #include "hil/i2c_bus.hpp"
 #include "hil/periph.hpp"
+#include "hil/stm32f0_dma.hpp"
 #include "hil/stm32f0_flash.hpp"
 #include "hil/stm32f0_gpio.hpp"
 #include "hil/stm32f0_i2c.hpp"
@@ -19,7 +20,9 @@
 namespace hil {
 
 // NVIC lines of the blocks modelled here (RM0091 table 37).
-enum Stm32f072Irq : unsigned { kIrqTim3 = 16, kIrqI2c1 = 23, kIrqUsart1 = 27 };
+enum Stm32f072Irq : unsigned {
+    kIrqDma1Ch1 = 9, kIrqDma1Ch2_3 = 10, kIrqDma1Ch4_7 = 11, kIrqTim3 = 16, kIrqI2c1 = 23, kIrqUsart1 = 27,
+};
 
 class Stm32f072 {
 public:
@@ -28,12 +31,17 @@ public:
         std::function<void(uint64_t hz)> set_cpu_clock_hz;
         // A reset from inside the chip (watchdog): the host resets the core, then calls system_reset.
         std::function<void(Time, Stm32f0Rcc::ResetCause, const char *why)> request_reset;
+        // Guest memory for bus masters (DMA); false on a bus error.
+        std::function<bool(uint32_t addr, void *buf, unsigned len)> mem_read;
+        std::function<bool(uint32_t addr, const void *buf, unsigned len)> mem_write;
     };
     Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host host, RccTiming rcc_timing = {});
     // Bus entry point: false means a bus error (the core takes a HardFault).
     bool read(uint32_t addr, unsigned size, Time now, uint32_t &value);
     bool write(uint32_t addr, unsigned size, uint32_t value, Time now);
     void system_reset(Time now, Stm32f0Rcc::ResetCause cause);
+    // Lets DMA serve the requests peripherals raise; call after every event.
+    void service_dma(Time now) { dma.service(now); }
 
     // Sink adapter: turns a block-relative offset into the absolute bus address.
     class BlockSink : public EventSink {
@@ -55,6 +63,8 @@ private:
         std::function<bool()> clocked;
     };
     const Mapping *find(uint32_t addr) const;
+    bool dma_read(uint32_t addr, unsigned size, Time now, uint32_t &value);
+    bool dma_write(uint32_t addr, unsigned size, uint32_t value, Time now);
     bool system_read(uint32_t addr, unsigned size, Time now, uint32_t &value);
 
     EventSink &sink_;
@@ -70,10 +80,12 @@ public:
     Stm32f0Tim tim3;
     Stm32f0Usart usart1;
     Stm32f0Iwdg iwdg;
+    Stm32f0Dma dma;
 
 private:
     std::vector<Mapping> map_;
     std::vector<Stm32f0Tim *> timers_;
+    std::array<bool, dma::kChannels> dma_level_{};
 };
 
 }  // namespace hil

@@ -37,6 +37,9 @@ public:
     Time frame_time() const;
     // The bench's transmitter finished a frame at `t` sent at `sender_baud` (RX pin).
     void receive(Time t, uint8_t byte, double sender_baud);
+    // DMA requests (RM0091 27.5.15): TX while TXE with DMAT, RX while RXNE with DMAR.
+    bool dma_tx_request() const { return usart::DMAT.on(cr3_) && !tdr_full_ && usart::UE.on(cr1_) && usart::TE.on(cr1_); }
+    bool dma_rx_request() const { return usart::DMAR.on(cr3_) && rxne_; }
     // Called when a frame has left the TX pin (end of its stop bit).
     std::function<void(Time, uint8_t)> on_transmit;
 

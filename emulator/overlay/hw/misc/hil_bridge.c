@@ -19,6 +19,7 @@
 #include "exec/exec-all.h"
 #include "cpu.h"
 #include "sysemu/runstate.h"
+#include "exec/address-spaces.h"
 #include "hw/misc/hil_bridge.h"
 #include <dlfcn.h>
 
@@ -81,6 +82,16 @@ static void hil_request_reset(void *ctx)
 static void hil_request_shutdown(void *ctx)
 {
     qemu_system_shutdown_request(SHUTDOWN_CAUSE_GUEST_SHUTDOWN);
+}
+
+static int hil_mem_read(void *ctx, uint32_t addr, void *buf, unsigned len)
+{
+    return address_space_read(&address_space_memory, addr, MEMTXATTRS_UNSPECIFIED, buf, len) == MEMTX_OK ? 0 : -1;
+}
+
+static int hil_mem_write(void *ctx, uint32_t addr, const void *buf, unsigned len)
+{
+    return address_space_write(&address_space_memory, addr, MEMTXATTRS_UNSPECIFIED, buf, len) == MEMTX_OK ? 0 : -1;
 }
 
 static MemTxResult hil_read(void *opaque, hwaddr offset, uint64_t *data,
@@ -163,6 +174,8 @@ static void hil_bridge_realize(DeviceState *dev, Error **errp)
         .set_cpu_clock_hz = hil_set_cpu_clock_hz,
         .request_reset = hil_request_reset,
         .request_shutdown = hil_request_shutdown,
+        .mem_read = hil_mem_read,
+        .mem_write = hil_mem_write,
     };
     s->timer = timer_new_ns(QEMU_CLOCK_VIRTUAL, hil_timer_cb, s);
     s->inst = s->lib->create(&s->host, s->config ? s->config : "", err, sizeof(err));
