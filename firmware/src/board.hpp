@@ -15,6 +15,7 @@ constexpr uint32_t kLinkBaud = 230'400;
 
 // IRQ numbers, RM0091 §11.1.3 Table 37 (vector table).
 namespace irq {
+constexpr unsigned kDma1Ch2_3 = 10;
 constexpr unsigned kTim3 = 16;
 constexpr unsigned kI2c1 = 23;
 constexpr unsigned kUsart1 = 27;

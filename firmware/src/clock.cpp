@@ -79,7 +79,7 @@ ClockResult configure_sysclk_48mhz() {
 
 void enable_peripheral_clocks() {
     auto &r = rcc::regs();
-    r.ahbenr.set(rcc::Ahbenr::IOPAEN | rcc::Ahbenr::IOPBEN);
+    r.ahbenr.set(rcc::Ahbenr::DMAEN | rcc::Ahbenr::IOPAEN | rcc::Ahbenr::IOPBEN);
     r.apb1enr.set(rcc::Apb1enr::TIM3EN | rcc::Apb1enr::I2C1EN);
     r.apb2enr.set(rcc::Apb2enr::USART1EN | rcc::Apb2enr::SYSCFGCOMPEN);
     // Read back: the enable has reached the RCC before the first peripheral access.

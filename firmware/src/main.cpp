@@ -165,6 +165,7 @@ int main() {
     board::configure_link_pins();
     uart_link::init(clk.sysclk_hz, board::kLinkBaud);  // BRR follows the clock actually running
     nvic::enable_irq(board::irq::kUsart1);
+    nvic::enable_irq(board::irq::kDma1Ch2_3);
     if (clk.error != clock::ClockError::None) {
         cortex::irq_enable();
         send_boot(boot_faults | hlink::FaultClock);

@@ -70,7 +70,7 @@ struct VectorTable {
 static_assert(sizeof(VectorTable) == 48 * 4, "16 system vectors + 32 IRQs");
 
 constexpr Handler irq_table_entry(unsigned irq) {
-    return irq == 16 ? TIM3_IRQHandler : irq == 27 ? USART1_IRQHandler : Fault_Handler;
+    return irq == 10 ? DMA1_Channel2_3_IRQHandler : irq == 16 ? TIM3_IRQHandler : irq == 27 ? USART1_IRQHandler : Fault_Handler;
 }
 
 }  // namespace

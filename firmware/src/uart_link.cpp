@@ -3,6 +3,7 @@
 #include "uart_link.hpp"
 
 #include "cortex_m.hpp"
+#include "regs/dma.hpp"
 #include "regs/usart.hpp"
 #include "spsc_ring.hpp"
 
@@ -13,10 +14,33 @@ using usart::Cr1;
 using usart::Icr;
 using usart::Isr;
 
-SpscRing<kTxRingBytes> g_tx;  // main loop produces, ISR consumes
+SpscRing<kTxRingBytes> g_tx;  // main loop produces, the DMA-complete ISR consumes
 SpscRing<kRxRingBytes> g_rx;  // ISR produces, main loop consumes
 volatile uint32_t g_tx_dropped = 0;
 volatile uint32_t g_rx_errors = 0;
+
+// TX by DMA1 channel 2, the USART1_TX request (RM0091 §10.3.7 table 29, no remap):
+// the CPU copies a chunk of the ring into this buffer and sleeps until it is sent.
+constexpr unsigned kTxDmaChannel = 2;
+constexpr unsigned kTxChunkBytes = 64;
+uint8_t g_tx_chunk[kTxChunkBytes];
+volatile bool g_tx_busy = false;
+
+// Starts the next chunk if the channel is idle. Called with interrupts masked.
+void start_tx_dma() {
+    if (g_tx_busy) return;
+    unsigned n = 0;
+    uint8_t byte;
+    while (n < kTxChunkBytes && g_tx.pop(byte)) g_tx_chunk[n++] = byte;
+    if (n == 0) return;
+    auto &ch = dma::dma1().ch[kTxDmaChannel - 1];
+    ch.ccr.write(reg::Bits<dma::Ccr>());  // EN = 0 before reprogramming (RM0091 §10.6.3)
+    ch.cpar.write(reg::Bits<dma::Cpar>(static_cast<uint32_t>(reinterpret_cast<uintptr_t>(&usart::usart1().tdr))));
+    ch.cmar.write(reg::Bits<dma::Cmar>(static_cast<uint32_t>(reinterpret_cast<uintptr_t>(g_tx_chunk))));
+    ch.cndtr.write(dma::Cndtr::NDT::of(n));
+    g_tx_busy = true;
+    ch.ccr.write(dma::Ccr::DIR | dma::Ccr::MINC | dma::Ccr::TCIE | dma::Ccr::TEIE | dma::Ccr::EN);
+}
 
 constexpr reg::Bits<Isr> kRxErrorFlags = Isr::PE | Isr::FE | Isr::NF | Isr::ORE;
 constexpr reg::Bits<Icr> kRxErrorClears = Icr::PECF | Icr::FECF | Icr::NCF | Icr::ORECF;
@@ -30,6 +54,7 @@ void init(uint32_t pclk_hz, uint32_t baud) {
     u.cr1.write(reg::Bits<Cr1>());
     u.brr.write(usart::Brr::BRR::of(brr_for(pclk_hz, baud)));
     u.cr1.write(Cr1::TE | Cr1::RE | Cr1::RXNEIE);
+    u.cr3.write(usart::Cr3::DMAT);  // TXE requests DMA1 channel 2
     u.cr1.write(Cr1::TE | Cr1::RE | Cr1::RXNEIE | Cr1::UE);
 }
 
@@ -39,9 +64,8 @@ bool send_frame(const uint8_t *bytes, unsigned n) {
         return false;
     }
     for (unsigned i = 0; i < n; ++i) g_tx.push(bytes[i]);
-    // CR1 is also changed by the ISR (TXEIE off when the ring drains).
-    cortex::CriticalSection lock;
-    usart::usart1().cr1.set(Cr1::TXEIE);
+    cortex::CriticalSection lock;  // the DMA-complete ISR also starts chunks
+    start_tx_dma();
     return true;
 }
 
@@ -68,10 +92,16 @@ extern "C" void USART1_IRQHandler() {
         const uint8_t byte = static_cast<uint8_t>(usart::Rdr::DATA8::get(u.rdr.read()));  // clears RXNE
         if (!isr.any(Isr::FE | Isr::PE) && !g_rx.push(byte)) g_rx_errors = g_rx_errors + 1u;
     }
+}
 
-    if (u.cr1.read().any(Cr1::TXEIE) && isr.any(Isr::TXE)) {
-        uint8_t byte;
-        if (g_tx.pop(byte)) u.tdr.write(usart::Tdr::DATA8::of(byte));  // clears TXE
-        else u.cr1.clear(Cr1::TXEIE);
+// DMA1 channel 2 and 3 share IRQ 10 (RM0091 table 37); only channel 2 (link TX) is used.
+extern "C" void DMA1_Channel2_3_IRQHandler() {
+    using namespace uart_link;
+    auto &d = dma::dma1();
+    if (d.isr.read().any(dma::tcif(kTxDmaChannel) | dma::teif(kTxDmaChannel))) {
+        d.ifcr.write(dma::cgif(kTxDmaChannel));
+        d.ch[kTxDmaChannel - 1].ccr.write(reg::Bits<dma::Ccr>());
+        g_tx_busy = false;
+        start_tx_dma();
     }
 }

@@ -29,3 +29,4 @@ uint32_t rx_errors();  // overrun, framing or noise errors and RX ring overflows
 }  // namespace uart_link
 
 extern "C" void USART1_IRQHandler();
+extern "C" void DMA1_Channel2_3_IRQHandler();

@@ -86,10 +86,16 @@ struct Tdr {
     using DATA8 = reg::Field<Tdr, 0, 8>;
 };
 
+// RM0091 §27.8.3 USART_CR3, reset 0.
+struct Cr3 {
+    static constexpr reg::Bits<Cr3> DMAR = reg::bit<Cr3>(6);
+    static constexpr reg::Bits<Cr3> DMAT = reg::bit<Cr3>(7);
+};
+
 struct Registers {
     reg::Reg<Cr1> cr1;  // 0x00
     reg::Unused cr2;    // 0x04
-    reg::Unused cr3;    // 0x08
+    reg::Reg<Cr3> cr3;  // 0x08
     reg::Reg<Brr> brr;  // 0x0C
     reg::Unused gtpr;   // 0x10
     reg::Unused rtor;   // 0x14
