@@ -21,12 +21,7 @@ constexpr unsigned kBitsPerByte = 9;  // 8 data bits and the ACK
 
 Stm32f0I2c::Stm32f0I2c(const char *name, EventSink &sink, Scheduler &sched, I2cBus &bus, IrqFn irq,
                        std::function<uint64_t()> kernel_hz)
-    : name_(name), sink_(sink), sched_(sched), bus_(bus), irq_(std::move(irq)), kernel_hz_(std::move(kernel_hz)) {
-    event_ = sched_.add([this](Time t) {
-        advance(t);
-        update_irq();
-        schedule();
-    });
+    : TimedBlock(name, sink, sched, std::move(irq), std::move(kernel_hz)), bus_(bus) {
     reset(0);
 }
 
@@ -40,8 +35,7 @@ void Stm32f0I2c::reset(Time) {
     txdr_full_ = rxne_ = false;
     txdr_ = shift_ = rxdr_ = held_ = 0;
     sched_.cancel(event_);
-    if (irq_level_) irq_(false);
-    irq_level_ = false;
+    drive_irq(false);
 }
 
 Time Stm32f0I2c::scl_period() const {
@@ -166,6 +160,12 @@ void Stm32f0I2c::advance(Time now) {
     while (phase_end_ <= now) finish_phase(phase_end_);
 }
 
+void Stm32f0I2c::on_event(Time t) {
+    advance(t);
+    update_irq();
+    schedule();
+}
+
 void Stm32f0I2c::update_irq() {
     const uint32_t s = isr_ | (rxne_ ? RXNE.bit() : 0);
     const bool level = PE.on(cr1_) &&
@@ -173,10 +173,7 @@ void Stm32f0I2c::update_irq() {
                         (NACKF.on(s) && NACKIE.on(cr1_)) || (STOPF.on(s) && STOPIE.on(cr1_)) ||
                         ((TC.on(s) || TCR.on(s)) && TCIE.on(cr1_)) ||
                         ((s & (BERR.mask() | ARLO.mask() | OVR.mask() | TIMEOUT.mask())) && ERRIE.on(cr1_)));
-    if (level != irq_level_) {
-        irq_level_ = level;
-        irq_(level);
-    }
+    drive_irq(level);
 }
 
 void Stm32f0I2c::schedule() {

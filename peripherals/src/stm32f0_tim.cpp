@@ -14,12 +14,7 @@ constexpr uint32_t kCounterMask = 0xFFFFu;  // TIM3 is 16-bit
 
 Stm32f0Tim::Stm32f0Tim(const char *name, EventSink &sink, Scheduler &sched, IrqFn irq,
                        std::function<uint64_t()> kernel_hz)
-    : name_(name), sink_(sink), sched_(sched), irq_(std::move(irq)), kernel_hz_(std::move(kernel_hz)) {
-    event_ = sched_.add([this](Time t) {
-        advance(t);
-        update_irq();
-        schedule();
-    });
+    : TimedBlock(name, sink, sched, std::move(irq), std::move(kernel_hz)) {
     reset(0);
 }
 
@@ -37,8 +32,7 @@ void Stm32f0Tim::reset(Time now) {
     base_cnt_ = stopped_cnt_ = 0;
     sched_.cancel(event_);
     publish(now);
-    if (irq_level_) irq_(false);
-    irq_level_ = false;
+    drive_irq(false);
 }
 
 uint64_t Stm32f0Tim::cycles_at(Time t) const {
@@ -144,12 +138,15 @@ void Stm32f0Tim::clock_changed(Time now) {
     schedule();
 }
 
+void Stm32f0Tim::on_event(Time t) {
+    advance(t);
+    update_irq();
+    schedule();
+}
+
 void Stm32f0Tim::update_irq() {
     const bool level = (sr_ & dier_ & 0x1Fu) != 0;
-    if (level != irq_level_) {
-        irq_level_ = level;
-        irq_(level);
-    }
+    drive_irq(level);
 }
 
 void Stm32f0Tim::schedule() {

@@ -17,12 +17,7 @@ constexpr uint32_t kIcrMask = 0x00121B5Fu;
 
 Stm32f0Usart::Stm32f0Usart(const char *name, EventSink &sink, Scheduler &sched, IrqFn irq,
                            std::function<uint64_t()> kernel_hz)
-    : name_(name), sink_(sink), sched_(sched), irq_(std::move(irq)), kernel_hz_(std::move(kernel_hz)) {
-    event_ = sched_.add([this](Time t) {
-        advance(t);
-        update_irq();
-        schedule();
-    });
+    : TimedBlock(name, sink, sched, std::move(irq), std::move(kernel_hz)) {
     reset(0);
 }
 
@@ -34,8 +29,7 @@ void Stm32f0Usart::reset(Time) {
     tdr_ = shift_ = rdr_ = 0;
     shift_end_ = kNever;
     sched_.cancel(event_);
-    if (irq_level_) irq_(false);
-    irq_level_ = false;
+    drive_irq(false);
 }
 
 double Stm32f0Usart::baud() const {
@@ -93,16 +87,19 @@ void Stm32f0Usart::receive(Time t, uint8_t byte, double sender_baud) {
     schedule();
 }
 
+void Stm32f0Usart::on_event(Time t) {
+    advance(t);
+    update_irq();
+    schedule();
+}
+
 void Stm32f0Usart::update_irq() {
     const bool txe = !tdr_full_;
     const bool level = (txe && TXEIE.on(cr1_)) || (tc_ && TCIE.on(cr1_)) ||
                        ((rxne_ || ORE.on(flags_)) && RXNEIE.on(cr1_)) || (IDLE.on(flags_) && IDLEIE.on(cr1_)) ||
                        (PE.on(flags_) && PEIE.on(cr1_)) ||
                        ((flags_ & (FE.mask() | NF.mask() | ORE.mask())) && EIE.on(cr3_));
-    if (level != irq_level_) {
-        irq_level_ = level;
-        irq_(level);
-    }
+    drive_irq(level);
 }
 
 void Stm32f0Usart::schedule() {

@@ -90,4 +90,34 @@ private:
 // Which IRQ line a model drives, and the one function that drives it.
 using IrqFn = std::function<void(bool level)>;
 
+// The wiring every clocked block shares: its name, its event sink, one scheduler
+// slot (the model's next timed event) and the one function that drives its IRQ line.
+class TimedBlock : public BusBlock {
+public:
+    const char *name() const override { return name_; }
+
+protected:
+    TimedBlock(const char *name, EventSink &sink, Scheduler &sched, IrqFn irq, std::function<uint64_t()> kernel_hz)
+        : name_(name), sink_(sink), sched_(sched), irq_(std::move(irq)), kernel_hz_(std::move(kernel_hz)) {
+        event_ = sched_.add([this](Time t) { on_event(t); });
+    }
+    // The scheduled event is due: settle the model at t, then its IRQ line and next event.
+    virtual void on_event(Time t) = 0;
+    void drive_irq(bool level) {
+        if (level == irq_level_) return;
+        irq_level_ = level;
+        irq_(level);
+    }
+
+    const char *name_;
+    EventSink &sink_;
+    Scheduler &sched_;
+    IrqFn irq_;
+    std::function<uint64_t()> kernel_hz_;
+    Scheduler::Id event_;
+
+private:
+    bool irq_level_ = false;
+};
+
 }  // namespace hil

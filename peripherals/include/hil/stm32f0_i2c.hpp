@@ -24,12 +24,11 @@ constexpr Field TXE{0}, TXIS{1}, RXNE{2}, ADDR{3}, NACKF{4}, STOPF{5}, TC{6}, TC
     OVR{10}, PECERR{11}, TIMEOUT{12}, ALERT{13}, BUSY{15}, DIR{16};
 }  // namespace i2c
 
-class Stm32f0I2c : public BusBlock {
+class Stm32f0I2c : public TimedBlock {
 public:
     // kernel_hz: the I2CCLK (RCC_CFGR3.I2C1SW selects HSI or SYSCLK).
     Stm32f0I2c(const char *name, EventSink &sink, Scheduler &sched, I2cBus &bus, IrqFn irq,
                std::function<uint64_t()> kernel_hz);
-    const char *name() const override { return name_; }
     uint32_t read(uint32_t offset, unsigned size, Time now) override;
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
@@ -50,16 +49,11 @@ private:
     void next_tx(Time t);
     void end_of_transfer(Time t);
     void begin_stop(Time t);
+    void on_event(Time t) override;
     void update_irq();
     void schedule();
 
-    const char *name_;
-    EventSink &sink_;
-    Scheduler &sched_;
     I2cBus &bus_;
-    IrqFn irq_;
-    std::function<uint64_t()> kernel_hz_;
-    Scheduler::Id event_;
     uint32_t cr1_ = 0, cr2_ = 0, oar1_ = 0, oar2_ = 0, timingr_ = 0, timeoutr_ = 0;
     uint32_t isr_ = 0;  // flags only: TXE/TXIS/RXNE/BUSY are derived below
     Phase phase_ = Phase::Idle;
@@ -69,7 +63,6 @@ private:
     bool txdr_full_ = false;
     uint8_t txdr_ = 0, shift_ = 0, rxdr_ = 0, held_ = 0;
     bool rxne_ = false;
-    bool irq_level_ = false;
 };
 
 }  // namespace hil

@@ -34,10 +34,9 @@ struct PwmWave {
     bool operator!=(const PwmWave &o) const { return !(*this == o); }
 };
 
-class Stm32f0Tim : public BusBlock {
+class Stm32f0Tim : public TimedBlock {
 public:
     Stm32f0Tim(const char *name, EventSink &sink, Scheduler &sched, IrqFn irq, std::function<uint64_t()> kernel_hz);
-    const char *name() const override { return name_; }
     uint32_t read(uint32_t offset, unsigned size, Time now) override;
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
@@ -61,15 +60,10 @@ private:
     void publish(Time t);
     bool preload(unsigned ch) const;
     uint32_t ccmr_field(unsigned ch, Field f) const;
+    void on_event(Time t) override;
     void update_irq();
     void schedule();
 
-    const char *name_;
-    EventSink &sink_;
-    Scheduler &sched_;
-    IrqFn irq_;
-    std::function<uint64_t()> kernel_hz_;
-    Scheduler::Id event_;
     uint32_t cr1_ = 0, cr2_ = 0, smcr_ = 0, dier_ = 0, sr_ = 0, ccmr_[2] = {0, 0}, ccer_ = 0;
     uint32_t psc_ = 0, psc_active_ = 0, arr_ = 0, arr_active_ = 0;
     std::array<uint32_t, 4> ccr_{}, ccr_active_{};
@@ -81,7 +75,6 @@ private:
     uint32_t base_cnt_ = 0;
     uint32_t stopped_cnt_ = 0;
     std::array<PwmWave, 4> wave_{};
-    bool irq_level_ = false;
 };
 
 }  // namespace hil

@@ -24,10 +24,9 @@ constexpr Field PE{0}, FE{1}, NF{2}, ORE{3}, IDLE{4}, RXNE{5}, TC{6}, TXE{7}, BU
 constexpr Field RXFRQ{3}, TXFRQ{4};
 }  // namespace usart
 
-class Stm32f0Usart : public BusBlock {
+class Stm32f0Usart : public TimedBlock {
 public:
     Stm32f0Usart(const char *name, EventSink &sink, Scheduler &sched, IrqFn irq, std::function<uint64_t()> kernel_hz);
-    const char *name() const override { return name_; }
     uint32_t read(uint32_t offset, unsigned size, Time now) override;
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
@@ -45,21 +44,15 @@ public:
 
 private:
     void advance(Time now);
+    void on_event(Time t) override;
     void update_irq();
     void schedule();
 
-    const char *name_;
-    EventSink &sink_;
-    Scheduler &sched_;
-    IrqFn irq_;
-    std::function<uint64_t()> kernel_hz_;
-    Scheduler::Id event_;
     uint32_t cr1_ = 0, cr2_ = 0, cr3_ = 0, brr_ = 0, gtpr_ = 0, rtor_ = 0;
     uint32_t flags_ = 0;  // PE/FE/NF/ORE/IDLE latched flags
     bool tdr_full_ = false, shifting_ = false, tc_ = true, rxne_ = false;
     uint8_t tdr_ = 0, shift_ = 0, rdr_ = 0;
     Time shift_end_ = kNever;
-    bool irq_level_ = false;
 };
 
 }  // namespace hil
