@@ -110,8 +110,8 @@ void apply_rig(const Reader &r, const YAML::Node &map, const std::string &where,
 }
 
 void load_sensors(const Reader &r, const YAML::Node &n, Case &c) {
-    r.only(n, "sensors", {"gyro_bias_dps", "gyro_noise_density_dps_rtHz", "gyro_scale_error",
-                          "accel_bias_g", "accel_noise_density_g_rtHz"});
+    r.only(n, "sensors", {"gyro_bias_dps", "gyro_noise_density_dps_rtHz", "gyro_scale_error", "gyro_cross_axis",
+                          "accel_bias_g", "accel_noise_density_g_rtHz", "accel_cross_axis"});
     const auto triple = [&](const char *key, auto set) {
         const YAML::Node v = n[key];
         if (!v) return;
@@ -124,6 +124,8 @@ void load_sensors(const Reader &r, const YAML::Node &n, Case &c) {
         c.gyro.axis[a].noise_density = r.number(n, "gyro_noise_density_dps_rtHz", 0.0, 10.0, c.gyro.axis[a].noise_density);
         c.gyro.axis[a].scale_error = r.number(n, "gyro_scale_error", -0.5, 0.5, c.gyro.axis[a].scale_error);
         c.imu.accel[a].noise_density = r.number(n, "accel_noise_density_g_rtHz", 0.0, 1.0, c.imu.accel[a].noise_density);
+        c.gyro.axis[a].cross_axis = r.number(n, "gyro_cross_axis", -0.2, 0.2, c.gyro.axis[a].cross_axis);
+        c.imu.accel[a].cross_axis = r.number(n, "accel_cross_axis", -0.2, 0.2, c.imu.accel[a].cross_axis);
     }
 }
 
@@ -227,8 +229,8 @@ const std::vector<CaseKeySpec> &case_key_specs() {
         {"rig_overrides", "mapping", "rig parameters below", "{}", "changes to the preset"},
         {"plant", "rig | linear", "", "rig", "the Bullet hinge rig, or the linear rate model"},
         {"linear_model", "{b0, a1, a0, period_s}", "rad/s, -, -, s", "paper (7), 0.005 s", "the model plant: linear runs"},
-        {"sensors", "mapping", "gyro_bias_dps [x,y,z], gyro_noise_density_dps_rtHz, gyro_scale_error, accel_bias_g [x,y,z], "
-                              "accel_noise_density_g_rtHz", "datasheet values", "sensor error parameters"},
+        {"sensors", "mapping", "gyro_bias_dps [x,y,z], gyro_noise_density_dps_rtHz, gyro_scale_error, gyro_cross_axis, accel_bias_g [x,y,z], "
+                              "accel_noise_density_g_rtHz, accel_cross_axis", "datasheet values", "sensor error parameters"},
         {"initial_angle_rad", "number", "rad, [-1.5, 1.5]", "0", "hinge angle at power-on"},
         {"duration_s", "number", "s, [0.01, 3600]", "10", "virtual time of the run"},
         {"seed", "integer", "[0, 2^32 - 1]", "1", "sensor noise and gusts"},

@@ -10,10 +10,11 @@ using nlohmann::json;
 
 namespace {
 json axis_json(const AxisErrorModel &a) {
-    return {{"bias", a.bias}, {"scale_error", a.scale_error}, {"noise_density", a.noise_density}};
+    return {{"bias", a.bias}, {"scale_error", a.scale_error}, {"noise_density", a.noise_density}, {"cross_axis", a.cross_axis}};
 }
 AxisErrorModel axis_from(const json &j) {
-    return {j.at("bias").get<double>(), j.at("scale_error").get<double>(), j.at("noise_density").get<double>()};
+    return {j.at("bias").get<double>(), j.at("scale_error").get<double>(), j.at("noise_density").get<double>(),
+            j.at("cross_axis").get<double>()};
 }
 json timed_json(const std::vector<TimedValue> &v) {
     json a = json::array();

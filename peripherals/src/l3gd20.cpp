@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: MIT
 // L3GD20 gyroscope: identity, control registers, ODR and full scale, block
-// data update, endianness, STATUS data-ready/overrun, auto-increment; samples
-// the plant's angular rate at the chip's own output data rate.
-// Datasheet DocID022116 Rev 2: 5.1 (I2C), 7 (registers), table 4 (sensitivity).
+// data update, endianness, STATUS data-ready/overrun, auto-increment, the
+// high-pass filter in normal and reference mode, the 32-level FIFO (bypass,
+// FIFO, stream) and the DRDY/INT2 pin with the FIFO's events; samples the
+// plant's angular rate at the chip's own output data rate.
+// Datasheet DocID022116 Rev 2: 4.2 (FIFO), 5.1 (I2C), 7 (registers), table 4
+// (sensitivity), tables 26-27 (high-pass filter mode and cut-off).
 #include "hil/l3gd20.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace hil {
@@ -16,6 +21,16 @@ bool writable(uint8_t r) {
     return (r >= CTRL_REG1 && r <= REFERENCE) || r == FIFO_CTRL_REG || r == INT1_CFG ||
            (r >= INT1_THS_XH && r <= INT1_DURATION);
 }
+// Table 27: high-pass cut-off in Hz by HPCF (rows 0000-1001) and ODR 95/190/380/760 Hz (columns).
+constexpr unsigned kHpcfCodes = 10;
+constexpr double kHpCutoffHz[kHpcfCodes][4] = {
+    {7.2, 13.5, 27, 51.4},      {3.5, 7.2, 13.5, 27},     {1.8, 3.5, 7.2, 13.5},  {0.9, 1.8, 3.5, 7.2},
+    {0.45, 0.9, 1.8, 3.5},      {0.18, 0.45, 0.9, 1.8},   {0.09, 0.18, 0.45, 0.9}, {0.045, 0.09, 0.18, 0.45},
+    {0.018, 0.045, 0.09, 0.18}, {0.009, 0.018, 0.045, 0.09},
+};
+// The datasheet gives REFERENCE (7.7) no weight. Taken as a two's complement value in steps of
+// the output's high byte, so its 8 bits span the full scale as the 16-bit output does.
+constexpr int kReferenceLsb = 256;
 }  // namespace
 
 L3gd20::L3gd20(EventSink &sink, TruthFn truth, L3gd20Params params)
@@ -28,6 +43,13 @@ void L3gd20::power_on_reset(Time t) {
     regs_[WHO_AM_I] = kWhoAmI;
     regs_[CTRL_REG1] = 0x07;  // datasheet table 17: power-down, X/Y/Z enabled
     out_.clear();
+    fifo_.clear();
+    for (int a = 0; a < 3; ++a) {
+        data_[a] = 0;
+        hp_slow_[a] = 0.0;
+    }
+    hp_reset_ = false;
+    shaped_from_ = 0;
     on_since_ = kNever;
     last_index_ = -1;
     expect_sub_ = false;
@@ -42,8 +64,15 @@ void L3gd20::attach_drdy(Scheduler &sched, std::function<void(Time, bool)> pin) 
 }
 
 void L3gd20::update_drdy(Time t) {
-    const bool enabled = I2_DRDY.on(regs_[CTRL_REG3]) && on_since_ != kNever;
-    drdy_.update(t, enabled && out_.unread(), enabled ? on_since_ : kNever, odr_hz());
+    const uint8_t r3 = regs_[CTRL_REG3];
+    // The FIFO's events reach the pin only while the FIFO runs; in bypass it has none to give.
+    const bool fifo = fifo_.active();
+    const bool fifo_routed = fifo && (I2_WTM.on(r3) || I2_ORUN.on(r3) || I2_EMPTY.on(r3));
+    const bool enabled = (I2_DRDY.on(r3) || fifo_routed) && on_since_ != kNever;
+    const bool level = (I2_DRDY.on(r3) && out_.unread()) ||
+                       (fifo && ((I2_WTM.on(r3) && watermark()) || (I2_ORUN.on(r3) && fifo_.full()) ||
+                                 (I2_EMPTY.on(r3) && fifo_.empty())));
+    drdy_.update(t, enabled && level, enabled ? on_since_ : kNever, odr_hz());
 }
 
 double L3gd20::odr_hz() const {
@@ -56,57 +85,140 @@ double L3gd20::dps_per_digit() const {
     return sens[FS.get(regs_[CTRL_REG4])];
 }
 
+double L3gd20::hpf_cutoff_hz() const {
+    const unsigned code = HPCF.get(regs_[CTRL_REG2]);
+    return code < kHpcfCodes ? kHpCutoffHz[code][DR.get(regs_[CTRL_REG1])] : 0.0;
+}
+
+// The output path takes the high-pass filter when HPen is set and Out_Sel is not 00, which
+// selects the data straight from LPF1 (7.6).
+bool L3gd20::high_pass_on() const {
+    const uint8_t r5 = regs_[CTRL_REG5];
+    return HPEN.on(r5) && OUT_SEL.get(r5) != 0;
+}
+
+StFifo::Mode L3gd20::fifo_mode() const {
+    if (!FIFO_EN.on(regs_[CTRL_REG5])) return StFifo::Mode::bypass;
+    switch (FM.get(regs_[FIFO_CTRL_REG])) {
+    case kFmFifo: return StFifo::Mode::fifo;
+    case kFmStream: return StFifo::Mode::stream;
+    default: return StFifo::Mode::bypass;  // bypass, and the trigger modes refused in write_reg
+    }
+}
+
+// FIFO_SRC_REG WTM (7.17): "FIFO filling is equal or higher than WTM level".
+bool L3gd20::watermark() const { return fifo_.active() && fifo_.count() >= WTM.get(regs_[FIFO_CTRL_REG]); }
+
+int16_t L3gd20::high_pass(int axis, int16_t counts) {
+    if (HPM.get(regs_[CTRL_REG2]) == kHpReference)  // table 26: the output is the input less REFERENCE
+        return saturate16(counts - static_cast<double>(static_cast<int8_t>(regs_[REFERENCE]) * kReferenceLsb));
+    // Normal mode, first order: the slow part follows the input with time constant 1/(2 pi fc), so
+    // a constant input leaves the output decaying as exp(-2 pi fc n / ODR) over samples n.
+    double &slow = hp_slow_[axis];
+    if (hp_reset_) slow = counts;
+    slow += (1.0 - std::exp(-2.0 * M_PI * hpf_cutoff_hz() / odr_hz())) * (counts - slow);
+    return saturate16(counts - slow);
+}
+
+// The index of the first sample converted after t.
+int64_t L3gd20::next_index(Time t) const {
+    if (on_since_ == kNever || t < on_since_) return 0;
+    return static_cast<int64_t>(to_seconds(t - on_since_) * odr_hz()) + 1;
+}
+
+// One conversion at sample `index` into data_, through the high-pass filter if `filtered`;
+// false if the sensor is stalled (no conversion).
+bool L3gd20::convert(int64_t index, bool filtered, Conversion &c) {
+    const double odr = odr_hz();
+    const Time t_sample = on_since_ + static_cast<Time>(static_cast<double>(index) / odr * 1e9);
+    c.truth = truth_(t_sample);
+    const double bandwidth = odr / 2.0;
+    const uint8_t en[3] = {XEN.bit(), YEN.bit(), ZEN.bit()};
+    if (output_stalled && output_stalled(t_sample)) return false;  // data-ready stays as it is
+    const bool frozen = output_frozen && output_frozen(t_sample);
+    for (int a = 0; a < 3; ++a) {
+        if (!(regs_[CTRL_REG1] & en[a])) continue;
+        c.fresh |= static_cast<uint8_t>(1u << a);
+        if (frozen) continue;
+        const double dps = apply_errors(cross_coupled(c.truth.rate_rad_s, a, params_.axis[a]) * kRadToDeg, params_.axis[a], bandwidth, params_.seed,
+                                        static_cast<uint64_t>(a), static_cast<uint64_t>(index));
+        const int16_t counts = saturate16(dps / dps_per_digit());
+        data_[a] = filtered ? high_pass(a, counts) : counts;  // the filter works on the ADC's counts
+        c.written |= static_cast<uint8_t>(1u << a);
+    }
+    if (filtered && c.written) hp_reset_ = false;
+    return true;
+}
+
 void L3gd20::sample(Time t) {
     if (on_since_ == kNever || t < on_since_) return;
     const double odr = odr_hz();
     const int64_t index = static_cast<int64_t>(to_seconds(t - on_since_) * odr);
     if (index <= last_index_) return;
-    // BDU: outputs hold until both bytes of every started axis have been read.
-    if (BDU.on(regs_[CTRL_REG4]) && out_.held()) return;
-    const Time t_sample = on_since_ + static_cast<Time>(static_cast<double>(index) / odr * 1e9);
-    const SensorTruth truth = truth_(t_sample);
-    const double bandwidth = odr / 2.0;
-    const uint8_t en[3] = {XEN.bit(), YEN.bit(), ZEN.bit()};
+    const bool fifo = fifo_.active();
+    // BDU: outputs hold until both bytes of every started axis have been read. With the FIFO on,
+    // the outputs change only as sets are read out (4.2.6), so there is nothing to hold.
+    if (!fifo && BDU.on(regs_[CTRL_REG4]) && out_.held()) return;
     const bool unread = out_.unread();
-    uint8_t fresh = 0;
-    if (output_stalled && output_stalled(t_sample)) {  // no conversion: data-ready stays as it is
+    const bool filtered = high_pass_on();
+    // The samples before the newest count only through the filter's state and the FIFO, each in
+    // sample order; without either, the outputs show just the newest.
+    if (filtered || fifo) {
+        const int64_t from = std::max(last_index_ + 1, shaped_from_);
+        const int64_t first = filtered ? from : fifo_.first_useful(from, index);
+        for (int64_t i = first; i < index && (filtered || fifo_.accepting()); ++i) {
+            Conversion c;
+            if (convert(i, filtered, c) && fifo) fifo_.push(StFifo::Sample{{data_[0], data_[1], data_[2]}}, out_);
+        }
+    }
+    const bool shaped = index >= shaped_from_;  // false only for a sample from before they were turned on
+    Conversion c;
+    if (!convert(index, filtered && shaped, c)) {
         last_index_ = index;
         return;
     }
-    const bool frozen = output_frozen && output_frozen(t_sample);
-    for (int a = 0; a < 3; ++a) {
-        if (!(regs_[CTRL_REG1] & en[a])) continue;
-        fresh |= static_cast<uint8_t>(1u << a);
-        if (frozen) continue;
-        const double dps = apply_errors(truth.rate_rad_s[a] * kRadToDeg, params_.axis[a], bandwidth, params_.seed,
-                                        static_cast<uint64_t>(a), static_cast<uint64_t>(index));
-        out_.set(a, saturate16(dps / dps_per_digit()));
+    if (fifo && shaped) {
+        fifo_.push(StFifo::Sample{{data_[0], data_[1], data_[2]}}, out_);
+    } else {
+        for (int a = 0; a < 3; ++a)
+            if (c.written & (1u << a)) out_.set(a, data_[a]);
     }
-    out_.publish(fresh, unread || index > last_index_ + 1);
+    out_.publish(c.fresh, unread || index > last_index_ + 1);
     last_index_ = index;
-    regs_[OUT_TEMP] = static_cast<uint8_t>(static_cast<int8_t>(25.0 - truth.temperature_c));  // -1 LSB/degC (table 5)
+    regs_[OUT_TEMP] = static_cast<uint8_t>(static_cast<int8_t>(25.0 - c.truth.temperature_c));  // -1 LSB/degC (table 5)
 }
 
 uint8_t L3gd20::read_reg(uint8_t reg, Time t) {
     sample(t);
-    if (reg >= OUT_X_L && reg <= OUT_Z_H) return out_.read(reg - OUT_X_L, BLE.on(regs_[CTRL_REG4]));
+    if (reg >= OUT_X_L && reg <= OUT_Z_H) {
+        const uint8_t v = out_.read(reg - OUT_X_L, BLE.on(regs_[CTRL_REG4]));
+        // With the FIFO on, reading the last output byte retires the oldest set (4.2.6).
+        if (reg == OUT_Z_H && fifo_.active()) fifo_.pop(out_);
+        return v;
+    }
     if (reg == STATUS_REG) return out_.status();
-    if (reg == FIFO_SRC_REG) return 0x20;  // FIFO empty (EMPTY bit) while in bypass mode
+    if (reg == FIFO_SRC_REG) return fifo_.src(watermark());  // EMPTY alone in bypass
+    // Table 26, HPM 00: reading REFERENCE resets the filter to the present input.
+    if (reg == REFERENCE && high_pass_on() && HPM.get(regs_[CTRL_REG2]) == kHpNormalResetOnRead) hp_reset_ = true;
     if (reg < 0x40) return regs_[reg];
     return 0;
 }
 
 void L3gd20::write_reg(uint8_t reg, uint8_t v, Time t) {
-    char msg[96];
     if (!writable(reg)) {
+        char msg[96];
         std::snprintf(msg, sizeof msg, "L3GD20 write 0x%02X to read-only or reserved register 0x%02X", v, reg);
         sink_.guest_error(t, reg, msg);
         return;
     }
+    // Samples converted under the old settings go through the old filter and FIFO first.
+    const bool was_filtered = high_pass_on();
+    const bool was_shaped = was_filtered || fifo_.active();
+    if (was_shaped) sample(t);
     const bool was_on = PD.on(regs_[CTRL_REG1]);
     regs_[reg] = v;
     if (reg == CTRL_REG1) {
-        if (!was_on && PD.on(v)) { on_since_ = t; last_index_ = 0; }
+        if (!was_on && PD.on(v)) { on_since_ = t; last_index_ = 0; shaped_from_ = 0; }
         if (!PD.on(v)) on_since_ = kNever;
     }
     if (reg == CTRL_REG5 && BOOT.on(v)) {
@@ -116,19 +228,60 @@ void L3gd20::write_reg(uint8_t reg, uint8_t v, Time t) {
         regs_[CTRL_REG1] = keep1;
         regs_[CTRL_REG4] = keep4;
     }
-    update_drdy(t);
-    const bool unmodelled = (reg == CTRL_REG2 && v) || (reg == CTRL_REG3 && (v & ~I2_DRDY.bit())) ||
-                            (reg == CTRL_REG5 && (FIFO_EN.on(v) || HPEN.on(v))) ||
-                            (reg == FIFO_CTRL_REG && (v >> 5)) || (reg == INT1_CFG && v);
-    if (unmodelled) {
-        std::snprintf(msg, sizeof msg, "L3GD20 register 0x%02X = 0x%02X: high-pass/FIFO/interrupt modes not modelled", reg, v);
-        sink_.guest_error(t, reg, msg);
+    if (!was_filtered && high_pass_on()) {  // the filter starts from rest: a constant input decays from its full value
+        for (double &s : hp_slow_) s = 0.0;
+        hp_reset_ = false;
     }
+    fifo_.set_mode(fifo_mode());
+    // Turned on, the filter and FIFO take only samples converted after this write.
+    if (!was_shaped && (high_pass_on() || fifo_.active())) shaped_from_ = next_index(t);
+    update_drdy(t);
+    report_unmodelled(reg, v, t);
+}
+
+void L3gd20::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
+    const char *what = nullptr;
+    switch (reg) {
+    case CTRL_REG2:
+        if (CTRL_REG2_ZERO.on(v)) what = "CTRL_REG2: bits 7:6 must be 0 (7.3)";
+        else if (HPM.get(v) == kHpAutoreset) what = "CTRL_REG2: high-pass autoreset on interrupt (HPM 11) not modelled";
+        else if (HPCF.get(v) >= kHpcfCodes)
+            what = "CTRL_REG2: HPCF above 1001 has no cut-off in table 27; filter passes the input";
+        break;
+    case CTRL_REG3:
+        if (I1_INT1.on(v) || I1_BOOT.on(v) || H_LACTIVE.on(v) || PP_OD.on(v))
+            what = "CTRL_REG3: INT1 routing, H_Lactive and PP_OD not modelled";
+        break;
+    case CTRL_REG5:
+        if (OUT_SEL.get(v) >= 2) what = "CTRL_REG5: Out_Sel 1x selects LPF2, not modelled; output skips it";
+        break;
+    case FIFO_CTRL_REG:
+        if (FM.get(v) > kFmStream)
+            what = "FIFO_CTRL_REG: stream-to-FIFO, bypass-to-stream (INT1 trigger) and reserved modes not modelled; "
+                   "FIFO stays in bypass";
+        break;
+    case INT1_CFG:
+        if (v) what = "INT1_CFG: interrupt generator not modelled";
+        break;
+    default: break;
+    }
+    if (!what) return;
+    char msg[192];
+    std::snprintf(msg, sizeof msg, "L3GD20 register 0x%02X = 0x%02X: %s", reg, v, what);
+    sink_.guest_error(t, reg, msg);
 }
 
 bool L3gd20::start(Time, bool read) {
     if (!read) expect_sub_ = true;
     return true;
+}
+
+// Auto-increment; with the FIFO on, a read of OUT_Z_H rolls back to OUT_X_L so one burst reads
+// out successive sets (4.2.6).
+uint8_t L3gd20::next_sub() const {
+    const uint8_t reg = sub_ & 0x7F;
+    if (fifo_.active() && reg == OUT_Z_H) return static_cast<uint8_t>(kAutoIncrement | OUT_X_L);
+    return static_cast<uint8_t>(kAutoIncrement | ((sub_ + 1) & 0x7F));
 }
 
 bool L3gd20::write(Time t, uint8_t byte) {
@@ -144,7 +297,7 @@ bool L3gd20::write(Time t, uint8_t byte) {
 
 uint8_t L3gd20::read(Time t) {
     const uint8_t v = read_reg(sub_ & 0x7F, t);
-    if (sub_ & kAutoIncrement) sub_ = static_cast<uint8_t>(kAutoIncrement | ((sub_ + 1) & 0x7F));
+    if (sub_ & kAutoIncrement) sub_ = next_sub();
     update_drdy(t);  // reading the outputs clears data-ready
     return v;
 }

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // LSM303DLHC accelerometer and magnetometer: ODR, power modes (low-power,
 // normal, high-resolution), full scale, left-justified outputs, BDU, BLE,
-// STATUS data-ready/overrun, auto-increment; magnetometer gain, mode, X/Z/Y
-// output order and identification registers. Samples the plant's specific
-// force and field at the chip's own ODR. Datasheet DocID018771 Rev 2, 7.1-7.2.
+// STATUS data-ready/overrun, auto-increment, the 32-level FIFO (bypass, FIFO,
+// stream) with its INT1 events; magnetometer gain, mode, X/Z/Y output order
+// and identification registers. Samples the plant's specific force and field
+// at the chip's own ODR. Datasheet DocID018771 Rev 2, 7.1-7.2.
 #include "hil/lsm303dlhc.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace hil {
@@ -24,6 +26,9 @@ void Lsm303Accel::power_on_reset(Time t) {
     for (auto &r : regs_) r = 0;
     regs_[CTRL_REG1_A] = 0x07;  // table 18: power-down, X/Y/Z enabled
     out_.clear();
+    fifo_.clear();
+    for (auto &d : data_) d = 0;
+    fifo_from_ = 0;
     on_since_ = kNever;
     last_index_ = -1;
     expect_sub_ = false;
@@ -38,10 +43,27 @@ void Lsm303Accel::attach_int1(Scheduler &sched, std::function<void(Time, bool)> 
 }
 
 void Lsm303Accel::update_int1(Time t) {
-    const bool enabled = I1_DRDY1.on(regs_[CTRL_REG3_A]) && on_since_ != kNever;
-    const bool active = enabled && out_.unread();
+    const uint8_t r3 = regs_[CTRL_REG3_A];
+    // The FIFO's events reach the pin only while the FIFO runs; in bypass it has none to give.
+    const bool fifo = fifo_.active();
+    const bool fifo_routed = fifo && (I1_WTM.on(r3) || I1_OVERRUN.on(r3));
+    const bool enabled = (I1_DRDY1.on(r3) || fifo_routed) && on_since_ != kNever;
+    const bool active = enabled && ((I1_DRDY1.on(r3) && out_.unread()) ||
+                                    (fifo && ((I1_WTM.on(r3) && watermark()) || (I1_OVERRUN.on(r3) && fifo_.full()))));
     int1_.update(t, active != H_LACTIVE.on(regs_[CTRL_REG6_A]), enabled ? on_since_ : kNever, odr_hz());
 }
+
+StFifo::Mode Lsm303Accel::fifo_mode() const {
+    if (!FIFO_EN.on(regs_[CTRL_REG5_A])) return StFifo::Mode::bypass;
+    switch (FM.get(regs_[FIFO_CTRL_REG_A])) {
+    case kFmFifo: return StFifo::Mode::fifo;
+    case kFmStream: return StFifo::Mode::stream;
+    default: return StFifo::Mode::bypass;  // bypass, and trigger mode refused in write_reg
+    }
+}
+
+// FIFO_SRC_REG_A WTM: "set high when FIFO content exceeds watermark level" (FTH).
+bool Lsm303Accel::watermark() const { return fifo_.active() && fifo_.count() > FTH.get(regs_[FIFO_CTRL_REG_A]); }
 
 double Lsm303Accel::odr_hz() const {
     // Table 20: ODR[3:0]; 1001 is 1.344 kHz normal / 5.376 kHz low-power.
@@ -64,71 +86,139 @@ double Lsm303Accel::g_per_digit() const {
     return mg12[FS.get(regs_[CTRL_REG4_A])] * 1e-3 * static_cast<double>(1u << (12 - resolution_bits()));
 }
 
-void Lsm303Accel::sample(Time t) {
+// The index of the first sample converted after t.
+int64_t Lsm303Accel::next_index(Time t) const {
     const double odr = odr_hz();
-    if (on_since_ == kNever || odr <= 0 || t < on_since_) return;
-    const int64_t index = static_cast<int64_t>(to_seconds(t - on_since_) * odr);
-    if (index <= last_index_) return;
-    if (BDU.on(regs_[CTRL_REG4_A]) && out_.held()) return;
+    if (on_since_ == kNever || odr <= 0 || t < on_since_) return 0;
+    return static_cast<int64_t>(to_seconds(t - on_since_) * odr) + 1;
+}
+
+// One conversion at sample `index` into data_; false if the sensor is stalled (no conversion).
+bool Lsm303Accel::convert(int64_t index, Conversion &c) {
+    const double odr = odr_hz();
     const Time t_sample = on_since_ + static_cast<Time>(static_cast<double>(index) / odr * 1e9);
     const SensorTruth truth = truth_(t_sample);
     const unsigned bits = resolution_bits();
     const double full = static_cast<double>((1 << (bits - 1)) - 1);
     const uint8_t en[3] = {XEN.bit(), YEN.bit(), ZEN.bit()};
-    const bool unread = out_.unread();
-    uint8_t fresh = 0;
-    if (output_stalled && output_stalled(t_sample)) {  // no conversion: data-ready stays as it is
-        last_index_ = index;
-        return;
-    }
+    if (output_stalled && output_stalled(t_sample)) return false;  // data-ready stays as it is
     const bool frozen = output_frozen && output_frozen(t_sample);
     for (int a = 0; a < 3; ++a) {
         if (!(regs_[CTRL_REG1_A] & en[a])) continue;
-        fresh |= static_cast<uint8_t>(1u << a);
+        c.fresh |= static_cast<uint8_t>(1u << a);
         if (frozen) continue;
-        const double g = apply_errors(truth.specific_force_m_s2[a] / kStandardGravity, params_.accel[a], odr / 2.0,
+        const double g = apply_errors(cross_coupled(truth.specific_force_m_s2, a, params_.accel[a]) / kStandardGravity, params_.accel[a], odr / 2.0,
                                       params_.seed, static_cast<uint64_t>(a), static_cast<uint64_t>(index));
         double counts = std::nearbyint(g / g_per_digit());
         counts = counts > full ? full : (counts < -full - 1 ? -full - 1 : counts);  // saturation at full scale
-        out_.set(a, static_cast<int16_t>(static_cast<int32_t>(counts) * (1 << (16 - bits))));  // left-justified
+        data_[a] = static_cast<int16_t>(static_cast<int32_t>(counts) * (1 << (16 - bits)));  // left-justified
+        c.written |= static_cast<uint8_t>(1u << a);
     }
-    out_.publish(fresh, unread || index > last_index_ + 1);
+    return true;
+}
+
+void Lsm303Accel::sample(Time t) {
+    const double odr = odr_hz();
+    if (on_since_ == kNever || odr <= 0 || t < on_since_) return;
+    const int64_t index = static_cast<int64_t>(to_seconds(t - on_since_) * odr);
+    if (index <= last_index_) return;
+    const bool fifo = fifo_.active();
+    // BDU holds half-read outputs; with the FIFO on they change only as sets are read out.
+    if (!fifo && BDU.on(regs_[CTRL_REG4_A]) && out_.held()) return;
+    const bool unread = out_.unread();
+    // The samples before the newest count only through the FIFO, in sample order.
+    if (fifo) {
+        const int64_t from = fifo_.first_useful(std::max(last_index_ + 1, fifo_from_), index);
+        for (int64_t i = from; i < index && fifo_.accepting(); ++i) {
+            Conversion c;
+            if (convert(i, c)) fifo_.push(StFifo::Sample{{data_[0], data_[1], data_[2]}}, out_);
+        }
+    }
+    Conversion c;
+    if (!convert(index, c)) {
+        last_index_ = index;
+        return;
+    }
+    if (fifo && index >= fifo_from_) {  // a sample from before the FIFO was turned on goes to the outputs
+        fifo_.push(StFifo::Sample{{data_[0], data_[1], data_[2]}}, out_);
+    } else {
+        for (int a = 0; a < 3; ++a)
+            if (c.written & (1u << a)) out_.set(a, data_[a]);
+    }
+    out_.publish(c.fresh, unread || index > last_index_ + 1);
     last_index_ = index;
 }
 
 uint8_t Lsm303Accel::read_reg(uint8_t reg, Time t) {
     sample(t);
-    if (reg >= OUT_X_L_A && reg <= OUT_Z_H_A) return out_.read(reg - OUT_X_L_A, BLE.on(regs_[CTRL_REG4_A]));
+    if (reg >= OUT_X_L_A && reg <= OUT_Z_H_A) {
+        const uint8_t v = out_.read(reg - OUT_X_L_A, BLE.on(regs_[CTRL_REG4_A]));
+        // With the FIFO on, reading the last output byte retires the oldest set, as on the L3GD20
+        // (its 4.2.6). Unlike there, this datasheet names no roll-back of the sub-address, so a
+        // burst carries on to FIFO_CTRL_REG_A.
+        if (reg == OUT_Z_H_A && fifo_.active()) fifo_.pop(out_);
+        return v;
+    }
     if (reg == STATUS_REG_A) return out_.status();
-    if (reg == FIFO_SRC_REG_A) return 0x20;  // EMPTY in bypass mode
+    if (reg == FIFO_SRC_REG_A) return fifo_.src(watermark());  // EMPTY alone in bypass
     return reg < 0x40 ? regs_[reg] : 0;
 }
 
 void Lsm303Accel::write_reg(uint8_t reg, uint8_t v, Time t) {
-    char msg[112];
     const bool writable = (reg >= CTRL_REG1_A && reg <= REFERENCE_A) || reg == FIFO_CTRL_REG_A ||
                           (reg >= INT1_CFG_A && reg <= TIME_WINDOW_A && reg != 0x31 && reg != 0x35 && reg != 0x39);
     if (!writable) {
+        char msg[112];
         std::snprintf(msg, sizeof msg, "LSM303DLHC-A write 0x%02X to read-only or reserved register 0x%02X", v, reg);
         sink_.guest_error(t, reg, msg);
         return;
     }
+    // Samples converted under the old settings go into the old FIFO mode first.
+    const bool was_fifo = fifo_.active();
+    if (was_fifo) sample(t);
     const bool was_on = odr_hz() > 0;
     regs_[reg] = v;
     if (reg == CTRL_REG1_A) {
         const bool on = odr_hz() > 0;
-        if (!was_on && on) { on_since_ = t; last_index_ = 0; }
+        if (!was_on && on) { on_since_ = t; last_index_ = 0; fifo_from_ = 0; }
         if (!on) on_since_ = kNever;
     }
+    fifo_.set_mode(fifo_mode());
+    if (!was_fifo && fifo_.active()) fifo_from_ = next_index(t);  // it takes samples converted from now on
     update_int1(t);
-    const bool unmodelled = (reg == CTRL_REG2_A && v) || (reg == CTRL_REG3_A && (v & ~I1_DRDY1.bit())) ||
-                            (reg == CTRL_REG6_A && (v & ~H_LACTIVE.bit())) ||
-                            (reg == CTRL_REG5_A && (v & 0x7F)) || (reg == FIFO_CTRL_REG_A && (v >> 6)) ||
-                            (reg == INT1_CFG_A && v);
-    if (unmodelled) {
-        std::snprintf(msg, sizeof msg, "LSM303DLHC-A register 0x%02X = 0x%02X: filter/FIFO/interrupt modes not modelled", reg, v);
-        sink_.guest_error(t, reg, msg);
+    report_unmodelled(reg, v, t);
+}
+
+void Lsm303Accel::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
+    const char *what = nullptr;
+    switch (reg) {
+    case CTRL_REG2_A:
+        if (v) what = "CTRL_REG2_A: high-pass filter not modelled";
+        break;
+    case CTRL_REG3_A:
+        if (static_cast<uint8_t>(v & ~(I1_DRDY1.bit() | I1_WTM.bit() | I1_OVERRUN.bit())))
+            what = "CTRL_REG3_A: click, AOI and DRDY2 on INT1 not modelled";
+        break;
+    case CTRL_REG5_A:
+        if (static_cast<uint8_t>(v & ~(BOOT.bit() | FIFO_EN.bit())))
+            what = "CTRL_REG5_A: latched and 4D interrupts not modelled";
+        break;
+    case CTRL_REG6_A:
+        if (static_cast<uint8_t>(v & ~H_LACTIVE.bit())) what = "CTRL_REG6_A: INT2 routing and activity not modelled";
+        break;
+    case FIFO_CTRL_REG_A:
+        if (FM.get(v) == kFmTrigger)
+            what = "FIFO_CTRL_REG_A: trigger mode (interrupt generator) not modelled; FIFO stays in bypass";
+        break;
+    case INT1_CFG_A:
+        if (v) what = "INT1_CFG_A: interrupt generator not modelled";
+        break;
+    default: break;
     }
+    if (!what) return;
+    char msg[192];
+    std::snprintf(msg, sizeof msg, "LSM303DLHC-A register 0x%02X = 0x%02X: %s", reg, v, what);
+    sink_.guest_error(t, reg, msg);
 }
 
 bool Lsm303Accel::start(Time, bool read) {
@@ -185,7 +275,7 @@ void Lsm303Mag::sample(Time t) {
     static const double gain_z[8] = {980, 980, 760, 600, 400, 355, 295, 205};
     const unsigned gn = GN.get(regs_[CRB_REG_M]);
     for (int a = 0; a < 3; ++a) {
-        const double gauss = apply_errors(truth.field_gauss[a], params_.mag[a], odr / 2.0, params_.seed + 7,
+        const double gauss = apply_errors(cross_coupled(truth.field_gauss, a, params_.mag[a]), params_.mag[a], odr / 2.0, params_.seed + 7,
                                           static_cast<uint64_t>(a), static_cast<uint64_t>(index));
         const double counts = std::nearbyint(gauss * (a == 2 ? gain_z[gn] : gain_xy[gn]));
         // Datasheet 7.2.4: out-of-range reads -4096.

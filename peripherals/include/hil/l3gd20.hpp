@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
-// ST L3GD20 three-axis gyroscope on I2C (datasheet DocID022116, sections 5-7).
+// ST L3GD20 three-axis gyroscope on I2C (datasheet DocID022116, sections 4.2 and 5-7).
 #pragma once
 #include "hil/data_ready_pin.hpp"
 #include "hil/i2c_bus.hpp"
 #include "hil/sensor_truth.hpp"
 #include "hil/st_axis_outputs.hpp"
+#include "hil/st_fifo.hpp"
 
 namespace hil {
 
@@ -19,12 +20,18 @@ constexpr uint8_t kWhoAmI = 0xD4;
 constexpr uint8_t kAutoIncrement = 0x80;  // sub-address MSB (datasheet 5.1.1)
 // CTRL_REG1 (7.2): DR[7:6] BW[5:4] PD[3] Zen Yen Xen
 constexpr Field DR{6, 2}, BW{4, 2}, PD{3}, ZEN{2}, YEN{1}, XEN{0};
+// CTRL_REG2 (7.3): bits 7:6 must be 0, HPM[5:4] (table 26), HPCF[3:0] (table 27)
+constexpr Field CTRL_REG2_ZERO{6, 2}, HPM{4, 2}, HPCF{0, 4};
+enum HighPassMode : uint8_t { kHpNormalResetOnRead = 0, kHpReference = 1, kHpNormal = 2, kHpAutoreset = 3 };
+// CTRL_REG3 (7.4): I1_Int1[7] I1_Boot[6] H_Lactive[5] PP_OD[4] I2_DRDY[3] I2_WTM[2] I2_ORun[1] I2_Empty[0]
+constexpr Field I1_INT1{7}, I1_BOOT{6}, H_LACTIVE{5}, PP_OD{4}, I2_DRDY{3}, I2_WTM{2}, I2_ORUN{1}, I2_EMPTY{0};
 // CTRL_REG4 (7.5): BDU[7] BLE[6] FS[5:4] SIM[0]
 constexpr Field BDU{7}, BLE{6}, FS{4, 2};
-// CTRL_REG5 (7.6)
-constexpr Field BOOT{7}, FIFO_EN{6}, HPEN{4};
-// CTRL_REG3 (7.4): I1_Int1[7] I1_Boot[6] H_Lactive[5] PP_OD[4] I2_DRDY[3] I2_WTM[2] I2_ORun[1] I2_Empty[0]
-constexpr Field I2_DRDY{3};
+// CTRL_REG5 (7.6): BOOT[7] FIFO_EN[6] HPen[4] INT1_Sel[3:2] Out_Sel[1:0]
+constexpr Field BOOT{7}, FIFO_EN{6}, HPEN{4}, INT1_SEL{2, 2}, OUT_SEL{0, 2};
+// FIFO_CTRL_REG (7.16): FM[7:5] WTM[4:0]
+constexpr Field FM{5, 3}, WTM{0, 5};
+enum FifoMode : uint8_t { kFmBypass = 0, kFmFifo = 1, kFmStream = 2, kFmStreamToFifo = 3, kFmBypassToStream = 4 };
 }  // namespace l3gd20
 
 struct L3gd20Params {
@@ -44,17 +51,33 @@ public:
     std::function<bool(Time)> output_frozen;
     // Fault insertion: while it holds, no sample is converted at all (data-ready never set).
     std::function<bool(Time)> output_stalled;
-    // The DRDY/INT2 pin (7.4, I2_DRDY): high while a sample is unread. Once it is attached the
-    // chip converts at its ODR ticks on the scheduler, so the pin rises when a sample lands.
+    // The DRDY/INT2 pin (7.4): high while a sample is unread (I2_DRDY) or, with the FIFO on, at
+    // the watermark (I2_WTM), when full (I2_ORun) or when empty (I2_Empty). Once it is attached
+    // the chip converts at its ODR ticks on the scheduler, so the pin rises when a sample lands.
     void attach_drdy(Scheduler &sched, std::function<void(Time, bool level)> pin);
     // Output data rate and sensitivity as configured (datasheet tables 4 and 21).
     double odr_hz() const;
     double dps_per_digit() const;
+    // High-pass cut-off as configured (table 27); 0 for HPCF codes the table does not list.
+    double hpf_cutoff_hz() const;
 
 private:
+    struct Conversion {
+        SensorTruth truth;
+        uint8_t fresh = 0;    // axes converted (enabled), a bit each
+        uint8_t written = 0;  // of those, the axes with a new value (not frozen)
+    };
     void sample(Time t);
+    int64_t next_index(Time t) const;
+    bool convert(int64_t index, bool filtered, Conversion &c);
+    int16_t high_pass(int axis, int16_t counts);
+    bool high_pass_on() const;
+    StFifo::Mode fifo_mode() const;
+    bool watermark() const;
     uint8_t read_reg(uint8_t reg, Time t);
     void write_reg(uint8_t reg, uint8_t v, Time t);
+    void report_unmodelled(uint8_t reg, uint8_t v, Time t);
+    uint8_t next_sub() const;
     void update_drdy(Time t);
 
     EventSink &sink_;
@@ -62,6 +85,11 @@ private:
     L3gd20Params params_;
     uint8_t regs_[0x40] = {};
     StAxisOutputs out_;
+    StFifo fifo_;
+    int16_t data_[3] = {0, 0, 0};        // the data path's newest value per axis, in counts
+    double hp_slow_[3] = {0.0, 0.0, 0.0};  // what the high-pass filter removes, per axis, in counts
+    bool hp_reset_ = false;              // the next sample seeds the filter (REFERENCE read, HPM 00)
+    int64_t shaped_from_ = 0;            // the first sample index the filter and FIFO take
     Time on_since_ = kNever;
     int64_t last_index_ = -1;
     uint8_t sub_ = 0;

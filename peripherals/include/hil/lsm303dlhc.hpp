@@ -6,6 +6,7 @@
 #include "hil/i2c_bus.hpp"
 #include "hil/sensor_truth.hpp"
 #include "hil/st_axis_outputs.hpp"
+#include "hil/st_fifo.hpp"
 
 namespace hil {
 
@@ -25,8 +26,15 @@ enum MagReg : uint8_t {
 constexpr Field ODR{4, 4}, LPEN{3}, ZEN{2}, YEN{1}, XEN{0}, BDU{7}, BLE{6}, FS{4, 2}, HR{3};
 // CRA_REG_M (7.2.1): TEMP_EN[7] DO[4:2]; CRB_REG_M (7.2.2): GN[7:5]; MR_REG_M (7.2.3): MD[1:0]
 constexpr Field TEMP_EN{7}, DO{2, 3}, GN{5, 3}, MD{0, 2};
-// CTRL_REG3_A (7.1.3): I1_DRDY1[4] puts data-ready on INT1; CTRL_REG6_A (7.1.6): H_LACTIVE[1] inverts the pins
-constexpr Field I1_DRDY1{4}, H_LACTIVE{1};
+// CTRL_REG3_A (7.1.3): I1_CLICK[7] I1_AOI1[6] I1_AOI2[5] I1_DRDY1[4] I1_DRDY2[3] I1_WTM[2] I1_OVERRUN[1]
+constexpr Field I1_CLICK{7}, I1_AOI1{6}, I1_AOI2{5}, I1_DRDY1{4}, I1_DRDY2{3}, I1_WTM{2}, I1_OVERRUN{1};
+// CTRL_REG5_A (7.1.5): BOOT[7] FIFO_EN[6] LIR_INT1[3] D4D_INT1[2] LIR_INT2[1] D4D_INT2[0]
+constexpr Field BOOT{7}, FIFO_EN{6}, LIR_INT1{3}, D4D_INT1{2}, LIR_INT2{1}, D4D_INT2{0};
+// CTRL_REG6_A (7.1.6): H_LACTIVE[1] inverts the interrupt pins
+constexpr Field H_LACTIVE{1};
+// FIFO_CTRL_REG_A (7.1): FM[7:6] TR[5] FTH[4:0]
+constexpr Field FM{6, 2}, TR{5}, FTH{0, 5};
+enum FifoMode : uint8_t { kFmBypass = 0, kFmFifo = 1, kFmStream = 2, kFmTrigger = 3 };
 constexpr uint8_t kAutoIncrement = 0x80;
 constexpr uint8_t kIdA = 0x48, kIdB = 0x34, kIdC = 0x33;  // 'H', '4', '3'
 }  // namespace lsm303
@@ -49,17 +57,27 @@ public:
     std::function<bool(Time)> output_frozen;
     // Fault insertion: while it holds, no sample is converted at all (data-ready never set).
     std::function<bool(Time)> output_stalled;
-    // The INT1 pin with DRDY1 routed to it (7.1.3): active (high, or low with H_LACTIVE) while
-    // a sample is unread; attached, the chip converts at its ODR ticks on the scheduler.
+    // The INT1 pin (7.1.3): active (high, or low with H_LACTIVE) while a sample is unread
+    // (I1_DRDY1) or, with the FIFO on, above the watermark (I1_WTM) or full (I1_OVERRUN);
+    // attached, the chip converts at its ODR ticks on the scheduler.
     void attach_int1(Scheduler &sched, std::function<void(Time, bool level)> pin);
     double odr_hz() const;       // 0 in power-down
     unsigned resolution_bits() const;  // 8 low-power, 10 normal, 12 high-resolution
     double g_per_digit() const;  // for a count at that resolution
 
 private:
+    struct Conversion {
+        uint8_t fresh = 0;    // axes converted (enabled), a bit each
+        uint8_t written = 0;  // of those, the axes with a new value (not frozen)
+    };
     void sample(Time t);
+    int64_t next_index(Time t) const;
+    bool convert(int64_t index, Conversion &c);
+    StFifo::Mode fifo_mode() const;
+    bool watermark() const;
     uint8_t read_reg(uint8_t reg, Time t);
     void write_reg(uint8_t reg, uint8_t v, Time t);
+    void report_unmodelled(uint8_t reg, uint8_t v, Time t);
     void update_int1(Time t);
 
     EventSink &sink_;
@@ -67,6 +85,9 @@ private:
     const Lsm303Params &params_;
     uint8_t regs_[0x40] = {};
     StAxisOutputs out_;  // left-justified register values
+    StFifo fifo_;
+    int16_t data_[3] = {0, 0, 0};  // the data path's newest value per axis, left-justified
+    int64_t fifo_from_ = 0;        // the first sample index the FIFO takes
     Time on_since_ = kNever;
     int64_t last_index_ = -1;
     uint8_t sub_ = 0;

@@ -23,7 +23,14 @@ struct AxisErrorModel {
     double bias = 0;            // in the sensor's physical unit (dps, g, gauss)
     double scale_error = 0;     // fraction, e.g. 0.01 = +1 %
     double noise_density = 0;   // unit/sqrt(Hz); white noise over the output bandwidth
+    double cross_axis = 0;      // fraction of each other axis's input this axis also reads, e.g. 0.02 = 2 %
 };
+
+// The input an axis senses: its own, plus cross_axis times each of the other two (a
+// misaligned or coupled sense element). Neither datasheet gives a figure; zero by default.
+inline double cross_coupled(const double (&v)[3], int axis, const AxisErrorModel &e) {
+    return v[axis] + e.cross_axis * (v[(axis + 1) % 3] + v[(axis + 2) % 3]);
+}
 
 // Deterministic Gaussian noise: a pure function of (seed, stream, index), so a
 // sample's noise does not depend on when or how often the firmware reads.
