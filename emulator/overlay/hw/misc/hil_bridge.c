@@ -209,10 +209,31 @@ const MemoryRegionOps hil_bridge_flash_ops = {
     .impl.max_access_size = 4,
 };
 
+/*
+ * While the core sleeps, the library's events (a USART byte fed by DMA, an
+ * I2C byte) follow one another with nothing for the guest to do in between.
+ * If nothing else in QEMU is due first and no event has woken the core, the
+ * clock goes straight on to the library's next event (patches/0005): the warp
+ * the vCPU loop would make next, without the trip round it.
+ */
 static void hil_timer_cb(void *opaque)
 {
     HilBridgeState *s = opaque;
-    s->lib->on_timer(s->inst, qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL));
+    int64_t now = qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL);
+
+    for (;;) {
+        s->lib->on_timer(s->inst, now);
+        if (!timer_pending(s->timer)) {
+            return;
+        }
+        int64_t next = timer_expire_time_ns(s->timer);
+        timer_del(s->timer);
+        if (!icount_skip_idle_to(next)) {
+            timer_mod(s->timer, next);
+            return;
+        }
+        now = next;
+    }
 }
 
 static void hil_bridge_reset(DeviceState *dev)
