@@ -336,6 +336,12 @@ const std::vector<FaultTypeSpec> &fault_type_specs() {
         {"clock_stretch", "gyro, accel or mag", sensor, nullptr, 0, 0, "holds SCL low until end_s (a hung bus)"},
         {"sda_low", "i2c1 (the bus)", [](T t) { return t == "i2c1"; }, nullptr, 0, 0,
          "SDA held low until end_s: no START can be made, the bus stays busy"},
+        {"i2c_arbitration_lost", "i2c1 (the bus)", [](T t) { return t == "i2c1"; }, nullptr, 0, 0,
+         "another driver pulls SDA low while the MCU sends a 1 (EMI, a second master): each address or byte on "
+         "the lines in the window ends in ARLO, the bus released with no STOP (RM0091 26.4.15)"},
+        {"i2c_bus_error", "i2c1 (the bus)", [](T t) { return t == "i2c1"; }, nullptr, 0, 0,
+         "a START or STOP out of place (a glitch while SCL is high): each address or byte in the window ends in "
+         "BERR and the bus is released"},
         {"i2c_data_nack", "gyro, accel or mag", sensor, nullptr, 0, 0, "NACKs the data bytes written to it"},
         {"i2c_corrupt", "gyro, accel or mag", sensor, nullptr, 0, 0, "every byte it sends has bit 0 flipped"},
         {"sensor_stuck", "gyro or accel", imu, nullptr, 0, 0, "new samples repeat the last output"},

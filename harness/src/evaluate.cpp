@@ -209,7 +209,8 @@ PinTiming pin_timing(const std::vector<Event> &ev) {
 }
 
 // For the first fault: how long until every ESC is at its safe (minimum) pulse, and
-// how long after the fault ends until the motors are driven again.
+// how long after the fault ends until the motors are driven again after that failsafe
+// (which may itself come after a short fault has ended).
 void fault_metrics(const Trace &tr, const Case &c, json &m) {
     m["failsafe_latency_ms"] = nullptr;
     m["recovery_ms"] = nullptr;
@@ -225,7 +226,10 @@ void fault_metrics(const Trace &tr, const Case &c, json &m) {
     };
     for (size_t i = 0; i < tr.rows; ++i) {
         if (t[i] < f.start_s) continue;
-        if (m["failsafe_latency_ms"].is_null() && all_safe(i)) m["failsafe_latency_ms"] = (t[i] - f.start_s) * 1e3;
+        if (m["failsafe_latency_ms"].is_null()) {
+            if (all_safe(i)) m["failsafe_latency_ms"] = (t[i] - f.start_s) * 1e3;
+            continue;
+        }
         if (t[i] >= f.end_s && !all_safe(i)) {
             m["recovery_ms"] = (t[i] - f.end_s) * 1e3;
             break;

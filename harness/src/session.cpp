@@ -134,6 +134,16 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
         const FaultSpec *f = active_fault("sda_low", "i2c1", t);
         return f ? static_cast<Time>(std::llround(f->end_s * 1e9)) : t;
     };
+    // A disturbance hits the address or byte whose time on the lines overlaps the window.
+    i2c1_bus_.disturbance = [this](Time from, Time to) {
+        const double from_s = to_seconds(from), to_s = to_seconds(to);
+        for (const auto &f : cfg_.faults) {
+            if (f.target != "i2c1" || f.end_s <= from_s || f.start_s >= to_s) continue;
+            if (f.type == "i2c_arbitration_lost") return I2cBus::LineFault::arbitration_lost;
+            if (f.type == "i2c_bus_error") return I2cBus::LineFault::bus_error;
+        }
+        return I2cBus::LineFault::none;
+    };
     i2c1_bus_.attach(kGyroAddress, gyro_probe_.get());
     i2c1_bus_.attach(kAccelAddress, accel_probe_.get());
     i2c1_bus_.attach(kMagAddress, mag_probe_.get());

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // STM32F0 I2C v2 controller, master mode: START/address (7- or 10-bit)/NBYTES/RELOAD/
 // AUTOEND/STOP, TXIS/TXE/RXNE/TC/TCR/NACKF/STOPF/BUSY with bus timing from TIMINGR, clock
-// stretching while RXDR is full or a reload is pending, and the combined interrupt line.
-// RM0091 section 26 (26.4.8 master mode, 26.4.9 timing, 26.7 registers).
+// stretching while RXDR is full or a reload is pending, the bus timeout, arbitration loss
+// and bus errors from a disturbed bus, and the combined interrupt line.
+// RM0091 section 26 (26.4.8 master mode, 26.4.9 timing, 26.4.15 errors, 26.7 registers).
 #include "hil/stm32f0_i2c.hpp"
 
 #include <algorithm>
@@ -59,7 +60,8 @@ void Stm32f0I2c::begin_address(Time now) {
     isr_ &= ~(TC.bit() | TCR.bit());
     remaining_ = NBYTES.get(cr2_);
     phase_ = Phase::Address;
-    phase_end_ = bus_.sda_free_at(now) + address_clocks() * scl_period();  // once SDA is free to fall
+    phase_start_ = bus_.sda_free_at(now);  // once SDA is free to fall
+    phase_end_ = phase_start_ + address_clocks() * scl_period();
     // The bench's bus analyser decodes 7-bit frames; a 10-bit one shows in the event log.
     const uint8_t addr = static_cast<uint8_t>((SADD.get(cr2_) >> 1) & 0x7F);
     if (on_address && !ADD10.on(cr2_)) on_address(now, addr, RD_WRN.on(cr2_));
@@ -75,12 +77,6 @@ void Stm32f0I2c::continue_after_reload(Time now) {
     } else {
         next_tx(now);
     }
-}
-
-// When a data byte starting at t has moved: its 9 clocks, after any stretching by the target.
-Time Stm32f0I2c::byte_done(Time t) const {
-    const Time released = target_ ? std::max(t, target_->hold_scl_until(t)) : t;
-    return released + kBitsPerByte * scl_period();
 }
 
 // TIMEOUTR with TIMOUTEN and TIDLE=0 (RM0091 26.4.11): SCL low for longer than
@@ -101,7 +97,8 @@ void Stm32f0I2c::start_byte(Phase p, Time t) {
         return;
     }
     phase_ = p;
-    phase_end_ = byte_done(t);
+    phase_start_ = released;
+    phase_end_ = released + kBitsPerByte * scl_period();
 }
 
 // The master holds SCL low until software acts (TXDR, RXDR, CR2); the timeout watches that too.
@@ -116,6 +113,23 @@ void Stm32f0I2c::bus_timeout(Time t) {
     sink_.event(t, "i2c", std::string(name_) + " bus timeout: SCL low past TIMEOUTA");
     isr_ |= TIMEOUT.bit();
     begin_stop(t);
+}
+
+// 26.4.15: ARLO (a 1 sent, a 0 sampled) releases SDA and SCL, clears START and leaves the
+// controller in slave mode: no STOP, no STOPF. For BERR the manual names no action of the
+// master's; modelled the same way, conservatively: the transfer is lost and the bus let go,
+// as after the STOP the out-of-place condition may have been. Either wakes ERRIE.
+void Stm32f0I2c::line_fault(I2cBus::LineFault f, Time t) {
+    const bool arlo = f == I2cBus::LineFault::arbitration_lost;
+    sink_.event(t, "i2c", std::string(name_) + (arlo ? " arbitration lost (ARLO): SDA low while sending a 1"
+                                                      : " bus error (BERR): START or STOP out of place"));
+    isr_ |= arlo ? ARLO.bit() : BERR.bit();
+    isr_ &= ~TXIS.bit();
+    cr2_ &= ~START.bit();
+    if (target_) target_->stop(t);
+    target_ = nullptr;
+    phase_ = Phase::Idle;
+    phase_end_ = kNever;
 }
 
 void Stm32f0I2c::begin_stop(Time t) {
@@ -157,6 +171,13 @@ void Stm32f0I2c::end_of_transfer(Time t) {
 
 void Stm32f0I2c::finish_phase(Time t) {
     phase_end_ = kNever;
+    if (phase_ == Phase::Address || phase_ == Phase::Send || phase_ == Phase::Receive) {
+        const I2cBus::LineFault f = bus_.disturbed(phase_start_, t);
+        if (f != I2cBus::LineFault::none) {
+            line_fault(f, t);
+            return;
+        }
+    }
     switch (phase_) {
     case Phase::Address: {
         cr2_ &= ~START.bit();  // cleared by hardware after the address is sent

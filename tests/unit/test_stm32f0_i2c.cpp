@@ -277,3 +277,43 @@ TEST_F(I2cTest, SoftwareTooSlowForTxisTimesOutToo) {
     i2c.write(ICR, 4, TIMEOUT.bit() | STOPF.bit(), now);
     EXPECT_FALSE(TIMEOUT.on(isr()));
 }
+
+// RM0091 26.4.15: a disturbed bus. ARLO: lines released, START cleared, no STOP; the
+// error interrupt with ERRIE. The disturbance lands on the second data byte.
+TEST_F(I2cTest, ArbitrationLostReleasesTheBusWithoutStop) {
+    setup();
+    i2c.write(CR1, 4, PE.bit() | ERRIE.bit(), now);
+    RecordingTarget t;
+    bus.attach(0x10, &t);
+    const Time hit = 55'000;  // in the second byte: address 0-22.5 us, bytes of 9 SCL periods of 2.25 us from 23 us
+    bus.disturbance = [&](Time from, Time to) {
+        return from <= hit && hit < to ? I2cBus::LineFault::arbitration_lost : I2cBus::LineFault::none;
+    };
+    i2c.write(CR2, 4, SADD.put(0, 0x10 << 1) | NBYTES.put(0, 3) | AUTOEND.bit() | START.bit(), now);
+    for (int k = 0; k < 3 && !ARLO.on(isr()); ++k) {
+        ASSERT_TRUE(wait(TXIS) || ARLO.on(isr()));
+        if (!ARLO.on(isr())) i2c.write(TXDR, 4, 0xA0u + static_cast<uint32_t>(k), now);
+    }
+    ASSERT_TRUE(wait(ARLO)) << "no ARLO for a byte sent while SDA was pulled low";
+    EXPECT_GE(now, hit);
+    EXPECT_TRUE(irq) << "ERRIE: ARLO raises the I2C interrupt";
+    EXPECT_FALSE(BUSY.on(isr())) << "SDA and SCL are released";
+    EXPECT_FALSE(START.on(i2c.read(CR2, 4, now))) << "START cleared by hardware";
+    now += 100'000;
+    sched.run_due(now);
+    EXPECT_FALSE(STOPF.on(isr())) << "the master sends no STOP after losing arbitration";
+    EXPECT_EQ(t.got.size(), 1u) << "only the byte before the disturbance arrived";
+    i2c.write(ICR, 4, ARLO.bit(), now);
+    EXPECT_FALSE(ARLO.on(isr()));
+    EXPECT_FALSE(irq);
+}
+
+TEST_F(I2cTest, MisplacedStartOrStopIsABusError) {
+    setup();
+    bus.disturbance = [](Time, Time) { return I2cBus::LineFault::bus_error; };
+    i2c.write(CR2, 4, SADD.put(0, 0x50 << 1) | NBYTES.put(0, 1) | AUTOEND.bit() | START.bit(), now);
+    ASSERT_TRUE(wait(BERR));
+    EXPECT_FALSE(NACKF.on(isr())) << "the address phase never completed";
+    EXPECT_FALSE(irq) << "no interrupt without ERRIE";
+    EXPECT_FALSE(BUSY.on(isr()));
+}

@@ -33,6 +33,12 @@ public:
     // time (t: the line is free). The controller stays BUSY meanwhile.
     std::function<Time(Time)> sda_low_until;
     Time sda_free_at(Time t) const { return sda_low_until ? std::max(t, sda_low_until(t)) : t; }
+    // Fault insertion: a disturbance on the lines while the address or a byte moved in
+    // [from, to): another driver pulling SDA low while the controller sends a 1 (arbitration
+    // lost), or an SDA edge while SCL is high, a START or STOP out of place (bus error).
+    enum class LineFault { none, arbitration_lost, bus_error };
+    std::function<LineFault(Time from, Time to)> disturbance;
+    LineFault disturbed(Time from, Time to) const { return disturbance ? disturbance(from, to) : LineFault::none; }
     // Returns the target that ACKs `address7`, or nullptr (NACK).
     I2cTarget *find(uint8_t address7) const {
         auto it = targets_.find(address7);

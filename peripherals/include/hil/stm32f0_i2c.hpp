@@ -37,7 +37,6 @@ public:
     void reset(Time now) override;
     // One SCL period as TIMINGR and I2CCLK give it (RM0091 26.4.9).
     Time scl_period() const;
-    Time byte_done(Time t) const;
     // DMA requests (RM0091 26.4.16): TX while TXIS with TXDMAEN, RX while RXNE with RXDMAEN.
     bool dma_tx_request() const { return i2c::TXDMAEN.on(cr1_) && i2c::TXIS.on(isr_); }
     bool dma_rx_request() const { return i2c::RXDMAEN.on(cr1_) && rxne_; }
@@ -55,6 +54,7 @@ private:
     void start_byte(Phase p, Time t);
     void wait_for_software(Phase p, Time t);
     void bus_timeout(Time t);
+    void line_fault(I2cBus::LineFault f, Time t);
     void continue_after_reload(Time now);
     void start_send(Time at);
     void next_tx(Time t);
@@ -69,6 +69,7 @@ private:
     uint32_t isr_ = 0;  // flags only: TXE/TXIS/RXNE/BUSY are derived below
     Phase phase_ = Phase::Idle;
     Time phase_end_ = kNever;
+    Time phase_start_ = 0;  // when the address or the byte in flight began to move on the lines
     I2cTarget *target_ = nullptr;
     unsigned remaining_ = 0;
     bool txdr_full_ = false;
