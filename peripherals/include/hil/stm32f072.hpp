@@ -79,12 +79,9 @@ private:
     EventSink &sink_;
     Host host_;
     std::vector<std::unique_ptr<BlockSink>> sinks_;
-    // A peripheral's DMA request wired to a channel, with its SYSCFG remap condition inside.
-    struct DmaRoute {
-        unsigned channel;  // 0-based
-        std::function<bool()> request;
-    };
-    std::vector<DmaRoute> dma_routes_;
+    // Per DMA channel (0-based), the peripheral requests wired to it, each with its SYSCFG
+    // remap condition inside, in the order of RM0091 table 30.
+    std::vector<std::function<bool()>> dma_routes_[dma::kChannels];
     EventSink &sink_at(uint32_t base);
 
 public:
