@@ -23,18 +23,6 @@ constexpr uint8_t kAccelOn100Hz = 0x57;
 constexpr double kGyroDpsPerDigit = 8.75e-3;  // 250 dps (table 4)
 constexpr double kAccelGPerDigit = 4e-3;      // +-2 g, normal (10-bit) mode (table 3)
 
-struct Edge {
-    Time t;
-    bool level;
-};
-
-// Register writes and reads the way the bus delivers them to a target.
-void write_reg(I2cTarget &dev, uint8_t reg, uint8_t v, Time t) {
-    dev.start(t, false);
-    dev.write(t, reg);
-    dev.write(t, v);
-    dev.stop(t);
-}
 std::vector<uint8_t> read_block(I2cTarget &dev, uint8_t first, unsigned n, Time t) {
     dev.start(t, false);
     dev.write(t, static_cast<uint8_t>(first | 0x80));  // auto-increment

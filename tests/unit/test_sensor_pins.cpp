@@ -14,18 +14,6 @@
 using namespace hil;
 
 namespace {
-struct Edge {
-    Time t;
-    bool level;
-};
-
-// Register writes and reads the way the bus delivers them to a target.
-void write_reg(I2cTarget &dev, uint8_t reg, uint8_t v, Time t) {
-    dev.start(t, false);
-    dev.write(t, reg);
-    dev.write(t, v);
-    dev.stop(t);
-}
 void read_block(I2cTarget &dev, uint8_t first, unsigned n, Time t) {
     dev.start(t, false);
     dev.write(t, static_cast<uint8_t>(first | 0x80));  // auto-increment

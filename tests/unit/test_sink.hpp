@@ -12,5 +12,20 @@ struct TestSink : hil::EventSink {
     void guest_error(hil::Time, uint32_t, const std::string &what) override { errors.push_back(what); }
 };
 
+// A pin edge as a sensor's interrupt output drives it.
+struct Edge {
+    hil::Time t;
+    bool level;
+};
+
+// A register write the way the bus delivers it to a target: START, sub-address, value, STOP.
+template <class Target>
+void write_reg(Target &dev, uint8_t reg, uint8_t v, hil::Time t) {
+    dev.start(t, false);
+    dev.write(t, reg);
+    dev.write(t, v);
+    dev.stop(t);
+}
+
 // Runs every scheduled callback up to t, as the bridge's timer would.
 inline void run_until(hil::Scheduler &s, hil::Time t) { s.run_due(t); }
