@@ -251,7 +251,7 @@ const std::vector<CaseKeySpec> &case_key_specs() {
         {"disturbance", "list of shapes", "disturbance shapes below", "[]", "torque about the hinge, in time order"},
         {"faults", "list of {type, target, start_s, end_s, value}", "fault types below", "[]",
          "faults inserted between the board and the rig"},
-        {"criteria", "mapping metric: {min, max}", "criteria below", "{}", "what the run must show; console: {match, never, from_s, to_s}"},
+        {"criteria", "mapping metric: {min, max}", "criteria below", "{}", "what the run must show; console / events: {match, never, from_s, to_s}"},
     };
     return keys;
 }
@@ -261,7 +261,7 @@ const std::vector<std::string> &criterion_metrics() {
         "rise_time_s", "overshoot_pct", "settling_time_s", "settling_time_5pct_s", "steady_state_error_rad", "iae_rad_s",
         "peak_command", "tracking_iae_rad_s", "max_tracking_error_rad", "deadline.missed_periods", "deadline.worst_latency_us",
         "deadline.unsampled_periods", "deadline.p99_latency_us", "deadline.latency_jitter_us", "deadline.margin_us",
-        "deadline.periods", "guest_errors", "resets", "watchdog_resets", "max_esc_us", "min_esc_us", "model_fit_pct", "console",
+        "deadline.periods", "guest_errors", "resets", "watchdog_resets", "max_esc_us", "min_esc_us", "model_fit_pct", "console", "events",
         "failsafe_latency_ms", "recovery_ms",
         // What the firmware reports over the link (status.json "firmware"); firmware.param.NAME
         // is a value read back by read_params_at_s.
@@ -320,7 +320,8 @@ std::string case_schema_markdown() {
     row({"---", "---", "---", "---"});
     for (const auto &p : rig_param_specs()) row({p.name, p.unit, "[" + num(p.min) + ", " + num(p.max) + "]", p.description});
     o << "\n## Criteria\n\n`metric: {min: X, max: Y}` on any of these (metrics.json), `firmware.param.NAME` for a "
-         "parameter read back, and `console: {match: RE, never: RE, from_s: S, to_s: S}` on USART1:\n\n";
+         "parameter read back, `console: {match: RE, never: RE, from_s: S, to_s: S}` on USART1, and `events: {...}` "
+         "the same on the event log, one line `kind detail` an event (events.tsv without its times):\n\n";
     for (const auto &m : criterion_metrics()) o << "- `" << m << "`\n";
     return o.str();
 }
@@ -535,22 +536,22 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
         const std::set<std::string> known(criterion_metrics().begin(), criterion_metrics().end());
         for (const auto &kv : cr) {
             const std::string k = kv.first.as<std::string>();
-            if (k == "console") {
-                r.only(kv.second, "criterion console", {"match", "never", "from_s", "to_s"});
+            if (k == "console" || k == "events") {
+                r.only(kv.second, "criterion " + k, {"match", "never", "from_s", "to_s"});
                 Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, 0, 1e300, kv.first.Mark().line + 1};
                 c1.from_s = r.number(kv.second, "from_s", 0.0, c.duration_s, 0.0);
                 c1.to_s = r.number(kv.second, "to_s", c1.from_s, c.duration_s, c.duration_s);
                 for (const char *which : {"match", "never"}) {
                     if (!kv.second[which]) continue;
-                    const std::string re = r.text(kv.second[which], std::string("console.") + which, 1000);
+                    const std::string re = r.text(kv.second[which], k + "." + which, 1000);
                     try {
                         std::regex check(re);
                     } catch (const std::regex_error &e) {
-                        r.fail(kv.second[which], std::string("console.") + which + ": bad regular expression: " + e.what());
+                        r.fail(kv.second[which], k + "." + which + ": bad regular expression: " + e.what());
                     }
                     (std::string(which) == "match" ? c1.match : c1.never) = re;
                 }
-                if (!c1.match && !c1.never) r.fail(kv.second, "criterion console needs 'match' or 'never'");
+                if (!c1.match && !c1.never) r.fail(kv.second, "criterion " + k + " needs 'match' or 'never'");
                 c.criteria.push_back(c1);
                 continue;
             }

@@ -32,8 +32,10 @@ struct TorqueStep {
 struct Criterion {
     std::string metric;               // a key of metrics.json (dots for nested: deadline.missed_periods)
     std::optional<double> min, max;   // the limit(s)
-    std::optional<std::string> match, never;  // console: a regex that must / must not appear on USART1
-    double from_s = 0, to_s = 1e300;          // console: only bytes sent in this window
+    // console / events: a regex that must / must not appear on USART1, or in the event log
+    // (a line "kind detail" an event)
+    std::optional<std::string> match, never;
+    double from_s = 0, to_s = 1e300;          // console / events: only what happened in this window
     int line = 0;
 };
 

@@ -442,7 +442,17 @@ json compute_metrics(const std::string &dir, const Case &c) {
     return m;
 }
 
-Verdict judge(const json &m, const std::vector<UartByte> &console, const Case &c) {
+// The event log as the events criterion matches it: a line "kind detail" an event in the window.
+std::string events_text(const std::vector<Event> &events, double from_s, double to_s) {
+    std::string text;
+    for (const auto &e : events) {
+        const double t = static_cast<double>(e.t_ns) * 1e-9;
+        if (t >= from_s && t <= to_s) text += e.kind + " " + e.detail + "\n";
+    }
+    return text;
+}
+
+Verdict judge(const json &m, const std::vector<UartByte> &console, const std::vector<Event> &events, const Case &c) {
     Verdict v;
     v.pass = true;
     json list = json::array();
@@ -456,7 +466,8 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const Case &c
                                              : "";
         bool pass;
         if (cr.match || cr.never) {
-            const std::string text = console_text(console, cr.from_s, cr.to_s);
+            const bool on_events = cr.metric == "events";
+            const std::string text = on_events ? events_text(events, cr.from_s, cr.to_s) : console_text(console, cr.from_s, cr.to_s);
             const bool seen_match = !cr.match || std::regex_search(text, std::regex(*cr.match));
             const bool seen_never = cr.never && std::regex_search(text, std::regex(*cr.never));
             pass = seen_match && !seen_never;
@@ -464,7 +475,7 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const Case &c
                     (cr.never ? "never /" + *cr.never + "/" : "") +
                     (cr.from_s > 0 || cr.to_s < 1e300 ? " between " + fmt(cr.from_s) + " s and " + fmt(std::min(cr.to_s, c.duration_s)) + " s" : "");
             row["measured"] = nullptr;
-            row["message"] = std::string("console (USART1) ") + (pass ? "" : "does not satisfy: ") + limit;
+            row["message"] = std::string(on_events ? "event log " : "console (USART1) ") + (pass ? "" : "does not satisfy: ") + limit;
         } else if (!p || !p->is_number()) {
             pass = false;
             row["measured"] = nullptr;
@@ -525,7 +536,9 @@ Verdict evaluate_bundle(const std::string &dir, const Case &c) {
     write_file(dir + "/metrics.json", m.dump(2) + "\n");
     const std::vector<UartByte> console = read_uart(dir + "/uart1_tx.tsv");
     write_file(dir + "/console.txt", console_text(console));
-    Verdict v = judge(m, console, c);
+    const bool wants_events = std::any_of(c.criteria.begin(), c.criteria.end(), [](const Criterion &cr) { return cr.metric == "events"; });
+    const std::vector<Event> events = wants_events ? read_events(dir + "/events.tsv") : std::vector<Event>{};
+    Verdict v = judge(m, console, events, c);
     write_file(dir + "/verdict.json", v.json.dump(2) + "\n");
     write_junit(dir, c, v.json["criteria"], "");
     write_report(dir, c, m, v);

@@ -25,7 +25,6 @@ struct Verdict {
     bool pass = false;
     nlohmann::json json;
 };
-Verdict judge(const nlohmann::json &metrics, const std::vector<UartByte> &console, const Case &c);
 // Writes metrics.json, verdict.json and junit.xml; returns the verdict.
 Verdict evaluate_bundle(const std::string &bundle_dir, const Case &c);
 // A harness error still leaves a verdict and a JUnit file naming the cause.
@@ -41,6 +40,9 @@ struct Event {
     int64_t t_ns;
     std::string kind, detail;
 };
+// Each criterion against the metrics, USART1's text (console) and the event log (events).
+Verdict judge(const nlohmann::json &metrics, const std::vector<UartByte> &console, const std::vector<Event> &events,
+              const Case &c);
 // Sorted by time; empty if missing. With `kinds`, only events of those kinds (the timing
 // metrics need three of dozens, and the log has tens of thousands of lines a run).
 std::vector<Event> read_events(const std::string &path, const std::vector<std::string> &kinds = {});
