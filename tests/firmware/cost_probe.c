@@ -12,8 +12,6 @@
 #error "build with -DPROBE=1 (ALU), 2 (MMIO) or 3 (WFI)"
 #endif
 
-#define I2C1_CR1 REG32(0x40005400u)
-#define I2C1_ISR REG32(0x40005418u)
 
 void SysTick_Handler(void) {}
 

@@ -16,23 +16,6 @@
 #define RCC_CFGR_SWS_MASK (3u << 2)
 #define RCC_CFGR_PLLMUL12 (10u << 18)
 
-#define I2C1_BASE 0x40005400u
-#define I2C1_CR1 REG32(I2C1_BASE + 0x00)
-#define I2C1_CR2 REG32(I2C1_BASE + 0x04)
-#define I2C1_TIMINGR REG32(I2C1_BASE + 0x10)
-#define I2C1_ISR REG32(I2C1_BASE + 0x18)
-#define I2C1_ICR REG32(I2C1_BASE + 0x1C)
-#define I2C1_RXDR REG32(I2C1_BASE + 0x24)
-#define I2C1_TXDR REG32(I2C1_BASE + 0x28)
-#define I2C_ISR_TXIS (1u << 1)
-#define I2C_ISR_RXNE (1u << 2)
-#define I2C_ISR_NACKF (1u << 4)
-#define I2C_ISR_STOPF (1u << 5)
-#define I2C_ISR_TC (1u << 6)
-#define I2C_ISR_BUSY (1u << 15)
-#define I2C_CR2_RD_WRN (1u << 10)
-#define I2C_CR2_START (1u << 13)
-#define I2C_CR2_AUTOEND (1u << 25)
 
 #define GYRO 0x6Bu
 #define ACCEL 0x19u

@@ -72,28 +72,12 @@ void uart_putu(uint32_t v) {
 void report(int ok, const char *name, const char *detail) {
     uart_puts(ok ? "PASS " : "FAIL ");
     uart_puts(name);
-    if (detail && *detail) { uart_puts(": "); uart_puts(detail); }
+    if (!ok && detail && *detail) { uart_puts(": "); uart_puts(detail); }
     uart_puts("\n");
 }
 
 /* I2C1 master on PB6/PB7 (AF1, open drain), 100 kHz from the 8 MHz HSI (RM0091 table 83);
  * register transfers polled with bounded spins (RM0091 26.4.8-26.4.9). */
-#define I2C1_BASE 0x40005400u
-#define I2C1_CR1 REG32(I2C1_BASE + 0x00)
-#define I2C1_CR2 REG32(I2C1_BASE + 0x04)
-#define I2C1_TIMINGR REG32(I2C1_BASE + 0x10)
-#define I2C1_ISR REG32(I2C1_BASE + 0x18)
-#define I2C1_ICR REG32(I2C1_BASE + 0x1C)
-#define I2C1_RXDR REG32(I2C1_BASE + 0x24)
-#define I2C1_TXDR REG32(I2C1_BASE + 0x28)
-#define I2C_ISR_TXIS (1u << 1)
-#define I2C_ISR_RXNE (1u << 2)
-#define I2C_ISR_NACKF (1u << 4)
-#define I2C_ISR_STOPF (1u << 5)
-#define I2C_ISR_TC (1u << 6)
-#define I2C_CR2_RD_WRN (1u << 10)
-#define I2C_CR2_START (1u << 13)
-#define I2C_CR2_AUTOEND (1u << 25)
 #define I2C_SPINS 100000u
 
 void i2c1_init(void) {

@@ -41,6 +41,25 @@
 #define TIM_SR_UIF (1u << 0)
 #define TIM_EGR_UG (1u << 0)
 
+/* I2C1 (RM0091 26.7) */
+#define I2C1_BASE 0x40005400u
+#define I2C1_CR1 REG32(I2C1_BASE + 0x00)
+#define I2C1_CR2 REG32(I2C1_BASE + 0x04)
+#define I2C1_TIMINGR REG32(I2C1_BASE + 0x10)
+#define I2C1_ISR REG32(I2C1_BASE + 0x18)
+#define I2C1_ICR REG32(I2C1_BASE + 0x1C)
+#define I2C1_RXDR REG32(I2C1_BASE + 0x24)
+#define I2C1_TXDR REG32(I2C1_BASE + 0x28)
+#define I2C_ISR_TXIS (1u << 1)
+#define I2C_ISR_RXNE (1u << 2)
+#define I2C_ISR_NACKF (1u << 4)
+#define I2C_ISR_STOPF (1u << 5)
+#define I2C_ISR_TC (1u << 6)
+#define I2C_CR2_RD_WRN (1u << 10)
+#define I2C_CR2_START (1u << 13)
+#define I2C_CR2_AUTOEND (1u << 25)
+#define I2C_ISR_BUSY (1u << 15)
+
 /* SysTick and SCB (ARMv6-M ARM B3.3) */
 #define SYST_CSR REG32(0xE000E010u)
 #define SYST_RVR REG32(0xE000E014u)
@@ -59,7 +78,8 @@ void uart_putu(uint32_t v);
 void i2c1_init(void);
 int i2c1_write_reg(uint8_t addr, uint8_t reg, uint8_t value);
 int i2c1_read(uint8_t addr, uint8_t reg, uint8_t *buf, uint32_t n);
-/* Print "PASS name" or "FAIL name: detail" lines; the case checks them with console criteria. */
+/* Print "PASS name" or "FAIL name: detail" lines (detail only on failure); the case checks
+ * them with console criteria. */
 void report(int ok, const char *name, const char *detail);
 /* Spin forever (the case ends on its own virtual-time limit). */
 void idle_forever(void) __attribute__((noreturn));
