@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -27,6 +28,14 @@ void write_file(const std::string &path, const std::string &text) {
     out << text;
 }
 
+// Lines a recording of `path` holds at most, from its size and its shortest line: enough
+// to reserve the vectors it is read into once.
+size_t lines_at_most(const std::string &path, size_t shortest_line) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    return ec ? 0 : static_cast<size_t>(size / shortest_line) + 1;
+}
+
 }  // namespace
 
 Trace read_trace(const std::string &path) {
@@ -42,7 +51,12 @@ Trace read_trace(const std::string &path) {
         while (std::getline(ss, n, ',')) names.push_back(n);
     }
     std::vector<std::vector<double> *> cols;
-    for (auto &n : names) cols.push_back(&t.col[n]);
+    // A row is at least "d," a column.
+    const size_t rows = lines_at_most(path, 2 * std::max<size_t>(names.size(), 1));
+    for (auto &n : names) {
+        cols.push_back(&t.col[n]);
+        cols.back()->reserve(rows);
+    }
     while (std::getline(in, line)) {
         const char *p = line.c_str();
         size_t i = 0;
@@ -63,6 +77,7 @@ Trace read_trace(const std::string &path) {
 std::vector<UartByte> read_uart(const std::string &path) {
     std::ifstream in(path);
     std::vector<UartByte> bytes;
+    bytes.reserve(lines_at_most(path, 7));  // "t\tHH\tc\n"
     std::string line;
     std::getline(in, line);
     while (std::getline(in, line)) {

@@ -3,6 +3,7 @@
 #include "plot.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -56,6 +57,18 @@ void axes(std::ostringstream &o, const Frame &f, const std::string &title, const
 }
 }  // namespace
 
+namespace {
+// A polyline vertex "x,y " in pixels to 0.1 px: finer than any screen, a tenth the digits.
+void vertex(std::ostringstream &o, double x, double y) {
+    char b[64];
+    char *p = std::to_chars(b, b + 30, x, std::chars_format::fixed, 1).ptr;
+    *p++ = ',';
+    p = std::to_chars(p, b + 62, y, std::chars_format::fixed, 1).ptr;
+    *p++ = ' ';
+    o.write(b, p - b);
+}
+}  // namespace
+
 std::string svg_line_panels(const std::string &title, const std::string &x_label, const std::vector<Panel> &panels) {
     const double height = kTop + panels.size() * (kPanelHeight + kGap) + 10;
     std::ostringstream o;
@@ -88,7 +101,7 @@ std::string svg_line_panels(const std::string &title, const std::string &x_label
               << (s.dashed ? " stroke-dasharray='6,4'" : "") << " points='";
             // Decimate to at most ~2 points per pixel column.
             const size_t n = s.x.size(), stride = std::max<size_t>(1, n / 1800);
-            for (size_t k = 0; k < n; k += stride) o << f.sx(s.x[k]) << "," << f.sy(s.y[k]) << " ";
+            for (size_t k = 0; k < n; k += stride) vertex(o, f.sx(s.x[k]), f.sy(s.y[k]));
             o << "'/>\n<rect x='" << lx << "' y='" << f.py + 8 << "' width='14' height='3' fill='" << s.color
               << "'/><text x='" << lx + 18 << "' y='" << f.py + 14 << "' font-size='12'>" << s.name << "</text>\n";
             lx += 34 + 7.5 * static_cast<double>(s.name.size());
