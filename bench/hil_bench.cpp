@@ -100,7 +100,8 @@ int main(int argc, char **argv) {
         else if (a == "--no-suite") suite = false;
         else {
             std::printf("usage: hil_bench [--repeats N] [--case CASE.yaml] [--no-suite]\n"
-                        "  (a) the case on the full bench, (b) with a null plant and no recording,\n"
+                        "  (a) the case on the full bench, (b) with a null plant and no recording, (a') with the\n"
+                        "  rig but no recording,\n"
                         "  (c) the polling-heavy HAL-style image and the flight firmware, (d) hil suite cases/\n"
                         "  on 1 job and on every core; N runs each, interleaved (the suite runs N times too)\n");
             return a == "--help" ? 0 : 64;
@@ -113,6 +114,8 @@ int main(int argc, char **argv) {
         {"(b) null plant, no record", {hil, "run", case_file, "--out", out + "/null", "--null-plant", "--no-record"}, out + "/null"},
         {"(c) HAL polling image", {hil, "run", src + "/tests/emulator/hal_poll.yaml", "--image", hal_image, "--out", out + "/hal",
                                    "--null-plant", "--no-record"}, out + "/hal"},
+        // (a) less (b), split: the rig's dynamics alone, then the recording and the verdict
+        {"(a') rig, no record", {hil, "run", case_file, "--out", out + "/rig", "--no-record"}, out + "/rig"},
     };
     const std::string images = (bin.parent_path() / "test-images").string();
     const auto probe = [&](const char *name, const std::string &yaml, const char *image, const char *dir) {
@@ -178,15 +181,17 @@ int main(int argc, char **argv) {
                           std::max(1.0, p3.sleeps - p0.sleeps);
     const Sample &a = samples[0].front(), &b = samples[1].front();
     const double steps = a.virtual_s / 1e-3;  // the plant's 1 ms steps
-    const double c_step = (medians[0] - medians[1]) / steps;
+    const double c_step = (medians[3] - medians[1]) / steps;
+    const double t_record = medians[0] - medians[3];
     const double predicted_b = t_start + b.instructions * c_insn + b.accesses * c_mmio + b.sleeps * c_wake;
     std::printf("cost model (from the probes):\n"
                 "  fixed start-up and evaluation  %8.1f ms\n"
                 "  one guest instruction          %8.2f ns\n"
                 "  one MMIO access (bridge+model) %8.0f ns\n"
                 "  one guest wake (WFI -> IRQ)    %8.2f us\n"
-                "  one plant step + trace row     %8.2f us   (from (a) - (b))\n",
-                t_start * 1e3, c_insn * 1e9, c_mmio * 1e9, c_wake * 1e6, c_step * 1e6);
+                "  one plant step (Bullet)        %8.2f us   (from (a') - (b))\n"
+                "  recording and evaluation       %8.1f ms   (from (a) - (a'): trace, event log, UART log, verdict, plots)\n",
+                t_start * 1e3, c_insn * 1e9, c_mmio * 1e9, c_wake * 1e6, c_step * 1e6, t_record * 1e3);
     std::printf("  (b) predicted %.3f s = %.0f ms start + %.0f ms instructions + %.0f ms MMIO + %.0f ms wakes; measured %.3f s\n",
                 predicted_b, t_start * 1e3, b.instructions * c_insn * 1e3, b.accesses * c_mmio * 1e3, b.sleeps * c_wake * 1e3,
                 medians[1]);

@@ -391,8 +391,17 @@ json model_fit(const Trace &tr, const Case &c) { return number_or_null(model_fit
 
 void write_plots(const std::string &dir, const Case &c, const Trace &tr, const PinTiming &pt) {
     if (tr.rows == 0) return;
-    const auto &t = tr.col.at("t_s");
-    const auto col = [&](const char *n) { return tr.col.at(n); };
+    // Every k-th row, k as svg_line_panels would thin 10 kHz of trace to the picture's width:
+    // the same points drawn, without copying whole columns into the panels.
+    const size_t stride = std::max<size_t>(1, tr.rows / 1800);
+    const auto col = [&](const char *n) {
+        const auto &v = tr.col.at(n);
+        std::vector<double> thin;
+        thin.reserve(v.size() / stride + 1);
+        for (size_t k = 0; k < v.size(); k += stride) thin.push_back(v[k]);
+        return thin;
+    };
+    const std::vector<double> t = col("t_s");
     std::vector<Panel> panels = {
         {"Angle about the hinge", "rad",
          {{"reference", "#222222", t, col("reference_rad"), true},
