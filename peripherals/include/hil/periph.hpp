@@ -59,22 +59,33 @@ public:
         slots_.push_back({kNever, std::move(fn)});
         return static_cast<Id>(slots_.size() - 1);
     }
-    void at(Id id, Time t) { slots_[id].when = t; }
-    void cancel(Id id) { slots_[id].when = kNever; }
+    void at(Id id, Time t) {
+        slots_[id].when = t;
+        if (t < first_t_ || (t == first_t_ && id < first_id_)) {  // the new earliest (ties: lowest id)
+            first_t_ = t;
+            first_id_ = id;
+        } else if (id == first_id_) {
+            stale_ = true;  // the earliest moved later: find it again when asked
+        }
+    }
+    void cancel(Id id) {
+        slots_[id].when = kNever;
+        if (id == first_id_) stale_ = true;
+    }
+    // The earliest due time; asked after every bus access, so it is kept, not searched for.
     Time next() const {
-        Time t = kNever;
-        for (const auto &s : slots_) t = s.when < t ? s.when : t;
-        return t;
+        settle();
+        return first_t_;
     }
     // Runs every callback due at or before now, earliest first (ties: lowest id).
     void run_due(Time now) {
         for (;;) {
-            Id best = 0;
-            Time t = kNever;
-            for (Id i = 0; i < slots_.size(); ++i)
-                if (slots_[i].when < t) { t = slots_[i].when; best = i; }
+            settle();
+            const Time t = first_t_;
             if (t > now) break;
+            const Id best = first_id_;
             slots_[best].when = kNever;
+            stale_ = true;
             running_at_ = t;
             slots_[best].fn(t);
         }
@@ -88,8 +99,20 @@ private:
         Time when;
         std::function<void(Time)> fn;
     };
+    void settle() const {
+        if (!stale_) return;
+        first_t_ = kNever;
+        first_id_ = 0;
+        for (Id i = 0; i < slots_.size(); ++i)
+            if (slots_[i].when < first_t_) { first_t_ = slots_[i].when; first_id_ = i; }
+        stale_ = false;
+    }
     std::vector<Slot> slots_;
     Time running_at_ = kNever;
+    // The earliest slot, (kNever, 0) when none is due; exact unless stale_.
+    mutable Time first_t_ = kNever;
+    mutable Id first_id_ = 0;
+    mutable bool stale_ = false;
 };
 
 // Which IRQ line a model drives, and the one function that drives it.
