@@ -279,3 +279,28 @@ TEST(Wwdg, PclkChangeSlowsTheCounterFromThen) {
     EXPECT_EQ(b.w.read(wwdg::CR, 4, 4 * kTick + 6 * kTick - 100), 0x7Bu) << "the old rate must not run on";
     EXPECT_EQ(b.w.read(wwdg::CR, 4, 4 * kTick + 6 * kTick + 100), 0x7Au);
 }
+
+// The scheduler runs callbacks earliest first, ties by lowest id, and follows re-arming
+// and cancelling of the earliest slot (it keeps the earliest rather than searching).
+TEST(Scheduler, EarliestFirstTiesByIdAndFollowsRearming) {
+    hil::Scheduler s;
+    std::vector<int> order;
+    hil::Scheduler::Id ids[4];
+    for (int i = 0; i < 4; ++i) ids[i] = s.add([&order, i](hil::Time) { order.push_back(i); });
+    EXPECT_EQ(s.next(), hil::kNever);
+    s.at(ids[2], 100);
+    s.at(ids[1], 100);  // a tie: the lower id runs first
+    s.at(ids[3], 50);
+    EXPECT_EQ(s.next(), 50);
+    s.at(ids[3], 300);  // the earliest moves later
+    EXPECT_EQ(s.next(), 100);
+    s.at(ids[0], 200);
+    s.cancel(ids[1]);  // the earliest is cancelled
+    EXPECT_EQ(s.next(), 100);
+    s.run_due(250);
+    EXPECT_EQ(order, (std::vector<int>{2, 0}));
+    EXPECT_EQ(s.next(), 300);
+    s.run_due(1000);
+    EXPECT_EQ(order, (std::vector<int>{2, 0, 3}));
+    EXPECT_EQ(s.next(), hil::kNever);
+}
