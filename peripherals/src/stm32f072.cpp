@@ -5,6 +5,7 @@
 #include "hil/stm32f072.hpp"
 
 #include <cstdio>
+#include <stdexcept>
 
 namespace hil {
 
@@ -204,6 +205,15 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     map_.push_back({0x40003000, 0x400, &iwdg, "IWDG", nullptr});  // clocked by LSI, not gated by RCC
     map_.push_back({0x40002C00, 0x400, &wwdg, "WWDG", [this] { return rcc.enabled_apb1(kWwdgEn); }});
     for (const auto &k : kUnmodelled) map_.push_back({k.base, 0x400, nullptr, k.name, nullptr});
+    apb_pages_.fill(-1);
+    ahb2_pages_.fill(-1);
+    for (size_t i = 0; i < map_.size(); ++i) {
+        const Mapping &m = map_[i];
+        const bool apb = m.base >= kApbBase && m.base - kApbBase < kApbPages * 0x400u;
+        int16_t &slot = apb ? apb_pages_[(m.base - kApbBase) >> 10] : ahb2_pages_.at((m.base - kAhb2Base) >> 10);
+        if (m.size != 0x400 || (m.base & 0x3FFu) || slot != -1) throw std::logic_error(std::string("bus map: ") + m.name);
+        slot = static_cast<int16_t>(i);
+    }
     rcc.on_peripheral_reset = [this](uint32_t reg, unsigned bit, Time now) {
         for (const auto &r : timer_resets_)
             if (r.reg == reg && r.bit == bit) r.tim->reset(now);
@@ -227,9 +237,10 @@ void Stm32f072::route_exti(Time now) {
 }
 
 const Stm32f072::Mapping *Stm32f072::find(uint32_t addr) const {
-    for (const auto &m : map_)
-        if (addr >= m.base && addr - m.base < m.size) return &m;
-    return nullptr;
+    int16_t i = -1;
+    if (addr >= kApbBase && addr - kApbBase < kApbPages * 0x400u) i = apb_pages_[(addr - kApbBase) >> 10];
+    else if (addr >= kAhb2Base && addr - kAhb2Base < kAhb2Pages * 0x400u) i = ahb2_pages_[(addr - kAhb2Base) >> 10];
+    return i < 0 ? nullptr : &map_[static_cast<size_t>(i)];
 }
 
 void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {

@@ -104,6 +104,12 @@ private:
     void route_exti(Time now);  // GPIO pins to EXTI lines 0-15 through SYSCFG's multiplexers
 
     std::vector<Mapping> map_;
+    // Every block is 1 KiB at a 1 KiB boundary: its index in map_ by 1 KiB page, for the
+    // APB/AHB1 window (0x40000000-0x400243FF) and the AHB2 GPIO window (0x48000000-0x480017FF);
+    // -1 decodes to nothing. find() runs on every bus access.
+    static constexpr uint32_t kApbBase = 0x40000000u, kApbPages = 0x91, kAhb2Base = 0x48000000u, kAhb2Pages = 6;
+    std::array<int16_t, kApbPages> apb_pages_;
+    std::array<int16_t, kAhb2Pages> ahb2_pages_;
     std::vector<Stm32f0Tim *> timers_;
     struct TimerReset {
         uint32_t reg;  // RCC APB1RSTR or APB2RSTR
