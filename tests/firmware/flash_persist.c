@@ -65,8 +65,7 @@ int main(void) {
     FLASH_CR = FLASH_CR_LOCK;
     report(ok && pattern_present(), "flash_half_words_programmed", "");
     uart_puts("resetting\n");
-    for (uint32_t n = 0; n < 100000u && !(REG32(0x4001381Cu) & (1u << 6)); ++n) { /* TC: the line is out */
-    }
+    uart_wait(USART_ISR_TC); /* the line is out */
     SCB_AIRCR = AIRCR_SYSRESETREQ;
     for (;;) {
     }

@@ -12,30 +12,6 @@
 #define RCC_CFGR_PLLMUL12 (10u << 18) /* PLLSRC 00: HSI/2 */
 #define RCC_CFGR_SW_PLL 2u
 #define RCC_CFGR_SWS_PLL (2u << 2)
-#define USART1_ISR REG32(0x4001381Cu)
-#define USART1_ICR REG32(0x40013820u)
-#define USART1_TDR REG32(0x40013828u)
-#define USART_ISR_TC (1u << 6)
-#define USART_ISR_TXE (1u << 7)
-
-static int wait_flag(uint32_t flag) {
-    for (uint32_t n = 0; n < 1000000u; ++n)
-        if (USART1_ISR & flag) return 1;
-    return 0;
-}
-
-/* TIM3 ticks while four bytes go out on the HSI-clocked USART1. */
-static uint32_t ticks_for_four_bytes(void) {
-    wait_flag(USART_ISR_TC);
-    USART1_ICR = USART_ISR_TC;
-    const uint32_t t0 = TIM3_CNT;
-    for (int i = 0; i < 4; ++i) {
-        wait_flag(USART_ISR_TXE);
-        USART1_TDR = '-';
-    }
-    wait_flag(USART_ISR_TC);
-    return (TIM3_CNT - t0) & 0xFFFFu;
-}
 
 int main(void) {
     RCC_CFGR3 = (RCC_CFGR3 & ~3u) | 3u; /* USART1 from HSI */
@@ -45,7 +21,7 @@ int main(void) {
     TIM3_ARR = 0xFFFF;
     TIM3_EGR = TIM_EGR_UG;
     TIM3_CR1 = TIM_CR1_CEN;
-    const uint32_t hsi = ticks_for_four_bytes();
+    const uint32_t hsi = uart_send_ticks(4, '-');
     FLASH_ACR = 0x11u; /* prefetch, one wait state above 24 MHz (RM0091 3.5.1) */
     RCC_CFGR = RCC_CFGR_PLLMUL12;
     RCC_CR |= RCC_CR_PLLON;
@@ -56,7 +32,7 @@ int main(void) {
     }
     const int on_pll = (RCC_CFGR & (3u << 2)) == RCC_CFGR_SWS_PLL;
     report(on_pll, "pll_sysclk_switched", "SWS never showed the PLL");
-    const uint32_t pll = ticks_for_four_bytes();
+    const uint32_t pll = uart_send_ticks(4, '-');
     uart_puts("TIM3 ticks for 4 bytes: HSI ");
     uart_putu(hsi);
     uart_puts(", PLL ");

@@ -35,14 +35,6 @@ void idle_forever(void) {
     for (;;) __asm volatile("wfi");
 }
 
-#define USART1_BASE 0x40013800u
-#define USART1_CR1 REG32(USART1_BASE + 0x00)
-#define USART1_BRR REG32(USART1_BASE + 0x0C)
-#define USART1_ISR REG32(USART1_BASE + 0x1C)
-#define USART1_TDR REG32(USART1_BASE + 0x28)
-#define USART_CR1_UE (1u << 0)
-#define USART_CR1_TE (1u << 3)
-#define USART_ISR_TXE (1u << 7)
 
 void uart_init(uint32_t pclk_hz) {
     RCC_AHBENR |= RCC_AHBENR_IOPAEN;
@@ -59,6 +51,24 @@ void uart_puts(const char *s) {
             if (n > 100000u) return;  /* bounded: a stuck transmitter ends the report */
         USART1_TDR = (uint8_t)*s;
     }
+}
+
+int uart_wait(uint32_t flag) {
+    for (uint32_t n = 0; n < 1000000u; ++n)
+        if (USART1_ISR & flag) return 1;
+    return 0;
+}
+
+uint32_t uart_send_ticks(unsigned n, char c) {
+    uart_wait(USART_ISR_TC);
+    USART1_ICR = USART_ICR_TCCF;
+    const uint32_t t0 = TIM3_CNT;
+    for (unsigned i = 0; i < n; ++i) {
+        uart_wait(USART_ISR_TXE);
+        USART1_TDR = (uint8_t)c;
+    }
+    uart_wait(USART_ISR_TC);
+    return (TIM3_CNT - t0) & 0xFFFFu;
 }
 
 void uart_putu(uint32_t v) {

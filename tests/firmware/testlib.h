@@ -69,8 +69,25 @@
 #define SYST_CSR_CLKSOURCE (1u << 2)
 #define SCB_AIRCR REG32(0xE000ED0Cu)
 
+/* USART1 (RM0091 27.8) */
+#define USART1_BASE 0x40013800u
+#define USART1_CR1 REG32(USART1_BASE + 0x00)
+#define USART1_BRR REG32(USART1_BASE + 0x0C)
+#define USART1_ISR REG32(USART1_BASE + 0x1C)
+#define USART1_ICR REG32(USART1_BASE + 0x20)
+#define USART1_TDR REG32(USART1_BASE + 0x28)
+#define USART_CR1_UE (1u << 0)
+#define USART_CR1_TE (1u << 3)
+#define USART_ISR_TC (1u << 6)
+#define USART_ISR_TXE (1u << 7)
+#define USART_ICR_TCCF (1u << 6)
+
 /* USART1 at 115200 baud on PA9/PA10 (AF1), clocked from PCLK. */
 void uart_init(uint32_t pclk_hz);
+/* Waits (bounded) for an ISR flag; 0 if it never came. */
+int uart_wait(uint32_t flag);
+/* Sends n bytes c back to back; the TIM3_CNT ticks from the first TDR write to TC. */
+uint32_t uart_send_ticks(unsigned n, char c);
 void uart_puts(const char *s);
 void uart_putu(uint32_t v);
 /* I2C1 master on PB6/PB7 at 100 kHz from HSI; transfers are polled with bounded spins and
