@@ -54,7 +54,7 @@ endforeach()
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)
 foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma hal_poll gyro_drdy
-              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist)
+              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi)
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
 
