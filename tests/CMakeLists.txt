@@ -202,6 +202,11 @@ add_test(NAME harness.console_window_is_respected
           -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL console \\(USART1\\) does not satisfy: matches /PASS hal_poll_200_reads/ between 0 s and 0.5 s"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(harness.console_window_is_respected PROPERTIES LABELS harness)
+add_test(NAME harness.events_criterion_fails_on_a_forbidden_line
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/events_never_hit.yaml;--image;${IMAGES}/i2c_nack.elf;--out;${TEST_OUT}/events_never_hit"
+          -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL event log does not satisfy: never /i2c I2C1 addr 0x50 W NACK/"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(harness.events_criterion_fails_on_a_forbidden_line PROPERTIES LABELS harness)
 add_test(NAME harness.schema_doc_is_current
   COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DDOC=${CMAKE_SOURCE_DIR}/docs/CASES.md -P ${CMAKE_CURRENT_SOURCE_DIR}/schema.cmake)
 set_tests_properties(harness.schema_doc_is_current PROPERTIES LABELS harness)
