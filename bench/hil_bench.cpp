@@ -144,7 +144,8 @@ int main(int argc, char **argv) {
     std::printf("case: %s; %d repeats each, interleaved; %u cores\n", case_file.c_str(), repeats, cores);
     std::printf("%-28s %8s %8s %8s %8s %11s %11s %11s %8s\n", "configuration", "wall min", "median", "max", "RTF med",
                 "Minsn/s", "MMIO/vs", "sleeps/vs", "RSS MiB");
-    std::vector<double> medians;
+    std::vector<double> medians, minima;
+    long peak_rss = 0;
     for (size_t c = 0; c < configs.size(); ++c) {
         std::vector<double> wall;
         long rss = 0;
@@ -154,6 +155,8 @@ int main(int argc, char **argv) {
         }
         const Stats w = stats(wall);
         medians.push_back(w.median);
+        minima.push_back(w.min);
+        peak_rss = std::max(peak_rss, rss);
         const Sample &s0 = samples[c].front();
         if (configs[c].bundle.empty()) {
             std::printf("%-28s %7.3fs %7.3fs %7.3fs %8s %11s %11s %11s %8.1f\n", configs[c].name.c_str(), w.min, w.median,
@@ -165,10 +168,27 @@ int main(int argc, char **argv) {
                     w.median, w.max, s0.virtual_s / w.median, s0.instructions / w.median / 1e6, s0.accesses / vs,
                     s0.sleeps / vs, rss / 1024.0);
     }
-    std::printf("ratio (a) full / (b) null plant (median wall): %.3f\n", medians[0] / medians[1]);
     const double rtf_hal = samples[2].front().virtual_s / medians[2], rtf_flight = samples[1].front().virtual_s / medians[1];
     std::printf("ratio RTF (b) flight firmware / (c) HAL polling image: %.2f\n", rtf_flight / rtf_hal);
     if (suite) std::printf("suite speed-up, %u jobs over 1 job: %.2fx\n", cores, medians[first_suite] / medians[first_suite + 1]);
+
+    // Issue 7's targets. Judged on the fastest of the repeats: on a shared machine the
+    // others carry other tenants' load (medians alongside).
+    const auto verdict = [](bool met) { return met ? "met" : "NOT met"; };
+    const double rtf_a = samples[0].front().virtual_s / minima[0], rtf_a_med = samples[0].front().virtual_s / medians[0];
+    const double ratio = minima[0] / minima[1], ratio_med = medians[0] / medians[1];
+    const double rtf_hal_best = samples[2].front().virtual_s / minima[2];
+    std::printf("targets (fastest repeat; median in brackets):\n");
+    std::printf("  headline >= 150x real time         %7.1fx (%.1fx)   %s\n", rtf_a, rtf_a_med, verdict(rtf_a >= 150));
+    std::printf("  (a)/(b) <= 1.3                     %7.3f  (%.3f)   %s\n", ratio, ratio_med, verdict(ratio <= 1.3));
+    std::printf("  HAL polling image >= 20x           %7.1fx (%.1fx)   %s\n", rtf_hal_best, rtf_hal, verdict(rtf_hal_best >= 20));
+    if (suite) {
+        const double speedup = minima[first_suite] / minima[first_suite + 1];
+        std::printf("  suite scales with cores (>= 0.8 x %u) %5.2fx (%.2fx)   %s\n", cores, speedup,
+                    medians[first_suite] / medians[first_suite + 1], verdict(speedup >= 0.8 * cores));
+    }
+    std::printf("  memory per instance < 100 MiB      %7.1f MiB          %s\n", peak_rss / 1024.0,
+                verdict(peak_rss < 100 * 1024));
 
     // Cost model: wall = start-up + instructions c_insn + MMIO c_mmio + wakes c_wake + plant steps c_step.
     const auto &p0 = samples[first_probe].front(), &p1 = samples[first_probe + 1].front(),
