@@ -558,8 +558,13 @@ void write_report(const std::string &dir, const Case &c, const json &m, const Ve
 Verdict evaluate_bundle(const std::string &dir, const Case &c) {
     const json m = compute_metrics(dir, c);
     write_file(dir + "/metrics.json", m.dump(2) + "\n");
-    const std::vector<UartByte> console = read_uart(dir + "/uart1_tx.tsv");
-    write_file(dir + "/console.txt", console_text(console));
+    // The run writes console.txt as the bytes go out; a bundle without one gets it here.
+    // The timed bytes are read back only for a console criterion (it may have a window).
+    const bool has_text = std::ifstream(dir + "/console.txt").good();
+    const bool wants_console = std::any_of(c.criteria.begin(), c.criteria.end(), [](const Criterion &cr) { return cr.metric == "console"; });
+    const std::vector<UartByte> console =
+        wants_console || !has_text ? read_uart(dir + "/uart1_tx.tsv") : std::vector<UartByte>{};
+    if (!has_text) write_file(dir + "/console.txt", console_text(console));
     const bool wants_events = std::any_of(c.criteria.begin(), c.criteria.end(), [](const Criterion &cr) { return cr.metric == "events"; });
     const std::vector<Event> events = wants_events ? read_events(dir + "/events.tsv") : std::vector<Event>{};
     Verdict v = judge(m, console, events, c);

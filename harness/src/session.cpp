@@ -103,6 +103,7 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
         trace_ = open_or_throw(cfg_.bundle_dir + "/trace.csv");
         events_ = open_or_throw(cfg_.bundle_dir + "/events.tsv");
         uart_ = open_or_throw(cfg_.bundle_dir + "/uart1_tx.tsv");
+        console_ = open_or_throw(cfg_.bundle_dir + "/console.txt");
         write_headers();
     }
 
@@ -373,7 +374,9 @@ void Session::deliver_link_byte(Time t) {
 
 void Session::on_uart_tx(Time t, uint8_t byte) {
     if (!chip_->gpio[0]->routed(kUsart1TxPin, kUsart1Af)) return;  // the pin is not driven by USART1_TX
-    if (uart_) Line().i(t).ch('\t').hex2(byte).ch('\t').ch((byte >= 0x20 && byte < 0x7F) ? static_cast<char>(byte) : '.').write(uart_);
+    const bool printable = byte >= 0x20 && byte < 0x7F;
+    if (uart_) Line().i(t).ch('\t').hex2(byte).ch('\t').ch(printable ? static_cast<char>(byte) : '.').write(uart_);
+    if (console_) std::fputc(printable || byte == '\n' ? byte : '.', console_);  // as console_text() renders it
     // A frame's bytes come back to back; a gap this long means the sender stopped mid-frame.
     constexpr Time kFrameGap_ns = 1'000'000;
     if (t - last_tx_byte_ns_ > kFrameGap_ns) tx_parser_.resync();
@@ -558,7 +561,7 @@ void Session::finish(Time now, const char *why) {
                      boot_frames_, tx_parser_.dropped(), watchdog_resets_, instructions, sleeps, firmware_json().c_str());
         std::fclose(st);
     }
-    for (FILE **f : {&trace_, &events_, &uart_}) {
+    for (FILE **f : {&trace_, &events_, &uart_, &console_}) {
         if (*f) std::fclose(*f);
         *f = nullptr;
     }

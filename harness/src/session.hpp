@@ -160,6 +160,7 @@ private:
     std::array<bool, HIL_BRIDGE_NUM_IRQS> irq_seen_{};   // what the NVIC was last given
 
     FILE *trace_ = nullptr, *events_ = nullptr, *uart_ = nullptr;
+    FILE *console_ = nullptr;  // console.txt: USART1's bytes as text, written as they are sent
     uint64_t accesses_ = 0, guest_errors_ = 0, resets_ = 0, timer_calls_ = 0, watchdog_resets_ = 0;
     bool powered_ = false, finished_ = false;
     // Why the next QEMU reset happens: SYSRESETREQ (software) unless a model asked for it.
