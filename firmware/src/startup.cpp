@@ -119,37 +119,30 @@ extern "C" void Reset_Handler() {
     request_system_reset();  // main never returns; if it did, start over
 }
 
-// Passes the stacked exception frame (MSP or PSP, by EXC_RETURN bit 2) to fault_entry.
+// r0 = the stacked exception frame (MSP or PSP, by EXC_RETURN bit 2), r1 = EXC_RETURN.
+#define STACKED_FRAME_TO_R0 \
+    "movs r0, #4\n"         \
+    "mov r1, lr\n"          \
+    "tst r0, r1\n"          \
+    "bne 1f\n"              \
+    "mrs r0, msp\n"         \
+    "b 2f\n"                \
+    "1:\n"                  \
+    "mrs r0, psp\n"         \
+    "2:\n"
+
+// Passes the stacked exception frame to fault_entry.
 extern "C" __attribute__((naked)) void Fault_Handler() {
-    __asm volatile(
-        "movs r0, #4\n"
-        "mov r1, lr\n"
-        "tst r0, r1\n"
-        "bne 1f\n"
-        "mrs r0, msp\n"
-        "b 2f\n"
-        "1:\n"
-        "mrs r0, psp\n"
-        "2:\n"
-        "bl fault_entry\n");
+    __asm volatile(STACKED_FRAME_TO_R0 "bl fault_entry\n");
 }
 
 // The NMI returns when it was the clock security system; any other cause is a fault.
 // EXC_RETURN is kept on the stack and popped into PC to return from the exception.
 extern "C" __attribute__((naked)) void NMI_Handler() {
-    __asm volatile(
-        "movs r0, #4\n"
-        "mov r1, lr\n"
-        "tst r0, r1\n"
-        "bne 1f\n"
-        "mrs r0, msp\n"
-        "b 2f\n"
-        "1:\n"
-        "mrs r0, psp\n"
-        "2:\n"
-        "push {r1, lr}\n"
-        "bl nmi_entry\n"
-        "pop {r1, pc}\n");
+    __asm volatile(STACKED_FRAME_TO_R0
+                   "push {r1, lr}\n"
+                   "bl nmi_entry\n"
+                   "pop {r1, pc}\n");
 }
 
 extern "C" void nmi_entry(const uint32_t *frame, uint32_t exc_return) {
