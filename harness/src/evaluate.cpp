@@ -560,13 +560,14 @@ Verdict evaluate_bundle(const std::string &dir, const Case &c) {
     write_file(dir + "/metrics.json", m.dump(2) + "\n");
     // The run writes console.txt as the bytes go out; a bundle without one gets it here.
     // The timed bytes are read back only for a console criterion (it may have a window).
+    const auto wants = [&c](const char *metric) {
+        return std::any_of(c.criteria.begin(), c.criteria.end(), [metric](const Criterion &cr) { return cr.metric == metric; });
+    };
     const bool has_text = std::ifstream(dir + "/console.txt").good();
-    const bool wants_console = std::any_of(c.criteria.begin(), c.criteria.end(), [](const Criterion &cr) { return cr.metric == "console"; });
     const std::vector<UartByte> console =
-        wants_console || !has_text ? read_uart(dir + "/uart1_tx.tsv") : std::vector<UartByte>{};
+        wants("console") || !has_text ? read_uart(dir + "/uart1_tx.tsv") : std::vector<UartByte>{};
     if (!has_text) write_file(dir + "/console.txt", console_text(console));
-    const bool wants_events = std::any_of(c.criteria.begin(), c.criteria.end(), [](const Criterion &cr) { return cr.metric == "events"; });
-    const std::vector<Event> events = wants_events ? read_events(dir + "/events.tsv") : std::vector<Event>{};
+    const std::vector<Event> events = wants("events") ? read_events(dir + "/events.tsv") : std::vector<Event>{};
     Verdict v = judge(m, console, events, c);
     write_file(dir + "/verdict.json", v.json.dump(2) + "\n");
     write_junit(dir, c, v.json["criteria"], "");
