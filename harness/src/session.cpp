@@ -136,7 +136,11 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
         return f ? static_cast<Time>(std::llround(f->end_s * 1e9)) : t;
     };
     // A disturbance hits the address or byte whose time on the lines overlaps the window.
-    i2c1_bus_.disturbance = [this](Time from, Time to) {
+    // Installed only for a case that has one: the controller asks at every byte.
+    const bool disturbed_bus = std::any_of(cfg_.faults.begin(), cfg_.faults.end(), [](const FaultSpec &f) {
+        return f.type == "i2c_arbitration_lost" || f.type == "i2c_bus_error";
+    });
+    if (disturbed_bus) i2c1_bus_.disturbance = [this](Time from, Time to) {
         const double from_s = to_seconds(from), to_s = to_seconds(to);
         for (const auto &f : cfg_.faults) {
             if (f.target != "i2c1" || f.end_s <= from_s || f.start_s >= to_s) continue;
