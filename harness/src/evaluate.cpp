@@ -6,6 +6,8 @@
 #include "evaluate.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -28,63 +30,76 @@ void write_file(const std::string &path, const std::string &text) {
     out << text;
 }
 
-// Lines a recording of `path` holds at most, from its size and its shortest line: enough
-// to reserve the vectors it is read into once.
-size_t lines_at_most(const std::string &path, size_t shortest_line) {
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(path, ec);
-    return ec ? 0 : static_cast<size_t>(size / shortest_line) + 1;
+// A recording read whole (one read, no per-line copies); empty if it is missing.
+std::string read_whole(const std::string &path) {
+    std::string text;
+    if (std::FILE *f = std::fopen(path.c_str(), "rb")) {
+        char chunk[1 << 16];
+        for (size_t n; (n = std::fread(chunk, 1, sizeof chunk, f)) > 0;) text.append(chunk, n);
+        std::fclose(f);
+    }
+    return text;
+}
+
+// Calls each(line) for every line of `text` after the header, without its newline. A
+// last line without a newline is passed too (the emulator may have died mid-write).
+template <typename Each>
+void for_each_record(std::string_view text, Each &&each) {
+    size_t at = text.find('\n');
+    while (at != std::string_view::npos && at + 1 < text.size()) {
+        const size_t end = text.find('\n', at + 1);
+        each(text.substr(at + 1, (end == std::string_view::npos ? text.size() : end) - at - 1));
+        at = end;
+    }
 }
 
 }  // namespace
 
 Trace read_trace(const std::string &path) {
-    std::ifstream in(path);
-    if (!in) throw InputError(path + ": missing (the emulator did not record a trace)");
+    if (!std::filesystem::exists(path)) throw InputError(path + ": missing (the emulator did not record a trace)");
+    const std::string text = read_whole(path);
     Trace t;
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> names;
-    {
-        std::stringstream ss(line);
-        std::string n;
-        while (std::getline(ss, n, ',')) names.push_back(n);
-    }
+    const std::string_view header(text.data(), std::min(text.find('\n'), text.size()));
     std::vector<std::vector<double> *> cols;
-    // A row is at least "d," a column.
-    const size_t rows = lines_at_most(path, 2 * std::max<size_t>(names.size(), 1));
-    for (auto &n : names) {
-        cols.push_back(&t.col[n]);
-        cols.back()->reserve(rows);
+    for (size_t from = 0; !header.empty() && from <= header.size();) {
+        const size_t comma = std::min(header.find(',', from), header.size());
+        cols.push_back(&t.col[std::string(header.substr(from, comma - from))]);
+        from = comma + 1;
     }
-    while (std::getline(in, line)) {
-        const char *p = line.c_str();
+    // A row is at least "d," a column.
+    const size_t rows = text.size() / (2 * cols.size()) + 1;
+    for (auto *c : cols) c->reserve(rows);
+    bool torn = false;
+    for_each_record(text, [&](std::string_view line) {
+        if (torn) return;
+        const char *p = line.data(), *const end = line.data() + line.size();
         size_t i = 0;
         for (; i < cols.size(); ++i) {
-            char *end = nullptr;
-            const double v = std::strtod(p, &end);
-            if (end == p) break;
+            double v = 0;
+            const auto r = std::from_chars(p, end, v);
+            if (r.ec != std::errc()) break;
             cols[i]->push_back(v);
-            p = *end == ',' ? end + 1 : end;
+            p = r.ptr != end && *r.ptr == ',' ? r.ptr + 1 : r.ptr;
         }
-        if (i != cols.size()) break;  // a torn last line if the emulator died mid-write
-        ++t.rows;
-    }
+        if (i != cols.size()) torn = true;  // a torn last line if the emulator died mid-write
+        else ++t.rows;
+    });
     for (auto &kv : t.col) kv.second.resize(t.rows);
     return t;
 }
 
 std::vector<UartByte> read_uart(const std::string &path) {
-    std::ifstream in(path);
+    const std::string text = read_whole(path);
     std::vector<UartByte> bytes;
-    bytes.reserve(lines_at_most(path, 7));  // "t\tHH\tc\n"
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
+    bytes.reserve(text.size() / 7 + 1);  // "t\tHH\tc\n"
+    for_each_record(text, [&](std::string_view line) {
         const size_t a = line.find('\t');
-        if (a == std::string::npos || a + 3 > line.size()) continue;
-        bytes.push_back({std::strtoll(line.c_str(), nullptr, 10), static_cast<uint8_t>(std::strtoul(line.c_str() + a + 1, nullptr, 16))});
-    }
+        if (a == std::string_view::npos || a + 3 > line.size()) return;
+        UartByte b{0, 0};
+        std::from_chars(line.data(), line.data() + a, b.end_ns);
+        std::from_chars(line.data() + a + 1, line.data() + line.size(), b.value, 16);
+        bytes.push_back(b);
+    });
     return bytes;
 }
 
@@ -104,20 +119,21 @@ const std::vector<std::string> &timing_event_kinds() {
 }
 
 std::vector<Event> read_events(const std::string &path, const std::vector<std::string> &kinds) {
-    std::ifstream in(path);
+    const std::string text = read_whole(path);
     std::vector<Event> ev;
     ev.reserve(kinds.empty() ? 1u << 16 : 1u << 14);
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
+    for_each_record(text, [&](std::string_view line) {
         const size_t a = line.find('\t');
-        const size_t b = a == std::string::npos ? a : line.find('\t', a + 1);
-        if (b == std::string::npos) continue;
-        const std::string_view kind(line.data() + a + 1, b - a - 1);
-        if (!kinds.empty() && std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) continue;
-        ev.push_back({std::strtoll(line.c_str(), nullptr, 10), std::string(kind), kinds.empty() ? line.substr(b + 1) : std::string()});
-    }
-    std::stable_sort(ev.begin(), ev.end(), [](const Event &x, const Event &y) { return x.t_ns < y.t_ns; });
+        const size_t b = a == std::string_view::npos ? a : line.find('\t', a + 1);
+        if (b == std::string_view::npos) return;
+        const std::string_view kind = line.substr(a + 1, b - a - 1);
+        if (!kinds.empty() && std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) return;
+        Event e{0, std::string(kind), kinds.empty() ? std::string(line.substr(b + 1)) : std::string()};
+        std::from_chars(line.data(), line.data() + a, e.t_ns);
+        ev.push_back(std::move(e));
+    });
+    const auto earlier = [](const Event &x, const Event &y) { return x.t_ns < y.t_ns; };
+    if (!std::is_sorted(ev.begin(), ev.end(), earlier)) std::stable_sort(ev.begin(), ev.end(), earlier);
     return ev;
 }
 

@@ -5,6 +5,7 @@
 #include "image.hpp"
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -15,10 +16,16 @@ namespace hil {
 namespace {
 
 std::vector<uint8_t> read_file(const std::string &path) {
-    std::ifstream in(path, std::ios::binary);
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": a directory, not an image");
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throw InputError(path + ": cannot open image");
-    std::vector<uint8_t> d((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (d.size() > 16u * 1024u * 1024u) throw InputError(path + ": larger than 16 MiB; not an image for a 128 KiB part");
+    const std::streamoff size = in.tellg();
+    if (size < 0) throw InputError(path + ": cannot read image");
+    if (size > 16 * 1024 * 1024) throw InputError(path + ": larger than 16 MiB; not an image for a 128 KiB part");
+    std::vector<uint8_t> d(static_cast<size_t>(size));
+    in.seekg(0);
+    if (!in.read(reinterpret_cast<char *>(d.data()), size)) throw InputError(path + ": cannot read image");
     return d;
 }
 

@@ -111,7 +111,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     const auto when = [this](Field remap, bool set) { return [this, remap, set] { return syscfg.remapped(remap) == set; }; };
     const auto always = [] { return true; };
     const auto route = [this](unsigned channel, std::function<bool()> cond, std::function<bool()> req) {
-        dma_routes_[channel - 1].push_back([cond, req] { return cond() && req(); });
+        dma_routes_[channel - 1].push_back({std::move(cond), std::move(req)});
     };
     const auto timer = [](Stm32f0Tim &t, unsigned line) {
         return [&t, line] {
@@ -168,8 +168,16 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     }
     for (unsigned c = 0; c < dma::kChannels; ++c)
         dma.request[c] = [this, c] {
-            for (const auto &request : dma_routes_[c])
-                if (request()) return true;
+            if (syscfg.cfgr1() != dma_routes_cfgr1_) {
+                dma_routes_cfgr1_ = syscfg.cfgr1();
+                for (unsigned k = 0; k < dma::kChannels; ++k) {
+                    dma_active_[k].clear();
+                    for (const auto &r : dma_routes_[k])
+                        if (r.when()) dma_active_[k].push_back(&r.request);
+                }
+            }
+            for (const auto *request : dma_active_[c])
+                if ((*request)()) return true;
             return false;
         };
     map_.push_back({0x40020000, 0x400, &dma, "DMA1", [this] { return rcc.enabled_ahb(kDmaEn); }});

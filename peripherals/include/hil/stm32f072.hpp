@@ -79,9 +79,16 @@ private:
     EventSink &sink_;
     Host host_;
     std::vector<std::unique_ptr<BlockSink>> sinks_;
-    // Per DMA channel (0-based), the peripheral requests wired to it, each with its SYSCFG
-    // remap condition inside, in the order of RM0091 table 30.
-    std::vector<std::function<bool()>> dma_routes_[dma::kChannels];
+    // Per DMA channel (0-based), the peripheral requests wired to it with their SYSCFG
+    // remap conditions, in the order of RM0091 table 30.
+    struct DmaRoute {
+        std::function<bool()> when, request;
+    };
+    std::vector<DmaRoute> dma_routes_[dma::kChannels];
+    // The requests whose condition holds for SYSCFG_CFGR1 = dma_routes_cfgr1_, per channel;
+    // rebuilt when CFGR1 changes (the DMA polls them after every access).
+    std::vector<const std::function<bool()> *> dma_active_[dma::kChannels];
+    uint32_t dma_routes_cfgr1_ = ~0u;
     EventSink &sink_at(uint32_t base);
 
 public:

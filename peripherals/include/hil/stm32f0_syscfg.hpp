@@ -37,6 +37,7 @@ public:
         return (exticr_[line / syscfg::kLinesPerReg] >> (syscfg::kPortBits * (line % syscfg::kLinesPerReg))) & 0xFu;
     }
     bool remapped(Field f) const { return f.on(cfgr1_); }
+    uint32_t cfgr1() const { return cfgr1_; }
     // An EXTICR write changed which port feeds some EXTI lines.
     std::function<void(Time)> on_exti_mux;
 

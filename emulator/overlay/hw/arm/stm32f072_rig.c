@@ -90,14 +90,18 @@ static void stm32f072_rig_init(MachineState *machine)
     clock_set_source(s->refclk, s->sysclk);
 
     DeviceState *bridge = qdev_new(TYPE_HIL_BRIDGE);
-    memory_region_init_rom_device(&s->flash, OBJECT(machine), &hil_bridge_flash_ops,
+    /*
+     * Flash and SRAM have no device as owner (a machine is not one: these calls cast the
+     * owner to DEVICE for the RAM's migration name), as other boards' system memory.
+     */
+    memory_region_init_rom_device(&s->flash, NULL, &hil_bridge_flash_ops,
                                   bridge, "stm32f072.flash", STM32F072_FLASH_SIZE,
                                   &error_fatal);
     memory_region_init_alias(&s->flash_alias, OBJECT(machine), "stm32f072.flash.alias",
                              &s->flash, 0, STM32F072_FLASH_SIZE);
     memory_region_add_subregion(sysmem, STM32F072_FLASH_BASE, &s->flash);
     memory_region_add_subregion(sysmem, 0, &s->flash_alias);
-    memory_region_init_ram(&s->sram, OBJECT(machine), "stm32f072.sram",
+    memory_region_init_ram(&s->sram, NULL, "stm32f072.sram",
                            STM32F072_SRAM_SIZE, &error_fatal);
     memory_region_add_subregion(sysmem, STM32F072_SRAM_BASE, &s->sram);
 
