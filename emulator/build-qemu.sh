@@ -66,14 +66,20 @@ printf 'CONFIG_STM32F072_RIG=y\n' > "$src/configs/devices/arm-softmmu/hilbench.m
 # The dfsg tarball lacks the edk2 blobs that pc-bios/meson.build would unpack.
 sed -i 's/unpack_edk2_blobs = bzip2.found()/unpack_edk2_blobs = false/' "$src/meson.build"
 
-# 4. Configure and build only qemu-system-arm with our board.
+# 4. Configure and build only qemu-system-arm with our board. For speed (bench/, issue 7):
+#    - no PIE (-no-pie too: Debian's gcc links PIE by default): no start-up relocations;
+#    - QOM cast debugging on: only then are class casts cached, and QEMU casts its CPU
+#      class on every entry to the execution loop (without the cache, a hash lookup and
+#      string compares each time); the checks also catch a bad cast at once;
+#    - link-time optimisation across QEMU's objects.
 log "configuring (log: $work/configure.log)"
 mkdir -p "$work/build"
 (cd "$work/build" && "$src/configure" --target-list=arm-softmmu \
    --without-default-features --without-default-devices --with-devices-arm=hilbench \
    --meson=/usr/bin/meson --disable-docs --disable-werror --enable-tcg \
+   --disable-pie --extra-ldflags=-no-pie --enable-qom-cast-debug --enable-lto \
    >"$work/configure.log" 2>&1) || { tail -n 30 "$work/configure.log" >&2; exit 1; }
-log "building qemu-system-arm (about 3 minutes on 2 cores; log: $work/build.log)"
+log "building qemu-system-arm (about 6 minutes on 2 cores; log: $work/build.log)"
 ninja -C "$work/build" -j"$(nproc)" qemu-system-arm >"$work/build.log" 2>&1 || { tail -n 40 "$work/build.log" >&2; exit 1; }
 mkdir -p "$out/bin"
 cp "$work/build/qemu-system-arm" "$out/bin/qemu-system-arm"

@@ -33,9 +33,12 @@ void write_file(const std::string &path, const std::string &text) {
 // A recording read whole (one read, no per-line copies); empty if it is missing.
 std::string read_whole(const std::string &path) {
     std::string text;
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec) return text;
     if (std::FILE *f = std::fopen(path.c_str(), "rb")) {
-        char chunk[1 << 16];
-        for (size_t n; (n = std::fread(chunk, 1, sizeof chunk, f)) > 0;) text.append(chunk, n);
+        text.resize(size);
+        text.resize(std::fread(text.data(), 1, text.size(), f));
         std::fclose(f);
     }
     return text;

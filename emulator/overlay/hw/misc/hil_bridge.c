@@ -71,6 +71,10 @@ static void hil_set_irq(void *ctx, unsigned line, int level)
 static void hil_call_me_at(void *ctx, int64_t when_ns)
 {
     HilBridgeState *s = ctx;
+    if (s->in_timer_cb) {  /* the callback arms the timer, or skips to when_ns, once it returns */
+        s->next_ns = when_ns;
+        return;
+    }
     /* The library asks after every access; re-arming an unchanged timer costs a list update. */
     if (timer_pending(s->timer) && timer_expire_time_ns(s->timer) == when_ns) {
         return;
@@ -221,18 +225,19 @@ static void hil_timer_cb(void *opaque)
     HilBridgeState *s = opaque;
     int64_t now = qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL);
 
+    /* The timer has fired and is not armed: what the library asks for is noted, not armed. */
+    s->in_timer_cb = true;
     for (;;) {
+        s->next_ns = -1;
         s->lib->on_timer(s->inst, now);
-        if (!timer_pending(s->timer)) {
-            return;
+        if (s->next_ns < 0 || !icount_skip_idle_to(s->next_ns)) {
+            break;
         }
-        int64_t next = timer_expire_time_ns(s->timer);
-        timer_del(s->timer);
-        if (!icount_skip_idle_to(next)) {
-            timer_mod(s->timer, next);
-            return;
-        }
-        now = next;
+        now = s->next_ns;
+    }
+    s->in_timer_cb = false;
+    if (s->next_ns >= 0) {
+        timer_mod(s->timer, s->next_ns);
     }
 }
 

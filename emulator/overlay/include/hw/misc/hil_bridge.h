@@ -23,6 +23,8 @@ struct HilBridgeState {
     HilWindow window[HIL_BRIDGE_NUM_WINDOWS];
     qemu_irq irq[HIL_BRIDGE_NUM_IRQS];
     QEMUTimer *timer;
+    bool in_timer_cb;       /* in hil_timer_cb: call_me_at only notes next_ns */
+    int64_t next_ns;        /* the library's next event asked in the callback, -1: none */
     Clock *cpuclk;          /* set by the board: the clock SysTick counts */
     MemoryRegion *flash;    /* set by the board: main flash, a ROM device */
     char *lib_path;
