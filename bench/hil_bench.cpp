@@ -6,10 +6,13 @@
 //       interrupt/DMA-driven flight firmware, both with a null plant, no recording
 //   (d) the whole suite (hil suite cases/) on 1 job and on every core
 //   (e) cost probes (tests/firmware/cost_probe.c): the cost model of one instruction,
-//       one MMIO access, one guest wake and one plant step, and its prediction of (b)
+//       one MMIO access, one guest wake, one model event and one plant step, and its
+//       prediction of (b)
 // Prints min/median/max wall time, real-time factor (virtual s per wall s), guest
-// instructions per wall second, bus (MMIO) accesses and guest sleeps (wakes) per
-// virtual second, peak memory of one emulator instance, and the ratios.
+// instructions per wall second, bus (MMIO) accesses, model events (the library's
+// timer callbacks: a byte's end, an I2C phase, a timer update) and peripheral IRQ
+// raises (guest wakes) per virtual second, peak memory of one emulator instance, and
+// the ratios.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -32,7 +35,7 @@ namespace {
 struct Sample {
     double wall_s = 0;
     double virtual_s = 0;
-    double accesses = 0, instructions = 0, sleeps = 0;
+    double accesses = 0, instructions = 0, sleeps = 0, events = 0, irqs = 0;
     long max_rss_kib = 0;
 };
 
@@ -66,6 +69,8 @@ Sample run_once(const std::vector<std::string> &args, const std::string &bundle)
     s.accesses = st.value("bus_accesses", 0.0);
     s.instructions = st.value("guest_instructions", 0.0);
     s.sleeps = st.value("guest_sleeps", 0.0);
+    s.events = st.value("timer_callbacks", 0.0);
+    s.irqs = st.value("irq_raises", 0.0);
     return s;
 }
 
@@ -127,6 +132,7 @@ int main(int argc, char **argv) {
     configs.push_back(probe("(e) ALU loop", "cost_probe.yaml", "cost_probe1.elf", "/p1"));
     configs.push_back(probe("(e) MMIO loop", "cost_probe.yaml", "cost_probe2.elf", "/p2"));
     configs.push_back(probe("(e) WFI, 20 kHz SysTick", "cost_probe.yaml", "cost_probe3.elf", "/p3"));
+    configs.push_back(probe("(e) DMA bytes, core asleep", "cost_probe.yaml", "cost_probe4.elf", "/p4"));
     const size_t first_suite = configs.size();
     if (suite) {
         configs.push_back({"(d) suite, 1 job", {hil, "suite", src + "/cases", "--out", out + "/suite1", "--jobs", "1"}, ""});
@@ -142,8 +148,8 @@ int main(int argc, char **argv) {
     }
     std::fprintf(stderr, "\n");
     std::printf("case: %s; %d repeats each, interleaved; %u cores\n", case_file.c_str(), repeats, cores);
-    std::printf("%-28s %8s %8s %8s %8s %11s %11s %11s %8s\n", "configuration", "wall min", "median", "max", "RTF med",
-                "Minsn/s", "MMIO/vs", "sleeps/vs", "RSS MiB");
+    std::printf("%-28s %8s %8s %8s %8s %9s %9s %9s %9s %8s\n", "configuration", "wall min", "median", "max", "RTF med",
+                "Minsn/s", "MMIO/vs", "events/vs", "IRQs/vs", "RSS MiB");
     std::vector<double> medians, minima;
     long peak_rss = 0;
     for (size_t c = 0; c < configs.size(); ++c) {
@@ -159,14 +165,14 @@ int main(int argc, char **argv) {
         peak_rss = std::max(peak_rss, rss);
         const Sample &s0 = samples[c].front();
         if (configs[c].bundle.empty()) {
-            std::printf("%-28s %7.3fs %7.3fs %7.3fs %8s %11s %11s %11s %8.1f\n", configs[c].name.c_str(), w.min, w.median,
-                        w.max, "-", "-", "-", "-", rss / 1024.0);
+            std::printf("%-28s %7.3fs %7.3fs %7.3fs %8s %9s %9s %9s %9s %8.1f\n", configs[c].name.c_str(), w.min, w.median,
+                        w.max, "-", "-", "-", "-", "-", rss / 1024.0);
             continue;
         }
         const double vs = s0.virtual_s > 0 ? s0.virtual_s : 1;
-        std::printf("%-28s %7.3fs %7.3fs %7.3fs %7.1fx %11.1f %11.0f %11.0f %8.1f\n", configs[c].name.c_str(), w.min,
+        std::printf("%-28s %7.3fs %7.3fs %7.3fs %7.1fx %9.1f %9.0f %9.0f %9.0f %8.1f\n", configs[c].name.c_str(), w.min,
                     w.median, w.max, s0.virtual_s / w.median, s0.instructions / w.median / 1e6, s0.accesses / vs,
-                    s0.sleeps / vs, rss / 1024.0);
+                    s0.events / vs, s0.irqs / vs, rss / 1024.0);
     }
     const double rtf_hal = samples[2].front().virtual_s / medians[2], rtf_flight = samples[1].front().virtual_s / medians[1];
     std::printf("ratio RTF (b) flight firmware / (c) HAL polling image: %.2f\n", rtf_flight / rtf_hal);
@@ -190,31 +196,38 @@ int main(int argc, char **argv) {
     std::printf("  memory per instance < 100 MiB      %7.1f MiB          %s\n", peak_rss / 1024.0,
                 verdict(peak_rss < 100 * 1024));
 
-    // Cost model: wall = start-up + instructions c_insn + MMIO c_mmio + wakes c_wake + plant steps c_step.
-    const auto &p0 = samples[first_probe].front(), &p1 = samples[first_probe + 1].front(),
-               &p2 = samples[first_probe + 2].front(), &p3 = samples[first_probe + 3].front();
-    const double t_start = medians[first_probe];
-    const double c_insn = (medians[first_probe + 1] - t_start) / std::max(1.0, p1.instructions - p0.instructions);
-    const double c_mmio = (medians[first_probe + 2] - t_start - (p2.instructions - p0.instructions) * c_insn) /
-                          std::max(1.0, p2.accesses - p0.accesses);
-    const double c_wake = (medians[first_probe + 3] - t_start - (p3.instructions - p0.instructions) * c_insn) /
-                          std::max(1.0, p3.sleeps - p0.sleeps);
+    // Cost model: wall = start-up + instructions c_insn + MMIO accesses c_mmio + IRQ wakes c_wake
+    // + model events c_event (+ plant steps c_step and recording on the full bench). From the
+    // fastest repeats, as the targets: the others carry other tenants' load.
+    const Sample &p0 = samples[first_probe].front(), &p1 = samples[first_probe + 1].front(),
+                 &p2 = samples[first_probe + 2].front(), &p3 = samples[first_probe + 3].front(),
+                 &p4 = samples[first_probe + 4].front();
+    const double t_start = minima[first_probe];
+    const auto beyond_start = [&](size_t k) { return minima[first_probe + k] - t_start; };
+    const double c_insn = beyond_start(1) / std::max(1.0, p1.instructions - p0.instructions);
+    const double c_mmio = (beyond_start(2) - (p2.instructions - p0.instructions) * c_insn) / std::max(1.0, p2.accesses - p0.accesses);
+    // Probe 3's wakes come from SysTick (inside QEMU's NVIC): one per vCPU-loop warp.
+    const double c_wake = (beyond_start(3) - (p3.instructions - p0.instructions) * c_insn) / std::max(1.0, p3.sleeps - p0.sleeps);
+    const double c_event = (beyond_start(4) - (p4.instructions - p0.instructions) * c_insn) / std::max(1.0, p4.events - p0.events);
     const Sample &a = samples[0].front(), &b = samples[1].front();
     const double steps = a.virtual_s / 1e-3;  // the plant's 1 ms steps
-    const double c_step = (medians[3] - medians[1]) / steps;
-    const double t_record = medians[0] - medians[3];
-    const double predicted_b = t_start + b.instructions * c_insn + b.accesses * c_mmio + b.sleeps * c_wake;
-    std::printf("cost model (from the probes):\n"
+    const double c_step = (minima[3] - minima[1]) / steps;
+    const double t_record = minima[0] - minima[3];
+    const double parts_b[] = {t_start, b.instructions * c_insn, b.accesses * c_mmio, b.irqs * c_wake, b.events * c_event};
+    double predicted_b = 0;
+    for (double part : parts_b) predicted_b += part;
+    std::printf("cost model (from the probes' fastest repeats):\n"
                 "  fixed start-up and evaluation  %8.1f ms\n"
                 "  one guest instruction          %8.2f ns\n"
                 "  one MMIO access (bridge+model) %8.0f ns\n"
                 "  one guest wake (WFI -> IRQ)    %8.2f us\n"
+                "  one model event, core asleep   %8.2f us   (a byte's end, an I2C phase: the DMA probe)\n"
                 "  one plant step (Bullet)        %8.2f us   (from (a') - (b))\n"
                 "  recording and evaluation       %8.1f ms   (from (a) - (a'): trace, event log, UART log, verdict, plots)\n",
-                t_start * 1e3, c_insn * 1e9, c_mmio * 1e9, c_wake * 1e6, c_step * 1e6, t_record * 1e3);
-    std::printf("  (b) predicted %.3f s = %.0f ms start + %.0f ms instructions + %.0f ms MMIO + %.0f ms wakes; measured %.3f s\n",
-                predicted_b, t_start * 1e3, b.instructions * c_insn * 1e3, b.accesses * c_mmio * 1e3, b.sleeps * c_wake * 1e3,
-                medians[1]);
+                t_start * 1e3, c_insn * 1e9, c_mmio * 1e9, c_wake * 1e6, c_event * 1e6, c_step * 1e6, t_record * 1e3);
+    std::printf("  (b) predicted %.3f s = %.0f ms start + %.0f ms instructions + %.0f ms MMIO + %.0f ms IRQ wakes"
+                " + %.0f ms model events; fastest measured %.3f s\n",
+                predicted_b, parts_b[0] * 1e3, parts_b[1] * 1e3, parts_b[2] * 1e3, parts_b[3] * 1e3, parts_b[4] * 1e3, minima[1]);
     fs::remove_all(out);
     return 0;
 }

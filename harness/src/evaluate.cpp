@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include <regex>
 #include <sstream>
 #include <string_view>
+#include <utility>
 
 #include "link_protocol.hpp"
 #include "plot.hpp"
@@ -30,50 +32,64 @@ void write_file(const std::string &path, const std::string &text) {
     out << text;
 }
 
-// A recording read whole (one read, no per-line copies); empty if it is missing.
-std::string read_whole(const std::string &path) {
-    std::string text;
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(path, ec);
-    if (ec) return text;
-    if (std::FILE *f = std::fopen(path.c_str(), "rb")) {
-        text.resize(size);
-        text.resize(std::fread(text.data(), 1, text.size(), f));
-        std::fclose(f);
+// Calls each(line) for every line of the file at `path`, without its newline, the header
+// first, and a last line without a newline too (the emulator may have died mid-write).
+// Read in 256 KiB pieces into one buffer: on this kind of VM every fresh page of memory
+// is a costly fault. False if the file cannot be opened.
+template <typename Each>
+bool for_each_line(const std::string &path, Each &&each) {
+    std::FILE *f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;
+    std::vector<char> buf(1 << 18);
+    size_t held = 0;  // the start of a line not yet ended, moved to the front
+    for (;;) {
+        if (held == buf.size()) buf.resize(2 * buf.size());  // a line longer than the buffer
+        const size_t n = std::fread(buf.data() + held, 1, buf.size() - held, f);
+        const size_t total = held + n;
+        size_t from = 0;
+        while (const void *nl = std::memchr(buf.data() + from, '\n', total - from)) {
+            const size_t end = static_cast<size_t>(static_cast<const char *>(nl) - buf.data());
+            each(std::string_view(buf.data() + from, end - from));
+            from = end + 1;
+        }
+        if (n == 0) {
+            if (from < total) each(std::string_view(buf.data() + from, total - from));
+            break;
+        }
+        std::memmove(buf.data(), buf.data() + from, total - from);
+        held = total - from;
     }
-    return text;
+    std::fclose(f);
+    return true;
 }
 
-// Calls each(line) for every line of `text` after the header, without its newline. A
-// last line without a newline is passed too (the emulator may have died mid-write).
-template <typename Each>
-void for_each_record(std::string_view text, Each &&each) {
-    size_t at = text.find('\n');
-    while (at != std::string_view::npos && at + 1 < text.size()) {
-        const size_t end = text.find('\n', at + 1);
-        each(text.substr(at + 1, (end == std::string_view::npos ? text.size() : end) - at - 1));
-        at = end;
-    }
+// Lines a recording of `path` holds at most, from its size and its shortest line: enough
+// to reserve the vectors it is read into once.
+size_t lines_at_most(const std::string &path, size_t shortest_line) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    return ec ? 0 : static_cast<size_t>(size / shortest_line) + 1;
 }
 
 }  // namespace
 
 Trace read_trace(const std::string &path) {
-    if (!std::filesystem::exists(path)) throw InputError(path + ": missing (the emulator did not record a trace)");
-    const std::string text = read_whole(path);
     Trace t;
-    const std::string_view header(text.data(), std::min(text.find('\n'), text.size()));
     std::vector<std::vector<double> *> cols;
-    for (size_t from = 0; !header.empty() && from <= header.size();) {
-        const size_t comma = std::min(header.find(',', from), header.size());
-        cols.push_back(&t.col[std::string(header.substr(from, comma - from))]);
-        from = comma + 1;
-    }
-    // A row is at least "d," a column.
-    const size_t rows = text.size() / (2 * cols.size()) + 1;
-    for (auto *c : cols) c->reserve(rows);
-    bool torn = false;
-    for_each_record(text, [&](std::string_view line) {
+    bool header = true, torn = false;
+    const bool found = for_each_line(path, [&](std::string_view line) {
+        if (header) {
+            header = false;
+            for (size_t from = 0; !line.empty() && from <= line.size();) {
+                const size_t comma = std::min(line.find(',', from), line.size());
+                cols.push_back(&t.col[std::string(line.substr(from, comma - from))]);
+                from = comma + 1;
+            }
+            // A row is at least "d," a column.
+            const size_t rows = lines_at_most(path, 2 * std::max<size_t>(cols.size(), 1));
+            for (auto *c : cols) c->reserve(rows);
+            return;
+        }
         if (torn) return;
         const char *p = line.data(), *const end = line.data() + line.size();
         size_t i = 0;
@@ -87,15 +103,17 @@ Trace read_trace(const std::string &path) {
         if (i != cols.size()) torn = true;  // a torn last line if the emulator died mid-write
         else ++t.rows;
     });
+    if (!found) throw InputError(path + ": missing (the emulator did not record a trace)");
     for (auto &kv : t.col) kv.second.resize(t.rows);
     return t;
 }
 
 std::vector<UartByte> read_uart(const std::string &path) {
-    const std::string text = read_whole(path);
     std::vector<UartByte> bytes;
-    bytes.reserve(text.size() / 7 + 1);  // "t\tHH\tc\n"
-    for_each_record(text, [&](std::string_view line) {
+    bytes.reserve(lines_at_most(path, 7));  // "t\tHH\tc\n"
+    bool header = true;
+    for_each_line(path, [&](std::string_view line) {
+        if (std::exchange(header, false)) return;
         const size_t a = line.find('\t');
         if (a == std::string_view::npos || a + 3 > line.size()) return;
         UartByte b{0, 0};
@@ -122,10 +140,11 @@ const std::vector<std::string> &timing_event_kinds() {
 }
 
 std::vector<Event> read_events(const std::string &path, const std::vector<std::string> &kinds) {
-    const std::string text = read_whole(path);
     std::vector<Event> ev;
     ev.reserve(kinds.empty() ? 1u << 16 : 1u << 14);
-    for_each_record(text, [&](std::string_view line) {
+    bool header = true;
+    for_each_line(path, [&](std::string_view line) {
+        if (std::exchange(header, false)) return;
         const size_t a = line.find('\t');
         const size_t b = a == std::string_view::npos ? a : line.find('\t', a + 1);
         if (b == std::string_view::npos) return;

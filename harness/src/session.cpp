@@ -240,6 +240,7 @@ void Session::drive_irq(unsigned line, Time t) {
     host_.set_irq(host_.ctx, line, level ? 1 : 0);
     if (level != irq_seen_[line]) {  // for the timing views (hil export): IRQ line changes
         irq_seen_[line] = level;
+        irq_raises_ += level;
         event(t, "irq", "line " + std::to_string(line) + (level ? " 1" : " 0"));
     }
 }
@@ -559,10 +560,11 @@ void Session::finish(Time now, const char *why) {
                      ",\n \"guest_errors\": %" PRIu64 ",\n \"resets\": %" PRIu64 ",\n \"timer_callbacks\": %" PRIu64
                      ",\n \"telemetry_frames\": %" PRIu32 ",\n \"boot_frames\": %" PRIu32
                      ",\n \"link_frames_dropped\": %" PRIu32 ",\n \"watchdog_resets\": %" PRIu64
-                     ",\n \"guest_instructions\": %" PRIu64 ",\n \"guest_sleeps\": %" PRIu64
+                     ",\n \"guest_instructions\": %" PRIu64 ",\n \"guest_sleeps\": %" PRIu64 ",\n \"irq_raises\": %" PRIu64
                      ",\n \"firmware\": %s\n}\n",
                      why, to_seconds(now), accesses_, guest_errors_, resets_, timer_calls_, telemetry_frames_,
-                     boot_frames_, tx_parser_.dropped(), watchdog_resets_, instructions, sleeps, firmware_json().c_str());
+                     boot_frames_, tx_parser_.dropped(), watchdog_resets_, instructions, sleeps, irq_raises_,
+                     firmware_json().c_str());
         std::fclose(st);
     }
     for (FILE **f : {&trace_, &events_, &uart_, &console_}) {

@@ -5,11 +5,14 @@
  *   2 MMIO: the same loop with one I2C1_ISR read per iteration, as polling code does
  *           (cost of a bus access through the bridge and a model)
  *   3 WFI:  SysTick at 20 kHz and WFI between its interrupts (cost of a guest wake)
- * ARMv6-M ARM B3.3 (SysTick), RM0091 26.7.7 (I2C_ISR). */
+ *   4 DMA:  USART1 at 500 kbaud fed by circular DMA while the core sleeps, no interrupt:
+ *           50,000 bytes a second, each a model event with nothing for the core to do
+ *           (cost of one model event, as the flight firmware's telemetry bytes)
+ * ARMv6-M ARM B3.3 (SysTick), RM0091 26.7.7 (I2C_ISR), 10.4.5 (circular DMA), 27.5.4 (BRR). */
 #include "testlib.h"
 
 #ifndef PROBE
-#error "build with -DPROBE=1 (ALU), 2 (MMIO) or 3 (WFI)"
+#error "build with -DPROBE=1 (ALU), 2 (MMIO), 3 (WFI) or 4 (DMA)"
 #endif
 
 
@@ -22,6 +25,18 @@ int main(void) {
     SYST_RVR = 8000000u / 20000u - 1u;
     SYST_CVR = 0;
     SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
+    for (;;) __asm volatile("wfi");
+#elif PROBE == 4
+    static const uint8_t frame[64] = "cost probe 4: one USART1 byte by DMA is one model event....\r\n";
+    RCC_AHBENR |= RCC_AHBENR_DMAEN;
+    RCC_APB2ENR |= RCC_APB2ENR_USART1EN;
+    USART1_BRR = 16u;  /* 8 MHz / 16: 500 kbaud, 20 us a byte */
+    USART1_CR3 = USART_CR3_DMAT;
+    USART1_CR1 = USART_CR1_TE | USART_CR1_UE;
+    DMA_CPAR(2) = USART1_TDR_ADDR;
+    DMA_CMAR(2) = (uint32_t)frame;
+    DMA_CNDTR(2) = sizeof frame;
+    DMA_CCR(2) = DMA_CCR_DIR | DMA_CCR_MINC | DMA_CCR_CIRC | DMA_CCR_EN;
     for (;;) __asm volatile("wfi");
 #else
     uint32_t acc = 0;

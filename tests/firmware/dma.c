@@ -4,24 +4,6 @@
  * the bytes reach the pin without the CPU writing TDR. */
 #include "testlib.h"
 
-#define DMA1_BASE 0x40020000u
-#define DMA_ISR REG32(DMA1_BASE + 0x00)
-#define DMA_IFCR REG32(DMA1_BASE + 0x04)
-#define DMA_CCR(ch) REG32(DMA1_BASE + 0x08 + 0x14 * ((ch) - 1))
-#define DMA_CNDTR(ch) REG32(DMA1_BASE + 0x0C + 0x14 * ((ch) - 1))
-#define DMA_CPAR(ch) REG32(DMA1_BASE + 0x10 + 0x14 * ((ch) - 1))
-#define DMA_CMAR(ch) REG32(DMA1_BASE + 0x14 + 0x14 * ((ch) - 1))
-#define DMA_CCR_EN (1u << 0)
-#define DMA_CCR_DIR (1u << 4)
-#define DMA_CCR_PINC (1u << 6)
-#define DMA_CCR_MINC (1u << 7)
-#define DMA_CCR_MEM2MEM (1u << 14)
-#define DMA_ISR_TCIF(ch) (1u << (4 * ((ch) - 1) + 1))
-#define RCC_AHBENR_DMAEN (1u << 0)
-#define USART1_CR3 REG32(0x40013808u)
-#define USART1_TDR_ADDR 0x40013828u
-#define USART_CR3_DMAT (1u << 7)
-
 static const char message[] = "PASS dma_usart_tx\n";
 static uint32_t src_words[4] = {0x11223344u, 0x55667788u, 0x99AABBCCu, 0xDDEEFF00u};
 static uint32_t dst_words[4];

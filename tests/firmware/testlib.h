@@ -82,6 +82,26 @@
 #define USART_ISR_TXE (1u << 7)
 #define USART_ICR_TCCF (1u << 6)
 
+/* DMA1 (RM0091 10.6) and USART1's DMA enable (27.8.3) */
+#define DMA1_BASE 0x40020000u
+#define DMA_ISR REG32(DMA1_BASE + 0x00)
+#define DMA_IFCR REG32(DMA1_BASE + 0x04)
+#define DMA_CCR(ch) REG32(DMA1_BASE + 0x08 + 0x14 * ((ch) - 1))
+#define DMA_CNDTR(ch) REG32(DMA1_BASE + 0x0C + 0x14 * ((ch) - 1))
+#define DMA_CPAR(ch) REG32(DMA1_BASE + 0x10 + 0x14 * ((ch) - 1))
+#define DMA_CMAR(ch) REG32(DMA1_BASE + 0x14 + 0x14 * ((ch) - 1))
+#define DMA_CCR_EN (1u << 0)
+#define DMA_CCR_DIR (1u << 4)
+#define DMA_CCR_CIRC (1u << 5)
+#define DMA_CCR_PINC (1u << 6)
+#define DMA_CCR_MINC (1u << 7)
+#define DMA_CCR_MEM2MEM (1u << 14)
+#define DMA_ISR_TCIF(ch) (1u << (4 * ((ch) - 1) + 1))
+#define RCC_AHBENR_DMAEN (1u << 0)
+#define USART1_CR3 REG32(0x40013808u)
+#define USART1_TDR_ADDR 0x40013828u
+#define USART_CR3_DMAT (1u << 7)
+
 /* USART1 at 115200 baud on PA9/PA10 (AF1), clocked from PCLK. */
 void uart_init(uint32_t pclk_hz);
 /* Waits (bounded) for an ISR flag; 0 if it never came. */

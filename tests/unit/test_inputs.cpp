@@ -35,6 +35,14 @@ TEST(Image, TruncatedElfIsRejected) {
     EXPECT_NE(error_of([&] { load_image(p); }).find("truncated ELF header"), std::string::npos);
 }
 
+TEST(Image, DirectoryOrMissingFileIsNamed) {
+    const fs::path dir = fs::temp_directory_path() / "hil_unit_image_dir";
+    fs::create_directories(dir);
+    EXPECT_NE(error_of([&] { load_image(dir.string()); }).find("a directory, not an image"), std::string::npos);
+    EXPECT_NE(error_of([&] { load_image((dir / "absent.elf").string()); }).find("absent.elf: cannot open image"),
+              std::string::npos);
+}
+
 TEST(Image, HexChecksumErrorNamesLine) {
     const std::string p = write_temp("bad.hex", ":020000040800F2\n:0400000000400020FF\n:00000001FF\n");
     const std::string e = error_of([&] { load_image(p); });
