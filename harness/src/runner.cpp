@@ -4,7 +4,9 @@
 // clock is the only clock of the run.
 #include "runner.hpp"
 
+#include <fcntl.h>
 #include <poll.h>
+#include <spawn.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -146,21 +148,22 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
     }
     const auto t_start = std::chrono::steady_clock::now();
     std::fflush(nullptr);  // the child must not inherit unwritten output
-    const pid_t pid = fork();
-    if (pid < 0) {
-        out.error = std::string("fork failed: ") + std::strerror(errno);
+    // posix_spawn, not fork: no copy-on-write of this process's pages for a child that only
+    // execs. QEMU's output (stdout and stderr) goes to the bundle's qemu.log.
+    const std::string log = dir + "/qemu.log";
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    std::vector<char *> argv;
+    for (auto &a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = -1;
+    const int spawn_error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawn_error != 0) {
+        out.error = "cannot start " + inst.qemu + " (writing " + log + "): " + std::strerror(spawn_error);
         return out;
-    }
-    if (pid == 0) {
-        const std::string log = dir + "/qemu.log";
-        FILE *f = std::freopen(log.c_str(), "w", stdout);
-        if (f) dup2(fileno(stdout), fileno(stderr));
-        std::vector<char *> argv;
-        for (auto &a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        std::fprintf(stderr, "exec %s: %s\n", argv[0], std::strerror(errno));
-        _exit(127);
     }
     int status = 0;
     bool done = false;
