@@ -108,7 +108,9 @@ int main(int argc, char **argv) {
                         "  (a) the case on the full bench, (b) with a null plant and no recording, (a') with the\n"
                         "  rig but no recording,\n"
                         "  (c) the polling-heavy HAL-style image and the flight firmware, (d) hil suite cases/\n"
-                        "  on 1 job and on every core; N runs each, interleaved (the suite runs N times too)\n");
+                        "  on 1 job and on every core, (e) cost probes (start-up, instruction, MMIO access, wake,\n"
+                        "  model event) and the cost model they give; N runs each, interleaved (the suite runs N\n"
+                        "  times too)\n");
             return a == "--help" ? 0 : 64;
         }
     }

@@ -162,7 +162,7 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
     const int spawn_error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     if (spawn_error != 0) {
-        out.error = "cannot start " + inst.qemu + " (writing " + log + "): " + std::strerror(spawn_error);
+        out.error = "cannot start " + inst.qemu + " with its output to " + log + ": " + std::strerror(spawn_error);
         return out;
     }
     int status = 0;
