@@ -41,6 +41,9 @@ struct Sample {
 
 // Runs a command to completion; its wall time and the largest RSS of its process tree.
 Sample run_once(const std::vector<std::string> &args, const std::string &bundle) {
+    // The previous run's files written back first, outside the timing: after the suite's
+    // hundreds of megabytes, the kernel's writeback otherwise lands on the next run.
+    sync();
     const auto t0 = std::chrono::steady_clock::now();
     const pid_t pid = fork();
     if (pid == 0) {
