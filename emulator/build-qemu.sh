@@ -16,6 +16,14 @@ mkdir -p "$cache/src"
 
 log() { echo "build-qemu: $*" >&2; }
 
+# One build at a time per cache: a second one (another build tree, a parallel ninja) waits,
+# then finds the first one's result. Bounded: an hour is ten times a build on 2 cores.
+exec 9>"$cache/build.lock"
+if ! flock -n 9; then
+  log "waiting for another QEMU build in $cache to finish (lock $cache/build.lock)"
+  flock -w 3600 9 || { log "gave up after an hour: $cache/build.lock is still held"; exit 1; }
+fi
+
 # 1. Debian's QEMU source package (needs a deb-src entry: see setup.sh).
 dsc=$(ls "$cache"/src/qemu_7.2*.dsc 2>/dev/null | sort | tail -n 1 || true)
 if [ -z "$dsc" ]; then
