@@ -6,8 +6,8 @@
 //       interrupt/DMA-driven flight firmware, both with a null plant, no recording
 //   (d) the whole suite (hil suite cases/) on 1 job and on every core
 //   (e) cost probes (tests/firmware/cost_probe.c): the cost model of one instruction,
-//       one MMIO access, one guest wake, one model event and one plant step, and its
-//       prediction of (b)
+//       one MMIO read and one rescheduling write, one guest wake, one model event and one
+//       plant step, and its prediction of (b)
 // Prints min/median/max wall time, real-time factor (virtual s per wall s), guest
 // instructions per wall second, bus (MMIO) accesses, model events (the library's
 // timer callbacks: a byte's end, an I2C phase, a timer update) and peripheral IRQ
@@ -111,7 +111,7 @@ int main(int argc, char **argv) {
                         "  (a) the case on the full bench, (b) with a null plant and no recording, (a') with the\n"
                         "  rig but no recording,\n"
                         "  (c) the polling-heavy HAL-style image and the flight firmware, (d) hil suite cases/\n"
-                        "  on 1 job and on every core, (e) cost probes (start-up, instruction, MMIO access, wake,\n"
+                        "  on 1 job and on every core, (e) cost probes (start-up, instruction, MMIO read and write, wake,\n"
                         "  model event) and the cost model they give; N runs each, interleaved (the suite runs N\n"
                         "  times too)\n");
             return a == "--help" ? 0 : 64;
@@ -138,6 +138,7 @@ int main(int argc, char **argv) {
     configs.push_back(probe("(e) MMIO loop", "cost_probe.yaml", "cost_probe2.elf", "/p2"));
     configs.push_back(probe("(e) WFI, 20 kHz SysTick", "cost_probe.yaml", "cost_probe3.elf", "/p3"));
     configs.push_back(probe("(e) DMA bytes, core asleep", "cost_probe.yaml", "cost_probe4.elf", "/p4"));
+    configs.push_back(probe("(e) MMIO writes, TIM3 CCR1", "cost_probe.yaml", "cost_probe5.elf", "/p5"));
     const size_t first_suite = configs.size();
     if (suite) {
         configs.push_back({"(d) suite, 1 job", {hil, "suite", src + "/cases", "--out", out + "/suite1", "--jobs", "1"}, ""});
@@ -206,11 +207,13 @@ int main(int argc, char **argv) {
     // fastest repeats, as the targets: the others carry other tenants' load.
     const Sample &p0 = samples[first_probe].front(), &p1 = samples[first_probe + 1].front(),
                  &p2 = samples[first_probe + 2].front(), &p3 = samples[first_probe + 3].front(),
-                 &p4 = samples[first_probe + 4].front();
+                 &p4 = samples[first_probe + 4].front(), &p5 = samples[first_probe + 5].front();
     const double t_start = minima[first_probe];
     const auto beyond_start = [&](size_t k) { return minima[first_probe + k] - t_start; };
     const double c_insn = beyond_start(1) / std::max(1.0, p1.instructions - p0.instructions);
     const double c_mmio = (beyond_start(2) - (p2.instructions - p0.instructions) * c_insn) / std::max(1.0, p2.accesses - p0.accesses);
+    // A write that moves a timer compare: the model reschedules, the bridge re-arms its timer.
+    const double c_write = (beyond_start(5) - (p5.instructions - p0.instructions) * c_insn) / std::max(1.0, p5.accesses - p0.accesses);
     // Probe 3's wakes come from SysTick (inside QEMU's NVIC): one per vCPU-loop warp.
     const double c_wake = (beyond_start(3) - (p3.instructions - p0.instructions) * c_insn) / std::max(1.0, p3.sleeps - p0.sleeps);
     const double c_event = (beyond_start(4) - (p4.instructions - p0.instructions) * c_insn) / std::max(1.0, p4.events - p0.events);
@@ -224,12 +227,12 @@ int main(int argc, char **argv) {
     std::printf("cost model (from the probes' fastest repeats):\n"
                 "  fixed start-up and evaluation  %8.1f ms\n"
                 "  one guest instruction          %8.2f ns\n"
-                "  one MMIO access (bridge+model) %8.0f ns\n"
+                "  one MMIO access (bridge+model) %8.0f ns   (a status read; %.0f ns a write that reschedules)\n"
                 "  one guest wake (WFI -> IRQ)    %8.2f us\n"
                 "  one model event, core asleep   %8.2f us   (a byte's end, an I2C phase: the DMA probe)\n"
                 "  one plant step (Bullet)        %8.2f us   (from (a') - (b))\n"
                 "  recording and evaluation       %8.1f ms   (from (a) - (a'): trace, event log, UART log, verdict, plots)\n",
-                t_start * 1e3, c_insn * 1e9, c_mmio * 1e9, c_wake * 1e6, c_event * 1e6, c_step * 1e6, t_record * 1e3);
+                t_start * 1e3, c_insn * 1e9, c_mmio * 1e9, c_write * 1e9, c_wake * 1e6, c_event * 1e6, c_step * 1e6, t_record * 1e3);
     std::printf("  (b) predicted %.3f s = %.0f ms start + %.0f ms instructions + %.0f ms MMIO + %.0f ms IRQ wakes"
                 " + %.0f ms model events; fastest measured %.3f s\n",
                 predicted_b, parts_b[0] * 1e3, parts_b[1] * 1e3, parts_b[2] * 1e3, parts_b[3] * 1e3, parts_b[4] * 1e3, minima[1]);

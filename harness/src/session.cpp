@@ -188,13 +188,19 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
     accel_->attach_int1(sched_, [this](Time t, bool level) { chip_->gpio[kAccelInt1Pin.port]->drive(kAccelInt1Pin.pin, level, t); });
     chip_->tim3.on_wave = [this](Time t, unsigned ch, PwmWave w) {
         advance_plant(t);
-        char b[96];
-        std::snprintf(b, sizeof b, "ch%u high %.3f us period %.3f us", ch + 1, w.high_s * 1e6, w.period_s * 1e6);
-        event(t, "pwm_wave", b);
+        if (recording()) {  // a CCR written in a loop changes the wave each time
+            char b[96];
+            std::snprintf(b, sizeof b, "ch%u high %.3f us period %.3f us", ch + 1, w.high_s * 1e6, w.period_s * 1e6);
+            event(t, "pwm_wave", b);
+        }
         apply_esc_inputs();
     };
-    chip_->tim3.on_compare_write = [this](Time t, unsigned ch) { event(t, "ccr_write", "TIM3 CCR" + std::to_string(ch + 1)); };
-    chip_->tim3.on_compare_load = [this](Time t) { event(t, "pwm_load", "TIM3 update loaded CCR"); };
+    chip_->tim3.on_compare_write = [this](Time t, unsigned ch) {
+        if (recording()) event(t, "ccr_write", "TIM3 CCR" + std::to_string(ch + 1));
+    };
+    chip_->tim3.on_compare_load = [this](Time t) {
+        if (recording()) event(t, "pwm_load", "TIM3 update loaded CCR");
+    };
     chip_->usart1.on_transmit = [this](Time t, uint8_t b) { on_uart_tx(t, b); };
 
     // The link partner's bytes, each one frame time after the previous at the bench's baud.
@@ -241,7 +247,7 @@ void Session::drive_irq(unsigned line, Time t) {
     if (level != irq_seen_[line]) {  // for the timing views (hil export): IRQ line changes
         irq_seen_[line] = level;
         irq_raises_ += level;
-        event(t, "irq", "line " + std::to_string(line) + (level ? " 1" : " 0"));
+        if (recording()) event(t, "irq", "line " + std::to_string(line) + (level ? " 1" : " 0"));
     }
 }
 

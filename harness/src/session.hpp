@@ -68,13 +68,14 @@ private:
     struct Segment { bool open; Time address_end; bool read, ack; std::vector<Byte> bytes; };
     void flush(Time t, bool stop) {
         if (!seg_.open) return;
+        seg_.open = false;
+        if (!sink_.recording()) return;
         std::string d = "addr " + std::to_string(address7_) + (seg_.read ? " R" : " W") + (seg_.ack ? " ack" : " nack") +
                         " scl_ns " + std::to_string(scl_ns_()) + " t0 " + std::to_string(seg_.address_end) +
                         (stop ? " stop " + std::to_string(t) : " restart") + " bytes";
         for (const Byte &b : seg_.bytes)
             d += " " + std::to_string(b.value) + (b.ack ? "+" : "-") + std::to_string(b.end - seg_.address_end);
         sink_.event(seg_.address_end, "i2c_seg", d);
-        seg_.open = false;
     }
 
     uint8_t address7_;
@@ -99,6 +100,7 @@ public:
 
     void event(Time t, const char *kind, const std::string &text) override;
     void guest_error(Time t, uint32_t addr, const std::string &what) override;
+    bool recording() const override { return events_ != nullptr; }
 
 private:
     void write_headers();

@@ -186,10 +186,12 @@ void Stm32f0I2c::finish_phase(Time t) {
         const uint16_t addr = ten ? static_cast<uint16_t>(SADD.get(cr2_)) : static_cast<uint16_t>((SADD.get(cr2_) >> 1) & 0x7F);
         target_ = ten ? bus_.find10(addr) : bus_.find(static_cast<uint8_t>(addr));
         const bool ack = target_ && target_->start(t, rd);
-        char msg[64];
-        std::snprintf(msg, sizeof msg, "%s addr%s 0x%0*X %s %s", name_, ten ? "10" : "", ten ? 3 : 2, addr, rd ? "R" : "W",
-                      ack ? "ACK" : "NACK");
-        sink_.event(t, "i2c", msg);
+        if (sink_.recording()) {
+            char msg[64];
+            std::snprintf(msg, sizeof msg, "%s addr%s 0x%0*X %s %s", name_, ten ? "10" : "", ten ? 3 : 2, addr, rd ? "R" : "W",
+                          ack ? "ACK" : "NACK");
+            sink_.event(t, "i2c", msg);
+        }
         if (!ack) {
             isr_ |= NACKF.bit();  // RM0091 26.4.8: a NACK ends the transfer with an automatic STOP
             begin_stop(t);

@@ -14,7 +14,7 @@ foreach(image systick_wfi unmodelled_access lockup spin_irq_off iwdg_reset dma h
 endforeach()
 
 # Cost probes of the speed benchmark (bench/hil_bench.cpp): one image per probe.
-foreach(probe 1 2 3 4)
+foreach(probe 1 2 3 4 5)
   add_executable(cost_probe${probe} cost_probe.c testlib.c)
   target_compile_definitions(cost_probe${probe} PRIVATE PROBE=${probe})
   target_compile_options(cost_probe${probe} PRIVATE ${common_flags})

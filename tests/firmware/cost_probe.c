@@ -8,11 +8,14 @@
  *   4 DMA:  USART1 at 500 kbaud fed by circular DMA while the core sleeps, no interrupt:
  *           50,000 bytes a second, each a model event with nothing for the core to do
  *           (cost of one model event, as the flight firmware's telemetry bytes)
- * ARMv6-M ARM B3.3 (SysTick), RM0091 26.7.7 (I2C_ISR), 10.4.5 (circular DMA), 27.5.4 (BRR). */
+ *   5 MMIO writes with effects: the probe 2 loop writing TIM3_CCR1 of a running PWM
+ *           channel (no preload) instead of reading I2C1_ISR: each write moves the next
+ *           compare, so the model reschedules (cost of a write as the firmware's)
+ * ARMv6-M ARM B3.3 (SysTick), RM0091 26.7.7 (I2C_ISR), 10.4.5 (circular DMA), 27.5.4 (BRR), 18.3.9 (PWM). */
 #include "testlib.h"
 
 #ifndef PROBE
-#error "build with -DPROBE=1 (ALU), 2 (MMIO), 3 (WFI) or 4 (DMA)"
+#error "build with -DPROBE=1 (ALU), 2 (MMIO read), 3 (WFI), 4 (DMA) or 5 (MMIO write)"
 #endif
 
 
@@ -39,10 +42,19 @@ int main(void) {
     DMA_CCR(2) = DMA_CCR_DIR | DMA_CCR_MINC | DMA_CCR_CIRC | DMA_CCR_EN;
     for (;;) __asm volatile("wfi");
 #else
+#if PROBE == 5
+    RCC_APB1ENR |= RCC_APB1ENR_TIM3EN;
+    TIM3_ARR = 999;  /* 8 kHz PWM at 8 MHz */
+    TIM3_CCMR1 = TIM_CCMR1_OC1M_PWM1;
+    TIM3_CCER = TIM_CCER_CC1E;
+    TIM3_CR1 = TIM_CR1_CEN;
+#endif
     uint32_t acc = 0;
     for (uint32_t i = 0;; ++i) {
 #if PROBE == 2
         acc += I2C1_ISR;
+#elif PROBE == 5
+        TIM3_CCR1 = 100u + (i & 511u);
 #endif
         acc = acc * 33u + i;
         __asm volatile("" : "+r"(acc));

@@ -6,14 +6,6 @@
  * event log and the ESC column of the trace. HSI 8 MHz, no PLL. */
 #include "testlib.h"
 
-#define TIM3_CCMR1 REG32(TIM3_BASE + 0x18)
-#define TIM3_CCER REG32(TIM3_BASE + 0x20)
-#define TIM3_CCR1 REG32(TIM3_BASE + 0x34)
-#define TIM_CCMR1_OC1PE (1u << 3)
-#define TIM_CCMR1_OC1M_PWM1 (6u << 4)
-#define TIM_CCER_CC1E (1u << 0)
-#define TIM_CR1_ARPE (1u << 7)
-
 int main(void) {
     uart_init(8000000u);
     RCC_AHBENR |= RCC_AHBENR_IOPAEN;

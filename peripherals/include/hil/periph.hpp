@@ -38,6 +38,9 @@ public:
     virtual void event(Time t, const char *kind, const std::string &text) = 0;
     // An access the models do not implement, or one the manual calls invalid.
     virtual void guest_error(Time t, uint32_t addr, const std::string &what) = 0;
+    // Whether event() keeps what it is given: a frequent event's text need not be formatted
+    // otherwise (a run without recording).
+    virtual bool recording() const { return true; }
 };
 
 // A block of registers on the system bus.

@@ -58,6 +58,7 @@ public:
         BlockSink(EventSink &up, uint32_t base) : up_(up), base_(base) {}
         void event(Time t, const char *kind, const std::string &text) override { up_.event(t, kind, text); }
         void guest_error(Time t, uint32_t offset, const std::string &what) override { up_.guest_error(t, base_ + offset, what); }
+        bool recording() const override { return up_.recording(); }
     private:
         EventSink &up_;
         uint32_t base_;
