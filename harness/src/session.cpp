@@ -83,10 +83,11 @@ private:
     char *p_ = buf_;
 };
 
+// Fully buffered by stdio in 4 KiB writes (glibc ignores a setvbuf size without a buffer of
+// the caller's; 1 MiB buffers measured no faster).
 FILE *open_or_throw(const std::string &path) {
     FILE *f = std::fopen(path.c_str(), "w");
     if (!f) throw std::runtime_error("cannot write " + path);
-    std::setvbuf(f, nullptr, _IOFBF, 1 << 20);
     return f;
 }
 }  // namespace
