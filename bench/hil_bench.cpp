@@ -35,7 +35,7 @@ namespace {
 struct Sample {
     double wall_s = 0;
     double virtual_s = 0;
-    double accesses = 0, instructions = 0, sleeps = 0, events = 0, irqs = 0;
+    double accesses = 0, writes = 0, instructions = 0, sleeps = 0, events = 0, irqs = 0;
     long max_rss_kib = 0;
 };
 
@@ -70,6 +70,7 @@ Sample run_once(const std::vector<std::string> &args, const std::string &bundle)
     std::ifstream(bundle + "/status.json") >> st;
     s.virtual_s = st.value("virtual_s", 0.0);
     s.accesses = st.value("bus_accesses", 0.0);
+    s.writes = st.value("bus_writes", 0.0);
     s.instructions = st.value("guest_instructions", 0.0);
     s.sleeps = st.value("guest_sleeps", 0.0);
     s.events = st.value("timer_callbacks", 0.0);
@@ -202,7 +203,7 @@ int main(int argc, char **argv) {
     std::printf("  memory per instance < 100 MiB      %7.1f MiB          %s\n", peak_rss / 1024.0,
                 verdict(peak_rss < 100 * 1024));
 
-    // Cost model: wall = start-up + instructions c_insn + MMIO accesses c_mmio + IRQ wakes c_wake
+    // Cost model: wall = start-up + instructions c_insn + MMIO reads c_mmio + writes c_write + IRQ wakes c_wake
     // + model events c_event (+ plant steps c_step and recording on the full bench). From the
     // fastest repeats, as the targets: the others carry other tenants' load.
     const Sample &p0 = samples[first_probe].front(), &p1 = samples[first_probe + 1].front(),
@@ -221,7 +222,8 @@ int main(int argc, char **argv) {
     const double steps = a.virtual_s / 1e-3;  // the plant's 1 ms steps
     const double c_step = (minima[3] - minima[1]) / steps;
     const double t_record = minima[0] - minima[3];
-    const double parts_b[] = {t_start, b.instructions * c_insn, b.accesses * c_mmio, b.irqs * c_wake, b.events * c_event};
+    const double parts_b[] = {t_start, b.instructions * c_insn, (b.accesses - b.writes) * c_mmio + b.writes * c_write,
+                              b.irqs * c_wake, b.events * c_event};
     double predicted_b = 0;
     for (double part : parts_b) predicted_b += part;
     std::printf("cost model (from the probes' fastest repeats):\n"

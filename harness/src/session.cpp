@@ -478,6 +478,7 @@ int Session::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
 
 int Session::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
     ++accesses_;
+    ++writes_;
     access_t_ = now;
     if (!cfg_.faults.empty() && bus_error_injected(addr, now)) return HIL_BUS_ERROR;
     // Pin routing changes what the ESCs see: the plant must first reach this moment.
@@ -568,10 +569,11 @@ void Session::finish(Time now, const char *why) {
                      ",\n \"telemetry_frames\": %" PRIu32 ",\n \"boot_frames\": %" PRIu32
                      ",\n \"link_frames_dropped\": %" PRIu32 ",\n \"watchdog_resets\": %" PRIu64
                      ",\n \"guest_instructions\": %" PRIu64 ",\n \"guest_sleeps\": %" PRIu64 ",\n \"irq_raises\": %" PRIu64
+                     ",\n \"bus_writes\": %" PRIu64
                      ",\n \"firmware\": %s\n}\n",
                      why, to_seconds(now), accesses_, guest_errors_, resets_, timer_calls_, telemetry_frames_,
                      boot_frames_, tx_parser_.dropped(), watchdog_resets_, instructions, sleeps, irq_raises_,
-                     firmware_json().c_str());
+                     writes_, firmware_json().c_str());
         std::fclose(st);
     }
     for (FILE **f : {&trace_, &events_, &uart_, &console_}) {

@@ -164,6 +164,7 @@ private:
     FILE *trace_ = nullptr, *events_ = nullptr, *uart_ = nullptr;
     FILE *console_ = nullptr;  // console.txt: USART1's bytes as text, written as they are sent
     uint64_t accesses_ = 0, guest_errors_ = 0, resets_ = 0, timer_calls_ = 0, watchdog_resets_ = 0;
+    uint64_t writes_ = 0;      // of accesses_ (bus_accesses), the writes
     uint64_t irq_raises_ = 0;  // peripheral IRQ lines gone high (each one wakes or preempts the core if enabled)
     bool powered_ = false, finished_ = false;
     // Why the next QEMU reset happens: SYSRESETREQ (software) unless a model asked for it.
