@@ -5,20 +5,15 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "case_file.hpp"
 #include "image.hpp"
+#include "temp_file.hpp"
 
 using namespace hil;
 namespace fs = std::filesystem;
 
 namespace {
-std::string write_temp(const std::string &name, const std::string &content) {
-    const fs::path p = fs::temp_directory_path() / ("hil_unit_" + name);
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-}
 std::string error_of(const std::function<void()> &f) {
     try {
         f();

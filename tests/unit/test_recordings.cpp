@@ -5,23 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include "evaluate.hpp"
+#include "temp_file.hpp"
 
 using namespace hil;
 namespace fs = std::filesystem;
 
-namespace {
-std::string write_temp(const std::string &name, const std::string &content) {
-    const fs::path p = fs::temp_directory_path() / ("hil_unit_rec_" + name);
-    std::ofstream(p, std::ios::binary) << content;
-    return p.string();
-}
-}  // namespace
-
 TEST(Recordings, TraceColumnsByNameAndATornLastRowIsDropped) {
-    const std::string path = write_temp("trace.csv", "t_s,angle_rad,esc1_us\n0.001,0.5,1000.25\n0.002,-1e-05,1100\n0.003,0.7");
+    const std::string path = write_temp("rec_trace.csv", "t_s,angle_rad,esc1_us\n0.001,0.5,1000.25\n0.002,-1e-05,1100\n0.003,0.7");
     const Trace t = read_trace(path);
     ASSERT_EQ(t.rows, 2u);
     EXPECT_DOUBLE_EQ(t.col.at("t_s")[1], 0.002);
@@ -38,7 +30,7 @@ TEST(Recordings, ManyRowsAcrossReadBuffersAllArrive) {
     std::string text = "t_s,v\n";
     const int rows = 60000;  // about 1 MB: several of the reader's 256 KiB pieces
     for (int i = 0; i < rows; ++i) text += std::to_string(i) + ".5," + std::to_string(i % 97) + "\n";
-    const Trace t = read_trace(write_temp("long.csv", text));
+    const Trace t = read_trace(write_temp("rec_long.csv", text));
     ASSERT_EQ(t.rows, static_cast<size_t>(rows));
     for (int i = 0; i < rows; i += 997) {
         EXPECT_DOUBLE_EQ(t.col.at("t_s")[i], i + 0.5) << "row " << i;
@@ -48,7 +40,7 @@ TEST(Recordings, ManyRowsAcrossReadBuffersAllArrive) {
 
 TEST(Recordings, EventsSortedByTimeFilteredByKindWithLongDetails) {
     const std::string long_detail(300000, 'x');  // longer than one read buffer
-    const std::string path = write_temp("events.tsv", "t_ns\tkind\tdetail\n200\tccr_write\tCCR1 1100\n100\tgyro_read\tsub 0xA8\n"
+    const std::string path = write_temp("rec_events.tsv", "t_ns\tkind\tdetail\n200\tccr_write\tCCR1 1100\n100\tgyro_read\tsub 0xA8\n"
                                                       "150\tguest_error\t" + long_detail + "\n300\tpwm_load\tx");
     const auto all = read_events(path);
     ASSERT_EQ(all.size(), 4u);
@@ -64,7 +56,7 @@ TEST(Recordings, EventsSortedByTimeFilteredByKindWithLongDetails) {
 }
 
 TEST(Recordings, UartBytesWithTheirEndTimes) {
-    const auto bytes = read_uart(write_temp("uart.tsv", "t_ns\tbyte\tchar\n30760837\tA5\t.\n30804170\t0A\t\\n\n"));
+    const auto bytes = read_uart(write_temp("rec_uart.tsv", "t_ns\tbyte\tchar\n30760837\tA5\t.\n30804170\t0A\t\\n\n"));
     ASSERT_EQ(bytes.size(), 2u);
     EXPECT_EQ(bytes[0].end_ns, 30760837);
     EXPECT_EQ(bytes[0].value, 0xA5);
