@@ -206,18 +206,22 @@ int main(int argc, char **argv) {
     // Cost model: wall = start-up + instructions c_insn + MMIO reads c_mmio + writes c_write + IRQ wakes c_wake
     // + model events c_event (+ plant steps c_step and recording on the full bench). From the
     // fastest repeats, as the targets: the others carry other tenants' load.
-    const Sample &p0 = samples[first_probe].front(), &p1 = samples[first_probe + 1].front(),
-                 &p2 = samples[first_probe + 2].front(), &p3 = samples[first_probe + 3].front(),
-                 &p4 = samples[first_probe + 4].front(), &p5 = samples[first_probe + 5].front();
+    const Sample &p0 = samples[first_probe].front();
     const double t_start = minima[first_probe];
-    const auto beyond_start = [&](size_t k) { return minima[first_probe + k] - t_start; };
-    const double c_insn = beyond_start(1) / std::max(1.0, p1.instructions - p0.instructions);
-    const double c_mmio = (beyond_start(2) - (p2.instructions - p0.instructions) * c_insn) / std::max(1.0, p2.accesses - p0.accesses);
+    double c_insn = 0;
+    // Probe k's wall beyond start-up and its instructions, per unit of what it exercises.
+    const auto cost_per = [&](size_t k, double Sample::*what) {
+        const Sample &p = samples[first_probe + k].front();
+        return (minima[first_probe + k] - t_start - (p.instructions - p0.instructions) * c_insn) /
+               std::max(1.0, p.*what - p0.*what);
+    };
+    c_insn = cost_per(1, &Sample::instructions);  // the ALU loop: nothing but instructions
+    const double c_mmio = cost_per(2, &Sample::accesses);
     // A write that moves a timer compare: the model reschedules, the bridge re-arms its timer.
-    const double c_write = (beyond_start(5) - (p5.instructions - p0.instructions) * c_insn) / std::max(1.0, p5.accesses - p0.accesses);
+    const double c_write = cost_per(5, &Sample::accesses);
     // Probe 3's wakes come from SysTick (inside QEMU's NVIC): one per vCPU-loop warp.
-    const double c_wake = (beyond_start(3) - (p3.instructions - p0.instructions) * c_insn) / std::max(1.0, p3.sleeps - p0.sleeps);
-    const double c_event = (beyond_start(4) - (p4.instructions - p0.instructions) * c_insn) / std::max(1.0, p4.events - p0.events);
+    const double c_wake = cost_per(3, &Sample::sleeps);
+    const double c_event = cost_per(4, &Sample::events);
     const Sample &a = samples[0].front(), &b = samples[1].front();
     const double steps = a.virtual_s / 1e-3;  // the plant's 1 ms steps
     const double c_step = (minima[3] - minima[1]) / steps;
