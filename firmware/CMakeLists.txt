@@ -40,6 +40,7 @@ add_executable(flight
     src/stack_watermark.cpp
     src/watchdog.cpp
     src/esc_pwm.cpp
+    src/image_check.cpp
     src/i2c_master.cpp
     src/l3gd20.cpp
     src/lsm303dlhc.cpp
@@ -52,7 +53,7 @@ set_target_properties(flight PROPERTIES
     CXX_STANDARD 17
     CXX_STANDARD_REQUIRED ON
     CXX_EXTENSIONS OFF
-    LINK_DEPENDS "${LINKER_SCRIPT}"
+    LINK_DEPENDS "${LINKER_SCRIPT};${CMAKE_CURRENT_SOURCE_DIR}/cmake/seal_image.py"  # sealed after linking
 )
 target_include_directories(flight PRIVATE src link)
 target_compile_options(flight PRIVATE
@@ -73,6 +74,16 @@ target_link_options(flight PRIVATE
 )
 target_link_libraries(flight PRIVATE m)
 
+# The image trailer (link/image_trailer_layout.hpp): filled in right after linking, so every
+# image made from flight.elf carries its length and CRC-32 (the firmware checks it at boot).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(SEAL_SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/cmake/seal_image.py")  # also a LINK_DEPENDS of flight
+add_custom_command(TARGET flight POST_BUILD
+    COMMAND "${Python3_EXECUTABLE}" "${SEAL_SCRIPT}" "${CMAKE_OBJCOPY}" $<TARGET_FILE:flight>
+    COMMENT "Sealing flight.elf: image length and CRC-32 into its trailer"
+    VERBATIM
+)
+
 # Images and the budget check. The check runs before objcopy and removes stale
 # images when it fails, so a failed budget never leaves a flashable file behind.
 set(FLIGHT_BIN "${CMAKE_CURRENT_BINARY_DIR}/flight.bin")
@@ -92,4 +103,15 @@ add_custom_command(
     COMMENT "Checking flash/RAM budget and writing flight.bin, flight.hex"
     VERBATIM
 )
-add_custom_target(flight_images ALL DEPENDS "${FLIGHT_BIN}" "${FLIGHT_HEX}")
+# A test image for the boot-time check: flight.bin with bit 0 of offset 0x1C flipped, a
+# reserved vector-table word (ARMv6-M ARM B1.5.3) the core never reads, so the image
+# runs as usual and only its trailer no longer matches (tests/: firmware.image_bitflip).
+set(FLIGHT_BITFLIP_BIN "${CMAKE_CURRENT_BINARY_DIR}/flight_bitflip.bin")
+add_custom_command(
+    OUTPUT "${FLIGHT_BITFLIP_BIN}"
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/cmake/flip_bit.py" "${FLIGHT_BIN}" "${FLIGHT_BITFLIP_BIN}" 0x1C 0
+    DEPENDS "${FLIGHT_BIN}" "${CMAKE_CURRENT_SOURCE_DIR}/cmake/flip_bit.py"
+    COMMENT "Writing flight_bitflip.bin (a test image whose trailer does not match)"
+    VERBATIM
+)
+add_custom_target(flight_images ALL DEPENDS "${FLIGHT_BIN}" "${FLIGHT_HEX}" "${FLIGHT_BITFLIP_BIN}")

@@ -17,6 +17,7 @@ _stack_reserve = 2K;
 _estack = ORIGIN(RAM) + LENGTH(RAM);
 _ram_start = ORIGIN(RAM);
 _ram_end = ORIGIN(RAM) + LENGTH(RAM);
+__image_start = ORIGIN(FLASH);
 
 SECTIONS
 {
@@ -76,6 +77,14 @@ SECTIONS
     } > RAM AT > FLASH
     _sidata = LOADADDR(.data);
 
+    /* The image trailer (link/image_trailer_layout.hpp): magic, length, CRC-32 of every image
+       byte before it. Last in flash, after the .data load image, so that it ends the
+       image; cmake/seal_image.py fills it in after linking. */
+    .image_trailer : ALIGN(4)
+    {
+        KEEP(*(.image_trailer))
+    } > FLASH
+
     .bss (NOLOAD) : ALIGN(4)
     {
         _sbss = .;
@@ -112,3 +121,5 @@ SECTIONS
 ASSERT(_estack == ORIGIN(RAM) + LENGTH(RAM), "initial SP must be the top of SRAM")
 ASSERT(ADDR(.isr_vector) == ORIGIN(FLASH), "vector table must start the flash")
 ASSERT(_sidata % 4 == 0, ".data load address must be word aligned")
+ASSERT(SIZEOF(.image_trailer) == 12, "the image trailer is 12 bytes (link/image_trailer_layout.hpp)")
+ASSERT(ADDR(.image_trailer) == LOADADDR(.data) + SIZEOF(.data), "the image trailer must follow the .data load image")

@@ -11,6 +11,7 @@ set_target_properties(hilrig PROPERTIES CXX_VISIBILITY_PRESET hidden)
 
 # The harness: cases, images, emulator runs, evaluation; and its CLI.
 add_library(hil_core STATIC src/case_file.cpp src/image.cpp src/evaluate.cpp src/export.cpp src/report.cpp src/identify.cpp src/plot.cpp src/runner.cpp)
+target_sources(hil_core PRIVATE src/image_trailer.cpp)  # the gate's image trailer check
 target_include_directories(hil_core PUBLIC src ${CMAKE_SOURCE_DIR}/firmware/link)
 target_link_libraries(hil_core PUBLIC hil_runconfig yaml-cpp Eigen3::Eigen)
 target_compile_definitions(hil_core PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -6,6 +6,7 @@ add_executable(unit_tests
   unit/test_stm32f0_usart.cpp unit/test_link_protocol.cpp unit/test_inputs.cpp unit/test_hinge_rig.cpp
   unit/test_control.cpp unit/test_param_store.cpp unit/test_stm32f0_misc.cpp unit/test_stm32f0_dma.cpp
   unit/test_stm32f072.cpp unit/test_sensor_pins.cpp unit/test_sensor_fifo.cpp unit/test_recordings.cpp
+  unit/test_image_trailer.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp)
@@ -50,6 +51,9 @@ list(FILTER case_files EXCLUDE REGEX "/cases/rigs/")
 foreach(f ${case_files})
   hil_add_case(${f})
 endforeach()
+# The firmware's boot-time image check, on an image with one bit flipped after sealing.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/cases/image_bitflip.yaml IMAGE ${CMAKE_BINARY_DIR}/firmware/flight_bitflip.bin
+  NAME firmware.image_bitflip)
 
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)

@@ -49,6 +49,8 @@ enum Fault : uint16_t {
     FaultParamsDefault = 1u << 9,  // the stored parameters were not usable: defaults in force
     FaultParamsSave = 1u << 10,    // the last SaveParams failed
     FaultHse = 1u << 11,           // the crystal did not start at boot: the PLL runs from HSI/2
+    FaultImage = 1u << 12,         // the image does not match its trailer (CRC-32): never armed, never driven
+    FaultSensorCheck = 1u << 13,   // a sensor's identity or configuration read back wrong in flight: motors safe
 };
 
 // Where the parameters in force at boot came from (Boot.param_source).

@@ -74,6 +74,7 @@ void begin_period() {
 
 void end_period() { g_running = false; }
 uint16_t overrun_count() { return g_overruns; }
+uint32_t update_count() { return g_updates; }
 
 uint32_t period_elapsed_us() {
     auto &t = tim::tim3();

@@ -29,6 +29,7 @@ void begin_period();        // main loop takes the signalled period
 void end_period();          // its work is done
 uint16_t overrun_count();   // periods signalled while the previous one was due or running (saturating)
 uint32_t period_elapsed_us();  // since the update that signalled the current period
+uint32_t update_count();       // TIM3 updates (PWM frames of 2.5 ms) since init
 
 }  // namespace esc_pwm
 

@@ -60,11 +60,16 @@ public:
     // the bus says it is done, decode the bytes.
     bool start_read_rates() { return bus_.start_read(kAddress7, kOutputBlock, raw_, sizeof raw_); }
     Rates decode_rates() const;
+    // In flight: WHO_AM_I read the same way, then whether it still reads kWhoAmIValue.
+    // Bytes altered on their way (a disturbed bus, another device) show here.
+    bool start_read_identity() { return bus_.start_read(kAddress7, static_cast<uint8_t>(Reg::WhoAmI), &check_, 1); }
+    bool identity_read_back() const { return check_ == kWhoAmIValue; }
 
 private:
     static constexpr uint8_t kOutputBlock = static_cast<uint8_t>(Reg::OutXL) | kAutoIncrement;
     I2cMaster &bus_;
     uint8_t raw_[6] = {};
+    uint8_t check_ = 0;
 };
 
 }  // namespace l3gd20

@@ -66,11 +66,18 @@ public:
     // the bus says it is done, decode the bytes.
     bool start_read_acceleration() { return bus_.start_read(kAccelAddress7, kOutputBlock, raw_, sizeof raw_); }
     Acceleration decode_acceleration() const;
+    // In flight: CTRL_REG1_A read the same way (the accelerometer has no WHO_AM_I), then
+    // whether it still reads what init wrote. Bytes altered on their way show here.
+    bool start_read_config() {
+        return bus_.start_read(kAccelAddress7, static_cast<uint8_t>(AccelReg::CtrlReg1A), &check_, 1);
+    }
+    bool config_read_back() const { return check_ == kCtrlReg1A.raw(); }
 
 private:
     static constexpr uint8_t kOutputBlock = static_cast<uint8_t>(AccelReg::OutXLA) | kAutoIncrement;
     I2cMaster &bus_;
     uint8_t raw_[6] = {};
+    uint8_t check_ = 0;
 };
 
 }  // namespace lsm303dlhc

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "board.hpp"
+#include "bounded_wait.hpp"
 #include "clock.hpp"
 #include "control.hpp"
 #include "cortex_m.hpp"
@@ -11,6 +12,7 @@
 #include "fault_record.hpp"
 #include "flash_page.hpp"
 #include "i2c_master.hpp"
+#include "image_check.hpp"
 #include "l3gd20.hpp"
 #include "link_protocol.hpp"
 #include "lsm303dlhc.hpp"
@@ -26,8 +28,19 @@ namespace {
 
 constexpr uint16_t kFirmwareVersion = 2;  // 2: protocol 3, parameter store
 // Both sensors need a few ms after power-up before they answer reliably (their boot
-// procedure); 10 ms of busy delay before the first I2C transfer.
-constexpr uint32_t kSensorBootDelay_ms = 10;
+// procedure, 5 ms in both datasheets); the image check runs meanwhile, and the first
+// I2C transfer waits until this much time, timed on SysTick, has passed. The busy loop
+// this replaced was meant as 10 ms but took 26.88 ms at the bench's CPU timing (7
+// instructions an iteration where it counted 4 cycles): the sensors are configured when
+// they were before, so no case's timing moved.
+constexpr uint32_t kSensorBootDelay_us = 26880;
+// After a fault reset that follows another (a fault that outlasts the reboot, such as a
+// bus error on I2C1), the ESCs stay at the safe pulse this many PWM frames (2.5 ms each)
+// before the sensors are touched again, doubled for each further one in the row up to
+// kCrashHoldMaxShift doublings (10 ms, 20 ms, ... 1.28 s): a lasting fault costs a few
+// resets, not one every 3 ms.
+constexpr uint32_t kCrashHoldFrames = 4;
+constexpr uint32_t kCrashHoldMaxShift = 7;
 // Both sensor reads together take about 0.45 ms at 400 kHz; past this point of the
 // period the read is abandoned and the period runs with the motors safe.
 constexpr uint32_t kSensorDeadline_us = 2000;
@@ -45,6 +58,12 @@ hlink::Parser g_parser;
 uint16_t g_persistent_faults = 0;
 uint32_t g_param_sequence = 0;  // save counter of the page in force
 bool g_hardware_ok = false;
+bool g_image_ok = false;  // the image matched its trailer at boot; Arm is refused otherwise
+// In-flight sensor checks (verify_sensor), one sensor per period: a wrong read-back holds
+// the motors safe from the next period until a check reads right again.
+bool g_gyro_verified = true;
+bool g_accel_verified = true;
+bool g_check_gyro_next = true;
 uint32_t g_period_index = 0;
 uint32_t g_rejected_commands = 0;
 
@@ -139,6 +158,7 @@ bool handle_command(const hlink::Frame &frame) {
     case hlink::MsgType::SetMode:
         return frame.len == 2 && g_controller.set_mode(frame.payload[0], frame.payload[1]) == CommandError::None;
     case hlink::MsgType::Arm:
+        if (frame.len == 1 && frame.payload[0] == 1 && !g_image_ok) return false;  // a corrupt image never flies
         return frame.len == 1 && g_controller.set_arm(frame.payload[0]) == CommandError::None;
     case hlink::MsgType::SetParam:
         return frame.len == 5 &&
@@ -187,6 +207,40 @@ void wake_in(uint32_t us) {
     st.csr.write(systick::Csr::ENABLE | systick::Csr::TICKINT | systick::Csr::CLKSOURCE);
 }
 
+// SysTick as a stopwatch (no interrupt): started for `us`, then waited out. At most
+// 2^24 cycles (349 ms at 48 MHz).
+void stopwatch_start(uint32_t us) {
+    auto &st = systick::regs();
+    st.csr.write(reg::Bits<systick::Csr>());
+    st.rvr.write(systick::Rvr::RELOAD::of(us * (board::kSysclkHz / 1'000'000u) - 1u));
+    st.cvr.write(reg::Bits<systick::Cvr>());
+    st.csr.write(systick::Csr::ENABLE | systick::Csr::CLKSOURCE);
+}
+
+void stopwatch_wait(uint32_t us) {
+    // Each poll is a load, a test and a branch: more than 4 cycles.
+    wait_until([] { return systick::regs().csr.read().any(systick::Csr::COUNTFLAG); },
+               us * (board::kSysclkHz / 1'000'000u) / 4u + 1u);
+    systick::regs().csr.write(reg::Bits<systick::Csr>());
+}
+
+// After a fault reset in a row with others: the ESCs at the safe pulse (TIM3 runs), the
+// core asleep between PWM frames, for kCrashHoldFrames << (streak - 2) frames.
+void hold_after_repeated_crash(uint32_t streak) {
+    if (streak < 2u) return;
+    const uint32_t shift = streak - 2u < kCrashHoldMaxShift ? streak - 2u : kCrashHoldMaxShift;
+    const uint32_t frames = kCrashHoldFrames << shift;
+    const uint32_t start = esc_pwm::update_count();
+    // Each wake is a TIM3 update or a link byte (23 per frame at most).
+    for (uint32_t wake = 0; wake < frames * 32u; ++wake) {
+        cortex::irq_disable();
+        const bool done = esc_pwm::update_count() - start >= frames;
+        if (!done) cortex::wait_for_interrupt();
+        cortex::irq_enable();
+        if (done) break;
+    }
+}
+
 // Sleeps until the running I2C transfer ends, or the period's sensor deadline passes.
 I2cError await_transfer() {
     I2cError result = I2cError::Timeout;
@@ -217,13 +271,29 @@ bool read_sensors(l3gd20::Rates &rates, lsm303dlhc::Acceleration &accel) {
     return true;
 }
 
+// One sensor per period, after the period's actuation (so it never delays it): the
+// gyro's WHO_AM_I or the accelerometer's CTRL_REG1_A, read back. Bytes a sensor sends
+// that are altered on the way (a disturbed bus) pass every transfer check, and a rate
+// read with them steers the motors; a known value read wrong gives them away. A transfer
+// that fails here leaves the verdict as it was: the next data read meets the same bus.
+void verify_sensor() {
+    const bool gyro = g_check_gyro_next;
+    g_check_gyro_next = !gyro;
+    const bool started = gyro ? g_gyro.start_read_identity() : g_accel.start_read_config();
+    if (!started || await_transfer() != I2cError::None) return;
+    if (gyro) g_gyro_verified = g_gyro.identity_read_back();
+    else g_accel_verified = g_accel.config_read_back();
+}
+
 void run_period() {
     esc_pwm::begin_period();
 
     control::Sample sample{};
     l3gd20::Rates rates{};
     lsm303dlhc::Acceleration accel{};
-    sample.valid = read_sensors(rates, accel);
+    const bool read_ok = read_sensors(rates, accel);
+    const bool verified = g_gyro_verified && g_accel_verified;
+    sample.valid = read_ok && verified;
     sample.gyro_x_rad_s = rates.x_rad_s;
     sample.accel_x = accel.x_g;
     sample.accel_y = accel.y_g;
@@ -234,7 +304,8 @@ void run_period() {
 
     if (clock::crystal_lost()) g_persistent_faults |= hlink::FaultHse;  // the clock security system fired
     uint16_t faults = g_persistent_faults;
-    if (!sample.valid) faults |= hlink::FaultI2C;
+    if (!read_ok) faults |= hlink::FaultI2C;
+    if (!verified) faults |= hlink::FaultSensorCheck;
     if (out.sensor_fault) faults |= hlink::FaultSensorValue;
     if (out.link_silent) faults |= hlink::FaultLinkSilent;
     const uint16_t overruns = esc_pwm::overrun_count();
@@ -264,6 +335,8 @@ void run_period() {
     t.work_us = static_cast<uint16_t>(work > UINT16_MAX ? UINT16_MAX : work);
     send(hlink::MsgType::Telemetry, t);
 
+    if (g_hardware_ok) verify_sensor();
+    if (t.loop_count + 1u == fault_record::kSteadyPeriods) fault_record::clear_streak();
     esc_pwm::end_period();
 }
 
@@ -322,11 +395,15 @@ int main() {
     nvic::enable_irq(board::irq::kI2c1);
     cortex::irq_enable();
 
+    hold_after_repeated_crash(fault_record::streak());
     g_i2c.init();
-    cortex::delay_cycles(clk.sysclk_hz / 1000u * kSensorBootDelay_ms);
+    stopwatch_start(kSensorBootDelay_us);
+    g_image_ok = image_check::check() == image_check::Result::Ok;
+    stopwatch_wait(kSensorBootDelay_us);
+    if (!g_image_ok) g_persistent_faults |= hlink::FaultImage;
     const uint16_t sensor_faults = init_sensors();
     g_persistent_faults |= sensor_faults & (hlink::FaultGyroId | hlink::FaultAccelId);
-    g_hardware_ok = (sensor_faults & (hlink::FaultGyroId | hlink::FaultAccelId)) == 0;
+    g_hardware_ok = g_image_ok && (sensor_faults & (hlink::FaultGyroId | hlink::FaultAccelId)) == 0;
     send_boot(reset_flags, boot_faults | g_persistent_faults | sensor_faults, param_source);
     if (crashed) send_fault_report();
 

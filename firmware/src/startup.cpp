@@ -36,11 +36,19 @@ namespace fault_record {
 
 __attribute__((section(".noinit"))) Record g_record;
 
+bool valid() { return (g_record.magic == kFresh || g_record.magic == kReported) && g_record.check == ~g_record.magic; }
+
 bool take_unreported() {
     if (g_record.magic != kFresh || g_record.check != ~kFresh) return false;
     g_record.magic = kReported;
     g_record.check = ~kReported;
     return true;
+}
+
+uint32_t streak() { return valid() ? g_record.streak : 0u; }
+
+void clear_streak() {
+    if (valid()) g_record.streak = 0u;
 }
 
 }  // namespace fault_record
@@ -151,9 +159,9 @@ extern "C" void nmi_entry(const uint32_t *frame, uint32_t exc_return) {
 
 extern "C" void fault_entry(const uint32_t *frame, uint32_t exc_return) {
     using fault_record::g_record;
-    const bool was_valid = (g_record.magic == fault_record::kFresh || g_record.magic == fault_record::kReported) &&
-                           g_record.check == ~g_record.magic;
+    const bool was_valid = fault_record::valid();
     g_record.count = was_valid ? g_record.count + 1u : 1u;
+    g_record.streak = was_valid ? g_record.streak + 1u : 1u;
     g_record.exception = cortex::ipsr() & kIpsrExceptionNumber;
     g_record.exc_return = exc_return;
     // The 8-word frame is read only if it lies wholly in RAM and is word aligned;

@@ -12,6 +12,7 @@ struct Csr {
     static constexpr reg::Bits<Csr> ENABLE = reg::bit<Csr>(0);
     static constexpr reg::Bits<Csr> TICKINT = reg::bit<Csr>(1);
     static constexpr reg::Bits<Csr> CLKSOURCE = reg::bit<Csr>(2);  // 1: the processor clock
+    static constexpr reg::Bits<Csr> COUNTFLAG = reg::bit<Csr>(16);  // counted to 0 since last read (read clears)
 };
 struct Rvr {
     using RELOAD = reg::Field<Rvr, 0, 24>;
