@@ -54,6 +54,14 @@ endforeach()
 # The firmware's boot-time image check, on an image with one bit flipped after sealing.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/cases/image_bitflip.yaml IMAGE ${CMAKE_BINARY_DIR}/firmware/flight_bitflip.bin
   NAME firmware.image_bitflip)
+# The crash record of a HardFault (a bus error on I2C1): cause 3 and a stacked PC inside
+# the I2C driver, looked up in the ELF's symbols.
+find_program(ARM_NM arm-none-eabi-nm REQUIRED)
+add_test(NAME firmware.crash_record_names_the_faulting_function
+  COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_SOURCE_DIR}/cases/fault/hardfault_bus_error.yaml
+          -DELF=${CMAKE_BINARY_DIR}/firmware/flight.elf -DNM=${ARM_NM} -DOUT=${TEST_OUT}/crash_record
+          "-DFUNCTION_REGEX=^I2cMaster::" -P ${CMAKE_CURRENT_SOURCE_DIR}/crash_record.cmake)
+set_tests_properties(firmware.crash_record_names_the_faulting_function PROPERTIES LABELS "fault;firmware" TIMEOUT 600)
 
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)

@@ -175,6 +175,10 @@ Output Controller::step(const Sample &sample, bool hardware_ok) {
                              : 0;
     last_gyro_rad_s_ = sample.gyro_x_rad_s;
     out.sensor_fault = same_gyro_periods_ >= kStuckPeriods || fabsf(sample.gyro_x_rad_s) > kGyroTrustLimit_rad_s;
+    // Nor must it steer the estimate: a rate beyond the trust limit integrated for a few
+    // periods moves the angle by radians, which the accelerometer then takes seconds to
+    // pull back. The estimate (and the bias sum) hold while the reading is implausible.
+    if (out.sensor_fault) return out;
 
     if (!bias_done()) {
         // Start-up: average the resting gyro rate; the angle is the running mean of

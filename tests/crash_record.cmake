@@ -1,0 +1,60 @@
+# SPDX-License-Identifier: MIT
+# The crash record against the ELF: runs a HardFault case and checks that the
+# FaultReport the firmware sent after the reset names a HardFault (exception 3) and a
+# stacked PC inside a function of the code that touches the faulting block (a symbol of
+# `arm-none-eabi-nm -S` matching FUNCTION_REGEX), with the Thumb bit set in the stacked
+# xPSR. Inputs: HIL CASE ELF NM OUT FUNCTION_REGEX.
+foreach(var HIL CASE ELF NM OUT FUNCTION_REGEX)
+    if(NOT DEFINED ${var})
+        message(FATAL_ERROR "crash_record.cmake: ${var} not set")
+    endif()
+endforeach()
+set(rerun "${HIL} run ${CASE} --image ${ELF} --out ${OUT}")
+
+execute_process(COMMAND "${HIL}" run "${CASE}" --image "${ELF}" --out "${OUT}" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "expected exit 0, got ${rc}: ${err}\nrerun: ${rerun}")
+endif()
+
+file(STRINGS "${OUT}/events.tsv" reports REGEX "\tfw_fault_report\t")
+list(LENGTH reports n)
+if(NOT n EQUAL 1)
+    message(FATAL_ERROR "expected 1 fw_fault_report event in ${OUT}/events.tsv, found ${n}\nrerun: ${rerun}")
+endif()
+if(NOT reports MATCHES "exception ([0-9]+) pc 0x([0-9A-F]+) lr 0x([0-9A-F]+) xpsr 0x([0-9A-F]+)")
+    message(FATAL_ERROR "cannot read the fault report: ${reports}")
+endif()
+set(exception ${CMAKE_MATCH_1})
+set(pc_hex ${CMAKE_MATCH_2})
+set(xpsr_hex ${CMAKE_MATCH_4})
+if(NOT exception EQUAL 3)
+    message(FATAL_ERROR "expected exception 3 (HardFault), the record says ${exception}: ${reports}\nrerun: ${rerun}")
+endif()
+math(EXPR pc "0x${pc_hex}")
+math(EXPR thumb "(0x${xpsr_hex} >> 24) & 1")
+if(NOT thumb EQUAL 1)
+    message(FATAL_ERROR "stacked xPSR 0x${xpsr_hex} has no Thumb bit: not an exception frame\nrerun: ${rerun}")
+endif()
+
+# The function whose [address, address + size) holds the PC.
+execute_process(COMMAND "${NM}" -C -S --defined-only "${ELF}" OUTPUT_VARIABLE symbols RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${NM} failed on ${ELF}")
+endif()
+string(REPLACE "\n" ";" lines "${symbols}")
+set(found "")
+foreach(line IN LISTS lines)
+    if(line MATCHES "^([0-9a-f]+) ([0-9a-f]+) [tT] (.+)$")
+        math(EXPR lo "0x${CMAKE_MATCH_1}")
+        math(EXPR hi "0x${CMAKE_MATCH_1} + 0x${CMAKE_MATCH_2}")
+        if(pc GREATER_EQUAL lo AND pc LESS hi)
+            set(found "${CMAKE_MATCH_3}")
+            break()
+        endif()
+    endif()
+endforeach()
+if(NOT found MATCHES "${FUNCTION_REGEX}")
+    message(FATAL_ERROR "stacked PC 0x${pc_hex} is in '${found}', expected a function matching '${FUNCTION_REGEX}' "
+                        "(${NM} -C -S ${ELF})\nreport: ${reports}\nrerun: ${rerun}")
+endif()
+message("crash record: HardFault at PC 0x${pc_hex} in ${found}")
