@@ -70,6 +70,13 @@ foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma hal_poll
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
 
+# Time after every clock change (issue 14): SysTick, TIM2, USART1 and a HAL-style tick on
+# each clock of the walk, checked against the virtual time of the bundle's USART1 bytes.
+add_test(NAME emulator.clock_walk
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/clock_walk.py ${HIL} ${CMAKE_CURRENT_SOURCE_DIR}/emulator/clock_walk.yaml
+          ${IMAGES}/clock_walk.elf ${TEST_OUT}/clock_walk)
+set_tests_properties(emulator.clock_walk PROPERTIES LABELS emulator TIMEOUT 600)
+
 # The verdict contract: a criterion that cannot hold fails with exit 1 and names itself.
 add_test(NAME harness.failing_criterion_exits_1
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/impossible_rise.yaml;--out;${TEST_OUT}/impossible_rise"

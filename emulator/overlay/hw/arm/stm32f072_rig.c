@@ -39,7 +39,7 @@ struct Stm32f072RigMachineState {
     MemoryRegion flash;
     MemoryRegion flash_alias;
     MemoryRegion sram;
-    Clock *sysclk;
+    Clock *hclk;
     Clock *refclk;
     char *periph_lib;
     char *periph_config;
@@ -82,12 +82,17 @@ static void stm32f072_rig_init(MachineState *machine)
     Stm32f072RigMachineState *s = STM32F072_RIG_MACHINE(machine);
     MemoryRegion *sysmem = get_system_memory();
 
-    s->sysclk = clock_new(OBJECT(machine), "SYSCLK");
-    clock_set_hz(s->sysclk, STM32F072_HSI_HZ);
-    /* SysTick external reference is HCLK/8 (RM0091 6.2, figure 12). */
+    /*
+     * HCLK, SYSCLK after the AHB prescaler (RM0091 6.2, figure 12), clocks the core and
+     * SysTick's processor clock (CLKSOURCE=1); the RCC model sets it (set_cpu_clock_hz)
+     * at every change of SYSCLK source, PLL or HPRE.  SysTick's external reference
+     * (CLKSOURCE=0) is HCLK/8.
+     */
+    s->hclk = clock_new(OBJECT(machine), "HCLK");
+    clock_set_hz(s->hclk, STM32F072_HSI_HZ);
     s->refclk = clock_new(OBJECT(machine), "REFCLK");
     clock_set_mul_div(s->refclk, 8, 1);
-    clock_set_source(s->refclk, s->sysclk);
+    clock_set_source(s->refclk, s->hclk);
 
     DeviceState *bridge = qdev_new(TYPE_HIL_BRIDGE);
     /*
@@ -109,12 +114,12 @@ static void stm32f072_rig_init(MachineState *machine)
     DeviceState *armv7m = DEVICE(&s->armv7m);
     qdev_prop_set_uint32(armv7m, "num-irq", STM32F072_NUM_IRQ);
     qdev_prop_set_string(armv7m, "cpu-type", ARM_CPU_TYPE_NAME("cortex-m0"));
-    qdev_connect_clock_in(armv7m, "cpuclk", s->sysclk);
+    qdev_connect_clock_in(armv7m, "cpuclk", s->hclk);
     qdev_connect_clock_in(armv7m, "refclk", s->refclk);
     object_property_set_link(OBJECT(&s->armv7m), "memory", OBJECT(sysmem), &error_abort);
     sysbus_realize(SYS_BUS_DEVICE(&s->armv7m), &error_fatal);
 
-    HIL_BRIDGE(bridge)->cpuclk = s->sysclk;
+    HIL_BRIDGE(bridge)->cpuclk = s->hclk;
     HIL_BRIDGE(bridge)->flash = &s->flash;
     qdev_prop_set_string(bridge, "lib", s->periph_lib ? s->periph_lib : "");
     qdev_prop_set_string(bridge, "config", s->periph_config ? s->periph_config : "");
