@@ -5,15 +5,16 @@ target_include_directories(hil_runconfig PUBLIC include)
 target_link_libraries(hil_runconfig PUBLIC hil_plant nlohmann_json::nlohmann_json)
 
 # The library QEMU's hil-bridge loads: chip models + sensors + rig + recorder.
-add_library(hilrig SHARED src/session.cpp src/bridge_entry.cpp)
+add_library(hilrig SHARED src/session.cpp src/capped_file.cpp src/bridge_entry.cpp)
 target_link_libraries(hilrig PRIVATE hil_runconfig)
 set_target_properties(hilrig PROPERTIES CXX_VISIBILITY_PRESET hidden)
 
 # The harness: cases, images, emulator runs, evaluation; and its CLI.
-add_library(hil_core STATIC src/case_file.cpp src/image.cpp src/evaluate.cpp src/export.cpp src/report.cpp src/identify.cpp src/plot.cpp src/runner.cpp)
+add_library(hil_core STATIC src/case_file.cpp src/image.cpp src/evaluate.cpp src/export.cpp src/report.cpp src/identify.cpp src/plot.cpp src/runner.cpp src/pattern.cpp src/children.cpp)
 target_sources(hil_core PRIVATE src/image_trailer.cpp)  # the gate's image trailer check
 target_include_directories(hil_core PUBLIC src ${CMAKE_SOURCE_DIR}/firmware/link)
-target_link_libraries(hil_core PUBLIC hil_runconfig yaml-cpp Eigen3::Eigen)
+pkg_check_modules(RE2 REQUIRED IMPORTED_TARGET re2)
+target_link_libraries(hil_core PUBLIC hil_runconfig yaml-cpp Eigen3::Eigen PRIVATE PkgConfig::RE2)
 target_compile_definitions(hil_core PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(hil src/hil_main.cpp src/cli_suite.cpp)
 target_link_libraries(hil PRIVATE hil_core)

@@ -1,16 +1,40 @@
 // SPDX-License-Identifier: MIT
 // The C entry point QEMU's hil-bridge dlopen()s: hil_bridge_entry().
+#include <signal.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
 #include <exception>
+#include <thread>
 
 #include "hil/bridge_abi.h"
 #include "session.hpp"
 
 namespace {
 
+// QEMU ends with the hil run that started it (or if that is already gone), and on its own
+// a little after the run's wall-time limit, should nothing be left to kill it then.
+void bound_this_process(const hil::RunConfig &c) {
+    constexpr double kGrace_s = 10;  // the harness's own limit comes first
+    if (c.parent_pid > 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != static_cast<pid_t>(c.parent_pid)) _exit(3);
+    }
+    if (c.wall_timeout_s > 0)
+        std::thread([limit = c.wall_timeout_s + kGrace_s] {
+            std::this_thread::sleep_for(std::chrono::duration<double>(limit));
+            std::fprintf(stderr, "hil-bridge: the wall-time limit (%.0f s) has passed and nothing stopped QEMU: it ends itself\n", limit);
+            _exit(3);
+        }).detach();
+}
+
 void *create(const hil_host *host, const char *config, char *err, unsigned errlen) {
     try {
-        return new hil::Session(*host, config);
+        auto *session = new hil::Session(*host, config);
+        bound_this_process(session->config());
+        return session;
     } catch (const std::exception &e) {
         std::snprintf(err, errlen, "%s", e.what());
         return nullptr;

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "link_protocol.hpp"
+#include "pattern.hpp"
 
 namespace hil {
 namespace fs = std::filesystem;
@@ -21,7 +21,12 @@ namespace {
 
 class Reader {
 public:
-    explicit Reader(std::string file) : file_(std::move(file)) {}
+    // echo: whether errors may quote the file's text. Off for a file the case only names
+    // (params_file): an error must not print the content of a file that is not a case.
+    explicit Reader(std::string file, bool echo = true) : file_(std::move(file)), echo_(echo) {}
+
+    // A value from the file as an error quotes it: 'text', or nothing where it must not be shown.
+    std::string quoted(const std::string &text) const { return echo_ ? "'" + text + "'" : "(value not shown)"; }
 
     [[noreturn]] void fail(const YAML::Node &n, const std::string &msg) const {
         std::ostringstream os;
@@ -36,7 +41,7 @@ public:
         if (!map.IsMap()) fail(map, where + " must be a mapping");
         std::set<std::string> allowed(keys.begin(), keys.end());
         for (const auto &kv : map) {
-            const std::string k = kv.first.as<std::string>();
+            const std::string k = kv.first.Scalar();
             if (!allowed.count(k)) {
                 std::string list;
                 for (const auto &a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -51,11 +56,12 @@ public:
         try {
             v = n.as<double>();
         } catch (const YAML::Exception &) {
-            fail(n, "'" + key + "' must be a number, got '" + n.Scalar() + "'");
+            fail(n, "'" + key + "' must be a number, got " + quoted(n.Scalar()));
         }
         if (!std::isfinite(v) || v < min || v > max) {
             std::ostringstream os;
-            os << "'" << key << "' = " << n.Scalar() << " is out of range [" << min << ", " << max << "]";
+            os << "'" << key << "' = " << (echo_ ? n.Scalar() : std::string("(value not shown)")) << " is out of range ["
+               << min << ", " << max << "]";
             fail(n, os.str());
         }
         return v;
@@ -84,23 +90,101 @@ public:
 
 private:
     std::string file_;
+    bool echo_;
 };
 
-YAML::Node load_yaml(const std::string &path, const std::string &text) {
-    if (text.size() > (1u << 20)) throw InputError(path + ": larger than 1 MiB; not a case file");
+constexpr int kMaxYamlDepth = 32;
+
+// What YAML allows but a case must not have: a key that is not a plain scalar (a list or a
+// mapping as a key), and a key given twice in one mapping (yaml-cpp keeps both and a
+// lookup finds only the first, so a second `criteria:` would be dropped in silence).
+constexpr size_t kMaxYamlNodes = 1u << 18;  // aliases can expand a small file into a vast tree
+
+void check_structure(const Reader &r, const YAML::Node &n, int depth, size_t &nodes) {
+    if (depth > kMaxYamlDepth) r.fail(n, "nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
+    if (++nodes > kMaxYamlNodes) r.fail(n, "more than " + std::to_string(kMaxYamlNodes) + " values (aliases expanding?)");
+    if (n.IsSequence())
+        for (const auto &x : n) check_structure(r, x, depth + 1, nodes);
+    if (!n.IsMap()) return;
+    std::map<std::string, int> seen;  // key -> its line
+    for (const auto &kv : n) {
+        if (!kv.first.IsScalar()) r.fail(kv.first, "a key must be a plain word, not a list, a mapping or null");
+        const std::string &k = kv.first.Scalar();
+        const int line = kv.first.Mark().line + 1;
+        if (const auto it = seen.find(k); it != seen.end())
+            r.fail(kv.first, "key " + r.quoted(k) + " given twice in one mapping (first on line " + std::to_string(it->second) + ")");
+        seen.emplace(k, line);
+        check_structure(r, kv.second, depth + 1, nodes);
+    }
+}
+
+YAML::Node load_yaml(const Reader &r, const std::string &text) {
+    if (text.size() > (1u << 20)) throw InputError(r.file() + ": larger than 1 MiB; not a case file");
+    YAML::Node root;
     try {
-        return YAML::Load(text);
+        root = YAML::Load(text);
     } catch (const YAML::Exception &e) {
         std::ostringstream os;
-        os << path << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg;
+        os << r.file() << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg;
         throw InputError(os.str());
     }
+    size_t nodes = 0;
+    check_structure(r, root, 0, nodes);
+    return root;
+}
+
+// The folder a case's file references must stay in: the Git work tree holding the case
+// file, or the case's folder if it is in none.
+fs::path case_tree(const std::string &case_path) {
+    std::error_code ec;
+    fs::path dir = fs::weakly_canonical(fs::absolute(case_path).parent_path(), ec);
+    for (fs::path p = dir; !p.empty(); p = p.parent_path()) {
+        if (fs::exists(p / ".git", ec)) return p;
+        if (p == p.parent_path()) break;
+    }
+    return dir;
+}
+
+bool inside(const fs::path &file, const fs::path &dir) {
+    const auto [d, f] = std::mismatch(dir.begin(), dir.end(), file.begin(), file.end());
+    return d == dir.end();
+}
+
+// A file a case names (image, params_file): relative to the case file, a regular file (not
+// a device, a FIFO or a folder) of at most max_bytes, inside the case's tree unless allowed.
+std::string case_file_ref(const Reader &r, const YAML::Node &n, const std::string &key, const std::string &case_path,
+                          uintmax_t max_bytes, const CaseOptions &opt) {
+    fs::path p = r.text(n, key);
+    if (p.empty()) r.fail(n, "'" + key + "' is empty");
+    if (p.is_relative()) p = fs::path(case_path).parent_path() / p;
+    std::error_code ec;
+    const fs::path real = fs::weakly_canonical(fs::absolute(p), ec);
+    if (ec || !fs::exists(real, ec)) r.fail(n, "'" + key + "': no such file " + p.lexically_normal().string());
+    if (!fs::is_regular_file(real, ec)) r.fail(n, "'" + key + "': " + real.string() + " is not a regular file");
+    if (fs::file_size(real, ec) > max_bytes)
+        r.fail(n, "'" + key + "': " + real.string() + " is larger than " + std::to_string(max_bytes >> 20) + " MiB");
+    const fs::path tree = case_tree(case_path);
+    if (!opt.allow_outside_paths && !inside(real, tree))
+        r.fail(n, "'" + key + "': " + real.string() + " lies outside the case's tree " + tree.string() +
+                      " (a case may name only files beside it; hil run --allow-outside-paths lifts this for a trusted case)");
+    return real.string();
+}
+
+std::string read_small_file(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string text;
+    char buf[65536];
+    while (in && text.size() <= (1u << 20)) {
+        in.read(buf, sizeof buf);
+        text.append(buf, static_cast<size_t>(in.gcount()));
+    }
+    return text;
 }
 
 void apply_rig(const Reader &r, const YAML::Node &map, const std::string &where, RigParams &rig) {
     if (!map.IsMap()) r.fail(map, where + " must be a mapping");
     for (const auto &kv : map) {
-        const std::string k = kv.first.as<std::string>();
+        const std::string k = kv.first.Scalar();
         const RigParamSpec *spec = nullptr;
         for (const auto &s : rig_param_specs())
             if (k == s.name) spec = &s;
@@ -134,6 +218,7 @@ void load_sensors(const Reader &r, const YAML::Node &n, Case &c) {
 namespace {
 
 constexpr double kSpikeLength_s = 0.006;  // 2-3 L3GD20 samples at 380 Hz: the 5 ms loop reads one
+constexpr double kMinHeartbeat_s = 0.01;   // a shorter one floods the link (and the run's memory)
 
 // One key of a shape: where it goes in a Segment, its range, and whether it is needed.
 struct ShapeKey {
@@ -191,7 +276,7 @@ std::vector<Segment> load_shapes(const Reader &r, const YAML::Node &list, const 
         s.type = type;
         s.line = n.Mark().line + 1;
         for (const auto &kv : n) {
-            const std::string k = kv.first.as<std::string>();
+            const std::string k = kv.first.Scalar();
             if (k == "type") continue;
             if (k == "at_s") { s.at_s = r.number(kv.second, k, 0.0, duration_s); continue; }
             if (k == "length" && type == "prbs") { s.length = static_cast<unsigned>(r.number(kv.second, k, 1, 127)); continue; }
@@ -237,7 +322,7 @@ const std::vector<CaseKeySpec> &case_key_specs() {
         {"wall_timeout_s", "number", "s, [1, 36000]", "60 + 10 duration_s", "the emulator is killed after this much wall time"},
         {"instruction_ns", "32 | 64 | 128 | 256", "ns", "32", "cost of one guest instruction (icount)"},
         {"link", "boolean", "", "true", "the bench talks to the firmware over USART1"},
-        {"link_heartbeat_s", "number", "s, [0, 60]", "0.1", "the reference is re-sent this often (0: never)"},
+        {"link_heartbeat_s", "number", "s, 0 or [0.01, 60]", "0.1", "the reference is re-sent this often (0: never)"},
         {"mode", "off | pd | cnf | identify", "", "cnf", "the controller mode sent at setup_at_s"},
         {"observer", "boolean", "", "false", "the disturbance observer on top of the mode"},
         {"params", "mapping", "firmware parameters below", "{}", "sent at setup_at_s (SetParam)"},
@@ -251,6 +336,8 @@ const std::vector<CaseKeySpec> &case_key_specs() {
         {"disturbance", "list of shapes", "disturbance shapes below", "[]", "torque about the hinge, in time order"},
         {"faults", "list of {type, target, start_s, end_s, value}", "fault types below", "[]",
          "faults inserted between the board and the rig"},
+        {"max_file_mb", "number", "MiB, [1, 65536]", "256", "cap on each recorded bundle file; past it the file ends with a line saying what was dropped, and what needs the whole file fails"},
+        {"max_bundle_mb", "number", "MiB, [1, 262144]", "1024", "cap on all the recorded files together, likewise"},
         {"criteria", "mapping metric: {min, max}", "criteria below", "{}", "what the run must show; console / events: {match, never, from_s, to_s}"},
     };
     return keys;
@@ -375,18 +462,31 @@ const std::vector<FaultTypeSpec> &fault_type_specs() {
     return specs;
 }
 
-Case load_case(const std::string &path, const std::string &presets_dir) {
-    if (!fs::is_regular_file(path)) throw InputError(path + ": no such case file");
-    if (fs::file_size(path) > (1u << 20)) throw InputError(path + ": larger than 1 MiB; not a case file");
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return parse_case(text.str(), path, presets_dir);
+bool valid_case_name(const std::string &name, std::string &why) {
+    if (name.empty() || name.size() > 100) why = "must be 1 to 100 characters";
+    else if (name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") != std::string::npos)
+        why = "may hold only letters, digits, '.', '_' and '-'";
+    else if (name[0] == '.' || name[0] == '-') why = "must not start with '.' or '-'";
+    else return true;
+    return false;
 }
 
-Case parse_case(const std::string &text, const std::string &path, const std::string &presets_dir) {
+Case load_case(const std::string &path, const std::string &presets_dir, const CaseOptions &options) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw InputError(path + ": no such case file (or not a regular file)");
+    if (fs::file_size(path, ec) > (1u << 20)) throw InputError(path + ": larger than 1 MiB; not a case file");
+    return parse_case(read_small_file(path), path, presets_dir, options);
+}
+
+Case load_bundle_case(const std::string &bundle_dir, const std::string &presets_dir) {
+    CaseOptions options;
+    options.open_files = false;
+    return load_case(bundle_dir + "/case.yaml", presets_dir, options);
+}
+
+Case parse_case(const std::string &text, const std::string &path, const std::string &presets_dir, const CaseOptions &options) {
     const Reader r(path);
-    const YAML::Node root = load_yaml(path, text);
+    const YAML::Node root = load_yaml(r, text);
     if (!root.IsMap()) r.fail(root, "a case is a mapping of keys (name, duration_s, reference, criteria, ...)");
     {
         std::vector<std::string> keys;
@@ -396,15 +496,21 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     Case c;
     c.path = path;
     c.name = root["name"] ? r.text(root["name"], "name", 200) : fs::path(path).stem().string();
+    if (std::string why; !valid_case_name(c.name, why))
+        r.fail(root["name"] ? root["name"] : root,
+               std::string("the case's name") + (root["name"] ? "" : " (its file name)") + " " + why +
+                   ": it names the bundle folder and the reports" + (root["name"] ? "" : "; rename the file or set 'name:'"));
     if (root["description"]) c.description = r.text(root["description"], "description");
     if (const YAML::Node l = root["labels"]) {
         if (!l.IsSequence()) r.fail(l, "'labels' must be a list of words");
-        for (const auto &x : l) c.labels.push_back(r.text(x, "labels", 64));
+        for (const auto &x : l) {
+            c.labels.push_back(r.text(x, "labels", 64));
+            if (c.labels.back().empty() || c.labels.back().find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
+                r.fail(x, "a label is a word of letters, digits, '_' and '-'");
+        }
     }
-    if (const YAML::Node img = root["image"]) {
-        const fs::path p = r.text(img, "image");
-        c.image = p.is_absolute() ? p.string() : (fs::path(path).parent_path() / p).lexically_normal().string();
-    }
+    if (const YAML::Node img = root["image"])
+        c.image = options.open_files ? case_file_ref(r, img, "image", path, 64u << 20, options) : r.text(img, "image");
     // Rig: preset first, then the case's overrides.
     c.rig_preset = root["rig"] ? r.text(root["rig"], "rig", 100) : "paper-450";
     if (c.rig_preset.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
@@ -413,10 +519,7 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
         const std::string preset_path = presets_dir + "/" + c.rig_preset + ".yaml";
         if (!fs::is_regular_file(preset_path)) r.fail(root["rig"] ? root["rig"] : root, "unknown rig preset '" + c.rig_preset + "' (no " + preset_path + ")");
         const Reader pr(preset_path);
-        std::ifstream pin(preset_path, std::ios::binary);
-        std::stringstream ptext;
-        ptext << pin.rdbuf();
-        const YAML::Node preset = load_yaml(preset_path, ptext.str());
+        const YAML::Node preset = load_yaml(pr, read_small_file(preset_path));
         pr.only(preset, "the rig preset", {"name", "description", "params"});
         if (preset["params"]) apply_rig(pr, preset["params"], "params", c.rig);
     }
@@ -452,33 +555,35 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     }
     if (root["link"]) c.link = r.boolean(root["link"], "link");
     c.link_heartbeat_s = r.number(root, "link_heartbeat_s", 0.0, 60.0, c.link_heartbeat_s);
+    if (c.link_heartbeat_s > 0 && c.link_heartbeat_s < kMinHeartbeat_s)
+        r.fail(root["link_heartbeat_s"], "'link_heartbeat_s' is 0 (never) or at least " + std::to_string(kMinHeartbeat_s) +
+                                             " s (a frame takes 0.4 ms on the 230400 baud link)");
+    c.max_file_bytes = static_cast<uint64_t>(r.number(root, "max_file_mb", 1, 65536, static_cast<double>(c.max_file_bytes >> 20))) << 20;
+    c.max_bundle_bytes = static_cast<uint64_t>(r.number(root, "max_bundle_mb", 1, 262144, static_cast<double>(c.max_bundle_bytes >> 20))) << 20;
     if (root["observer"]) c.observer = r.boolean(root["observer"], "observer");
     if (root["mode"]) {
         c.mode = r.text(root["mode"], "mode", 16);
         if (c.mode != "off" && c.mode != "pd" && c.mode != "cnf" && c.mode != "identify")
             r.fail(root["mode"], "'mode' must be one of off, pd, cnf, identify");
     }
-    if (const YAML::Node pf = root["params_file"]) {  // e.g. hil identify's identified_params.yaml
-        fs::path file = r.text(pf, "params_file");
-        if (file.is_relative()) file = fs::path(path).parent_path() / file;
-        std::ifstream in(file);
-        if (!in) r.fail(pf, "params_file " + file.string() + ": cannot read it");
-        std::stringstream text;
-        text << in.rdbuf();
-        const Reader fr(file.string());
-        const YAML::Node params = load_yaml(file.string(), text.str());
+    if (const YAML::Node pf = root["params_file"]; pf && !options.open_files) {
+        r.text(pf, "params_file");
+    } else if (pf) {  // e.g. hil identify's identified_params.yaml
+        const std::string file = case_file_ref(r, pf, "params_file", path, 1u << 20, options);
+        const Reader fr(file, false);  // not a case: its errors quote none of its text
+        const YAML::Node params = load_yaml(fr, read_small_file(file));
         if (!params.IsMap()) fr.fail(params, "a params file is a mapping of firmware parameters");
         for (const auto &kv : params) {
-            const std::string k = kv.first.as<std::string>();
+            const std::string k = kv.first.Scalar();
             const hlink::ParamSpec *spec = hlink::param_spec(k.c_str());
-            if (!spec) fr.fail(kv.first, "unknown firmware parameter '" + k + "' (see firmware/LINK.md)");
+            if (!spec) fr.fail(kv.first, "a key that is not a firmware parameter (the names: firmware/LINK.md)");
             c.params[k] = fr.number(kv.second, k, spec->min, spec->max);
         }
     }
     if (const YAML::Node p = root["params"]) {
         if (!p.IsMap()) r.fail(p, "'params' must be a mapping of firmware parameters");
         for (const auto &kv : p) {
-            const std::string k = kv.first.as<std::string>();
+            const std::string k = kv.first.Scalar();
             const hlink::ParamSpec *spec = hlink::param_spec(k.c_str());
             if (!spec) r.fail(kv.first, "unknown firmware parameter '" + k + "' (see firmware/LINK.md)");
             const double v = r.number(kv.second, k, spec->min, spec->max);
@@ -535,7 +640,7 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
         if (!cr.IsMap()) r.fail(cr, "'criteria' must be a mapping of metric: {min: X, max: Y}");
         const std::set<std::string> known(criterion_metrics().begin(), criterion_metrics().end());
         for (const auto &kv : cr) {
-            const std::string k = kv.first.as<std::string>();
+            const std::string k = kv.first.Scalar();
             if (k == "console" || k == "events") {
                 r.only(kv.second, "criterion " + k, {"match", "never", "from_s", "to_s"});
                 Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, 0, 1e300, kv.first.Mark().line + 1};
@@ -544,11 +649,8 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
                 for (const char *which : {"match", "never"}) {
                     if (!kv.second[which]) continue;
                     const std::string re = r.text(kv.second[which], k + "." + which, 1000);
-                    try {
-                        std::regex check(re);
-                    } catch (const std::regex_error &e) {
-                        r.fail(kv.second[which], k + "." + which + ": bad regular expression: " + e.what());
-                    }
+                    if (std::string why; !valid_pattern(re, why))
+                        r.fail(kv.second[which], k + "." + which + ": bad regular expression (RE2 syntax): " + why);
                     (std::string(which) == "match" ? c1.match : c1.never) = re;
                 }
                 if (!c1.match && !c1.never) r.fail(kv.second, "criterion " + k + " needs 'match' or 'never'");

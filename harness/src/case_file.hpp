@@ -75,15 +75,35 @@ struct Case {
     bool first_reference_is_step = false;     // step-response metrics apply to reference[0]
     std::vector<FaultSpec> faults;
     std::vector<Criterion> criteria;
+    // Caps on what the run records: each bundle file, and the bundle as a whole (bytes).
+    uint64_t max_file_bytes = 256ull << 20;
+    uint64_t max_bundle_bytes = 1024ull << 20;
     // Benchmark baselines, set from the command line only.
     bool record = true;
     bool null_plant = false;
 };
 
+// How far a case's file references (image, params_file) may reach. By default a file a
+// case names must lie inside the case's own tree: the Git work tree that holds the case
+// file, or the case's folder if it is in none. A case from a pull request cannot read
+// the runner's files; `hil run --allow-outside-paths` lifts this for a trusted case.
+struct CaseOptions {
+    bool allow_outside_paths = false;
+    bool open_files = true;  // false: image and params_file are read as text, not opened (hil evaluate)
+};
+
+// A case's name, as it names bundle folders and reports: 1-100 of A-Z a-z 0-9 . _ -,
+// not starting with '.' or '-'. False (and why) otherwise.
+bool valid_case_name(const std::string &name, std::string &why);
+
 // presets_dir: where `rig: NAME` finds NAME.yaml.
-Case load_case(const std::string &path, const std::string &presets_dir);
+Case load_case(const std::string &path, const std::string &presets_dir, const CaseOptions &options = {});
+// The case copy inside a bundle (BUNDLE/case.yaml): checked as any case, but its image and
+// params_file (relative to where the case was) are not opened: judging needs neither.
+Case load_bundle_case(const std::string &bundle_dir, const std::string &presets_dir);
 // The same from the file's text; `path` names it in errors (and anchors relative paths).
-Case parse_case(const std::string &text, const std::string &path, const std::string &presets_dir);
+Case parse_case(const std::string &text, const std::string &path, const std::string &presets_dir,
+                const CaseOptions &options = {});
 
 // The fault types a case may insert: targets, the unit and range of `value` (none if
 // value_unit is nullptr), and what the fault does.

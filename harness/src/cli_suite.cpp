@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // hil suite, gate, merge (a suite over cores and machines, the release verdict) and
 // hil sweep, search (one case over a setting): each run is its own `hil run`.
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +18,8 @@
 #include <thread>
 #include <vector>
 
+#include "case_file.hpp"
+#include "children.hpp"
 #include "cli.hpp"
 #include "image.hpp"
 
@@ -24,32 +28,70 @@ namespace fs = std::filesystem;
 namespace hil {
 namespace {
 
+// One case of a suite: its file, and its path under the suite folder without ".yaml"
+// (which names its bundle folder: unique, since two files cannot share a path).
+struct SuiteCase {
+    std::string file, rel;
+};
+
 // The cases under a folder (rig presets excluded), sorted, so every shard sees one order.
-std::vector<std::string> cases_under(const std::string &dir) {
-    std::vector<std::string> cases;
-    for (const auto &e : fs::recursive_directory_iterator(dir))
-        if (e.is_regular_file() && e.path().extension() == ".yaml" && e.path().parent_path().filename() != "rigs")
-            cases.push_back(e.path().string());
-    std::sort(cases.begin(), cases.end());
+// Refused rather than skipped, since a skipped case would pass the gate untested: a file
+// named *.yml or *.YAML, and a symbolic link (it could point anywhere).
+std::vector<SuiteCase> cases_under(const std::string &dir) {
+    std::vector<SuiteCase> cases;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+        const fs::path &p = it->path();
+        std::string ext = p.extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return std::tolower(ch); });
+        if (ext != ".yaml" && ext != ".yml") continue;
+        if (p.parent_path().filename() == "rigs") continue;
+        if (it->is_symlink()) throw InputError(p.string() + ": a symbolic link; a suite takes case files, not links");
+        if (p.extension() != ".yaml")
+            throw InputError(p.string() + ": a case file ends in .yaml (rename it; the suite refuses it rather than skip it)");
+        if (!it->is_regular_file()) continue;
+        cases.push_back({p.string(), fs::path(p).lexically_relative(dir).replace_extension().generic_string()});
+    }
+    if (ec) throw InputError(dir + ": cannot list it: " + ec.message());
+    std::sort(cases.begin(), cases.end(), [](const SuiteCase &a, const SuiteCase &b) { return a.rel < b.rel; });
     return cases;
 }
 
+// What the suite was: every case's path and text, hashed, so shards can show they ran one suite.
+std::string suite_digest(const std::vector<SuiteCase> &cases) {
+    std::vector<uint8_t> all;
+    for (const auto &c : cases) {
+        all.insert(all.end(), c.rel.begin(), c.rel.end());
+        all.push_back(0);
+        std::ifstream in(c.file, std::ios::binary);
+        std::vector<char> buf(1u << 20);
+        in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+        all.insert(all.end(), buf.begin(), buf.begin() + in.gcount());
+        all.push_back(0);
+    }
+    return sha256_hex(all);
+}
+
 struct CaseResult {
-    std::string file, bundle;
+    std::string file, rel, bundle;
     int code = -1;
     double wall_s = 0;
 };
 
 const char *verdict_word(int code) { return code == kPass ? "pass" : code == kFail ? "fail" : "error"; }
 
-// Runs `cases`, `jobs` at a time, each as its own `hil run` (plus `extra` arguments),
-// with a progress line per finished case.
-std::vector<CaseResult> run_cases(const std::vector<std::string> &cases, const std::string &out, unsigned jobs,
+constexpr unsigned kMaxJobs = 64;
+
+// Runs `cases`, `jobs` at a time, each as its own `hil run` (plus `extra` arguments) into
+// OUT/<its path under the suite>, with a progress line per finished case.
+std::vector<CaseResult> run_cases(const std::vector<SuiteCase> &cases, const std::string &out, unsigned jobs,
                                   const std::vector<std::string> &extra) {
     fs::create_directories(out);
+    stop_children_on_signals(SIGTERM);  // each hil run then stops its own emulator
     const std::string self = fs::read_symlink("/proc/self/exe").string();
+    const pid_t suite_pid = getpid();
     std::vector<CaseResult> results(cases.size());
-    for (size_t i = 0; i < cases.size(); ++i) results[i] = {cases[i], out + "/" + fs::path(cases[i]).stem().string()};
+    for (size_t i = 0; i < cases.size(); ++i) results[i] = {cases[i].file, cases[i].rel, out + "/" + cases[i].rel};
     struct Running { pid_t pid; size_t index; std::chrono::steady_clock::time_point start; };
     std::vector<Running> running;
     size_t next = 0, done = 0;
@@ -57,11 +99,13 @@ std::vector<CaseResult> run_cases(const std::vector<std::string> &cases, const s
         while (running.size() < jobs && next < cases.size()) {
             const std::string &bundle = results[next].bundle;
             fs::create_directories(bundle);
-            std::vector<std::string> argv_s = {self, "run", cases[next], "--out", bundle};
+            std::vector<std::string> argv_s = {self, "run", cases[next].file, "--out", bundle};
             argv_s.insert(argv_s.end(), extra.begin(), extra.end());
             std::fflush(nullptr);
             const pid_t pid = fork();
             if (pid == 0) {
+                prctl(PR_SET_PDEATHSIG, SIGTERM);  // the suite killed outright: its runs stop too
+                if (getppid() != suite_pid) _exit(kHarnessError);
                 if (!std::freopen((bundle + "/hil.log").c_str(), "w", stdout)) _exit(kHarnessError);
                 dup2(fileno(stdout), fileno(stderr));
                 std::vector<char *> argv;
@@ -70,23 +114,28 @@ std::vector<CaseResult> run_cases(const std::vector<std::string> &cases, const s
                 execv(self.c_str(), argv.data());
                 _exit(kHarnessError);
             }
+            if (pid > 0) track_child(pid);
             running.push_back({pid, next++, std::chrono::steady_clock::now()});
         }
         int status = 0;
         const pid_t pid = wait(&status);
+        if (pid < 0) break;  // no child left: nothing more will finish
         for (auto it = running.begin(); it != running.end(); ++it) {
             if (it->pid != pid) continue;
+            untrack_child(pid);
             CaseResult &r = results[it->index];
             r.code = WIFEXITED(status) ? WEXITSTATUS(status) : kHarnessError;
             r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
             ++done;
-            std::printf("[%zu/%zu] %-32s %-5s %5.1f s  %s\n", done, cases.size(), fs::path(r.file).stem().c_str(),
+            std::printf("[%zu/%zu] %-32s %-5s %5.1f s  %s\n", done, cases.size(), r.rel.c_str(),
                         r.code == kPass ? "PASS" : r.code == kFail ? "FAIL" : "ERROR", r.wall_s, (r.bundle + "/hil.log").c_str());
             std::fflush(stdout);
             running.erase(it);
             break;
         }
     }
+    for (auto &r : results)
+        if (r.code < 0) r.code = kHarnessError;  // never started or never reaped: not a pass
     return results;
 }
 
@@ -94,29 +143,44 @@ std::vector<CaseResult> run_cases(const std::vector<std::string> &cases, const s
 bool parse_shard(const std::string &text, unsigned &index, unsigned &count) {
     unsigned i = 0, n = 0;
     char tail = 0;
-    if (std::sscanf(text.c_str(), "%u/%u%c", &i, &n, &tail) != 2 || n == 0 || i == 0 || i > n) return false;
+    if (std::sscanf(text.c_str(), "%u/%u%c", &i, &n, &tail) != 2 || n == 0 || i == 0 || i > n || n > 10000) return false;
     index = i;
     count = n;
     return true;
 }
 
-std::vector<std::string> shard_of(const std::vector<std::string> &cases, unsigned index, unsigned count) {
-    std::vector<std::string> mine;
+std::vector<SuiteCase> shard_of(const std::vector<SuiteCase> &cases, unsigned index, unsigned count) {
+    std::vector<SuiteCase> mine;
     for (size_t k = index - 1; k < cases.size(); k += count) mine.push_back(cases[k]);
     return mine;
 }
 
+// What a shard ran, as merge checks it: the whole suite (its case list and digest), the
+// slice, and for a gate the image.
+struct ShardInfo {
+    std::string kind = "suite";  // suite | gate
+    std::string dir;
+    std::vector<std::string> suite_cases;  // every case's rel, sorted
+    std::string suite_digest;
+    unsigned index = 1, count = 1;
+    std::string image, image_sha256, flash_sha256;  // gate
+};
+
 // suite.json + junit.xml for a set of results; the combined exit code.
-int write_suite_files(const std::string &out, const std::string &dir, const std::vector<CaseResult> &results,
+int write_suite_files(const std::string &out, const ShardInfo &info, const std::vector<CaseResult> &results,
                       const std::string &shard) {
-    nlohmann::json suite = {{"dir", dir}, {"shard", shard}, {"cases", nlohmann::json::array()}};
+    nlohmann::json suite = {{"kind", info.kind}, {"dir", info.dir}, {"shard", shard}, {"shard_index", info.index},
+                            {"shard_count", info.count}, {"suite_cases", info.suite_cases},
+                            {"suite_digest", info.suite_digest}, {"cases", nlohmann::json::array()}};
+    if (info.kind == "gate")
+        suite.update({{"image", info.image}, {"image_sha256", info.image_sha256}, {"flash_sha256", info.flash_sha256}});
     std::string junit = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n";
     int failed = 0, errors = 0;
     for (const auto &r : results) {
         failed += r.code == kFail;
         errors += r.code != kPass && r.code != kFail;
-        suite["cases"].push_back({{"case", r.file}, {"bundle", r.bundle}, {"verdict", verdict_word(r.code)}, {"exit", r.code},
-                                  {"wall_s", r.wall_s}});
+        suite["cases"].push_back({{"case", r.file}, {"rel", r.rel}, {"bundle", r.rel}, {"verdict", verdict_word(r.code)},
+                                  {"exit", r.code}, {"wall_s", r.wall_s}});
         std::ifstream j(r.bundle + "/junit.xml");
         std::string line;
         while (std::getline(j, line))
@@ -125,6 +189,7 @@ int write_suite_files(const std::string &out, const std::string &dir, const std:
     junit += "</testsuites>\n";
     std::ofstream(out + "/suite.json") << suite.dump(2) << "\n";
     std::ofstream(out + "/junit.xml") << junit;
+    if (results.empty()) return kHarnessError;  // nothing tested is nothing passed
     return errors ? kHarnessError : failed ? kFail : kPass;
 }
 
@@ -142,11 +207,18 @@ int parse_suite_options(const std::vector<std::string> &args, SuiteOptions &o, c
         const bool has_value = i + 1 < args.size();
         if (a == "--help") { std::fputs(help, stdout); return kPass + 100; }
         else if (a == "--out" && has_value) o.out = args[++i];
-        else if (a == "--jobs" && has_value) o.jobs = static_cast<unsigned>(std::max(1, std::atoi(args[++i].c_str())));
+        else if (a == "--jobs" && has_value) {
+            const int n = std::atoi(args[++i].c_str());
+            if (n < 1 || n > static_cast<int>(kMaxJobs)) {
+                std::fprintf(stderr, "hil %s: --jobs takes 1..%u, got '%s'\n", cmd, kMaxJobs, args[i].c_str());
+                return kUsage;
+            }
+            o.jobs = static_cast<unsigned>(n);
+        }
         else if (a == "--suite" && has_value) o.dir = args[++i];
         else if (a == "--shard" && has_value) {
             if (!parse_shard(args[++i], o.shard_index, o.shard_count)) {
-                std::fprintf(stderr, "hil %s: --shard takes i/n with 1 <= i <= n, got '%s'\n", cmd, args[i].c_str());
+                std::fprintf(stderr, "hil %s: --shard takes i/n with 1 <= i <= n <= 10000, got '%s'\n", cmd, args[i].c_str());
                 return kUsage;
             }
         } else if (std::string(cmd) == "gate" && o.image.empty() && a[0] != '-') o.image = a;
@@ -160,12 +232,39 @@ int parse_suite_options(const std::vector<std::string> &args, SuiteOptions &o, c
     return -1;
 }
 
+// The suite's cases and this shard's slice; false (and the reason printed) if there is
+// nothing to run: a suite or shard that ran no case is never a pass.
+bool plan_shard(const char *cmd, const SuiteOptions &o, ShardInfo &info, std::vector<SuiteCase> &mine) {
+    std::vector<SuiteCase> all;
+    try {
+        all = cases_under(o.dir);
+    } catch (const InputError &e) {
+        std::fprintf(stderr, "hil %s: %s\n", cmd, e.what());
+        return false;
+    }
+    if (all.empty()) { std::fprintf(stderr, "hil %s: no cases (*.yaml) under %s\n", cmd, o.dir.c_str()); return false; }
+    mine = shard_of(all, o.shard_index, o.shard_count);
+    if (mine.empty()) {
+        std::fprintf(stderr, "hil %s: shard %u/%u of %zu cases holds none (use at most %zu shards)\n", cmd, o.shard_index,
+                     o.shard_count, all.size(), all.size());
+        return false;
+    }
+    info.dir = o.dir;
+    info.index = o.shard_index;
+    info.count = o.shard_count;
+    for (const auto &c : all) info.suite_cases.push_back(c.rel);
+    info.suite_digest = suite_digest(all);
+    return true;
+}
+
 const char *kSuiteHelp =
     "usage: hil suite DIR [--out DIR] [--jobs N] [--shard i/n]\n"
     "  runs every *.yaml case under DIR (not cases/rigs), N at a time (default: all cores),\n"
-    "  with a progress line per case; writes OUT/suite.json and OUT/junit.xml (default OUT:\n"
-    "  out/suite). --shard i/n runs the i-th of n interleaved slices of the sorted cases, for\n"
-    "  a CI matrix; `hil merge` joins the shards' folders. Exit 0 only if every case passed.\n";
+    "  with a progress line per case; each bundle is OUT/<the case's path under DIR>. Writes\n"
+    "  OUT/suite.json and OUT/junit.xml (default OUT: out/suite). --shard i/n runs the i-th of\n"
+    "  n interleaved slices of the sorted cases, for a CI matrix; `hil merge` joins the\n"
+    "  shards' folders. Exit 0 only if every case passed; a suite (or shard) of no case, a\n"
+    "  *.yml file or a symbolic link among the cases is a harness error (2).\n";
 
 // The release gate: every case of a suite on one image; exit 0 only if all pass.
 const char *kGateHelp =
@@ -174,7 +273,60 @@ const char *kGateHelp =
     "  and writes OUT/gate.json and OUT/gate.md (default OUT: out/gate): the image's SHA-256,\n"
     "  each case's verdict, its failed criteria and its timing margins against the 5 ms\n"
     "  period. Exit 0 only if every case passed: a failed criterion is 1, and any harness\n"
-    "  error (bad image, bad case, emulator died) is 2 and fails the gate too.\n";
+    "  error (bad image, bad case, emulator died, no case to run) is 2 and fails the gate too.\n";
+
+// gate.json and gate.md: the image, each case's verdict, failed criteria and margins,
+// read from each case's own bundle.
+void write_gate_report(const std::string &out, const ShardInfo &info, const std::string &format, size_t flash_bytes,
+                       const std::vector<CaseResult> &results, const std::string &shard, int code) {
+    nlohmann::json gate = {{"image", info.image}, {"suite", info.dir}, {"sha256", info.image_sha256},
+                           {"flash_sha256", info.flash_sha256}, {"format", format}, {"flash_bytes", flash_bytes},
+                           {"shard", shard}, {"suite_digest", info.suite_digest}, {"cases", nlohmann::json::array()}};
+    for (const auto &r : results) {
+        nlohmann::json c = {{"case", r.rel}, {"bundle", r.bundle}, {"verdict", verdict_word(r.code)}};
+        nlohmann::json verdict = nlohmann::json::object(), metrics = nlohmann::json::object();
+        if (std::ifstream v(r.bundle + "/verdict.json"); v) verdict = nlohmann::json::parse(v, nullptr, false);
+        if (std::ifstream m(r.bundle + "/metrics.json"); m) metrics = nlohmann::json::parse(m, nullptr, false);
+        nlohmann::json failed = nlohmann::json::array();
+        if (verdict.is_object() && verdict.contains("criteria") && verdict["criteria"].is_array())
+            for (const auto &cr : verdict["criteria"])
+                if (cr.is_object() && !cr.value("pass", false)) failed.push_back(cr.value("message", cr.value("name", std::string("?"))));
+        c["failed_criteria"] = failed;
+        if (verdict.is_object() && verdict.contains("harness_error") && verdict["harness_error"].is_string())
+            c["error"] = verdict["harness_error"];
+        else if (r.code == kHarnessError)
+            c["error"] = "harness error: see " + r.bundle + "/hil.log";
+        const nlohmann::json d = metrics.is_object() ? metrics.value("deadline", nlohmann::json::object()) : nlohmann::json::object();
+        const nlohmann::json worst = d.is_object() ? d.value("worst_latency_us", nlohmann::json()) : nlohmann::json();
+        c["worst_latency_us"] = worst;
+        c["deadline_margin_us"] = worst.is_number() ? nlohmann::json(5000.0 - worst.get<double>()) : nlohmann::json();
+        c["missed_periods"] = d.is_object() ? d.value("missed_periods", nlohmann::json()) : nlohmann::json();
+        gate["cases"].push_back(c);
+    }
+    gate["verdict"] = verdict_word(code);
+    std::ofstream(out + "/gate.json") << gate.dump(2) << "\n";
+    std::ofstream md(out + "/gate.md");
+    md << "# Release gate: " << (code == kPass ? "RELEASABLE" : "NOT RELEASABLE") << "\n\n"
+       << "- image: `" << info.image << "` (" << format << ", " << flash_bytes << " bytes of flash)\n"
+       << "- sha256: `" << info.image_sha256 << "`\n- suite: `" << info.dir << "` (digest `" << info.suite_digest.substr(0, 16)
+       << "`), shard " << shard << ", " << results.size() << " cases\n\n"
+       << "| case | verdict | worst latency [us] | margin to 5 ms [us] | missed periods | failed criteria |\n"
+       << "|---|---|---|---|---|---|\n";
+    const auto cell = [](std::string text) {  // a Markdown table cell: no row or column breaks from a message
+        for (char &ch : text)
+            if (ch == '|' || ch == '\n' || ch == '\r') ch = ' ';
+        return text;
+    };
+    for (const auto &c : gate["cases"]) {
+        const auto num = [](const nlohmann::json &x) { return x.is_number() ? std::to_string(std::lround(x.get<double>())) : std::string("-"); };
+        std::string why;
+        for (const auto &f : c["failed_criteria"]) why += (why.empty() ? "" : "; ") + (f.is_string() ? f.get<std::string>() : f.dump());
+        if (c.contains("error")) why += (why.empty() ? "" : "; ") + c["error"].get<std::string>();
+        md << "| " << cell(c["case"].get<std::string>()) << " | " << c["verdict"].get<std::string>() << " | "
+           << num(c["worst_latency_us"]) << " | " << num(c["deadline_margin_us"]) << " | " << num(c["missed_periods"]) << " | "
+           << cell(why) << " |\n";
+    }
+}
 
 }  // namespace
 
@@ -182,19 +334,19 @@ int cmd_suite(const std::vector<std::string> &args) {
     SuiteOptions o;
     o.out = "out/suite";
     if (const int rc = parse_suite_options(args, o, "suite", kSuiteHelp); rc >= 0) return rc == kPass + 100 ? kPass : rc;
-    const std::vector<std::string> all = cases_under(o.dir);
-    if (all.empty()) { std::fprintf(stderr, "hil suite: no cases under %s\n", o.dir.c_str()); return kHarnessError; }
-    const std::vector<std::string> cases = shard_of(all, o.shard_index, o.shard_count);
+    ShardInfo info;
+    std::vector<SuiteCase> cases;
+    if (!plan_shard("suite", o, info, cases)) return kHarnessError;
     const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, {});
-    const int code = write_suite_files(o.out, o.dir, results, shard);
+    const int code = write_suite_files(o.out, info, results, shard);
     int passed = 0;
     for (const auto &r : results) passed += r.code == kPass;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("suite %s (shard %s, %zu of %zu cases): %d passed, %zu not in %.1f s on %u jobs; bundles in %s\n",
-                o.dir.c_str(), shard.c_str(), cases.size(), all.size(), passed, results.size() - passed, wall, o.jobs,
-                o.out.c_str());
+                o.dir.c_str(), shard.c_str(), cases.size(), info.suite_cases.size(), passed, results.size() - passed, wall,
+                o.jobs, o.out.c_str());
     return code;
 }
 
@@ -204,64 +356,31 @@ int cmd_gate(const std::vector<std::string> &args) {
     if (const int rc = parse_suite_options(args, o, "gate", kGateHelp); rc >= 0) return rc == kPass + 100 ? kPass : rc;
     if (o.image.empty()) { std::fprintf(stderr, "hil gate: no IMAGE given\n%s", kGateHelp); return kUsage; }
     fs::create_directories(o.out);
-    nlohmann::json gate = {{"image", o.image}, {"suite", o.dir}};
+    const auto refuse = [&](const std::string &why) {
+        const nlohmann::json gate = {{"image", o.image}, {"suite", o.dir}, {"verdict", "error"}, {"error", why}};
+        std::ofstream(o.out + "/gate.json") << gate.dump(2) << "\n";
+        std::ofstream(o.out + "/gate.md") << "# Release gate: NOT RELEASABLE\n\nHarness error: " << why << "\n";
+        std::fprintf(stderr, "hil gate: %s\nGATE: NOT RELEASABLE (harness error); report %s/gate.json\n", why.c_str(), o.out.c_str());
+        return kHarnessError;
+    };
     FlashImage image;
     try {
         image = load_image(o.image);
     } catch (const std::exception &e) {
-        gate["verdict"] = "error";
-        gate["error"] = e.what();
-        std::ofstream(o.out + "/gate.json") << gate.dump(2) << "\n";
-        std::fprintf(stderr, "hil gate: %s\nGATE: NOT RELEASABLE (harness error); report %s/gate.json\n", e.what(), o.out.c_str());
-        return kHarnessError;
+        return refuse(e.what());
     }
-    gate["sha256"] = image.sha256;
-    gate["format"] = image.format;
-    gate["flash_bytes"] = image.flash.size();
-    const std::vector<std::string> all = cases_under(o.dir);
-    if (all.empty()) { std::fprintf(stderr, "hil gate: no cases under %s\n", o.dir.c_str()); return kHarnessError; }
-    const std::vector<std::string> cases = shard_of(all, o.shard_index, o.shard_count);
-    gate["shard"] = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+    ShardInfo info;
+    info.kind = "gate";
+    info.image = o.image;
+    info.image_sha256 = image.sha256;
+    info.flash_sha256 = sha256_hex(image.flash);
+    std::vector<SuiteCase> cases;
+    if (!plan_shard("gate", o, info, cases)) return refuse("no case to run under " + o.dir + " (see above)");
+    const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
     std::printf("gate: %s (sha256 %s) on %zu cases of %s\n", o.image.c_str(), image.sha256.c_str(), cases.size(), o.dir.c_str());
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, {"--image", o.image});
-    const int code = write_suite_files(o.out, o.dir, results, gate["shard"]);
-    gate["cases"] = nlohmann::json::array();
-    for (const auto &r : results) {
-        nlohmann::json c = {{"case", r.file}, {"bundle", r.bundle}, {"verdict", verdict_word(r.code)}};
-        nlohmann::json verdict = nlohmann::json::object(), metrics = nlohmann::json::object();
-        if (std::ifstream v(r.bundle + "/verdict.json"); v) verdict = nlohmann::json::parse(v, nullptr, false);
-        if (std::ifstream m(r.bundle + "/metrics.json"); m) metrics = nlohmann::json::parse(m, nullptr, false);
-        nlohmann::json failed = nlohmann::json::array();
-        if (verdict.is_object() && verdict.contains("criteria"))
-            for (const auto &cr : verdict["criteria"])
-                if (!cr.value("pass", false)) failed.push_back(cr.value("message", cr.value("name", std::string("?"))));
-        c["failed_criteria"] = failed;
-        if (verdict.is_object() && verdict.contains("harness_error") && !verdict["harness_error"].is_null())
-            c["error"] = verdict["harness_error"];
-        const nlohmann::json d = metrics.is_object() ? metrics.value("deadline", nlohmann::json::object()) : nlohmann::json::object();
-        const nlohmann::json worst = d.value("worst_latency_us", nlohmann::json());
-        c["worst_latency_us"] = worst;
-        c["deadline_margin_us"] = worst.is_number() ? nlohmann::json(5000.0 - worst.get<double>()) : nlohmann::json();
-        c["missed_periods"] = d.value("missed_periods", nlohmann::json());
-        gate["cases"].push_back(c);
-    }
-    gate["verdict"] = verdict_word(code);
-    std::ofstream(o.out + "/gate.json") << gate.dump(2) << "\n";
-    std::ofstream md(o.out + "/gate.md");
-    md << "# Release gate: " << (code == kPass ? "RELEASABLE" : "NOT RELEASABLE") << "\n\n"
-       << "- image: `" << o.image << "` (" << image.format << ", " << image.flash.size() << " bytes of flash)\n"
-       << "- sha256: `" << image.sha256 << "`\n- suite: `" << o.dir << "`, shard " << gate["shard"].get<std::string>()
-       << ", " << results.size() << " cases\n\n| case | verdict | worst latency [us] | margin to 5 ms [us] | missed periods | failed criteria |\n"
-       << "|---|---|---|---|---|---|\n";
-    for (const auto &c : gate["cases"]) {
-        const auto num = [](const nlohmann::json &x) { return x.is_number() ? std::to_string(std::lround(x.get<double>())) : std::string("-"); };
-        std::string why;
-        for (const auto &f : c["failed_criteria"]) why += (why.empty() ? "" : "; ") + f.get<std::string>();
-        if (c.contains("error")) why += (why.empty() ? "" : "; ") + c["error"].get<std::string>();
-        md << "| " << fs::path(c["case"].get<std::string>()).stem().string() << " | " << c["verdict"].get<std::string>() << " | "
-           << num(c["worst_latency_us"]) << " | " << num(c["deadline_margin_us"]) << " | " << num(c["missed_periods"]) << " | "
-           << why << " |\n";
-    }
+    const int code = write_suite_files(o.out, info, results, shard);
+    write_gate_report(o.out, info, image.format, image.flash.size(), results, shard, code);
     int passed = 0;
     for (const auto &r : results) passed += r.code == kPass;
     std::printf("GATE: %s: %d of %zu cases passed; report %s/gate.md\n", code == kPass ? "RELEASABLE" : "NOT RELEASABLE", passed,
@@ -269,40 +388,167 @@ int cmd_gate(const std::vector<std::string> &args) {
     return code;
 }
 
+namespace {
 
-// Joins the folders of several shards (suite or gate) into one suite.json/junit.xml.
+// A shard folder's suite.json, checked: every field merge relies on, of the right type.
+// Throws InputError naming the folder and the field.
+struct Shard {
+    std::string folder;
+    ShardInfo info;
+    std::vector<CaseResult> results;
+};
+
+Shard read_shard(const std::string &folder) {
+    const std::string path = folder + "/suite.json";
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw InputError(path + ": missing (not a hil suite or gate output folder)");
+    if (fs::file_size(path, ec) > (64u << 20)) throw InputError(path + ": larger than 64 MiB");
+    std::ifstream in(path);
+    const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
+    const auto field = [&](const char *key, bool (nlohmann::json::*is)() const noexcept) -> const nlohmann::json & {
+        if (!s.is_object() || !s.contains(key) || !(s[key].*is)())
+            throw InputError(path + ": '" + key + "' missing or of the wrong type (a corrupt or older suite.json)");
+        return s[key];
+    };
+    Shard sh{folder, {}, {}};
+    sh.info.kind = field("kind", &nlohmann::json::is_string).get<std::string>();
+    sh.info.dir = field("dir", &nlohmann::json::is_string).get<std::string>();
+    sh.info.index = field("shard_index", &nlohmann::json::is_number_unsigned).get<unsigned>();
+    sh.info.count = field("shard_count", &nlohmann::json::is_number_unsigned).get<unsigned>();
+    sh.info.suite_digest = field("suite_digest", &nlohmann::json::is_string).get<std::string>();
+    for (const auto &c : field("suite_cases", &nlohmann::json::is_array)) {
+        if (!c.is_string()) throw InputError(path + ": 'suite_cases' holds a non-string");
+        sh.info.suite_cases.push_back(c.get<std::string>());
+    }
+    if (sh.info.kind == "gate") {
+        sh.info.image = field("image", &nlohmann::json::is_string).get<std::string>();
+        sh.info.image_sha256 = field("image_sha256", &nlohmann::json::is_string).get<std::string>();
+        sh.info.flash_sha256 = field("flash_sha256", &nlohmann::json::is_string).get<std::string>();
+    } else if (sh.info.kind != "suite") {
+        throw InputError(path + ": 'kind' is neither suite nor gate");
+    }
+    for (const auto &c : field("cases", &nlohmann::json::is_array)) {
+        if (!c.is_object() || !c.contains("rel") || !c["rel"].is_string() || !c.contains("exit") || !c["exit"].is_number_integer())
+            throw InputError(path + ": a case without 'rel' and 'exit'");
+        const std::string rel = c["rel"].get<std::string>();
+        // The bundle is the shard folder's own sub-folder named by the case: no absolute
+        // path and no '..' can take merge outside the folder it was given.
+        const fs::path rp(rel);
+        if (rel.empty() || rp.is_absolute() || std::any_of(rp.begin(), rp.end(), [](const fs::path &x) { return x == ".." || x == "."; }))
+            throw InputError(path + ": case '" + rel + "' is not a path under the suite");
+        sh.results.push_back({c.value("case", rel), rel, folder + "/" + rel, c["exit"].get<int>(), c.value("wall_s", 0.0)});
+    }
+    return sh;
+}
+
+// The exit code a bundle's own verdict.json gives, or -1 if it has none that can be read.
+int verdict_code(const std::string &bundle) {
+    std::ifstream in(bundle + "/verdict.json");
+    if (!in) return -1;
+    const nlohmann::json v = nlohmann::json::parse(in, nullptr, false);
+    if (!v.is_object() || !v.contains("pass") || !v["pass"].is_boolean()) return -1;
+    if (v.contains("harness_error") && !v["harness_error"].is_null()) return kHarnessError;
+    return v["pass"].get<bool>() ? kPass : kFail;
+}
+
+std::string file_sha256(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return "";
+    std::vector<uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return sha256_hex(data);
+}
+
+// Every check that makes a merged result trustworthy; the first problem found, or "".
+std::string check_shards(const std::vector<Shard> &shards) {
+    const ShardInfo &first = shards.front().info;
+    std::vector<int> seen(first.count + 1, 0);
+    for (const auto &sh : shards) {
+        const ShardInfo &i = sh.info;
+        const std::string where = sh.folder + ": ";
+        if (i.kind != first.kind) return where + "a " + i.kind + " shard merged with " + first.kind + " shards";
+        if (i.count != first.count) return where + "one of " + std::to_string(i.count) + " shards, the others of " + std::to_string(first.count);
+        if (i.suite_cases != first.suite_cases || i.suite_digest != first.suite_digest)
+            return where + "ran another suite (its case list or case files differ from " + shards.front().folder + "'s)";
+        if (i.image_sha256 != first.image_sha256 || i.flash_sha256 != first.flash_sha256)
+            return where + "gated another image (sha256 " + i.image_sha256 + ", not " + first.image_sha256 + ")";
+        if (i.index < 1 || i.index > i.count) return where + "shard index " + std::to_string(i.index) + " out of 1.." + std::to_string(i.count);
+        if (++seen[i.index] > 1) return where + "shard " + std::to_string(i.index) + "/" + std::to_string(i.count) + " given twice";
+        // Its cases must be exactly its slice of the suite.
+        std::vector<std::string> expect, got;
+        for (size_t k = i.index - 1; k < i.suite_cases.size(); k += i.count) expect.push_back(i.suite_cases[k]);
+        for (const auto &r : sh.results) got.push_back(r.rel);
+        if (got != expect)
+            return where + "holds " + std::to_string(got.size()) + " cases, not its slice of " + std::to_string(expect.size()) +
+                   " (a case missing, added or renamed)";
+        for (const auto &r : sh.results) {
+            const int v = verdict_code(r.bundle);
+            if (v < 0 && r.code != kHarnessError) return where + r.rel + ": no readable verdict.json for a case marked " + verdict_word(r.code);
+            if (v >= 0 && v != r.code)
+                return where + r.rel + ": suite.json says " + verdict_word(r.code) + ", its verdict.json says " + verdict_word(v);
+            if (first.kind == "gate" && r.code != kHarnessError && file_sha256(r.bundle + "/image.bin") != first.flash_sha256)
+                return where + r.rel + ": its image.bin is not the gated image";
+        }
+    }
+    for (unsigned k = 1; k <= first.count; ++k)
+        if (!seen[k]) return "shard " + std::to_string(k) + "/" + std::to_string(first.count) + " is missing";
+    return "";
+}
+
+}  // namespace
+
+// Joins the folders of the shards of one suite or gate into one result, fail-closed:
+// every slice exactly once, one suite, one image, every verdict from its own bundle.
 int cmd_merge(const std::vector<std::string> &args) {
+    const char *usage =
+        "usage: hil merge --out DIR SHARD_DIR...\n"
+        "  joins the shards of one `hil suite` or `hil gate` run (--shard i/n) into DIR (suite.json,\n"
+        "  junit.xml, and for a gate gate.json and gate.md). Exit 0 only if every case of every\n"
+        "  shard passed. A harness error (2): a shard missing or given twice, shards of another\n"
+        "  suite or image, a case missing from its slice, a verdict that its bundle does not back.\n";
     std::string out;
     std::vector<std::string> dirs;
     for (size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--help") {
-            std::puts("usage: hil merge --out DIR SHARD_DIR...\n  joins the suite.json and junit.xml of shard runs "
-                      "(hil suite/gate --shard i/n) into DIR; exit 0 only if every case of every shard passed");
-            return kPass;
-        }
+        if (args[i] == "--help") { std::fputs(usage, stdout); return kPass; }
         if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
+        else if (!args[i].empty() && args[i][0] == '-') { std::fprintf(stderr, "hil merge: unknown option %s\n%s", args[i].c_str(), usage); return kUsage; }
         else dirs.push_back(args[i]);
     }
-    if (out.empty() || dirs.empty()) { std::fputs("usage: hil merge --out DIR SHARD_DIR...\n", stderr); return kUsage; }
-    std::vector<CaseResult> results;
-    std::string dir;
-    for (const auto &d : dirs) {
-        std::ifstream in(d + "/suite.json");
-        const nlohmann::json s = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
-        if (!s.is_object() || !s.contains("cases")) {
-            std::fprintf(stderr, "hil merge: %s/suite.json missing or not a suite result\n", d.c_str());
-            return kHarnessError;
-        }
-        dir = s.value("dir", dir);
-        for (const auto &c : s["cases"])
-            results.push_back({c.value("case", std::string()), c.value("bundle", std::string()), c.value("exit", 2), c.value("wall_s", 0.0)});
+    if (out.empty() || dirs.empty()) { std::fputs(usage, stderr); return kUsage; }
+    std::vector<Shard> shards;
+    try {
+        for (const auto &d : dirs) shards.push_back(read_shard(d));
+    } catch (const InputError &e) {
+        std::fprintf(stderr, "hil merge: %s\nMERGE: NOT RELEASABLE (harness error)\n", e.what());
+        return kHarnessError;
     }
-    std::sort(results.begin(), results.end(), [](const CaseResult &a, const CaseResult &b) { return a.file < b.file; });
+    if (const std::string why = check_shards(shards); !why.empty()) {
+        std::fprintf(stderr, "hil merge: %s\nMERGE: NOT RELEASABLE (harness error)\n", why.c_str());
+        return kHarnessError;
+    }
+    std::vector<CaseResult> results;
+    for (const auto &sh : shards) results.insert(results.end(), sh.results.begin(), sh.results.end());
+    std::sort(results.begin(), results.end(), [](const CaseResult &a, const CaseResult &b) { return a.rel < b.rel; });
     fs::create_directories(out);
-    const int code = write_suite_files(out, dir, results, "merged");
+    ShardInfo merged = shards.front().info;
+    merged.index = 1;
+    merged.count = 1;
+    const int code = write_suite_files(out, merged, results, "merged");
+    if (merged.kind == "gate") {
+        std::string format = "?";
+        size_t flash_bytes = 0;
+        try {  // the image as the first case's bundle ran it
+            const FlashImage img = load_image(results.front().bundle + "/image.bin");
+            format = "bin", flash_bytes = img.flash.size();
+        } catch (const std::exception &) {
+        }
+        write_gate_report(out, merged, format, flash_bytes, results, "merged from " + std::to_string(shards.size()), code);
+    }
     int passed = 0;
     for (const auto &r : results) passed += r.code == kPass;
     std::printf("merged %zu shards: %d of %zu cases passed; %s/suite.json\n", dirs.size(), passed, results.size(), out.c_str());
+    if (merged.kind == "gate")
+        std::printf("GATE: %s: %d of %zu cases passed (sha256 %s); report %s/gate.md\n", code == kPass ? "RELEASABLE" : "NOT RELEASABLE",
+                    passed, results.size(), merged.image_sha256.c_str(), out.c_str());
     return code;
 }
 
@@ -328,7 +574,7 @@ int cmd_sweep(const std::vector<std::string> &args) {
     std::vector<std::string> rows;
     for (unsigned ns : {32u, 64u, 128u, 256u}) {
         const std::string dir = out + "/ns" + std::to_string(ns);
-        const std::vector<CaseResult> r = run_cases({case_path}, dir, 1, {"--instruction-ns", std::to_string(ns), "--quiet"});
+        const std::vector<CaseResult> r = run_cases({{case_path, fs::path(case_path).stem().string()}}, dir, 1, {"--instruction-ns", std::to_string(ns), "--quiet"});
         nlohmann::json m = nlohmann::json::object();
         if (std::ifstream in(r[0].bundle + "/metrics.json"); in) m = nlohmann::json::parse(in, nullptr, false);
         const nlohmann::json d = m.is_object() ? m.value("deadline", nlohmann::json::object()) : nlohmann::json::object();
@@ -383,7 +629,7 @@ int cmd_search(const std::vector<std::string> &args) {
         char value[32];
         std::snprintf(value, sizeof value, "%.6g", v);
         const std::string dir = out + "/run" + std::to_string(k);
-        const auto r = run_cases({case_path}, dir, 1, {"--param", param + "=" + value, "--quiet"});
+        const auto r = run_cases({{case_path, fs::path(case_path).stem().string()}}, dir, 1, {"--param", param + "=" + value, "--quiet"});
         nlohmann::json m = nlohmann::json::object();
         if (std::ifstream in(r[0].bundle + "/metrics.json"); in) m = nlohmann::json::parse(in, nullptr, false);
         const nlohmann::json *x = &m;

@@ -13,12 +13,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <string_view>
 #include <utility>
 
 #include "link_protocol.hpp"
+#include "pattern.hpp"
 #include "plot.hpp"
 
 namespace hil {
@@ -341,19 +341,6 @@ const json *lookup(const json &m, const std::string &key) {
     return p;
 }
 
-std::string xml_escape(const std::string &s) {
-    std::string o;
-    for (char ch : s) {
-        switch (ch) {
-        case '<': o += "&lt;"; break;
-        case '>': o += "&gt;"; break;
-        case '&': o += "&amp;"; break;
-        case '"': o += "&quot;"; break;
-        default: o += ch;
-        }
-    }
-    return o;
-}
 
 
 void write_junit(const std::string &dir, const Case &c, const json &criteria, const std::string &error) {
@@ -472,6 +459,29 @@ void write_plots(const std::string &dir, const Case &c, const Trace &tr, const P
 
 
 
+std::string unjudgeable_bundle(const std::string &dir, const Case &c) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const std::string status_path = dir + "/status.json";
+    if (!fs::is_regular_file(status_path, ec))
+        return "the run did not complete: no status.json (the emulator died, or was killed at its wall-time limit or by a signal)";
+    if (fs::file_size(status_path, ec) > (1u << 20)) return "status.json is larger than 1 MiB: not one the bench wrote";
+    std::ifstream in(status_path);
+    const json status = json::parse(in, nullptr, false);
+    if (!status.is_object() || !status.contains("ended") || !status["ended"].is_string())
+        return "status.json is not a run status the bench wrote";
+    if (status["ended"] != "duration")
+        return "the run did not complete: it ended by '" + status["ended"].get<std::string>() + "', not at the case's duration";
+    for (const char *f : {"trace.csv", "events.tsv", "uart1_tx.tsv", "console.txt"}) {
+        const std::string path = dir + "/" + f;
+        if (!fs::exists(fs::symlink_status(path, ec))) continue;
+        if (!fs::is_regular_file(fs::symlink_status(path, ec))) return std::string(f) + " is not a regular file";
+        if (fs::file_size(path, ec) > c.max_file_bytes + 4096)
+            return std::string(f) + " is larger than the case's max_file_mb: not one the bench wrote";
+    }
+    return "";
+}
+
 json compute_metrics(const std::string &dir, const Case &c) {
     const Trace tr = read_trace(dir + "/trace.csv");
     json status = json::object();
@@ -500,6 +510,7 @@ json compute_metrics(const std::string &dir, const Case &c) {
     m["firmware"] = status.value("firmware", json::object());
     m["virtual_s"] = status.value("virtual_s", 0.0);
     m["telemetry_frames"] = status.value("telemetry_frames", 0);
+    m["capped"] = status.value("capped", json::array());
     m["case"] = c.name;
     return m;
 }
@@ -530,8 +541,8 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const std::ve
         if (cr.match || cr.never) {
             const bool on_events = cr.metric == "events";
             const std::string text = on_events ? events_text(events, cr.from_s, cr.to_s) : console_text(console, cr.from_s, cr.to_s);
-            const bool seen_match = !cr.match || std::regex_search(text, std::regex(*cr.match));
-            const bool seen_never = cr.never && std::regex_search(text, std::regex(*cr.never));
+            const bool seen_match = !cr.match || Pattern(*cr.match).found_in(text);
+            const bool seen_never = cr.never && Pattern(*cr.never).found_in(text);
             pass = seen_match && !seen_never;
             limit = std::string(cr.match ? "matches /" + *cr.match + "/" : "") + (cr.match && cr.never ? " and " : "") +
                     (cr.never ? "never /" + *cr.never + "/" : "") +
@@ -552,6 +563,15 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const std::ve
         row["pass"] = pass;
         v.pass = v.pass && pass;
         list.push_back(row);
+    }
+    // A recording that reached its cap cannot vouch for what it dropped: the run fails.
+    if (const json capped = m.value("capped", json::array()); capped.is_array() && !capped.empty()) {
+        std::string files;
+        for (const auto &f : capped) files += (files.empty() ? "" : ", ") + (f.is_string() ? f.get<std::string>() : "?");
+        list.push_back({{"name", "recording_complete"}, {"min", nullptr}, {"max", nullptr}, {"measured", nullptr},
+                        {"limit", "every recording whole"}, {"pass", false},
+                        {"message", files + " reached the cap (max_file_mb / max_bundle_mb): what it dropped is not judged"}});
+        v.pass = false;
     }
     v.json = {{"case", c.name}, {"pass", v.pass}, {"criteria", list}, {"harness_error", nullptr}};
     return v;
@@ -582,9 +602,10 @@ void write_report(const std::string &dir, const Case &c, const json &m, const Ve
     h << "</table>\n<h2>Metrics</h2>\n<table>\n";
     for (const auto &[k, val] : m.items()) {
         if (val.is_object()) {
-            for (const auto &[k2, v2] : val.items()) h << "<tr><td>" << k << "." << k2 << "</td><td>" << v2.dump() << "</td></tr>\n";
+            for (const auto &[k2, v2] : val.items())
+                h << "<tr><td>" << xml_escape(k + "." + k2) << "</td><td>" << xml_escape(v2.dump()) << "</td></tr>\n";
         } else {
-            h << "<tr><td>" << k << "</td><td>" << xml_escape(val.dump()) << "</td></tr>\n";
+            h << "<tr><td>" << xml_escape(k) << "</td><td>" << xml_escape(val.dump()) << "</td></tr>\n";
         }
     }
     h << "</table>\n<h2>Response</h2>\n" << slurp("response.svg") << "\n<h2>Timing at the pins</h2>\n"

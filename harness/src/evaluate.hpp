@@ -27,6 +27,10 @@ struct Verdict {
 };
 // Writes metrics.json, verdict.json and junit.xml; returns the verdict.
 Verdict evaluate_bundle(const std::string &bundle_dir, const Case &c);
+// Why a bundle cannot be judged: its run did not complete (no status.json: the emulator
+// died or was killed at the wall-time limit; or it ended before the case's duration), or
+// a recording is not a regular file within the case's cap. Empty if it can be.
+std::string unjudgeable_bundle(const std::string &bundle_dir, const Case &c);
 // A harness error still leaves a verdict and a JUnit file naming the cause.
 void write_error_verdict(const std::string &bundle_dir, const Case &c, const std::string &error);
 

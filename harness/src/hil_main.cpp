@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "case_file.hpp"
+#include "children.hpp"
 #include "cli.hpp"
 #include "link_protocol.hpp"
 #include "evaluate.hpp"
@@ -87,6 +88,8 @@ const char *kRunHelp =
     "  --param NAME=VALUE  set a firmware parameter (overrides the case's params)\n"
     "  --gdb PORT    QEMU waits for gdb-multiarch on 127.0.0.1:PORT before the first\n"
     "                instruction (target remote 127.0.0.1:PORT); no wall-time limit\n"
+    "  --allow-outside-paths  let the case name files (image, params_file) outside its own\n"
+    "                tree (the Git work tree holding it); for a case you trust\n"
     "\n"
     "The bundle holds: case.yaml (copy), run.json (resolved run), image.bin, trace.csv,\n"
     "events.tsv, uart1_tx.tsv, qemu.log, status.json, metrics.json, verdict.json, junit.xml.\n";
@@ -130,6 +133,7 @@ void print_summary(const nlohmann::json &m, const Verdict &v, const std::string 
 int cmd_run(const std::vector<std::string> &args) {
     std::string case_path, out, image_override;
     bool quiet = false, null_plant = false, no_record = false;
+    CaseOptions case_options;
     unsigned gdb_port = 0, instruction_ns = 0;
     std::vector<std::pair<std::string, std::string>> param_overrides;
     for (size_t i = 0; i < args.size(); ++i) {
@@ -140,6 +144,7 @@ int cmd_run(const std::vector<std::string> &args) {
         else if (a == "--quiet") quiet = true;
         else if (a == "--null-plant") null_plant = true;
         else if (a == "--no-record") no_record = true;
+        else if (a == "--allow-outside-paths") case_options.allow_outside_paths = true;
         else if (a == "--param" && i + 1 < args.size()) {
             const std::string kv = args[++i];
             const size_t eq = kv.find('=');
@@ -165,11 +170,12 @@ int cmd_run(const std::vector<std::string> &args) {
     const Installation inst = Installation::locate();
     Case c;
     try {
-        c = load_case(case_path, inst.rigs_dir);
+        c = load_case(case_path, inst.rigs_dir, case_options);
     } catch (const InputError &e) {
         std::fprintf(stderr, "hil: bad case: %s\n", e.what());
         return kHarnessError;
     }
+    stop_children_on_signals(SIGKILL);  // Ctrl-C or a CI cancel takes QEMU down with the run
     c.null_plant = null_plant;
     c.record = !no_record;
     c.gdb_port = gdb_port;
@@ -185,13 +191,14 @@ int cmd_run(const std::vector<std::string> &args) {
         c.params[name] = v;
     }
     if (instruction_ns) c.instruction_ns = instruction_ns;
-    if (out.empty()) out = "out/" + c.name;
+    if (out.empty()) out = "out/" + c.name;  // a checked name: no '/', no leading '.'
+
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec) { std::fprintf(stderr, "hil: cannot create bundle folder %s: %s\n", out.c_str(), ec.message().c_str()); return kHarnessError; }
     out = fs::absolute(out).lexically_normal().string();
     fs::copy_file(case_path, out + "/case.yaml", fs::copy_options::overwrite_existing, ec);
-    for (const char *f : {"metrics.json", "verdict.json", "junit.xml"}) fs::remove(out + "/" + f, ec);
+    for (const char *f : {"metrics.json", "verdict.json", "junit.xml", "status.json"}) fs::remove(out + "/" + f, ec);
     const std::string image_path = !image_override.empty() ? image_override : (!c.image.empty() ? c.image : inst.firmware);
     FlashImage image;
     try {
@@ -204,7 +211,10 @@ int cmd_run(const std::vector<std::string> &args) {
     if (!quiet) std::printf("case %s: image %s (%s, %zu bytes, sha256 %.16s...)\n", c.name.c_str(), image_path.c_str(),
                             image.format.c_str(), image.flash.size(), image.sha256.c_str());
     c.image = image_path;  // what ran (and what gdb should load for --gdb)
-    const RunOutcome run = run_emulator(inst, c, image, out);
+    RunOutcome run = run_emulator(inst, c, image, out);
+    if (run.ok && c.record) {
+        if (const std::string why = unjudgeable_bundle(out, c); !why.empty()) run = {false, why, run.wall_s};
+    }
     if (!run.ok) {
         std::fprintf(stderr, "hil: %s\n", run.error.c_str());
         write_error_verdict(out, c, run.error);
@@ -230,12 +240,18 @@ int cmd_run(const std::vector<std::string> &args) {
 
 int cmd_evaluate(const std::vector<std::string> &args) {
     if (args.size() != 1 || args[0] == "--help") {
-        std::fputs("usage: hil evaluate BUNDLE_DIR\n  re-judge a stored bundle (uses BUNDLE_DIR/case.yaml)\n", args.size() == 1 ? stdout : stderr);
+        std::fputs("usage: hil evaluate BUNDLE_DIR\n  re-judge a stored bundle (uses BUNDLE_DIR/case.yaml); a bundle whose run did not\n"
+                   "  complete (a harness error, the wall-time limit, a killed run) is refused with exit 2\n",
+                   args.size() == 1 ? stdout : stderr);
         return args.size() == 1 ? kPass : kUsage;
     }
     const std::string dir = args[0];
     try {
-        const Case c = load_case(dir + "/case.yaml", Installation::locate().rigs_dir);
+        const Case c = load_bundle_case(dir, Installation::locate().rigs_dir);
+        if (const std::string why = unjudgeable_bundle(dir, c); !why.empty()) {
+            std::fprintf(stderr, "hil evaluate: %s: %s; nothing to judge\n", dir.c_str(), why.c_str());
+            return kHarnessError;
+        }
         const Verdict v = evaluate_bundle(dir, c);
         nlohmann::json m;
         std::ifstream(dir + "/metrics.json") >> m;
@@ -270,7 +286,7 @@ int cmd_identify(const std::vector<std::string> &args) {
         return help ? kPass : kUsage;
     }
     try {
-        const Case c = load_case(dir + "/case.yaml", Installation::locate().rigs_dir);
+        const Case c = load_bundle_case(dir, Installation::locate().rigs_dir);
         const Identified id = identify_bundle(dir);
         const LinearModelParams rig = model_from_rig(c.rig, 0.005);
         const LinearModelParams paper;

@@ -10,6 +10,22 @@
 
 namespace hil {
 
+std::string xml_escape(const std::string &s) {
+    std::string o;
+    o.reserve(s.size());
+    for (char ch : s) {
+        switch (ch) {
+        case '<': o += "&lt;"; break;
+        case '>': o += "&gt;"; break;
+        case '&': o += "&amp;"; break;
+        case '"': o += "&quot;"; break;
+        case '\'': o += "&#39;"; break;
+        default: o += ch;
+        }
+    }
+    return o;
+}
+
 namespace {
 constexpr double kWidth = 900, kPanelHeight = 260, kLeft = 70, kRight = 20, kTop = 40, kGap = 50;
 
@@ -51,9 +67,9 @@ void axes(std::ostringstream &o, const Frame &f, const std::string &title, const
           << "' stroke='#eee'/>\n<text x='" << f.px - 6 << "' y='" << f.sy(y) + 4
           << "' font-size='12' text-anchor='end'>" << num(std::fabs(y) < 1e-12 ? 0 : y) << "</text>\n";
     }
-    o << "<text x='" << f.px << "' y='" << f.py - 8 << "' font-size='14' font-weight='bold'>" << title << "</text>\n";
+    o << "<text x='" << f.px << "' y='" << f.py - 8 << "' font-size='14' font-weight='bold'>" << xml_escape(title) << "</text>\n";
     o << "<text transform='translate(" << 16 << "," << f.py + f.ph / 2 << ") rotate(-90)' font-size='12' "
-      << "text-anchor='middle'>" << ylabel << "</text>\n";
+      << "text-anchor='middle'>" << xml_escape(ylabel) << "</text>\n";
 }
 }  // namespace
 
@@ -74,7 +90,7 @@ std::string svg_line_panels(const std::string &title, const std::string &x_label
     std::ostringstream o;
     o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kWidth << "' height='" << height
       << "' font-family='sans-serif'>\n<rect width='100%' height='100%' fill='#fafafa'/>\n";
-    o << "<text x='" << kLeft << "' y='22' font-size='16'>" << title << "</text>\n";
+    o << "<text x='" << kLeft << "' y='22' font-size='16'>" << xml_escape(title) << "</text>\n";
     double x0 = INFINITY, x1 = -INFINITY;
     for (const auto &p : panels)
         for (const auto &s : p.series)
@@ -92,8 +108,8 @@ std::string svg_line_panels(const std::string &title, const std::string &x_label
         for (const Band &b : p.bands) {
             const double bx0 = f.sx(std::max(b.x0, x0)), bx1 = f.sx(std::min(b.x1, x1));
             o << "<rect x='" << bx0 << "' y='" << f.py << "' width='" << std::max(1.0, bx1 - bx0) << "' height='" << f.ph
-              << "' fill='#cc3311' fill-opacity='0.12'><title>" << b.label << "</title></rect>\n<text x='" << bx0 + 2
-              << "' y='" << f.py + f.ph - 4 << "' font-size='10' fill='#cc3311'>" << b.label << "</text>\n";
+              << "' fill='#cc3311' fill-opacity='0.12'><title>" << xml_escape(b.label) << "</title></rect>\n<text x='" << bx0 + 2
+              << "' y='" << f.py + f.ph - 4 << "' font-size='10' fill='#cc3311'>" << xml_escape(b.label) << "</text>\n";
         }
         double lx = f.px + 10;
         for (const auto &s : p.series) {
@@ -103,12 +119,12 @@ std::string svg_line_panels(const std::string &title, const std::string &x_label
             const size_t n = s.x.size(), stride = std::max<size_t>(1, n / 1800);
             for (size_t k = 0; k < n; k += stride) vertex(o, f.sx(s.x[k]), f.sy(s.y[k]));
             o << "'/>\n<rect x='" << lx << "' y='" << f.py + 8 << "' width='14' height='3' fill='" << s.color
-              << "'/><text x='" << lx + 18 << "' y='" << f.py + 14 << "' font-size='12'>" << s.name << "</text>\n";
+              << "'/><text x='" << lx + 18 << "' y='" << f.py + 14 << "' font-size='12'>" << xml_escape(s.name) << "</text>\n";
             lx += 34 + 7.5 * static_cast<double>(s.name.size());
         }
     }
     o << "<text x='" << kLeft + (kWidth - kLeft - kRight) / 2 << "' y='" << height - 6
-      << "' font-size='12' text-anchor='middle'>" << x_label << "</text>\n</svg>\n";
+      << "' font-size='12' text-anchor='middle'>" << xml_escape(x_label) << "</text>\n</svg>\n";
     return o.str();
 }
 
@@ -137,7 +153,7 @@ std::string svg_histogram(const std::string &title, const std::string &x_label, 
       << "' stroke='#cc3311' stroke-width='2' stroke-dasharray='6,4'/><text x='" << f.sx(limit) - 4 << "' y='"
       << f.py + 14 << "' font-size='12' text-anchor='end' fill='#cc3311'>deadline</text>\n";
     o << "<text x='" << kLeft + (kWidth - kLeft - kRight) / 2 << "' y='" << height - 10
-      << "' font-size='12' text-anchor='middle'>" << x_label << "</text>\n</svg>\n";
+      << "' font-size='12' text-anchor='middle'>" << xml_escape(x_label) << "</text>\n</svg>\n";
     return o.str();
 }
 

@@ -25,6 +25,10 @@ struct Panel {
     std::vector<Band> bands = {};
 };
 
+// Text for HTML, SVG or XML, in an element or a quoted attribute: < > & " ' escaped.
+// Every plot escapes the titles, labels and names it is given.
+std::string xml_escape(const std::string &s);
+
 // Panels stacked vertically over a shared x axis.
 std::string svg_line_panels(const std::string &title, const std::string &x_label, const std::vector<Panel> &panels);
 std::string svg_histogram(const std::string &title, const std::string &x_label, const std::vector<double> &values,

@@ -16,12 +16,6 @@ namespace {
 
 const char *kColors[] = {"#4477aa", "#ee7733", "#228833", "#cc3311", "#aa3377", "#66ccee", "#bbbbbb", "#222222"};
 
-std::string esc(const std::string &s) {
-    std::string o;
-    for (char ch : s) o += ch == '<' ? "&lt;" : ch == '>' ? "&gt;" : ch == '&' ? "&amp;" : std::string(1, ch);
-    return o;
-}
-
 std::string cell(const nlohmann::json &m, const char *a, const char *b = nullptr) {
     const nlohmann::json *v = m.contains(a) ? &m[a] : nullptr;
     if (v && b) v = v->is_object() && v->contains(b) ? &(*v)[b] : nullptr;
@@ -49,7 +43,7 @@ void write_multi_report(const std::vector<std::string> &bundles, const std::stri
     for (const auto &dir : bundles) {
         Run r;
         r.dir = dir;
-        r.c = load_case(dir + "/case.yaml", rigs);
+        r.c = load_bundle_case(dir, rigs);
         r.name = r.c.name;
         r.tr = read_trace(dir + "/trace.csv");
         std::ifstream m(dir + "/metrics.json"), v(dir + "/verdict.json");
@@ -82,16 +76,16 @@ void write_multi_report(const std::vector<std::string> &bundles, const std::stri
     if (any_torque) panels.push_back(torque);
 
     std::ostringstream h;
-    h << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>" << esc(title) << "</title>\n"
+    h << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>" << xml_escape(title) << "</title>\n"
       << "<style>body{font-family:sans-serif;margin:2em;max-width:960px}table{border-collapse:collapse;font-size:13px}"
          "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}td:first-child,th:first-child{text-align:left}"
          ".pass{color:#228833;font-weight:bold}.fail{color:#cc3311;font-weight:bold}</style></head><body>\n"
-      << "<h1>" << esc(title) << "</h1>\n<h2>Runs</h2>\n<table><tr><th>case</th><th>verdict</th><th>rise [s]</th>"
+      << "<h1>" << xml_escape(title) << "</h1>\n<h2>Runs</h2>\n<table><tr><th>case</th><th>verdict</th><th>rise [s]</th>"
          "<th>overshoot [%]</th><th>settle 2 % [s]</th><th>settle 5 % [s]</th><th>sse [rad]</th><th>IAE [rad s]</th>"
          "<th>peak |u|</th><th>worst latency [us]</th><th>margin [us]</th><th>missed</th></tr>\n";
     for (const Run &r : runs) {
         const auto &m = r.metrics;
-        h << "<tr><td>" << esc(r.name) << "</td><td class='" << (r.verdict == "PASS" ? "pass" : "fail") << "'>" << r.verdict
+        h << "<tr><td>" << xml_escape(r.name) << "</td><td class='" << (r.verdict == "PASS" ? "pass" : "fail") << "'>" << r.verdict
           << "</td><td>" << cell(m, "rise_time_s") << "</td><td>" << cell(m, "overshoot_pct") << "</td><td>"
           << cell(m, "settling_time_s") << "</td><td>" << cell(m, "settling_time_5pct_s") << "</td><td>"
           << cell(m, "steady_state_error_rad") << "</td><td>" << cell(m, "iae_rad_s") << "</td><td>" << cell(m, "peak_command")
@@ -106,12 +100,12 @@ void write_multi_report(const std::vector<std::string> &bundles, const std::stri
         if (!in) throw InputError(a + ": cannot read the attachment");
         std::stringstream text;
         text << in.rdbuf();
-        h << "<h2>" << esc(std::filesystem::path(a).filename().string()) << "</h2>\n";
+        h << "<h2>" << xml_escape(std::filesystem::path(a).filename().string()) << "</h2>\n";
         if (std::filesystem::path(a).extension() == ".svg") h << text.str() << "\n";
-        else h << "<pre>" << esc(text.str()) << "</pre>\n";
+        else h << "<pre>" << xml_escape(text.str()) << "</pre>\n";
     }
     h << "<h2>Bundles</h2>\n<ul>\n";
-    for (const Run &r : runs) h << "<li>" << esc(r.name) << ": " << esc(r.dir) << " (report.html inside)</li>\n";
+    for (const Run &r : runs) h << "<li>" << xml_escape(r.name) << ": " << xml_escape(r.dir) << " (report.html inside)</li>\n";
     h << "</ul>\n</body></html>\n";
     std::ofstream out(out_html);
     out << h.str();

@@ -59,6 +59,10 @@ std::string to_json(const RunConfig &c) {
         {"faults", faults},
         {"record", c.record},
         {"null_plant", c.null_plant},
+        {"max_file_bytes", c.max_file_bytes},
+        {"max_bundle_bytes", c.max_bundle_bytes},
+        {"wall_timeout_s", c.wall_timeout_s},
+        {"parent_pid", c.parent_pid},
     };
     return j.dump(1);
 }
@@ -93,6 +97,10 @@ RunConfig run_config_from_json(const std::string &text) {
                                 f.at("start_s").get<double>(), f.at("end_s").get<double>(), f.at("value").get<double>()});
         c.record = j.at("record").get<bool>();
         c.null_plant = j.at("null_plant").get<bool>();
+        c.max_file_bytes = j.at("max_file_bytes").get<uint64_t>();
+        c.max_bundle_bytes = j.at("max_bundle_bytes").get<uint64_t>();
+        c.wall_timeout_s = j.at("wall_timeout_s").get<double>();
+        c.parent_pid = j.at("parent_pid").get<int64_t>();
         return c;
     } catch (const json::exception &e) {
         throw std::runtime_error(std::string("run.json: ") + e.what());

@@ -21,6 +21,7 @@
 #include <fstream>
 #include <thread>
 
+#include "children.hpp"
 #include "link_protocol.hpp"
 
 namespace hil {
@@ -64,6 +65,10 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     r.imu = c.imu;
     r.record = c.record;
     r.null_plant = c.null_plant;
+    r.max_file_bytes = c.max_file_bytes;
+    r.max_bundle_bytes = c.max_bundle_bytes;
+    r.wall_timeout_s = c.gdb_port ? 0.0 : c.wall_timeout_s;
+    r.parent_pid = static_cast<int64_t>(getpid());
     for (const auto &s : c.reference) r.reference_rad.push_back({s.at_s, s.value_rad});
     for (const auto &d : c.disturbance) r.disturbance_N_m.push_back({d.at_s, d.torque_N_m});
     r.faults = c.faults;
@@ -110,6 +115,12 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     return r;
 }
 
+std::string qemu_opt_value(const std::string &value) {
+    std::string out;
+    for (char ch : value) out += ch == ',' ? std::string(",,") : std::string(1, ch);
+    return out;
+}
+
 int icount_shift(unsigned instruction_ns) {
     int shift = 0;
     while ((1u << shift) < instruction_ns) ++shift;
@@ -136,7 +147,10 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
         }
     }
     fs::remove(dir + "/status.json");
-    const std::string machine = "stm32f072-rig,lib=" + inst.rig_library + ",config=" + dir + "/run.json";
+    // Option values escaped as QEMU's option parser reads them (a ',' doubled): nothing in a
+    // path, whatever a case or a folder is called, can add an option of its own (lib=...).
+    const std::string machine = "stm32f072-rig,lib=" + qemu_opt_value(inst.rig_library) +
+                                ",config=" + qemu_opt_value(dir + "/run.json");
     const std::string icount = "shift=" + std::to_string(icount_shift(c.instruction_ns)) + ",sleep=off";
     std::vector<std::string> args = {inst.qemu, "-M", machine, "-kernel", image_path, "-icount", icount,
                                      "-nographic", "-nodefaults", "-monitor", "none", "-serial", "none"};
@@ -165,6 +179,7 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
         out.error = "cannot start " + inst.qemu + " with its output to " + log + ": " + std::strerror(spawn_error);
         return out;
     }
+    track_child(pid);  // a SIGINT/SIGTERM to hil run stops QEMU too
     int status = 0;
     bool done = false;
     // Woken the moment QEMU exits (a pidfd becomes readable), or at the wall-time limit;
@@ -184,6 +199,8 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
         if (elapsed > c.wall_timeout_s && !c.gdb_port) {  // a debugging session takes what it takes
             kill(pid, SIGKILL);
             waitpid(pid, &status, 0);
+            untrack_child(pid);
+            if (pidfd >= 0) close(pidfd);
             out.wall_s = elapsed;
             out.error = "emulator did not finish within the wall-time limit of " + std::to_string(c.wall_timeout_s) +
                         " s (wall_timeout_s); killed. The bundle so far is kept.";
@@ -194,6 +211,7 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
             delay = std::min(delay * 2, std::chrono::microseconds(20000));
         }
     }
+    untrack_child(pid);
     if (pidfd >= 0) close(pidfd);
     out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     // QEMU's own diagnosis ("qemu: fatal: Lockup ...", "qemu-system-arm: ...") beats its register dump.

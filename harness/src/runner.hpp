@@ -23,6 +23,8 @@ struct Installation {
 constexpr int kIcountShift = 5;  // the nominal 32 ns per instruction
 // icount shift for a case's instruction cost (32 ns -> 5 ... 256 ns -> 8).
 int icount_shift(unsigned instruction_ns);
+// A value for a QEMU option string (-M name,key=VALUE,...): each comma doubled, as QEMU reads it.
+std::string qemu_opt_value(const std::string &value);
 
 RunConfig make_run_config(const Case &c, const std::string &bundle_dir);
 

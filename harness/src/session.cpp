@@ -5,6 +5,7 @@
 // records the trace, the event log and the UART bytes into the bundle.
 #include "session.hpp"
 
+#include "capped_file.hpp"
 #include "signals.hpp"
 
 #include <algorithm>
@@ -72,9 +73,9 @@ public:
         p_ += n;
         return *this;
     }
-    void write(FILE *f) {
+    void write(CappedFile &f) {
         ch('\n');
-        std::fwrite(buf_, 1, static_cast<size_t>(p_ - buf_), f);
+        f.write(buf_, static_cast<size_t>(p_ - buf_));
     }
 
 private:
@@ -83,13 +84,6 @@ private:
     char *p_ = buf_;
 };
 
-// Fully buffered by stdio in 4 KiB writes (glibc ignores a setvbuf size without a buffer of
-// the caller's; 1 MiB buffers measured no faster).
-FILE *open_or_throw(const std::string &path) {
-    FILE *f = std::fopen(path.c_str(), "w");
-    if (!f) throw std::runtime_error("cannot write " + path);
-    return f;
-}
 }  // namespace
 
 Session::Session(const hil_host &host, const std::string &config_path) : host_(host) {
@@ -101,10 +95,11 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
     step_ns_ = static_cast<Time>(std::llround(cfg_.rig.step_s * 1e9));
 
     if (cfg_.record) {
-        trace_ = open_or_throw(cfg_.bundle_dir + "/trace.csv");
-        events_ = open_or_throw(cfg_.bundle_dir + "/events.tsv");
-        uart_ = open_or_throw(cfg_.bundle_dir + "/uart1_tx.tsv");
-        console_ = open_or_throw(cfg_.bundle_dir + "/console.txt");
+        budget_.left = cfg_.max_bundle_bytes;
+        trace_.open(cfg_.bundle_dir + "/trace.csv", cfg_.max_file_bytes, budget_);
+        events_.open(cfg_.bundle_dir + "/events.tsv", cfg_.max_file_bytes, budget_);
+        uart_.open(cfg_.bundle_dir + "/uart1_tx.tsv", cfg_.max_file_bytes, budget_);
+        console_.open(cfg_.bundle_dir + "/console.txt", cfg_.max_file_bytes, budget_);
         write_headers();
     }
 
@@ -275,11 +270,12 @@ void Session::fault_begins(Time t, const FaultSpec &f) {
 }
 
 void Session::write_headers() {
-    std::fprintf(trace_, "t_s,reference_rad,angle_rad,rate_rad_s,disturbance_N_m,esc1_us,esc2_us,esc3_us,esc4_us,"
-                         "fw_reference_rad,fw_angle_rad,fw_rate_rad_s,fw_command,fw_disturbance,fw_mode,fw_status,"
-                         "fw_faults,fw_loop,fw_work_us,fw_stack_free\n");
-    std::fprintf(events_, "t_ns\tkind\tdetail\n");
-    std::fprintf(uart_, "t_ns\tbyte\tchar\n");
+    const auto header = [](CappedFile &f, const char *text) { f.write(text, std::strlen(text)); };
+    header(trace_, "t_s,reference_rad,angle_rad,rate_rad_s,disturbance_N_m,esc1_us,esc2_us,esc3_us,esc4_us,"
+                   "fw_reference_rad,fw_angle_rad,fw_rate_rad_s,fw_command,fw_disturbance,fw_mode,fw_status,"
+                   "fw_faults,fw_loop,fw_work_us,fw_stack_free\n");
+    header(events_, "t_ns\tkind\tdetail\n");
+    header(uart_, "t_ns\tbyte\tchar\n");
 }
 
 Session::~Session() { finish(plant_t_, "emulator exit"); }
@@ -388,7 +384,7 @@ void Session::on_uart_tx(Time t, uint8_t byte) {
     if (!chip_->gpio[0]->routed(kUsart1TxPin, kUsart1Af)) return;  // the pin is not driven by USART1_TX
     const bool printable = byte >= 0x20 && byte < 0x7F;
     if (uart_) Line().i(t).ch('\t').hex2(byte).ch('\t').ch(printable ? static_cast<char>(byte) : '.').write(uart_);
-    if (console_) std::fputc(printable || byte == '\n' ? byte : '.', console_);  // as console_text() renders it
+    if (console_) console_.put(printable || byte == '\n' ? static_cast<char>(byte) : '.');  // as console_text() renders it
     // A frame's bytes come back to back; a gap this long means the sender stopped mid-frame.
     constexpr Time kFrameGap_ns = 1'000'000;
     if (t - last_tx_byte_ns_ > kFrameGap_ns) tx_parser_.resync();
@@ -561,6 +557,9 @@ void Session::finish(Time now, const char *why) {
     event(now, "end", why);
     uint64_t instructions = 0, sleeps = 0;
     host_.cpu_stats(host_.ctx, &instructions, &sleeps);
+    std::string capped;  // the recorded files that reached their cap (fixed names: nothing to escape)
+    for (const CappedFile *f : {&trace_, &events_, &uart_, &console_})
+        if (f->capped()) capped += (capped.empty() ? "\"" : ", \"") + f->name() + "\"";
     std::FILE *st = std::fopen((cfg_.bundle_dir + "/status.json").c_str(), "w");
     if (st) {
         std::fprintf(st,
@@ -569,17 +568,14 @@ void Session::finish(Time now, const char *why) {
                      ",\n \"telemetry_frames\": %" PRIu32 ",\n \"boot_frames\": %" PRIu32
                      ",\n \"link_frames_dropped\": %" PRIu32 ",\n \"watchdog_resets\": %" PRIu64
                      ",\n \"guest_instructions\": %" PRIu64 ",\n \"guest_sleeps\": %" PRIu64 ",\n \"irq_raises\": %" PRIu64
-                     ",\n \"bus_writes\": %" PRIu64
+                     ",\n \"bus_writes\": %" PRIu64 ",\n \"capped\": [%s]"
                      ",\n \"firmware\": %s\n}\n",
                      why, to_seconds(now), accesses_, guest_errors_, resets_, timer_calls_, telemetry_frames_,
                      boot_frames_, tx_parser_.dropped(), watchdog_resets_, instructions, sleeps, irq_raises_,
-                     writes_, firmware_json().c_str());
+                     writes_, capped.c_str(), firmware_json().c_str());
         std::fclose(st);
     }
-    for (FILE **f : {&trace_, &events_, &uart_, &console_}) {
-        if (*f) std::fclose(*f);
-        *f = nullptr;
-    }
+    for (CappedFile *f : {&trace_, &events_, &uart_, &console_}) f->close();
     sched_.cancel(end_event_);
     sched_.cancel(rx_event_);
     host_.request_shutdown(host_.ctx);

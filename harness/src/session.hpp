@@ -17,6 +17,7 @@
 #include "hil/lsm303dlhc.hpp"
 #include "hil/run_config.hpp"
 #include "hil/stm32f072.hpp"
+#include "capped_file.hpp"
 
 namespace hil {
 
@@ -100,7 +101,8 @@ public:
 
     void event(Time t, const char *kind, const std::string &text) override;
     void guest_error(Time t, uint32_t addr, const std::string &what) override;
-    bool recording() const override { return events_ != nullptr; }
+    const RunConfig &config() const { return cfg_; }
+    bool recording() const override { return static_cast<bool>(events_); }
 
 private:
     void write_headers();
@@ -161,8 +163,9 @@ private:
     std::array<bool, HIL_BRIDGE_NUM_IRQS> irq_level_{};  // what the chip models drive
     std::array<bool, HIL_BRIDGE_NUM_IRQS> irq_seen_{};   // what the NVIC was last given
 
-    FILE *trace_ = nullptr, *events_ = nullptr, *uart_ = nullptr;
-    FILE *console_ = nullptr;  // console.txt: USART1's bytes as text, written as they are sent
+    RecordBudget budget_{0};
+    CappedFile trace_, events_, uart_;
+    CappedFile console_;  // console.txt: USART1's bytes as text, written as they are sent
     uint64_t accesses_ = 0, guest_errors_ = 0, resets_ = 0, timer_calls_ = 0, watchdog_resets_ = 0;
     uint64_t writes_ = 0;      // of accesses_ (bus_accesses), the writes
     uint64_t irq_raises_ = 0;  // peripheral IRQ lines gone high (each one wakes or preempts the core if enabled)

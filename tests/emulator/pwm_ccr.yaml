@@ -11,6 +11,7 @@ duration_s: 0.1
 criteria:
   console: {match: "PASS pwm_ccr1_written_mid_period", never: "FAIL"}
   # the wave at the pin, then the CCR1 write, no change until the update loads it
-  events: {match: "pwm_wave ch1 high 250\\.000 us period 1000\\.000 us\n(?:[^\n]*\n)*ccr_write TIM3 CCR1\n(?:(?!pwm_wave)[^\n]*\n)*pwm_load TIM3 update loaded CCR\n(?:(?!pwm_wave)[^\n]*\n)*pwm_wave ch1 high 600\\.000 us period 1000\\.000 us\n"}
+  # ((?:[^p\n]|p[^w\n]|...)[^\n]*\n: a line that is not a pwm_wave event; RE2 has no lookahead)
+  events: {match: "pwm_wave ch1 high 250\\.000 us period 1000\\.000 us\n(?:[^\n]*\n)*ccr_write TIM3 CCR1\n(?:(?:[^p\n]|p[^w\n]|pw[^m\n]|pwm[^_\n]|pwm_[^w\n])[^\n]*\n)*pwm_load TIM3 update loaded CCR\n(?:(?:[^p\n]|p[^w\n]|pw[^m\n]|pwm[^_\n]|pwm_[^w\n])[^\n]*\n)*pwm_wave ch1 high 600\\.000 us period 1000\\.000 us\n"}
   max_esc_us: {min: 599.5, max: 600.5}   # ESC1 is wired to PA6: the rig sees the pin
   guest_errors: {max: 0}

@@ -51,6 +51,13 @@ struct RunConfig {
     std::vector<FaultSpec> faults;
     bool record = true;           // write trace.csv, events.tsv, uart1_tx.tsv
     bool null_plant = false;      // benchmark baseline: no rig dynamics, sensors at rest
+    // Caps on the recorded files: each one, and all together (bytes).
+    uint64_t max_file_bytes = 256ull << 20;
+    uint64_t max_bundle_bytes = 1024ull << 20;
+    // The emulator ends itself after this much wall time (0: never, a gdb session), and
+    // when the process that started it (parent_pid) is gone.
+    double wall_timeout_s = 0;
+    int64_t parent_pid = 0;
 };
 
 std::string to_json(const RunConfig &c);
