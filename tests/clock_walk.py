@@ -10,6 +10,8 @@ the board's 8 MHz HSE crystal), not against anything the chip models report:
     each programmed for 1 ms, last 100 ms of virtual time;
   - 100000 TIM2 counts at 1 MHz from TIMCLK last 100 ms, and TIM2 counted 100000 over
     each SysTick interval;
+  - TIM3, left running with PSC 79 through every switch, counted TIMCLK / 80 x 100 ms
+    over each SysTick interval (a timer follows a clock change while it counts);
   - back-to-back USART1 bytes are 10 bit times of BRR / f_PCLK apart;
   - a SysTick-interrupt millisecond counter: a 100 ms delay and a 50 ms timeout on the HSI
     and on the PLL, and 120 ticks across the switch between them (HAL_InitTick after it:
@@ -25,6 +27,7 @@ HSI_HZ, HSI48_HZ, HSE_HZ = 8e6, 48e6, 8e6  # RM0091 6.2.2, 6.2.3; the board's cr
 FRAME_BITS = 10                           # 8N1
 TICKS, TICK_S = 100, 1e-3
 TIM_COUNTS, TIM_HZ = 100000, 1e6
+RUNNING_TIM_DIV = 80  # TIM3 PSC 79
 HAL_DELAY_S, HAL_TIMEOUT_S, HAL_SWITCH_S = 0.100, 0.050, 0.120
 
 # name: (SYSCLK, AHB divider, APB divider), from the clock tree, independently of the image.
@@ -145,9 +148,10 @@ def main():
                 failures.append(f"{cfg}: systick {which}: markers missing in {text!r}")
                 continue
             measure(cfg, "systick_" + which, got, TICKS * TICK_S)
-            counts = int(words[words.index("tim2") + 1]) if "tim2" in words else None
-            if counts is not None:
-                measure(cfg, "tim2_per_systick_" + which, counts / TIM_HZ, TICKS * TICK_S)
+            for tim, hz in (("tim2", TIM_HZ), ("tim3", clocks(cfg)[2] / RUNNING_TIM_DIV)):
+                if tim in words:
+                    counts = int(words[words.index(tim) + 1])
+                    measure(cfg, f"{tim}_per_systick_{which}", counts / hz, TICKS * TICK_S)
         elif words[0] == "tim2":
             got = interval(chars, cfg, brr, cfg, brr)
             if got is None:
@@ -165,7 +169,8 @@ def main():
             elif words[1] == "timeout":
                 measure("hal " + cfg, "timeout", got, HAL_TIMEOUT_S)
 
-    walk_checks = ["uart_frame", "systick_cpu", "systick_ref", "tim2", "tim2_per_systick_cpu", "tim2_per_systick_ref"]
+    walk_checks = ["uart_frame", "systick_cpu", "systick_ref", "tim2", "tim2_per_systick_cpu", "tim2_per_systick_ref",
+                   "tim3_per_systick_cpu", "tim3_per_systick_ref"]
     for name in WALK:
         for what in walk_checks:
             if (name, what) not in seen:
@@ -179,7 +184,7 @@ def main():
 
     cols = walk_checks + ["delay", "timeout"]
     print("rate error against virtual time, % (systick_*: 100 SysTick periods; tim2: 100000 TIM2 counts; "
-          "tim2_per_systick_*: TIM2 over the SysTick interval; uart_frame: worst byte spacing)")
+          "tim*_per_systick_*: TIM2, TIM3 over the SysTick interval; uart_frame: worst byte spacing)")
     print("config".ljust(30) + "".join(c.rjust(22) for c in cols))
     for name, r in rows.items():
         if "switch" in r:

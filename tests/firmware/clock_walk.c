@@ -7,11 +7,13 @@
  *   - SysTick for 1 ms ticks on the processor clock (CLKSOURCE=1, HCLK) and on the
  *     external reference (CLKSOURCE=0, HCLK/8; RM0091 figure 12), 100 ticks each;
  *   - TIM2 at 1 MHz from TIMCLK (PCLK, twice PCLK when PPRE divides: 6.2, figure 12),
- *     for 100000 counts.
+ *     for 100000 counts;
+ *   - and TIM3, started once with PSC 79 and never re-programmed, runs through every
+ *     switch: over each SysTick interval it counts TIMCLK / 80 x 100 ms.
  * Each interval starts with a '<' byte and ends with a '>' byte on USART1, written with
  * the transmitter idle, so tests/clock_walk.py reads its length from the virtual time of
- * those bytes in the bundle (uart1_tx.tsv), not from any clock of the chip. The TIM2
- * count over each SysTick interval is printed too.
+ * those bytes in the bundle (uart1_tx.tsv), not from any clock of the chip. The TIM2 and
+ * TIM3 counts over each SysTick interval are printed too.
  * Then, as HAL-based firmware does: a SysTick-interrupt millisecond counter, delays and
  * timeouts polled on it, across a switch from the HSI to the PLL on the HSE with
  * tick-based timeouts and the reload re-programmed after it (HAL_InitTick).
@@ -72,6 +74,7 @@ enum sysclk_source { SRC_HSI = 0, SRC_HSE = 1, SRC_PLL = 2, SRC_HSI48 = 3 };
 #define TICKS 100u                 /* ticks per measured interval: 100 ms */
 #define TIM_HZ 1000000u            /* TIM2 count rate */
 #define TIM_COUNTS 100000u         /* TIM2 counts per measured interval: 100 ms */
+#define RUNNING_TIM_PSC 79u        /* TIM3: 10000 counts in 100 ms at 8 MHz, 60000 at 48 MHz */
 #define HAL_DELAY_MS 100u
 #define HAL_TIMEOUT_MS 50u
 #define HAL_SWITCH_BEFORE_MS 20u   /* of the interval across the switch, before it */
@@ -259,12 +262,14 @@ static void systick_interval(const struct clock_config *c, uint32_t clksource) {
     SYST_CVR = 0;  /* clears COUNTFLAG; the counter reloads on the next clock edge */
     int ok = wait_countflag();
     marker('<');
-    const uint32_t t0 = TIM2_CNT;
+    const uint32_t t0 = TIM2_CNT, r0 = TIM3_CNT;
     for (unsigned i = 0; i < TICKS && ok; ++i) ok = wait_countflag();
-    const uint32_t t1 = TIM2_CNT;
+    const uint32_t t1 = TIM2_CNT, r1 = TIM3_CNT;
     marker('>');
     uart_puts(" tim2 ");
     uart_putu(t1 - t0);
+    uart_puts(" tim3 ");
+    uart_putu((r1 - r0) & 0xFFFFu);
     uart_puts("\n");
     /* The image's own check against the second peripheral: 100000 +- 0.1 %. */
     const uint32_t d = t1 - t0;
@@ -384,7 +389,11 @@ int main(void) {
     FLASH_ACR = FLASH_ACR_LATENCY_1WS | FLASH_ACR_PRFTBE;
     RCC_CFGR3 &= ~RCC_CFGR3_USART1SW_MASK;
     uart_init(kWalk[0].pclk_hz);
-    RCC_APB1ENR |= RCC_APB1ENR_TIM2EN;
+    RCC_APB1ENR |= RCC_APB1ENR_TIM2EN | RCC_APB1ENR_TIM3EN;
+    TIM3_PSC = RUNNING_TIM_PSC;
+    TIM3_ARR = 0xFFFFu;
+    TIM3_EGR = TIM_EGR_UG;
+    TIM3_CR1 = TIM_CR1_CEN;
     uart_puts("clock_walk: SysTick, TIM2 and USART1 on each clock, against virtual time\n");
     walk();
     hal_part();
