@@ -254,3 +254,8 @@ add_test(NAME harness.image_outside_flash_exits_2
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/short_step.yaml;--image;${CMAKE_CURRENT_SOURCE_DIR}/cases/outside_flash.hex;--out;${TEST_OUT}/outside_flash"
           -DEXPECT_EXIT=2 "-DEXPECT_REGEX=outside_flash.hex: .* at 0x09000000 lies outside flash" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(harness.image_outside_flash_exits_2 PROPERTIES LABELS harness)
+# The hostile-input corpus (issue 13): every attack a case, image, bundle or shard folder
+# has been seen to try, each with the outcome it must have (tests/hostile/hostile.py).
+add_test(NAME harness.hostile_inputs_fail_closed
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile/hostile.py ${HIL} ${TEST_OUT}/hostile)
+set_tests_properties(harness.hostile_inputs_fail_closed PROPERTIES LABELS "harness;hostile" TIMEOUT 600)
