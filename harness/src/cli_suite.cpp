@@ -22,6 +22,7 @@
 #include "children.hpp"
 #include "cli.hpp"
 #include "image.hpp"
+#include "image_trailer.hpp"
 
 namespace fs = std::filesystem;
 
@@ -164,7 +165,15 @@ struct ShardInfo {
     std::string suite_digest;
     unsigned index = 1, count = 1;
     std::string image, image_sha256, flash_sha256;  // gate
+    std::string trailer;          // gate: "" if the image's trailer matches it, else what is wrong
+    bool allow_unsealed = false;  // gate: an image without a matching trailer may still pass
 };
+
+// The gate's verdict on an image's trailer (firmware/link/image_trailer_layout.hpp): an
+// image that does not end in a trailer matching it fails the gate unless allowed.
+int with_trailer(int code, const ShardInfo &info) {
+    return code == kPass && !info.trailer.empty() && !info.allow_unsealed ? kFail : code;
+}
 
 // suite.json + junit.xml for a set of results; the combined exit code.
 int write_suite_files(const std::string &out, const ShardInfo &info, const std::vector<CaseResult> &results,
@@ -173,7 +182,8 @@ int write_suite_files(const std::string &out, const ShardInfo &info, const std::
                             {"shard_count", info.count}, {"suite_cases", info.suite_cases},
                             {"suite_digest", info.suite_digest}, {"cases", nlohmann::json::array()}};
     if (info.kind == "gate")
-        suite.update({{"image", info.image}, {"image_sha256", info.image_sha256}, {"flash_sha256", info.flash_sha256}});
+        suite.update({{"image", info.image}, {"image_sha256", info.image_sha256}, {"flash_sha256", info.flash_sha256},
+                      {"trailer", info.trailer}, {"allow_unsealed", info.allow_unsealed}});
     std::string junit = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n";
     int failed = 0, errors = 0;
     for (const auto &r : results) {
@@ -190,7 +200,7 @@ int write_suite_files(const std::string &out, const ShardInfo &info, const std::
     std::ofstream(out + "/suite.json") << suite.dump(2) << "\n";
     std::ofstream(out + "/junit.xml") << junit;
     if (results.empty()) return kHarnessError;  // nothing tested is nothing passed
-    return errors ? kHarnessError : failed ? kFail : kPass;
+    return with_trailer(errors ? kHarnessError : failed ? kFail : kPass, info);
 }
 
 struct SuiteOptions {
@@ -198,6 +208,7 @@ struct SuiteOptions {
     unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
     unsigned shard_index = 1, shard_count = 1;
     std::string image;  // gate: the image every case runs
+    bool allow_unsealed = false;
 };
 
 // Parses the options suite and gate share; returns kPass to go on, or an exit code.
@@ -216,6 +227,7 @@ int parse_suite_options(const std::vector<std::string> &args, SuiteOptions &o, c
             o.jobs = static_cast<unsigned>(n);
         }
         else if (a == "--suite" && has_value) o.dir = args[++i];
+        else if (a == "--allow-unsealed" && std::string(cmd) == "gate") o.allow_unsealed = true;
         else if (a == "--shard" && has_value) {
             if (!parse_shard(args[++i], o.shard_index, o.shard_count)) {
                 std::fprintf(stderr, "hil %s: --shard takes i/n with 1 <= i <= n <= 10000, got '%s'\n", cmd, args[i].c_str());
@@ -268,12 +280,14 @@ const char *kSuiteHelp =
 
 // The release gate: every case of a suite on one image; exit 0 only if all pass.
 const char *kGateHelp =
-    "usage: hil gate IMAGE --suite DIR [--out DIR] [--jobs N] [--shard i/n]\n"
+    "usage: hil gate IMAGE --suite DIR [--out DIR] [--jobs N] [--shard i/n] [--allow-unsealed]\n"
     "  runs every case under DIR on IMAGE (ELF, HEX or bin; it replaces each case's image)\n"
     "  and writes OUT/gate.json and OUT/gate.md (default OUT: out/gate): the image's SHA-256,\n"
-    "  each case's verdict, its failed criteria and its timing margins against the 5 ms\n"
-    "  period. Exit 0 only if every case passed: a failed criterion is 1, and any harness\n"
-    "  error (bad image, bad case, emulator died, no case to run) is 2 and fails the gate too.\n";
+    "  its trailer check, each case's verdict, its failed criteria and its timing margins\n"
+    "  against the 5 ms period. Exit 0 only if every case passed and the image ends in a\n"
+    "  trailer that matches it (the CRC-32 the firmware checks at boot; --allow-unsealed:\n"
+    "  an image built without one, reported but not failed). A failed criterion or trailer\n"
+    "  is 1; any harness error (bad image, bad case, emulator died, no case to run) is 2.\n";
 
 // gate.json and gate.md: the image, each case's verdict, failed criteria and margins,
 // read from each case's own bundle.
@@ -281,6 +295,7 @@ void write_gate_report(const std::string &out, const ShardInfo &info, const std:
                        const std::vector<CaseResult> &results, const std::string &shard, int code) {
     nlohmann::json gate = {{"image", info.image}, {"suite", info.dir}, {"sha256", info.image_sha256},
                            {"flash_sha256", info.flash_sha256}, {"format", format}, {"flash_bytes", flash_bytes},
+                           {"trailer", {{"ok", info.trailer.empty()}, {"detail", info.trailer}, {"allowed", info.allow_unsealed}}},
                            {"shard", shard}, {"suite_digest", info.suite_digest}, {"cases", nlohmann::json::array()}};
     for (const auto &r : results) {
         nlohmann::json c = {{"case", r.rel}, {"bundle", r.bundle}, {"verdict", verdict_word(r.code)}};
@@ -308,7 +323,10 @@ void write_gate_report(const std::string &out, const ShardInfo &info, const std:
     std::ofstream md(out + "/gate.md");
     md << "# Release gate: " << (code == kPass ? "RELEASABLE" : "NOT RELEASABLE") << "\n\n"
        << "- image: `" << info.image << "` (" << format << ", " << flash_bytes << " bytes of flash)\n"
-       << "- sha256: `" << info.image_sha256 << "`\n- suite: `" << info.dir << "` (digest `" << info.suite_digest.substr(0, 16)
+       << "- sha256: `" << info.image_sha256 << "`\n"
+       << "- image trailer: " << (info.trailer.empty() ? std::string("CRC-32 matches the image")
+                                  : (info.allow_unsealed ? "not checked (--allow-unsealed): " : "FAILS: ") + info.trailer) << "\n"
+       << "- suite: `" << info.dir << "` (digest `" << info.suite_digest.substr(0, 16)
        << "`), shard " << shard << ", " << results.size() << " cases\n\n"
        << "| case | verdict | worst latency [us] | margin to 5 ms [us] | missed periods | failed criteria |\n"
        << "|---|---|---|---|---|---|\n";
@@ -374,6 +392,9 @@ int cmd_gate(const std::vector<std::string> &args) {
     info.image = o.image;
     info.image_sha256 = image.sha256;
     info.flash_sha256 = sha256_hex(image.flash);
+    info.allow_unsealed = o.allow_unsealed;
+    if (!check_image_trailer(image, info.trailer) && info.trailer.empty()) info.trailer = "trailer check failed";
+    std::printf("gate: image trailer: %s\n", info.trailer.empty() ? "CRC-32 matches the image" : info.trailer.c_str());
     std::vector<SuiteCase> cases;
     if (!plan_shard("gate", o, info, cases)) return refuse("no case to run under " + o.dir + " (see above)");
     const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
@@ -424,6 +445,8 @@ Shard read_shard(const std::string &folder) {
         sh.info.image = field("image", &nlohmann::json::is_string).get<std::string>();
         sh.info.image_sha256 = field("image_sha256", &nlohmann::json::is_string).get<std::string>();
         sh.info.flash_sha256 = field("flash_sha256", &nlohmann::json::is_string).get<std::string>();
+        sh.info.trailer = field("trailer", &nlohmann::json::is_string).get<std::string>();
+        sh.info.allow_unsealed = field("allow_unsealed", &nlohmann::json::is_boolean).get<bool>();
     } else if (sh.info.kind != "suite") {
         throw InputError(path + ": 'kind' is neither suite nor gate");
     }
@@ -469,6 +492,7 @@ std::string check_shards(const std::vector<Shard> &shards) {
         if (i.count != first.count) return where + "one of " + std::to_string(i.count) + " shards, the others of " + std::to_string(first.count);
         if (i.suite_cases != first.suite_cases || i.suite_digest != first.suite_digest)
             return where + "ran another suite (its case list or case files differ from " + shards.front().folder + "'s)";
+        if (i.allow_unsealed != first.allow_unsealed) return where + "gated with another --allow-unsealed";
         if (i.image_sha256 != first.image_sha256 || i.flash_sha256 != first.flash_sha256)
             return where + "gated another image (sha256 " + i.image_sha256 + ", not " + first.image_sha256 + ")";
         if (i.index < 1 || i.index > i.count) return where + "shard index " + std::to_string(i.index) + " out of 1.." + std::to_string(i.count);
@@ -532,17 +556,25 @@ int cmd_merge(const std::vector<std::string> &args) {
     ShardInfo merged = shards.front().info;
     merged.index = 1;
     merged.count = 1;
-    const int code = write_suite_files(out, merged, results, "merged");
+    std::string format = "?";
+    size_t flash_bytes = 0;
     if (merged.kind == "gate") {
-        std::string format = "?";
-        size_t flash_bytes = 0;
-        try {  // the image as the first case's bundle ran it
-            const FlashImage img = load_image(results.front().bundle + "/image.bin");
-            format = "bin", flash_bytes = img.flash.size();
-        } catch (const std::exception &) {
+        // The trailer checked again on the image as a bundle ran it (each bundle's image.bin
+        // was checked against the gated image's SHA above), not taken from suite.json.
+        merged.trailer = "no bundle holds the image";
+        for (const auto &r : results) {
+            try {
+                const FlashImage img = load_image(r.bundle + "/image.bin");
+                format = "bin", flash_bytes = img.flash.size();
+                if (!check_image_trailer(img, merged.trailer) && merged.trailer.empty()) merged.trailer = "trailer check failed";
+                break;
+            } catch (const std::exception &) {
+            }
         }
-        write_gate_report(out, merged, format, flash_bytes, results, "merged from " + std::to_string(shards.size()), code);
     }
+    const int code = write_suite_files(out, merged, results, "merged");
+    if (merged.kind == "gate")
+        write_gate_report(out, merged, format, flash_bytes, results, "merged from " + std::to_string(shards.size()), code);
     int passed = 0;
     for (const auto &r : results) passed += r.code == kPass;
     std::printf("merged %zu shards: %d of %zu cases passed; %s/suite.json\n", dirs.size(), passed, results.size(), out.c_str());

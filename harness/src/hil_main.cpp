@@ -45,7 +45,7 @@ const char *kUsageText =
     "  suite DIR [--out DIR] [--jobs N] [--shard i/n]\n"
     "        run every case under DIR (rig presets excluded) in parallel, with progress;\n"
     "        writes OUT/suite.json and OUT/junit.xml; exit 0 only if every case passed\n"
-    "  gate IMAGE --suite DIR [--out DIR] [--jobs N] [--shard i/n]\n"
+    "  gate IMAGE --suite DIR [--out DIR] [--jobs N] [--shard i/n] [--allow-unsealed]\n"
     "        the release gate: every case on IMAGE; OUT/gate.md names the image's SHA-256,\n"
     "        each verdict and the timing margins; exit 0 only if every case passed\n"
     "  merge --out DIR SHARD_DIR...\n"

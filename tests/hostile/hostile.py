@@ -215,6 +215,17 @@ def _(d):
     return run([HIL, "gate", image, "--suite", mini_suite(d), "--shard", "40/40", "--out", os.path.join(d, "out")], cwd=d)
 
 
+@attack("gate_altered_image", "an image changed after it was sealed fails the gate on its trailer", 1,
+        expect=r"image trailer: image CRC-32 .* altered after it was sealed")
+def _(d):
+    flight = os.path.join(os.path.dirname(HIL), "..", "firmware", "flight.bin")
+    data = bytearray(open(flight, "rb").read())
+    data[len(data) // 2] ^= 0x01
+    altered = os.path.join(d, "altered.bin")
+    write(altered, bytes(data), "wb")
+    return run([HIL, "gate", altered, "--suite", mini_suite(d), "--out", os.path.join(d, "out"), "--jobs", "2"], cwd=d)
+
+
 @attack("merge_whole", "merging every shard once gives the suite's verdict (1: one case fails) and the image SHA", 1,
         expect=r"GATE: NOT RELEASABLE: 2 of 3 cases passed \(sha256 [0-9a-f]{64}\)")
 def _(d):
