@@ -190,12 +190,12 @@ add_test(NAME paper.fig8_equal_overshoot_pd
           -DPD_CASE=${CMAKE_SOURCE_DIR}/cases/paper/fig7_pd_kd0033.yaml -DOUT=${TEST_OUT}/fig8 -P ${CMAKE_CURRENT_SOURCE_DIR}/fig8.cmake)
 set_tests_properties(paper.fig8_equal_overshoot_pd PROPERTIES LABELS paper FIXTURES_REQUIRED paper_bundles)
 
-# Fuzz targets (image loader, case parser) over their seed corpus and deterministic
+# Fuzz targets (image loader, case parser, bundle reader, merge's shard reader) over their seed corpus and deterministic
 # mutants of it; tests/fuzz/run.sh runs the same targets under libFuzzer for a set time.
 add_executable(fuzz_replay fuzz/replay_main.cpp fuzz/fuzz_targets.cpp)
 target_link_libraries(fuzz_replay PRIVATE hil_core)
 target_compile_definitions(fuzz_replay PRIVATE HIL_RIGS_DIR="${CMAKE_SOURCE_DIR}/cases/rigs")
-foreach(t image case)
+foreach(t image case bundle merge)
   add_test(NAME fuzz.${t}_corpus COMMAND fuzz_replay ${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${t})
   set_tests_properties(fuzz.${t}_corpus PROPERTIES LABELS "harness;fuzz" TIMEOUT 300)
 endforeach()

@@ -23,6 +23,7 @@
 #include "cli.hpp"
 #include "image.hpp"
 #include "image_trailer.hpp"
+#include "shards.hpp"
 
 namespace fs = std::filesystem;
 
@@ -73,13 +74,7 @@ std::string suite_digest(const std::vector<SuiteCase> &cases) {
     return sha256_hex(all);
 }
 
-struct CaseResult {
-    std::string file, rel, bundle;
-    int code = -1;
-    double wall_s = 0;
-};
 
-const char *verdict_word(int code) { return code == kPass ? "pass" : code == kFail ? "fail" : "error"; }
 
 constexpr unsigned kMaxJobs = 64;
 
@@ -154,25 +149,6 @@ std::vector<SuiteCase> shard_of(const std::vector<SuiteCase> &cases, unsigned in
     std::vector<SuiteCase> mine;
     for (size_t k = index - 1; k < cases.size(); k += count) mine.push_back(cases[k]);
     return mine;
-}
-
-// What a shard ran, as merge checks it: the whole suite (its case list and digest), the
-// slice, and for a gate the image.
-struct ShardInfo {
-    std::string kind = "suite";  // suite | gate
-    std::string dir;
-    std::vector<std::string> suite_cases;  // every case's rel, sorted
-    std::string suite_digest;
-    unsigned index = 1, count = 1;
-    std::string image, image_sha256, flash_sha256;  // gate
-    std::string trailer;          // gate: "" if the image's trailer matches it, else what is wrong
-    bool allow_unsealed = false;  // gate: an image without a matching trailer may still pass
-};
-
-// The gate's verdict on an image's trailer (firmware/link/image_trailer_layout.hpp): an
-// image that does not end in a trailer matching it fails the gate unless allowed.
-int with_trailer(int code, const ShardInfo &info) {
-    return code == kPass && !info.trailer.empty() && !info.allow_unsealed ? kFail : code;
 }
 
 // suite.json + junit.xml for a set of results; the combined exit code.
@@ -408,117 +384,6 @@ int cmd_gate(const std::vector<std::string> &args) {
                 results.size(), o.out.c_str());
     return code;
 }
-
-namespace {
-
-// A shard folder's suite.json, checked: every field merge relies on, of the right type.
-// Throws InputError naming the folder and the field.
-struct Shard {
-    std::string folder;
-    ShardInfo info;
-    std::vector<CaseResult> results;
-};
-
-Shard read_shard(const std::string &folder) {
-    const std::string path = folder + "/suite.json";
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw InputError(path + ": missing (not a hil suite or gate output folder)");
-    if (fs::file_size(path, ec) > (64u << 20)) throw InputError(path + ": larger than 64 MiB");
-    std::ifstream in(path);
-    const nlohmann::json s = nlohmann::json::parse(in, nullptr, false);
-    const auto field = [&](const char *key, bool (nlohmann::json::*is)() const noexcept) -> const nlohmann::json & {
-        if (!s.is_object() || !s.contains(key) || !(s[key].*is)())
-            throw InputError(path + ": '" + key + "' missing or of the wrong type (a corrupt or older suite.json)");
-        return s[key];
-    };
-    Shard sh{folder, {}, {}};
-    sh.info.kind = field("kind", &nlohmann::json::is_string).get<std::string>();
-    sh.info.dir = field("dir", &nlohmann::json::is_string).get<std::string>();
-    sh.info.index = field("shard_index", &nlohmann::json::is_number_unsigned).get<unsigned>();
-    sh.info.count = field("shard_count", &nlohmann::json::is_number_unsigned).get<unsigned>();
-    sh.info.suite_digest = field("suite_digest", &nlohmann::json::is_string).get<std::string>();
-    for (const auto &c : field("suite_cases", &nlohmann::json::is_array)) {
-        if (!c.is_string()) throw InputError(path + ": 'suite_cases' holds a non-string");
-        sh.info.suite_cases.push_back(c.get<std::string>());
-    }
-    if (sh.info.kind == "gate") {
-        sh.info.image = field("image", &nlohmann::json::is_string).get<std::string>();
-        sh.info.image_sha256 = field("image_sha256", &nlohmann::json::is_string).get<std::string>();
-        sh.info.flash_sha256 = field("flash_sha256", &nlohmann::json::is_string).get<std::string>();
-        sh.info.trailer = field("trailer", &nlohmann::json::is_string).get<std::string>();
-        sh.info.allow_unsealed = field("allow_unsealed", &nlohmann::json::is_boolean).get<bool>();
-    } else if (sh.info.kind != "suite") {
-        throw InputError(path + ": 'kind' is neither suite nor gate");
-    }
-    for (const auto &c : field("cases", &nlohmann::json::is_array)) {
-        if (!c.is_object() || !c.contains("rel") || !c["rel"].is_string() || !c.contains("exit") || !c["exit"].is_number_integer())
-            throw InputError(path + ": a case without 'rel' and 'exit'");
-        const std::string rel = c["rel"].get<std::string>();
-        // The bundle is the shard folder's own sub-folder named by the case: no absolute
-        // path and no '..' can take merge outside the folder it was given.
-        const fs::path rp(rel);
-        if (rel.empty() || rp.is_absolute() || std::any_of(rp.begin(), rp.end(), [](const fs::path &x) { return x == ".." || x == "."; }))
-            throw InputError(path + ": case '" + rel + "' is not a path under the suite");
-        sh.results.push_back({c.value("case", rel), rel, folder + "/" + rel, c["exit"].get<int>(), c.value("wall_s", 0.0)});
-    }
-    return sh;
-}
-
-// The exit code a bundle's own verdict.json gives, or -1 if it has none that can be read.
-int verdict_code(const std::string &bundle) {
-    std::ifstream in(bundle + "/verdict.json");
-    if (!in) return -1;
-    const nlohmann::json v = nlohmann::json::parse(in, nullptr, false);
-    if (!v.is_object() || !v.contains("pass") || !v["pass"].is_boolean()) return -1;
-    if (v.contains("harness_error") && !v["harness_error"].is_null()) return kHarnessError;
-    return v["pass"].get<bool>() ? kPass : kFail;
-}
-
-std::string file_sha256(const std::string &path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return "";
-    std::vector<uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return sha256_hex(data);
-}
-
-// Every check that makes a merged result trustworthy; the first problem found, or "".
-std::string check_shards(const std::vector<Shard> &shards) {
-    const ShardInfo &first = shards.front().info;
-    std::vector<int> seen(first.count + 1, 0);
-    for (const auto &sh : shards) {
-        const ShardInfo &i = sh.info;
-        const std::string where = sh.folder + ": ";
-        if (i.kind != first.kind) return where + "a " + i.kind + " shard merged with " + first.kind + " shards";
-        if (i.count != first.count) return where + "one of " + std::to_string(i.count) + " shards, the others of " + std::to_string(first.count);
-        if (i.suite_cases != first.suite_cases || i.suite_digest != first.suite_digest)
-            return where + "ran another suite (its case list or case files differ from " + shards.front().folder + "'s)";
-        if (i.allow_unsealed != first.allow_unsealed) return where + "gated with another --allow-unsealed";
-        if (i.image_sha256 != first.image_sha256 || i.flash_sha256 != first.flash_sha256)
-            return where + "gated another image (sha256 " + i.image_sha256 + ", not " + first.image_sha256 + ")";
-        if (i.index < 1 || i.index > i.count) return where + "shard index " + std::to_string(i.index) + " out of 1.." + std::to_string(i.count);
-        if (++seen[i.index] > 1) return where + "shard " + std::to_string(i.index) + "/" + std::to_string(i.count) + " given twice";
-        // Its cases must be exactly its slice of the suite.
-        std::vector<std::string> expect, got;
-        for (size_t k = i.index - 1; k < i.suite_cases.size(); k += i.count) expect.push_back(i.suite_cases[k]);
-        for (const auto &r : sh.results) got.push_back(r.rel);
-        if (got != expect)
-            return where + "holds " + std::to_string(got.size()) + " cases, not its slice of " + std::to_string(expect.size()) +
-                   " (a case missing, added or renamed)";
-        for (const auto &r : sh.results) {
-            const int v = verdict_code(r.bundle);
-            if (v < 0 && r.code != kHarnessError) return where + r.rel + ": no readable verdict.json for a case marked " + verdict_word(r.code);
-            if (v >= 0 && v != r.code)
-                return where + r.rel + ": suite.json says " + verdict_word(r.code) + ", its verdict.json says " + verdict_word(v);
-            if (first.kind == "gate" && r.code != kHarnessError && file_sha256(r.bundle + "/image.bin") != first.flash_sha256)
-                return where + r.rel + ": its image.bin is not the gated image";
-        }
-    }
-    for (unsigned k = 1; k <= first.count; ++k)
-        if (!seen[k]) return "shard " + std::to_string(k) + "/" + std::to_string(first.count) + " is missing";
-    return "";
-}
-
-}  // namespace
 
 // Joins the folders of the shards of one suite or gate into one result, fail-closed:
 // every slice exactly once, one suite, one image, every verdict from its own bundle.

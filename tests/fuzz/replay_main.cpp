@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Corpus replay for ctest (no clang needed): every seed, and deterministic mutants of
 // each (truncations, bit flips, byte insertions), through both fuzz targets.
-//   fuzz_replay image|case DIR...
+//   fuzz_replay image|case|bundle|merge DIR...
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -12,11 +13,13 @@
 #include "fuzz_targets.hpp"
 
 int main(int argc, char **argv) {
-    if (argc < 3 || (std::strcmp(argv[1], "image") != 0 && std::strcmp(argv[1], "case") != 0)) {
-        std::fprintf(stderr, "usage: fuzz_replay image|case CORPUS_DIR...\n");
+    const std::string which = argc >= 2 ? argv[1] : "";
+    const auto target = which == "image" ? fuzz_image : which == "case" ? fuzz_case : which == "bundle" ? fuzz_bundle
+                        : which == "merge" ? fuzz_merge : nullptr;
+    if (argc < 3 || !target) {
+        std::fprintf(stderr, "usage: fuzz_replay image|case|bundle|merge CORPUS_DIR...\n");
         return 64;
     }
-    const auto target = std::strcmp(argv[1], "image") == 0 ? fuzz_image : fuzz_case;
     size_t inputs = 0;
     uint32_t rng = 12345;  // deterministic mutants
     const auto next = [&] { return rng = rng * 1664525u + 1013904223u; };
