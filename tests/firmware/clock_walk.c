@@ -50,6 +50,7 @@
 #define RCC_CFGR_PLLXTPRE (1u << 17)
 #define RCC_CFGR_PLLMUL_SHIFT 18
 #define RCC_CFGR_PLLMUL_MASK (0xFu << 18)
+#define RCC_CFGR2_PREDIV_MASK 0xFu /* divider - 1 */
 #define RCC_CFGR3_USART1SW_MASK (3u << 0) /* 00: PCLK */
 #define RCC_APB1ENR_TIM2EN (1u << 0)
 enum sysclk_source { SRC_HSI = 0, SRC_HSE = 1, SRC_PLL = 2, SRC_HSI48 = 3 };
@@ -80,6 +81,7 @@ enum sysclk_source { SRC_HSI = 0, SRC_HSE = 1, SRC_PLL = 2, SRC_HSI48 = 3 };
 #define HAL_SWITCH_BEFORE_MS 20u   /* of the interval across the switch, before it */
 #define HAL_SWITCH_TOTAL_MS 120u
 #define HSE_TIMEOUT_MS 100u        /* HAL's HSE_TIMEOUT_VALUE */
+#define HSI48_TIMEOUT_MS 2u        /* HAL's HSI48_TIMEOUT_VALUE */
 #define PLL_TIMEOUT_MS 2u          /* HAL's PLL_TIMEOUT_VALUE */
 #define SWITCH_TIMEOUT_MS 5000u    /* HAL's CLOCKSWITCH_TIMEOUT_VALUE */
 #define SPIN_LIMIT 2000000u        /* bound of a poll for one event (a tick, a flag): 0.3 s */
@@ -174,7 +176,7 @@ static int set_clock(const struct clock_config *c) {
     int ok = 1;
     if (c->source == SRC_HSI48) {
         RCC_CR2 |= RCC_CR2_HSI48ON;
-        ok &= wait_reg(&RCC_CR2, RCC_CR2_HSI48RDY, RCC_CR2_HSI48RDY, HSE_TIMEOUT_MS);
+        ok &= wait_reg(&RCC_CR2, RCC_CR2_HSI48RDY, RCC_CR2_HSI48RDY, HSI48_TIMEOUT_MS);
     }
     const int pll_on_hse = c->source == SRC_PLL && (c->pll_cfgr & RCC_CFGR_PLLSRC_MASK) == RCC_CFGR_PLLSRC_HSE_PREDIV;
     if (pll_on_hse) {
@@ -183,7 +185,7 @@ static int set_clock(const struct clock_config *c) {
     }
     const uint32_t pll_fields = RCC_CFGR_PLLSRC_MASK | RCC_CFGR_PLLXTPRE | RCC_CFGR_PLLMUL_MASK;
     const int pll_running = (RCC_CR & RCC_CR_PLLON) != 0;
-    const int pll_differs = (RCC_CFGR & pll_fields) != c->pll_cfgr || (RCC_CFGR2 & 0xFu) != c->prediv - 1u;
+    const int pll_differs = (RCC_CFGR & pll_fields) != c->pll_cfgr || (RCC_CFGR2 & RCC_CFGR2_PREDIV_MASK) != c->prediv - 1u;
     if (c->source == SRC_PLL && (!pll_running || pll_differs)) {
         if ((RCC_CFGR & RCC_CFGR_SWS_MASK) == (SRC_PLL << RCC_CFGR_SWS_SHIFT)) {
             RCC_CFGR = (RCC_CFGR & ~RCC_CFGR_SW_MASK) | SRC_HSI;  /* the PLL is reconfigured only while off */
