@@ -7,6 +7,7 @@ add_executable(unit_tests
   unit/test_control.cpp unit/test_param_store.cpp unit/test_stm32f0_misc.cpp unit/test_stm32f0_dma.cpp
   unit/test_stm32f072.cpp unit/test_sensor_pins.cpp unit/test_sensor_fifo.cpp unit/test_recordings.cpp
   unit/test_image_trailer.cpp
+  unit/test_stm32f0_crc.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp)

@@ -12,7 +12,7 @@ namespace hil {
 namespace {
 // AHBENR / APB1ENR / APB2ENR bits (RM0091 6.4.6-6.4.8).
 enum : unsigned {
-    kDmaEn = 0, kIopaEn = 17,                                                                          // AHBENR
+    kDmaEn = 0, kCrcEn = 6, kIopaEn = 17,                                                                        // AHBENR
     kTim2En = 0, kTim3En = 1, kTim14En = 8, kWwdgEn = 11, kUsart2En = 17, kI2c1En = 21, kI2c2En = 22,  // APB1ENR
     kSyscfgEn = 0, kTim1En = 11, kUsart1En = 14, kTim15En = 16, kTim16En = 17, kTim17En = 18,         // APB2ENR
 };
@@ -31,7 +31,7 @@ constexpr KnownBlock kUnmodelled[] = {
     {0x40004800, "USART3"}, {0x40004C00, "USART4"},
     {0x40005C00, "USB"}, {0x40006000, "USB_SRAM"}, {0x40006400, "CAN"}, {0x40006C00, "CRS"},
     {0x40007000, "PWR"}, {0x40007400, "DAC"}, {0x40007800, "CEC"}, {0x40012400, "ADC"}, {0x40013000, "SPI1"},
-    {0x40023000, "CRC"}, {0x40024000, "TSC"},
+    {0x40024000, "TSC"},
 };
 
 std::string access_text(const char *dir, uint32_t addr, unsigned size, uint32_t value) {
@@ -99,6 +99,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
               for (unsigned c = lo; c <= hi; ++c) any = any || dma_level_[c];
               host_.set_irq(line, any);
           }),
+      crc(sink_at(crc::kBase)),
       syscfg(sink_at(0x40010000)),
       exti(sink_at(0x40010400), [this](unsigned line, bool level) { host_.set_irq(line, level); }) {
     tim1.split_cc_irq([this](bool l) { host_.set_irq(kIrqTim1Cc, l); });
@@ -181,6 +182,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
             return false;
         };
     map_.push_back({0x40020000, 0x400, &dma, "DMA1", [this] { return rcc.enabled_ahb(kDmaEn); }});
+    map_.push_back({crc::kBase, 0x400, &crc, "CRC", [this] { return rcc.enabled_ahb(kCrcEn); }});
     for (int p = 0; p < 6; ++p) {
         const uint32_t base = 0x48000000u + 0x400u * static_cast<uint32_t>(p);
         gpio[p] = std::make_unique<Stm32f0Gpio>(sink_at(base), static_cast<char>('A' + p));
@@ -262,6 +264,7 @@ void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
     iwdg.reset(now);
     wwdg.reset(now);
     dma.reset(now);
+    crc.reset(now);
     syscfg.reset(now);
     exti.reset(now);
     route_exti(now);

@@ -8,6 +8,7 @@
 
 #include "hil/i2c_bus.hpp"
 #include "hil/periph.hpp"
+#include "hil/stm32f0_crc.hpp"
 #include "hil/stm32f0_dma.hpp"
 #include "hil/stm32f0_exti.hpp"
 #include "hil/stm32f0_flash.hpp"
@@ -105,6 +106,7 @@ public:
     Stm32f0Iwdg iwdg;
     Stm32f0Wwdg wwdg;
     Stm32f0Dma dma;
+    Stm32f0Crc crc;
     Stm32f0Syscfg syscfg;
     Stm32f0Exti exti;
 
