@@ -5,12 +5,14 @@ add_executable(unit_tests
   unit/test_stm32f0_rcc.cpp unit/test_stm32f0_i2c.cpp unit/test_stm32f0_tim.cpp
   unit/test_stm32f0_usart.cpp unit/test_link_protocol.cpp unit/test_inputs.cpp unit/test_hinge_rig.cpp
   unit/test_control.cpp unit/test_param_store.cpp unit/test_stm32f0_misc.cpp unit/test_stm32f0_dma.cpp
-  unit/test_stm32f072.cpp unit/test_sensor_pins.cpp unit/test_sensor_fifo.cpp unit/test_recordings.cpp
+  unit/test_stm32f072.cpp unit/test_sensor_pins.cpp unit/test_sensor_fifo.cpp unit/test_recordings.cpp unit/test_fail_closed.cpp
   unit/test_image_trailer.cpp
   unit/test_stm32f0_crc.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
-  ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp)
+  ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp
+  # the session's capped recordings (the session itself runs inside QEMU)
+  ${CMAKE_SOURCE_DIR}/harness/src/capped_file.cpp)
 target_include_directories(unit_tests PRIVATE unit ${CMAKE_SOURCE_DIR}/harness/src ${CMAKE_SOURCE_DIR}/firmware/link
   ${CMAKE_SOURCE_DIR}/firmware/src)
 target_link_libraries(unit_tests PRIVATE hil_core GTest::gtest_main)

@@ -8,8 +8,9 @@ checks the exit code, the output and what was (not) written.
 
   hostile.py HIL WORK [--only NAME] [--table]
 
---table prints exit code, wall time and bundle size per attack without judging them (the
-before/after table of the closing note: run it with an older build's hil too).
+--table prints exit code, wall time, bytes written and whether the defence held, per
+attack, and exits 0 (the before/after table of a closing note: run it with an older
+build's hil too).
 """
 import json
 import os
@@ -491,9 +492,6 @@ def main():
             continue
         rc, out, wall = res[0], res[1], res[2]
         problem = res[4] if len(res) > 4 else None
-        rows.append((a.name, rc, wall, size_of(d), a.what))
-        if TABLE:
-            continue
         why = []
         if rc != a.expect_exit:
             why.append(f"exit {rc}, expected {a.expect_exit}")
@@ -503,19 +501,22 @@ def main():
             why.append(f"output matches /{a.absent}/, which it must not")
         if problem:
             why.append(problem)
+        rows.append((a.name, rc, wall, size_of(d), "held" if not why else "; ".join(why)))
+        if TABLE:
+            continue
         status = "ok  " if not why else "FAIL"
         print(f"{status} {a.name:28} exit {rc!s:8} {wall:6.2f} s  {a.what}")
         if why:
             failures.append(f"{a.name}: " + "; ".join(why) + "\n--- output (last 1500 chars):\n" + out[-1500:])
     if TABLE:
-        print("| attack | exit | wall [s] | bytes written | what |\n|---|---|---|---|---|")
-        for name, rc, wall, size, what in rows:
-            print(f"| {name} | {rc} | {wall:.2f} | {size} | {what} |")
+        print("| attack | exit | wall [s] | bytes written | outcome |\n|---|---|---|---|---|")
+        for name, rc, wall, size, outcome in rows:
+            print(f"| {name} | {rc} | {wall:.2f} | {size} | {outcome} |")
     for f in failures:
         print("\n" + f)
     n = len(rows)
     print(f"\n{n - len(failures)} passed, {len(failures)} failed")
-    return 1 if failures else 0
+    return 1 if failures and not TABLE else 0
 
 
 if __name__ == "__main__":
