@@ -80,6 +80,14 @@ add_test(NAME emulator.clock_walk
           ${IMAGES}/clock_walk.elf ${TEST_OUT}/clock_walk)
 set_tests_properties(emulator.clock_walk PROPERTIES LABELS emulator TIMEOUT 600)
 
+# The rest of issue 14 item 1 on the same walk: DMA pacing to USART1 (within and across a
+# switch), I2C1 SCL from HSI and SYSCLK, USART2 from PCLK, SYSCLK and HSI, WWDG (and across
+# a PPRE change), and the IWDG's LSI timeout, which must not follow SYSCLK.
+add_test(NAME emulator.clock_walk2
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/clock_walk2.py ${HIL} ${CMAKE_CURRENT_SOURCE_DIR}/emulator/clock_walk2.yaml
+          ${IMAGES}/clock_walk2.elf ${TEST_OUT}/clock_walk2)
+set_tests_properties(emulator.clock_walk2 PROPERTIES LABELS emulator TIMEOUT 600)
+
 # The verdict contract: a criterion that cannot hold fails with exit 1 and names itself.
 add_test(NAME harness.failing_criterion_exits_1
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/impossible_rise.yaml;--out;${TEST_OUT}/impossible_rise"
