@@ -130,11 +130,12 @@ def evil_library(d, path):
     subprocess.run(["cc", "-shared", "-fPIC", "-o", path, os.path.join(d, "evil.c")], check=True)
 
 
-@attack("name_injects_lib", "name: 'x,lib=EVIL.so' adds a QEMU option loading a library", 2,
+@attack("name_injects_lib", "name: 'x,lib=/ABS/pwn' makes QEMU load /ABS/pwn/run.json as a library", 2,
         expect=r"name.*may hold only letters")
 def _(d):
-    evil_library(d, os.path.join(d, "evil.so"))
-    r = hil_run(d, f"name: 'x,lib={d}/evil.so'\n" + SHORT)
+    evil_library(d, os.path.join(d, "pwn", "run.json"))
+    path = write(os.path.join(d, "case.yaml"), f"name: 'x,lib={d}/pwn'\n" + SHORT)
+    r = run([HIL, "run", path], cwd=d)  # the bundle folder out/<name> comes from the name
     return r + (None, "PWNED" if os.path.exists(os.path.join(d, "PWNED")) else None)
 
 
