@@ -21,8 +21,9 @@ not against anything the chip models report:
     RCC_CFGR3.USART2SW) from the first TDR write to TC;
   - wwdg: from a refresh to 0x7F to EWIF (counter 0x40): 63 x 4096 x 2^WDGTB / f_PCLK
     (RM0091 25.3: t = t_PCLK x 4096 x 2^WDGTB x (T[5:0] + 1) to the reset);
-  - wwdg_ppre: the same with PPRE divided once more when the counter reads 0x60: 31 steps
-    at the old PCLK and 32 at the new one;
+  - wwdg_ppre: the same with PPRE divided once more part-way through a step (at the end of
+    the '|' byte): the prescaler is a counter of PCLK periods, so those counted at the old
+    PCLK stay counted, and the rest of the 63 x 4096 x 2^WDGTB follow at the new PCLK;
   - iwdg: from the last reload (PR 0, RLR 499) to the IWDG reset, with SYSCLK switched to the
     next configuration while it counts: (RLR + 1) x 4 x 2^PR / f_LSI with f_LSI the 40 kHz
     the bench's RCC model gives the LSI (the datasheet's typical value; 30 to 50 kHz on a
@@ -44,7 +45,6 @@ I2C_BITS_PER_BYTE = 9
 USART2_BYTES = 64
 WWDG_PRESCALE = 4096
 WWDG_STEPS = 0x7F - 0x40        # refresh to EWIF
-WWDG_SWITCH_AT = 0x60
 MIN_GAPS = 5                    # gaps needed in each group of a DMA run
 GYRO_ADDR = 0x6B
 
@@ -193,8 +193,16 @@ def main():
                 want = WWDG_STEPS * step / pclk
             else:
                 slow = hclk / ppre_divider(int(w[w.index("ppre_to") + 1]))
-                before = 0x7F - WWDG_SWITCH_AT
-                want = before * step / pclk + (WWDG_STEPS - before) * step / slow
+                bar = [ns for ns, c in chars if c == "|"]
+                if not bar:
+                    failures.append(f"{cfg}: wwdg_ppre: no '|' at the switch in {text!r}")
+                    continue
+                before_s = (bar[0] - mk[0]) * 1e-9 + frame_s(pclk, brr)  # refresh ('<' written) to the switch
+                want = before_s + (WWDG_STEPS * step - before_s * pclk) / slow
+                into_step = (before_s * pclk / step) % 1
+                if not 0.1 <= into_step <= 0.9:
+                    failures.append(f"{cfg}: wwdg_ppre: the switch fell {into_step:.2f} into a step; the test needs "
+                                    "it inside one (0.1..0.9)")
             measure(cfg, w[0], (mk[1] - mk[0]) * 1e-9, want)
         elif w[0] == "iwdg":
             pr, rlr = int(w[w.index("pr") + 1]), int(w[w.index("rlr") + 1])

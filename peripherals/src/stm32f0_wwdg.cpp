@@ -48,12 +48,20 @@ void Stm32f0Wwdg::load(uint32_t t7, Time now) {
     schedule(now);
 }
 
+// RM0091 25.3: the counter is clocked by PCLK divided by 4096 x 2^WDGTB. The divider counts
+// PCLK periods, so those it counted in the current step at the old PCLK stay counted and
+// only the rest of the step runs at the new one: the step's start moves to where it would
+// have been had the periods counted so far been at the new PCLK.
 void Stm32f0Wwdg::clock_changed(Time now) {
     const uint64_t steps = steps_at(now);
     const Time last_decrement = loaded_at_ + static_cast<Time>(steps) * tick();
+    const uint64_t old_hz = hz_;
     loaded_ = static_cast<uint32_t>((loaded_ - steps) & 0x7Fu);
-    loaded_at_ = last_decrement;
     hz_ = kernel_hz_();
+    const Time into_step = now > last_decrement ? now - last_decrement : 0;
+    const Time into_step_at_new_rate =
+        hz_ ? static_cast<Time>(static_cast<unsigned __int128>(into_step) * old_hz / hz_) : 0;
+    loaded_at_ = now - into_step_at_new_rate;
     schedule(now);
 }
 

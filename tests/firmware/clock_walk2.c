@@ -17,8 +17,9 @@
  *     from the first TDR write to TC;
  *   - WWDG (RM0091 25.3, 25.4): the counter, refreshed to 0x7F, reaches 0x40 (EWIF) after
  *     63 steps of 4096 x 2^WDGTB PCLK periods; and the same with PPRE divided once more
- *     when the counter reads 0x60 (31 steps at the old PCLK, 32 at the new one): the
- *     watchdog follows a PCLK change while it counts;
+ *     part-way through the step after 0x60, marked by a '|' byte ending at the switch: the
+ *     watchdog follows a PCLK change while it counts, its prescaler keeping the PCLK
+ *     periods it has counted;
  *   - DMA across the switch to the next configuration: 64 bytes to USART1_TDR with the
  *     clock switched under them (the bytes after it follow the old BRR at the new PCLK),
  *     then the DMA request paused (DMAT), BRR re-programmed for the new PCLK and resumed:
@@ -105,7 +106,8 @@ enum sysclk_source { SRC_HSI = 0, SRC_HSE = 1, SRC_PLL = 2, SRC_HSI48 = 3 };
 #define WWDG_CFR_EWI (1u << 9)         /* EWIF at 0x40; the NVIC line stays disabled: polled */
 #define WWDG_SR_EWIF (1u << 0)
 #define WWDG_REFRESH 0x7Fu
-#define WWDG_SWITCH_AT 0x60u           /* PPRE changes when the counter reads this */
+#define WWDG_SWITCH_AT 0x60u           /* PPRE changes in the step after the counter reads this */
+#define WWDG_SWITCH_SPINS 1000u        /* with the byte, about 0.3 ms into that step */
 #define WWDG_MIN_STEP_HZ 2000u         /* WDGTB: the smallest giving steps of >= 0.5 ms */
 #define WWDG_SAFE_WDGTB 3u             /* between measurements: >= 43 ms to the reset at 48 MHz */
 
@@ -446,7 +448,13 @@ static void wwdg_measure(const struct clock_config *c, int switch_ppre) {
     wwdg_running = 1;
     int ok = 1;
     if (switch_ppre) {
+        /* Into the step after 0x60, so the switch falls inside a prescaler period: '|' ends
+         * (TC) at the switch, which the checker reads from its virtual time. */
         ok = wait_reg(&WWDG_CR, WWDG_CR_T_MASK, WWDG_SWITCH_AT, SPIN_LIMIT);
+        for (volatile uint32_t n = 0; n < WWDG_SWITCH_SPINS; ++n) {
+        }
+        USART1_TDR = '|';
+        uart_drain();
         RCC_CFGR = (RCC_CFGR & ~RCC_CFGR_PPRE_MASK) | slower;
     }
     ok = ok && wait_reg(&WWDG_SR, WWDG_SR_EWIF, WWDG_SR_EWIF, 4u * SPIN_LIMIT);

@@ -280,6 +280,31 @@ TEST(Wwdg, PclkChangeSlowsTheCounterFromThen) {
     EXPECT_EQ(b.w.read(wwdg::CR, 4, 4 * kTick + 6 * kTick + 100), 0x7Au);
 }
 
+// RM0091 25.3: the counter is clocked by PCLK divided by 4096 x 2^WDGTB, so the divider
+// counts PCLK periods: those counted before a PCLK change stay counted, and only the rest of
+// the step runs at the new rate (a switch half-way through a step leaves half a step of
+// PCLK periods, 2048, at the new PCLK).
+TEST(Wwdg, PclkChangeMidStepKeepsThePeriodsCounted) {
+    WwdgBench b;
+    b.w.write(wwdg::CFR, 4, wwdg::EWI.bit() | 0x7Fu, 0);
+    b.w.write(wwdg::CR, 4, wwdg::WDGA.bit() | 0x7Fu, 0);
+    const Time half = kTick / 2;                      // 2048 periods of 48 MHz
+    const Time rest = cycles_to_ns(2048, 8'000'000);  // the other 2048 at 8 MHz: 256 us
+    const Time at = 4 * kTick + half;
+    EXPECT_EQ(b.w.read(wwdg::CR, 4, at), 0x80u | 0x7Bu);
+    b.pclk_hz = 8'000'000;
+    b.w.clock_changed(at);
+    EXPECT_EQ(b.w.read(wwdg::CR, 4, at + rest - 200), 0x80u | 0x7Bu);
+    EXPECT_EQ(b.w.read(wwdg::CR, 4, at + rest + 200), 0x80u | 0x7Au)
+        << "the half step counted at 48 MHz was lost: the decrement came a whole 8 MHz step after the last one";
+    // EWIF at 0x40: 0x7A - 0x40 = 58 more steps of 4096 periods at 8 MHz (512 us).
+    const Time ewif = at + rest + 58 * cycles_to_ns(4096, 8'000'000);
+    b.sched.run_due(ewif - 200);
+    EXPECT_FALSE(b.irq);
+    b.sched.run_due(ewif + 200);
+    EXPECT_TRUE(b.irq);
+}
+
 // The scheduler runs callbacks earliest first, ties by lowest id, and follows re-arming
 // and cancelling of the earliest slot (it keeps the earliest rather than searching).
 TEST(Scheduler, EarliestFirstTiesByIdAndFollowsRearming) {

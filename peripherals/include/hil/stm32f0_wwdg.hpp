@@ -3,7 +3,7 @@
 // by PCLK / 4096 / 2^WDGTB; once enabled (WDGA, set-only) it resets the MCU when T6 falls
 // (the counter passes 0x40 -> 0x3F) or when CR is written while the counter is above the
 // window W; the early wakeup interrupt (EWI, set-only) flags EWIF at 0x40. A PCLK change
-// while it counts takes effect from the counter's last decrement.
+// while it counts keeps the PCLK periods the divider has counted in the current step.
 #pragma once
 #include "hil/periph.hpp"
 
