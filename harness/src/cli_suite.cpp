@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,6 +20,7 @@
 #include "case_file.hpp"
 #include "children.hpp"
 #include "cli.hpp"
+#include "evaluate.hpp"
 #include "image.hpp"
 #include "image_trailer.hpp"
 #include "shards.hpp"
@@ -529,10 +529,7 @@ int cmd_search(const std::vector<std::string> &args) {
         const auto r = run_cases({{case_path, fs::path(case_path).stem().string()}}, dir, 1, {"--param", param + "=" + value, "--quiet"});
         nlohmann::json m = nlohmann::json::object();
         if (std::ifstream in(r[0].bundle + "/metrics.json"); in) m = nlohmann::json::parse(in, nullptr, false);
-        const nlohmann::json *x = &m;
-        std::stringstream ss(metric);
-        std::string part;
-        while (std::getline(ss, part, '.')) x = x->is_object() && x->contains(part) ? &(*x)[part] : nullptr, part.clear();
+        const nlohmann::json *x = lookup_metric(m, metric);
         const double got = x && x->is_number() ? x->get<double>() : NAN;
         std::printf("  %s = %-10s %s = %g\n", param.c_str(), value, metric.c_str(), got);
         return got;

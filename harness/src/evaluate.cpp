@@ -330,16 +330,6 @@ json deadline_metrics(const PinTiming &pt, double duration_s) {
     return d;
 }
 
-const json *lookup(const json &m, const std::string &key) {
-    const json *p = &m;
-    std::stringstream ss(key);
-    std::string part;
-    while (std::getline(ss, part, '.')) {
-        if (!p->is_object() || !p->contains(part)) return nullptr;
-        p = &(*p)[part];
-    }
-    return p;
-}
 
 
 
@@ -459,6 +449,17 @@ void write_plots(const std::string &dir, const Case &c, const Trace &tr, const P
 
 
 
+const json *lookup_metric(const json &m, const std::string &key) {
+    const json *p = &m;
+    std::stringstream ss(key);
+    std::string part;
+    while (std::getline(ss, part, '.')) {
+        if (!p->is_object() || !p->contains(part)) return nullptr;
+        p = &(*p)[part];
+    }
+    return p;
+}
+
 std::string unjudgeable_bundle(const std::string &dir, const Case &c) {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -530,7 +531,7 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const std::ve
     v.pass = true;
     json list = json::array();
     for (const auto &cr : c.criteria) {
-        const json *p = lookup(m, cr.metric);
+        const json *p = lookup_metric(m, cr.metric);
         json row = {{"name", cr.metric}, {"min", cr.min ? json(*cr.min) : json(nullptr)},
                     {"max", cr.max ? json(*cr.max) : json(nullptr)}};
         std::string limit = cr.min && cr.max ? "in [" + fmt(*cr.min) + ", " + fmt(*cr.max) + "]"

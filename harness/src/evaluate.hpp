@@ -19,6 +19,8 @@ struct UartByte {
     int64_t end_ns;
     uint8_t value;
 };
+// A metric by its dotted name (deadline.missed_periods, firmware.param.kp), or nullptr.
+const nlohmann::json *lookup_metric(const nlohmann::json &metrics, const std::string &dotted);
 // Response and timing metrics of a finished run.
 nlohmann::json compute_metrics(const std::string &bundle_dir, const Case &c);
 struct Verdict {
