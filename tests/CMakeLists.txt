@@ -7,6 +7,7 @@ add_executable(unit_tests
   unit/test_control.cpp unit/test_param_store.cpp unit/test_stm32f0_misc.cpp unit/test_stm32f0_dma.cpp
   unit/test_stm32f072.cpp unit/test_sensor_pins.cpp unit/test_sensor_fifo.cpp unit/test_recordings.cpp unit/test_fail_closed.cpp
   unit/test_image_trailer.cpp
+  unit/test_findings.cpp
   unit/test_stm32f0_crc.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
@@ -69,7 +70,7 @@ set_tests_properties(firmware.crash_record_names_the_faulting_function PROPERTIE
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)
 foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma hal_poll gyro_drdy
-              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi)
+              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi poll_unmodelled)
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
 
@@ -112,9 +113,17 @@ set_tests_properties(harness.failing_criterion_exits_1 harness.unknown_key_exits
 # An unmodelled access names its address and the guest PC of the instruction.
 add_test(NAME emulator.unmodelled_access_names_pc
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/unmodelled_access.yaml;--image;${IMAGES}/unmodelled_access.elf;--out;${TEST_OUT}/unmodelled_pc"
-          -DEXPECT_EXIT=0 "-DEXPECT_REGEX=guest error: addr 0x40007000 pc 0x080[0-9A-F]+: PWR not modelled.*guest error: addr 0x40000428 pc 0x080[0-9A-F]+: TIM3 written with its RCC clock disabled"
+          -DEXPECT_EXIT=0 "-DEXPECT_REGEX=guest error: addr 0x40000428 pc 0x080[0-9A-F]+: TIM3 written with its RCC clock disabled. ignored \\(write 0x00000007, size 4\\).*PASS unmodelled_accesses = 1,.*PASS guest_errors = 1,.*PASS event log matches /unmodelled addr 0x40007000 pc"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(emulator.unmodelled_access_names_pc PROPERTIES LABELS emulator)
+
+# 5 s of polling an unmodelled register (18.7 million accesses): events.tsv and qemu.log stay
+# a few lines long, nothing is capped (issue 14 item 3).
+add_test(NAME emulator.poll_unmodelled_logs_bounded
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/poll_unmodelled.yaml;--image;${IMAGES}/poll_unmodelled.elf;--out;${TEST_OUT}/poll_unmodelled_logs;--quiet"
+          -DOUT=${TEST_OUT}/poll_unmodelled_logs "-DFILES=events.tsv;qemu.log" -DMAX_BYTES=4096
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/bounded_logs.cmake)
+set_tests_properties(emulator.poll_unmodelled_logs_bounded PROPERTIES LABELS emulator TIMEOUT 120)
 
 # A locked-up core is a harness error that says so, not a hang or a pass.
 add_test(NAME emulator.lockup_is_a_harness_error

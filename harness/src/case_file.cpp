@@ -348,7 +348,7 @@ const std::vector<std::string> &criterion_metrics() {
         "rise_time_s", "overshoot_pct", "settling_time_s", "settling_time_5pct_s", "steady_state_error_rad", "iae_rad_s",
         "peak_command", "tracking_iae_rad_s", "max_tracking_error_rad", "deadline.missed_periods", "deadline.worst_latency_us",
         "deadline.unsampled_periods", "deadline.p99_latency_us", "deadline.latency_jitter_us", "deadline.margin_us",
-        "deadline.periods", "guest_errors", "resets", "watchdog_resets", "max_esc_us", "min_esc_us", "model_fit_pct", "console", "events",
+        "deadline.periods", "guest_errors", "unmodelled_accesses", "resets", "watchdog_resets", "max_esc_us", "min_esc_us", "model_fit_pct", "console", "events",
         "failsafe_latency_ms", "recovery_ms",
         // What the firmware reports over the link (status.json "firmware"); firmware.param.NAME
         // is a value read back by read_params_at_s.

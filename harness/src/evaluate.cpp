@@ -505,7 +505,10 @@ json compute_metrics(const std::string &dir, const Case &c) {
     const PinTiming pt = pin_timing(read_events(dir + "/events.tsv", timing_event_kinds()));
     m["deadline"] = deadline_metrics(pt, c.duration_s);
     write_plots(dir, c, tr, pt);
+    // The firmware's mistakes and the bench's gaps, apart (status.json "findings" has them per
+    // block, register and PC); a debugger's accesses are neither.
     m["guest_errors"] = status.value("guest_errors", 0);
+    m["unmodelled_accesses"] = status.value("unmodelled_accesses", 0);
     m["resets"] = status.value("resets", 0);
     m["watchdog_resets"] = status.value("watchdog_resets", 0);
     m["firmware"] = status.value("firmware", json::object());

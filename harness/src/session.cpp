@@ -32,7 +32,8 @@ constexpr uint32_t kSramBase = 0x20000000u, kSramBytes = 16 * 1024;
 // the first stored value (param_store.hpp layout).
 constexpr uint32_t kParamPageOffset = 0x1F800;
 constexpr uint32_t kCorruptByte = 12;
-constexpr uint64_t kGuestErrorsToStderr = 20;
+constexpr uint64_t kGuestErrorsToStderr = 20;  // of the reports logged whole, the first few also on stderr (qemu.log)
+constexpr size_t kFindingRowsInStatus = 32;    // status.json's table of the most counted keys
 // ESC i is wired to TIM3 channel i on these pins, alternate function 1 (STM32F072 datasheet table 14).
 struct BoardPin { int port; unsigned pin; };
 constexpr BoardPin kEscPins[4] = {{0, 6}, {0, 7}, {1, 0}, {1, 1}};
@@ -107,9 +108,9 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
     else rig_ = std::make_unique<HingeRig>(cfg_.rig, cfg_.initial_angle_rad);
     history_.push_back(rig_->state());
     const TruthFn truth = [this](Time t) { return truth_at(t); };
-    gyro_ = std::make_unique<L3gd20>(*this, [this](Time t) { return sensor_input("gyro", t); }, cfg_.gyro);
-    accel_ = std::make_unique<Lsm303Accel>(*this, [this](Time t) { return sensor_input("accel", t); }, cfg_.imu);
-    mag_ = std::make_unique<Lsm303Mag>(*this, truth, cfg_.imu);
+    gyro_ = std::make_unique<L3gd20>(gyro_sink_, [this](Time t) { return sensor_input("gyro", t); }, cfg_.gyro);
+    accel_ = std::make_unique<Lsm303Accel>(accel_sink_, [this](Time t) { return sensor_input("accel", t); }, cfg_.imu);
+    mag_ = std::make_unique<Lsm303Mag>(mag_sink_, truth, cfg_.imu);
     // A stuck sensor keeps publishing samples (data-ready set) with its last output; a
     // dropped-out one publishes none (data-ready never set).
     gyro_->output_frozen = [this](Time t) { return active_fault("sensor_stuck", "gyro", t) != nullptr; };
@@ -436,13 +437,53 @@ void Session::event(Time t, const char *kind, const std::string &text) {
 }
 
 void Session::guest_error(Time t, uint32_t addr, const std::string &what) {
-    ++guest_errors_;
-    const uint32_t pc = host_.guest_pc(host_.ctx);
-    char b[48];
-    std::snprintf(b, sizeof b, "addr 0x%08X pc 0x%08X: ", addr, pc);
-    event(t, "guest_error", b + what);
-    if (guest_errors_ <= kGuestErrorsToStderr)
-        std::fprintf(stderr, "hil: guest error at %.6f s: %s%s\n", to_seconds(t), b, what.c_str());
+    report(Finding::guest_error, t, addr, what, GapScope::access);
+}
+
+void Session::unmodelled(Time t, uint32_t addr, const std::string &what, GapScope scope) {
+    report(Finding::unmodelled, t, addr, what, scope);
+}
+
+void Session::report(Finding kind, Time t, uint32_t addr, const std::string &what, GapScope scope, const char *device) {
+    if (debugger_access_) return;  // the debugger's, not the firmware's: neither kind
+    const Stm32f072::BlockAt at = device ? Stm32f072::BlockAt{device, 0}
+                                  : chip_   ? chip_->block_at(addr)
+                                            : Stm32f072::BlockAt{"none", addr};
+    const bool whole_block = scope == GapScope::block;
+    // The PC is asked for only when it is part of the key: unwinding it costs a TB lookup.
+    uint32_t pc = whole_block ? 0 : host_.guest_pc(host_.ctx);
+    const uint64_t n = findings_.count({kind, at.name, whole_block ? 0 : addr - at.base, pc, whole_block}, t);
+    if (n > (whole_block ? 1 : FindingCounter::kLoggedPerKey)) return;
+    if (whole_block) pc = host_.guest_pc(host_.ctx);
+    char b[160];
+    int len = std::snprintf(b, sizeof b, "addr 0x%08X pc 0x%08X: ", addr, pc);
+    std::string line(b, static_cast<size_t>(len));
+    line += what;
+    if (access_.active && access_.addr == addr) {
+        len = access_.write ? std::snprintf(b, sizeof b, " (write 0x%08X, size %u)", access_.value, access_.size)
+                            : std::snprintf(b, sizeof b, " (read, size %u)", access_.size);
+        line.append(b, static_cast<size_t>(len));
+    }
+    if (whole_block) line += " (reported once for the block; every access to it is counted)";
+    else if (n == FindingCounter::kLoggedPerKey)
+        line += " (logged " + std::to_string(n) + " times: further reports of this block, register and PC are only counted)";
+    event(t, finding_name(kind), line);
+    if (++findings_logged_ <= kGuestErrorsToStderr)
+        std::fprintf(stderr, "hil: %s at %.6f s: %s\n", kind == Finding::unmodelled ? "unmodelled" : "guest error", to_seconds(t),
+                     line.c_str());
+}
+
+// The guest's accesses come from QEMU's vCPU thread; an attached debugger's (the gdbstub,
+// the monitor's x and xp) from its main loop, where no vCPU is current and guest_pc answers
+// 0 (QEMU 7.2's MemTxAttrs carry no debug bit). Once an access with a PC has named the vCPU
+// thread, every later access is told apart by its thread alone, without unwinding a PC.
+bool Session::from_debugger() {
+    const pthread_t self = pthread_self();
+    if (vcpu_known_) return !pthread_equal(self, vcpu_thread_);
+    if (host_.guest_pc(host_.ctx) == 0) return true;
+    vcpu_thread_ = self;
+    vcpu_known_ = true;
+    return false;
 }
 
 void Session::after_activity() {
@@ -463,23 +504,43 @@ bool Session::bus_error_injected(uint32_t addr, Time now) {
 }
 
 int Session::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
+    if (from_debugger()) {  // what the registers hold, without the effects of a read
+        ++debugger_accesses_;
+        debugger_access_ = true;
+        const bool ok = chip_->peek(addr, size, now, value);
+        debugger_access_ = false;
+        return ok ? HIL_BUS_OK : HIL_BUS_ERROR;
+    }
     ++accesses_;
     access_t_ = now;
     if (!cfg_.faults.empty() && bus_error_injected(addr, now)) return HIL_BUS_ERROR;
+    const Access outer = access_;  // a DMA read of the system-memory window comes back in here
+    access_ = {true, false, addr, 0, size};
     const bool ok = chip_->read(addr, size, now, value);
+    access_ = outer;
     chip_->service_dma(now);
     after_activity();
     return ok ? HIL_BUS_OK : HIL_BUS_ERROR;
 }
 
 int Session::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
-    ++accesses_;
-    ++writes_;
+    const bool debugger = from_debugger();  // a debugger's write is the user's: done, not counted
+    if (debugger) {
+        ++debugger_accesses_;
+    } else {
+        ++accesses_;
+        ++writes_;
+    }
+    debugger_access_ = debugger;
     access_t_ = now;
-    if (!cfg_.faults.empty() && bus_error_injected(addr, now)) return HIL_BUS_ERROR;
+    if (!debugger && !cfg_.faults.empty() && bus_error_injected(addr, now)) return HIL_BUS_ERROR;
     // Pin routing changes what the ESCs see: the plant must first reach this moment.
     if (addr >= kGpioBase) advance_plant(now);
+    const Access outer = access_;
+    access_ = {true, true, addr, value, size};
     const bool ok = chip_->write(addr, size, value, now);
+    access_ = outer;
+    debugger_access_ = false;
     chip_->service_dma(now);
     after_activity();
     return ok ? HIL_BUS_OK : HIL_BUS_ERROR;
@@ -550,6 +611,28 @@ std::string Session::firmware_json() const {
     return j + "}}";
 }
 
+// The most counted keys of the reports (block names are the models' own: nothing to escape).
+std::string Session::findings_json() const {
+    std::string j = "{\"keys\": " + std::to_string(findings_.keys()) + ", \"logged_per_key\": " +
+                    std::to_string(FindingCounter::kLoggedPerKey) + ", \"top\": [";
+    bool first = true;
+    for (const FindingCounter::Row &r : findings_.top(kFindingRowsInStatus)) {
+        char reg[16] = "*", pc[16] = "*";  // a whole block's row: every register, every PC
+        if (!r.key.whole_block) {
+            std::snprintf(reg, sizeof reg, "0x%03X", r.key.reg);
+            std::snprintf(pc, sizeof pc, "0x%08X", r.key.pc);
+        }
+        char b[256];
+        std::snprintf(b, sizeof b,
+                      "%s\n  {\"kind\": \"%s\", \"block\": \"%s\", \"register\": \"%s\", \"pc\": \"%s\", \"count\": %" PRIu64
+                      ", \"first_s\": %.9f}",
+                      first ? "" : ",", finding_name(r.key.kind), r.key.block, reg, pc, r.count, to_seconds(r.first));
+        j += b;
+        first = false;
+    }
+    return j + "]}";
+}
+
 void Session::finish(Time now, const char *why) {
     if (finished_) return;
     finished_ = true;
@@ -564,13 +647,16 @@ void Session::finish(Time now, const char *why) {
     if (st) {
         std::fprintf(st,
                      "{\n \"ended\": \"%s\",\n \"virtual_s\": %.9f,\n \"bus_accesses\": %" PRIu64
-                     ",\n \"guest_errors\": %" PRIu64 ",\n \"resets\": %" PRIu64 ",\n \"timer_callbacks\": %" PRIu64
+                     ",\n \"unmodelled_accesses\": %" PRIu64 ",\n \"guest_errors\": %" PRIu64 ",\n \"debugger_accesses\": %" PRIu64
+                     ",\n \"findings\": %s"
+                     ",\n \"resets\": %" PRIu64 ",\n \"timer_callbacks\": %" PRIu64
                      ",\n \"telemetry_frames\": %" PRIu32 ",\n \"boot_frames\": %" PRIu32
                      ",\n \"link_frames_dropped\": %" PRIu32 ",\n \"watchdog_resets\": %" PRIu64
                      ",\n \"guest_instructions\": %" PRIu64 ",\n \"guest_sleeps\": %" PRIu64 ",\n \"irq_raises\": %" PRIu64
                      ",\n \"bus_writes\": %" PRIu64 ",\n \"capped\": [%s]"
                      ",\n \"firmware\": %s\n}\n",
-                     why, to_seconds(now), accesses_, guest_errors_, resets_, timer_calls_, telemetry_frames_,
+                     why, to_seconds(now), accesses_, findings_.total(Finding::unmodelled), findings_.total(Finding::guest_error),
+                     debugger_accesses_, findings_json().c_str(), resets_, timer_calls_, telemetry_frames_,
                      boot_frames_, tx_parser_.dropped(), watchdog_resets_, instructions, sleeps, irq_raises_,
                      writes_, capped.c_str(), firmware_json().c_str());
         std::fclose(st);

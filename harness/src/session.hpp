@@ -8,10 +8,12 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <pthread.h>
 #include <string>
 
 #include "../../firmware/link/link_protocol.hpp"
 #include "hil/bridge_abi.h"
+#include "hil/findings.hpp"
 #include "hil/hinge_rig.hpp"
 #include "hil/l3gd20.hpp"
 #include "hil/lsm303dlhc.hpp"
@@ -101,10 +103,34 @@ public:
 
     void event(Time t, const char *kind, const std::string &text) override;
     void guest_error(Time t, uint32_t addr, const std::string &what) override;
+    void unmodelled(Time t, uint32_t addr, const std::string &what, GapScope scope) override;
     const RunConfig &config() const { return cfg_; }
     bool recording() const override { return static_cast<bool>(events_); }
 
 private:
+    // A chip on the board outside the MCU (the sensors): its reports name it as their
+    // block, with the chip's own register number.
+    class DeviceSink : public EventSink {
+    public:
+        DeviceSink(Session &s, const char *name) : s_(s), name_(name) {}
+        void event(Time t, const char *kind, const std::string &text) override { s_.event(t, kind, text); }
+        void guest_error(Time t, uint32_t reg, const std::string &what) override {
+            s_.report(Finding::guest_error, t, reg, what, GapScope::access, name_);
+        }
+        void unmodelled(Time t, uint32_t reg, const std::string &what, GapScope scope) override {
+            s_.report(Finding::unmodelled, t, reg, what, scope, name_);
+        }
+        bool recording() const override { return s_.recording(); }
+
+    private:
+        Session &s_;
+        const char *name_;
+    };
+    // Counts a report per (kind, block, register, PC) and logs the first few of each whole;
+    // device names the block for a chip outside the MCU (addr is then its register).
+    void report(Finding kind, Time t, uint32_t addr, const std::string &what, GapScope scope, const char *device = nullptr);
+    bool from_debugger();
+    std::string findings_json() const;
     void write_headers();
     void after_activity();
     void advance_plant(Time t);
@@ -132,6 +158,7 @@ private:
     Scheduler sched_;
     I2cBus i2c1_bus_;
     std::unique_ptr<Stm32f072> chip_;
+    DeviceSink gyro_sink_{*this, "L3GD20"}, accel_sink_{*this, "LSM303DLHC-A"}, mag_sink_{*this, "LSM303DLHC-M"};
     std::unique_ptr<Plant> rig_;
     std::unique_ptr<L3gd20> gyro_;
     std::unique_ptr<Lsm303Accel> accel_;
@@ -166,7 +193,22 @@ private:
     RecordBudget budget_{0};
     CappedFile trace_, events_, uart_;
     CappedFile console_;  // console.txt: USART1's bytes as text, written as they are sent
-    uint64_t accesses_ = 0, guest_errors_ = 0, resets_ = 0, timer_calls_ = 0, watchdog_resets_ = 0;
+    uint64_t accesses_ = 0, resets_ = 0, timer_calls_ = 0, watchdog_resets_ = 0;
+    // The bench's gaps and the firmware's mistakes, counted per key (status.json "findings").
+    FindingCounter findings_;
+    uint64_t findings_logged_ = 0;  // of them, the ones logged whole (the first few on stderr too)
+    // The bus access being served, so a report about its address can say what it was.
+    struct Access {
+        bool active = false, write = false;
+        uint32_t addr = 0, value = 0;
+        unsigned size = 0;
+    } access_;
+    // Accesses an attached debugger made (the gdbstub, the monitor): neither counted nor
+    // reported, and its reads do not change the models (Stm32f072::peek).
+    uint64_t debugger_accesses_ = 0;
+    bool debugger_access_ = false;
+    bool vcpu_known_ = false;
+    pthread_t vcpu_thread_{};
     uint64_t writes_ = 0;      // of accesses_ (bus_accesses), the writes
     uint64_t irq_raises_ = 0;  // peripheral IRQ lines gone high (each one wakes or preempts the core if enabled)
     bool powered_ = false, finished_ = false;

@@ -241,12 +241,15 @@ void L3gd20::write_reg(uint8_t reg, uint8_t v, Time t) {
 
 void L3gd20::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
     const char *what = nullptr;
+    bool firmware_fault = false;  // a value the datasheet does not allow, not a feature the model lacks
     switch (reg) {
     case CTRL_REG2:
-        if (CTRL_REG2_ZERO.on(v)) what = "CTRL_REG2: bits 7:6 must be 0 (7.3)";
+        if (CTRL_REG2_ZERO.on(v)) { what = "CTRL_REG2: bits 7:6 must be 0 (7.3)"; firmware_fault = true; }
         else if (HPM.get(v) == kHpAutoreset) what = "CTRL_REG2: high-pass autoreset on interrupt (HPM 11) not modelled";
-        else if (HPCF.get(v) >= kHpcfCodes)
+        else if (HPCF.get(v) >= kHpcfCodes) {
             what = "CTRL_REG2: HPCF above 1001 has no cut-off in table 27; filter passes the input";
+            firmware_fault = true;
+        }
         break;
     case CTRL_REG3:
         if (I1_INT1.on(v) || I1_BOOT.on(v) || H_LACTIVE.on(v) || PP_OD.on(v))
@@ -268,7 +271,8 @@ void L3gd20::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
     if (!what) return;
     char msg[192];
     std::snprintf(msg, sizeof msg, "L3GD20 register 0x%02X = 0x%02X: %s", reg, v, what);
-    sink_.guest_error(t, reg, msg);
+    if (firmware_fault) sink_.guest_error(t, reg, msg);
+    else sink_.unmodelled(t, reg, msg);
 }
 
 bool L3gd20::start(Time, bool read) {

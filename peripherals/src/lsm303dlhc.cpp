@@ -218,7 +218,7 @@ void Lsm303Accel::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
     if (!what) return;
     char msg[192];
     std::snprintf(msg, sizeof msg, "LSM303DLHC-A register 0x%02X = 0x%02X: %s", reg, v, what);
-    sink_.guest_error(t, reg, msg);
+    sink_.unmodelled(t, reg, msg);
 }
 
 bool Lsm303Accel::start(Time, bool read) {
@@ -318,7 +318,7 @@ bool Lsm303Mag::write(Time t, uint8_t byte) {
         }
         if (sub_ == CRA_REG_M && TEMP_EN.on(byte)) {
             std::snprintf(msg, sizeof msg, "LSM303DLHC-M temperature sensor not modelled");
-            sink_.guest_error(t, sub_, msg);
+            sink_.unmodelled(t, sub_, msg);
         }
     } else {
         std::snprintf(msg, sizeof msg, "LSM303DLHC-M write 0x%02X to read-only or reserved register 0x%02X", byte, sub_);

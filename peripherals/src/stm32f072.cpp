@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: MIT
 // STM32F072RB peripheral composition: one address/IRQ/clock-enable table;
-// every known but unmodelled block logs each access; addresses that decode to
-// nothing are bus errors. RM0091 2.2.2 (memory map), 6.4.6-6.4.8 (enables).
+// every known but unmodelled block reports each access as the bench's gap (the
+// blocks the bench leaves out, once for the block); addresses that decode to
+// nothing, and blocks whose clock is off, are the firmware's mistakes.
+// RM0091 2.2.2 (memory map), 6.4.6-6.4.8 (enables).
 #include "hil/stm32f072.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace hil {
@@ -34,11 +38,9 @@ constexpr KnownBlock kUnmodelled[] = {
     {0x40024000, "TSC"},
 };
 
-std::string access_text(const char *dir, uint32_t addr, unsigned size, uint32_t value) {
-    char b[96];
-    std::snprintf(b, sizeof b, "%s 0x%08X size %u value 0x%08X", dir, addr, size, value);
-    return b;
-}
+// Blocks the bench leaves out (issue 14: USB, CAN, CEC, TSC may stay unmodelled): each is
+// reported once for the whole block, not once per access.
+constexpr const char *kLeftOut[] = {"USB", "USB_SRAM", "CAN", "CEC", "TSC"};
 }  // namespace
 
 EventSink &Stm32f072::sink_at(uint32_t base) {
@@ -214,7 +216,12 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     map_.push_back({0x40013800, 0x400, &usart1, "USART1", [this] { return rcc.enabled_apb2(kUsart1En); }});
     map_.push_back({0x40003000, 0x400, &iwdg, "IWDG", nullptr});  // clocked by LSI, not gated by RCC
     map_.push_back({0x40002C00, 0x400, &wwdg, "WWDG", [this] { return rcc.enabled_apb1(kWwdgEn); }});
-    for (const auto &k : kUnmodelled) map_.push_back({k.base, 0x400, nullptr, k.name, nullptr});
+    for (const auto &k : kUnmodelled) {
+        const bool left_out = std::any_of(std::begin(kLeftOut), std::end(kLeftOut),
+                                          [&](const char *n) { return std::strcmp(n, k.name) == 0; });
+        map_.push_back({k.base, 0x400, nullptr, k.name, nullptr, std::string(k.name) + " not modelled",
+                        left_out ? GapScope::block : GapScope::access});
+    }
     apb_pages_.fill(-1);
     ahb2_pages_.fill(-1);
     for (size_t i = 0; i < map_.size(); ++i) {
@@ -281,7 +288,7 @@ bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &va
         w = flash.option_word((word - flash::kOptionBytesBase) / 4);
     else if (word == kFlashSizeAddr) w = 0xFFFF0000u | Stm32f0Identity::kFlashKiB;
     else {
-        sink_.guest_error(now, addr, "system memory read outside UID, flash size and option bytes (bootloader ROM not modelled)");
+        sink_.unmodelled(now, addr, "system memory read outside UID, flash size and option bytes (bootloader ROM not modelled)");
         value = 0;
         return true;
     }
@@ -309,18 +316,20 @@ bool Stm32f072::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
     }
     const Mapping *m = find(addr);
     if (!m) {
-        sink_.guest_error(now, addr, "bus error: " + access_text("read", addr, size, 0) + " decodes to no peripheral");
+        // RM0091 2.2.2: the reserved areas of the memory map answer with a bus error.
+        sink_.guest_error(now, addr, "bus error: read decodes to no peripheral");
         value = 0;
         return false;
     }
     if (!m->block) {
-        sink_.guest_error(now, addr, std::string(m->name) + " not modelled: " + access_text("read", addr, size, 0));
+        sink_.unmodelled(now, addr, m->gap_note, m->gap_scope);
         value = 0;
         return true;
     }
     if (m->clocked && !m->clocked()) {
-        // A peripheral whose bus clock is off reads as zero and ignores writes.
-        sink_.guest_error(now, addr, std::string(m->name) + " accessed with its RCC clock disabled: " + access_text("read", addr, size, 0));
+        // RM0091 6.4.6-6.4.8: with its clock not active a peripheral's registers cannot be read
+        // or written; here it reads as zero and ignores writes.
+        sink_.guest_error(now, addr, std::string(m->name) + " read with its RCC clock disabled");
         value = 0;
         return true;
     }
@@ -333,31 +342,49 @@ bool Stm32f072::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
 
 bool Stm32f072::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
     if (addr >= flash::kBase && addr - flash::kBase < flash::kSize) return flash.program(addr - flash::kBase, size, value, now);
-    if (addr < 0x40000000u) {
-        sink_.guest_error(now, addr, "write to read-only system memory: " + access_text("write", addr, size, value));
+    if (addr < 0x40000000u) {  // RM0091 2.2.2, 33: system memory (UID, flash size) is read-only
+        sink_.guest_error(now, addr, "write to read-only system memory");
         return true;
     }
     if (addr >= kDbgmcuBase && addr < kDbgmcuBase + 0x400) {
-        if (value) sink_.guest_error(now, addr, "DBGMCU freeze/debug bits not modelled: " + access_text("write", addr, size, value));
+        if (value) sink_.unmodelled(now, addr, "DBGMCU freeze/debug bits not modelled");
         return true;
     }
     const Mapping *m = find(addr);
     if (!m) {
-        sink_.guest_error(now, addr, "bus error: " + access_text("write", addr, size, value) + " decodes to no peripheral");
+        sink_.guest_error(now, addr, "bus error: write decodes to no peripheral");  // RM0091 2.2.2
         return false;
     }
     if (!m->block) {
-        sink_.guest_error(now, addr, std::string(m->name) + " not modelled: " + access_text("write", addr, size, value));
+        sink_.unmodelled(now, addr, m->gap_note, m->gap_scope);
         return true;
     }
-    if (m->clocked && !m->clocked()) {
-        sink_.guest_error(now, addr, std::string(m->name) + " written with its RCC clock disabled; ignored: " + access_text("write", addr, size, value));
+    if (m->clocked && !m->clocked()) {  // RM0091 6.4.6-6.4.8
+        sink_.guest_error(now, addr, std::string(m->name) + " written with its RCC clock disabled; ignored");
         return true;
     }
     const uint32_t offset = addr - m->base;
     // Narrow writes land in their byte lanes; the model sees the register with the other lanes zero.
     m->block->write(offset & ~3u, size, value << (8 * (offset & 3u)), now);
     return true;
+}
+
+bool Stm32f072::peek(uint32_t addr, unsigned size, Time now, uint32_t &value) {
+    const Mapping *m = addr >= 0x40000000u ? find(addr) : nullptr;
+    if (!m || !m->block || (m->clocked && !m->clocked())) return read(addr, size, now, value);  // reads change nothing there
+    const uint32_t offset = addr - m->base;
+    const unsigned shift = 8 * (offset & 3u);
+    const uint32_t v = m->block->peek(offset & ~3u, now);
+    value = size == 4 ? v : (v >> shift) & (size == 2 ? 0xFFFFu : 0xFFu);
+    return true;
+}
+
+Stm32f072::BlockAt Stm32f072::block_at(uint32_t addr) const {
+    if (addr >= flash::kBase && addr - flash::kBase < flash::kSize) return {"FLASH_ARRAY", flash::kBase};
+    if (addr < 0x40000000u) return {"SYSTEM_MEMORY", addr & ~0xFFFu};
+    if (addr >= kDbgmcuBase && addr < kDbgmcuBase + 0x400) return {"DBGMCU", kDbgmcuBase};
+    if (const Mapping *m = find(addr)) return {m->name, m->base};
+    return {"none", addr & ~0x3FFu};
 }
 
 }  // namespace hil

@@ -30,7 +30,7 @@ void Stm32f0Exti::trigger(uint32_t lines, Time now) {
     if (lines & emr_) {
         char msg[96];
         std::snprintf(msg, sizeof msg, "EXTI event request on lines 0x%08X (EMR: wake from WFE) not modelled", lines & emr_);
-        sink_.guest_error(now, EMR, msg);
+        sink_.unmodelled(now, EMR, msg);
     }
     pr_ |= lines & imr_;
     update_irq();

@@ -118,7 +118,7 @@ void Stm32f0Flash::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         keys_broken_ = true;
         sink_.guest_error(now, offset, "FLASH_KEYR: wrong key sequence, flash locked until reset");
         return;
-    case OPTKEYR: sink_.guest_error(now, offset, "FLASH option-byte programming not modelled"); return;
+    case OPTKEYR: sink_.unmodelled(now, offset, "FLASH option-byte programming not modelled"); return;
     case SR:
         sr_ &= ~(v & (EOP.mask() | WRPRTERR.mask() | PGERR.mask()));  // write-1-to-clear
         update_irq();
@@ -129,7 +129,7 @@ void Stm32f0Flash::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             return;
         }
         if (v & (OPTPG.mask() | OPTER.mask() | OBL_LAUNCH.mask()))
-            sink_.guest_error(now, offset, "FLASH option-byte program/erase/launch not modelled; ignored");
+            sink_.unmodelled(now, offset, "FLASH option-byte program/erase/launch not modelled; ignored");
         const bool start = STRT.on(v);
         cr_ = v & (PG.mask() | PER.mask() | MER.mask() | LOCK.mask() | ERRIE.mask() | EOPIE.mask());
         if (start) {

@@ -272,6 +272,8 @@ void Stm32f0I2c::schedule() {
     else sched_.at(event_, phase_end_);
 }
 
+uint32_t Stm32f0I2c::peek(uint32_t offset, Time now) { return offset == RXDR ? rxdr_ : read(offset, 4, now); }
+
 uint32_t Stm32f0I2c::read(uint32_t offset, unsigned, Time now) {
     advance(now);
     uint32_t v = 0;
@@ -323,7 +325,7 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             target_ = nullptr;
         }
         if (DNF.get(cr1_) || SBC.on(cr1_) || PECEN.on(cr1_))
-            sink_.guest_error(now, offset, std::string(name_) + "_CR1: digital filter/SBC/PEC not modelled");
+            sink_.unmodelled(now, offset, std::string(name_) + "_CR1: digital filter/SBC/PEC not modelled");
         break;
     }
     case CR2: {
@@ -337,7 +339,7 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             isr_ &= ~TC.bit();
             begin_stop(now);
         } else if (START.on(v) || STOP.on(v)) {
-            sink_.guest_error(now, offset, std::string(name_) + "_CR2: START/STOP while a byte is in flight not modelled");
+            sink_.unmodelled(now, offset, std::string(name_) + "_CR2: START/STOP while a byte is in flight not modelled");
         }
         break;
     }
@@ -350,9 +352,9 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case TIMEOUTR:
         timeoutr_ = v & (TIMEOUTA.mask() | TIDLE.mask() | TIMOUTEN.mask() | TIMEOUTB.mask() | TEXTEN.mask());
         if (TIMOUTEN.on(v) && TIDLE.on(v))
-            sink_.guest_error(now, offset, std::string(name_) + "_TIMEOUTR.TIDLE: the bus idle timeout is not modelled");
+            sink_.unmodelled(now, offset, std::string(name_) + "_TIMEOUTR.TIDLE: the bus idle timeout is not modelled");
         if (TEXTEN.on(v))
-            sink_.guest_error(now, offset, std::string(name_) + "_TIMEOUTR.TEXTEN: the cumulative clock-low timeout is not modelled");
+            sink_.unmodelled(now, offset, std::string(name_) + "_TIMEOUTR.TEXTEN: the cumulative clock-low timeout is not modelled");
         break;
     case ISR:
         // TXE may be set by software to flush TXDR; TXIS only with NOSTRETCH (RM0091 26.7.7).
@@ -360,7 +362,7 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         break;
     case ICR: isr_ &= ~(v & kIcrClearable); break;
     case TXDR:
-        if (txdr_full_) {
+        if (txdr_full_) {  // RM0091 26.7.11: TXDR is written only when TXE=1
             sink_.guest_error(now, offset, std::string(name_) + "_TXDR written while TXE=0; byte lost");
             break;
         }

@@ -199,7 +199,7 @@ void Stm32f0Rcc::crystal_stopped(Time now) {
     const bool sysclk_on_hse = sws_ == kHse || (sws_ == kPll && pll_on_hse);
     if (!css_on_) {
         if (sysclk_on_hse)
-            sink_.guest_error(now, CR, "HSE stopped with CSSON=0 while it clocks SYSCLK: the chip would have no clock; "
+            sink_.unmodelled(now, CR, "HSE stopped with CSSON=0 while it clocks SYSCLK: the chip would have no clock; "
                                        "a stopped core is not modelled and it runs on");
         return;
     }
@@ -265,6 +265,7 @@ void Stm32f0Rcc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     const auto switch_osc = [&](Time &on, bool want, bool in_use, const char *what) {
         if (want && on == kNever) on = now;
         if (!want && on != kNever) {
+            // RM0091 6.4.1, 6.4.13: an oscillator's ON bit cannot be cleared while it clocks SYSCLK or the PLL.
             if (in_use) sink_.guest_error(now, offset, std::string(what) + " cannot be stopped while it clocks SYSCLK or the PLL");
             else on = kNever;
         }
@@ -301,7 +302,7 @@ void Stm32f0Rcc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         cir_ = (cir_ & ~enables) | (v & enables);
         cir_ &= ~((v >> kCirClearShift) & (kCirReadyFlags | CSSF.bit()));  // LSIRDYC..CSSC (write 1 to clear)
         if (v & (LSERDYF.bit() << kCirEnableShift))
-            sink_.guest_error(now, offset, "RCC_CIR.LSERDYIE: the LSE (32 kHz crystal) is not modelled");
+            sink_.unmodelled(now, offset, "RCC_CIR.LSERDYIE: the LSE (32 kHz crystal) is not modelled");
         update_irq();
         check_ready(now);
         return;
@@ -321,7 +322,7 @@ void Stm32f0Rcc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case APB1ENR: apb1enr_ = v; return;
     case BDCR:
         bdcr_ = v;
-        if (v) sink_.guest_error(now, offset, "RCC_BDCR (LSE/RTC) not modelled: " + hex(v));
+        if (v) sink_.unmodelled(now, offset, "RCC_BDCR (LSE/RTC) not modelled: " + hex(v));
         return;
     case CSR:
         if (RMVF.on(v)) csr_flags_ = 0;  // RM0091 6.4.10: RMVF clears the reset flags
@@ -330,7 +331,7 @@ void Stm32f0Rcc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         check_ready(now);
         return;
     case CFGR2:
-        if (pll_on_ != kNever && PREDIV.get(v) != PREDIV.get(cfgr2_)) {
+        if (pll_on_ != kNever && PREDIV.get(v) != PREDIV.get(cfgr2_)) {  // RM0091 6.4.12: only with the PLL off
             sink_.guest_error(now, offset, "RCC_CFGR2.PREDIV written while PLLON=1; ignored");
             return;
         }

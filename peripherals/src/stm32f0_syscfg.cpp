@@ -37,7 +37,7 @@ void Stm32f0Syscfg::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         if (MEM_MODE.get(v) & 1u) {
             std::snprintf(msg, sizeof msg, "SYSCFG_CFGR1 MEM_MODE=%u (system memory or SRAM at 0) not modelled: flash stays at 0",
                           MEM_MODE.get(v));
-            sink_.guest_error(now, offset, msg);
+            sink_.unmodelled(now, offset, msg);
         }
         cfgr1_ = v & kCfgr1Writable;
         return;

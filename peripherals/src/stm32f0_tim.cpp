@@ -287,7 +287,7 @@ void Stm32f0Tim::generate_events(uint32_t egr, Time now) {
         sr_ |= nth(CC1IF, ch, 1).bit();
         if (nth(CC1DE, ch, 1).on(dier_)) dma_pending_ |= 1u << (kDmaCc1 + ch);
         if (!output_channel(ch))
-            report(now, EGR, "_EGR: CC" + std::to_string(ch + 1) + "G capture into an input channel not modelled");
+            report_gap(now, EGR, "_EGR: CC" + std::to_string(ch + 1) + "G capture into an input channel not modelled");
     }
     if (COMG.on(egr)) sr_ |= COMIF.bit();  // 17.4.6: the COM event (its CCPC preload transfer is not modelled)
     if (TG.on(egr)) sr_ |= TIF.bit();      // 17.4.6: the trigger event (its slave-mode action is not modelled)
@@ -498,6 +498,10 @@ void Stm32f0Tim::report(Time now, uint32_t offset, const std::string &what) {
     sink_.guest_error(now, offset, std::string(name_) + what);
 }
 
+void Stm32f0Tim::report_gap(Time now, uint32_t offset, const std::string &what) {
+    sink_.unmodelled(now, offset, std::string(name_) + what);
+}
+
 // The bits of `value` the register has; bits it does not have are dropped and reported
 // once per register.
 uint32_t Stm32f0Tim::accept(uint32_t offset, uint32_t value, uint32_t writable, Time now) {
@@ -530,7 +534,7 @@ bool Stm32f0Tim::present(uint32_t offset) const {
 void Stm32f0Tim::report_unmodelled_outputs(Time now, uint32_t offset) {
     for (unsigned ch = 0; ch < shape_.channels; ++ch)
         if (output_channel(ch) && center() && ccmr_field(ch, OCM) == kToggle)
-            report(now, offset, std::string("_") + reg_name(offset) + ": OC" + std::to_string(ch + 1) +
+            report_gap(now, offset, std::string("_") + reg_name(offset) + ": OC" + std::to_string(ch + 1) +
                                     "M=" + std::to_string(kToggle) + " (" + kOcModeName[kToggle] + ") with CMS=" + std::to_string(CMS.get(cr1_)) +
                                     " (centre-aligned) not modelled; the channel shows no wave");
 }
@@ -558,7 +562,7 @@ uint32_t Stm32f0Tim::read(uint32_t offset, unsigned, Time now) {
         case RCR: v = rcr_; break;
         case BDTR: v = bdtr_; break;
         case DCR: v = dcr_; break;
-        case DMAR: report(now, offset, "_DMAR: DMA burst access not modelled"); break;
+        case DMAR: report_gap(now, offset, "_DMAR: DMA burst access not modelled"); break;
         case OR: v = or_; break;
         default: break;
         }
@@ -596,17 +600,17 @@ void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     }
     case CR2:
         cr2_ = accept(offset, v, shape_.cr2, now);
-        if (MMS.get(cr2_)) report(now, offset, "_CR2: master mode MMS=" + std::to_string(MMS.get(cr2_)) + " (TRGO) not modelled");
-        if (TI1S.on(cr2_)) report(now, offset, "_CR2: TI1S (input XOR) not modelled");
-        if (CCPC.on(cr2_)) report(now, offset, "_CR2: CCPC (CCxE/CCxNE/OCxM preloaded until COM) not modelled");
+        if (MMS.get(cr2_)) report_gap(now, offset, "_CR2: master mode MMS=" + std::to_string(MMS.get(cr2_)) + " (TRGO) not modelled");
+        if (TI1S.on(cr2_)) report_gap(now, offset, "_CR2: TI1S (input XOR) not modelled");
+        if (CCPC.on(cr2_)) report_gap(now, offset, "_CR2: CCPC (CCxE/CCxNE/OCxM preloaded until COM) not modelled");
         break;
     case SMCR:
         smcr_ = accept(offset, v, shape_.smcr, now);
-        if (smcr_) report(now, offset, "_SMCR=" + hex(smcr_) + ": slave modes and external clock not modelled");
+        if (smcr_) report_gap(now, offset, "_SMCR=" + hex(smcr_) + ": slave modes and external clock not modelled");
         break;
     case DIER:
         dier_ = accept(offset, v, shape_.dier, now);
-        if (dier_ & bits(TDE, COMDE)) report(now, offset, "_DIER: trigger and COM DMA requests not modelled");
+        if (dier_ & bits(TDE, COMDE)) report_gap(now, offset, "_DIER: trigger and COM DMA requests not modelled");
         break;
     case SR:
         // rc_w0: writing 0 clears a flag, writing 1 leaves it; since a 1 has no effect on any
@@ -623,10 +627,10 @@ void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         for (unsigned ch = 2 * i; ch < 2 * i + 2 && ch < shape_.channels; ++ch) {
             const std::string n = std::to_string(ch + 1);
             if (ccmr_field(ch, CCS))
-                report(now, offset, std::string("_") + reg_name(offset) + ": CC" + n + "S=" +
+                report_gap(now, offset, std::string("_") + reg_name(offset) + ": CC" + n + "S=" +
                                         std::to_string(ccmr_field(ch, CCS)) + " (input capture) not modelled");
             if (ccmr_field(ch, OCCE))
-                report(now, offset, std::string("_") + reg_name(offset) + ": OC" + n + "CE (OCREF clear) not modelled");
+                report_gap(now, offset, std::string("_") + reg_name(offset) + ": OC" + n + "CE (OCREF clear) not modelled");
             const uint32_t mode = ccmr_field(ch, OCM);
             if (mode == kForceActive || mode == kForceInactive) ref_[ch] = mode == kForceActive;
         }
@@ -674,15 +678,15 @@ void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case RCR: rcr_ = accept(offset, v, shape_.rcr, now); break;  // 17.4.13: loaded at the next update event
     case BDTR:
         bdtr_ = accept(offset, v, shape_.bdtr, now);
-        if (LOCK.get(bdtr_)) report(now, offset, "_BDTR: LOCK=" + std::to_string(LOCK.get(bdtr_)) + " write protection not modelled");
-        if (BKE.on(bdtr_)) report(now, offset, "_BDTR: BKE: the break input is not modelled (BKIN never active)");
+        if (LOCK.get(bdtr_)) report_gap(now, offset, "_BDTR: LOCK=" + std::to_string(LOCK.get(bdtr_)) + " write protection not modelled");
+        if (BKE.on(bdtr_)) report_gap(now, offset, "_BDTR: BKE: the break input is not modelled (BKIN never active)");
         publish(now);
         break;
     case DCR: dcr_ = accept(offset, v, shape_.dcr, now); break;
-    case DMAR: report(now, offset, "_DMAR: DMA burst access not modelled"); break;
+    case DMAR: report_gap(now, offset, "_DMAR: DMA burst access not modelled"); break;
     case OR:
         or_ = accept(offset, v, shape_.opt, now);
-        if (or_) report(now, offset, "_OR: TI1 input remap not modelled (input capture is not modelled)");
+        if (or_) report_gap(now, offset, "_OR: TI1 input remap not modelled (input capture is not modelled)");
         break;
     default: break;
     }

@@ -107,6 +107,8 @@ void Stm32f0Usart::schedule() {
     else sched_.cancel(event_);
 }
 
+uint32_t Stm32f0Usart::peek(uint32_t offset, Time now) { return offset == RDR ? rdr_ : read(offset, 4, now); }
+
 uint32_t Stm32f0Usart::read(uint32_t offset, unsigned, Time now) {
     advance(now);
     uint32_t v = 0;
@@ -146,9 +148,10 @@ void Stm32f0Usart::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             shift_end_ = kNever;
         }
         if (PCE.on(cr1_) || MME.on(cr1_) || UESM.on(cr1_))
-            sink_.guest_error(now, offset, std::string(name_) + "_CR1: parity/mute/wake-up not modelled");
+            sink_.unmodelled(now, offset, std::string(name_) + "_CR1: parity/mute/wake-up not modelled");
         break;
     case CR2:
+        // RM0091 27.8.2: CR2's fields are written only while UE=0.
         if (UE.on(cr1_)) sink_.guest_error(now, offset, std::string(name_) + "_CR2 written while UE=1");
         cr2_ = v;
         break;
@@ -172,7 +175,7 @@ void Stm32f0Usart::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         if (TC.on(v)) tc_ = false;
         break;
     case TDR: {
-        if (!UE.on(cr1_) || !TE.on(cr1_)) {
+        if (!UE.on(cr1_) || !TE.on(cr1_)) {  // RM0091 27.5.2: UE and TE are set before TDR is written
             sink_.guest_error(now, offset, std::string(name_) + "_TDR written with UE or TE clear; byte not sent");
             break;
         }
@@ -185,7 +188,7 @@ void Stm32f0Usart::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         } else if (!tdr_full_) {
             tdr_ = byte;
             tdr_full_ = true;
-        } else {
+        } else {  // RM0091 27.8.11: TDR is written only when TXE=1
             sink_.guest_error(now, offset, std::string(name_) + "_TDR written while TXE=0; previous byte overwritten");
             tdr_ = byte;
         }

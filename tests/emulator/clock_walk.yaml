@@ -12,3 +12,4 @@ duration_s: 5
 criteria:
   console: {match: "clock_walk done", never: "FAIL"}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

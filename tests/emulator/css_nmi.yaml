@@ -14,3 +14,4 @@ criteria:
   console: {match: "PASS hse_ready_then_csson\nNMI entries: 4\nPASS css_nmi_repeats_until_cssc\nPASS cssf_cleared_by_cssc\nPASS css_switched_hse_off", never: "FAIL"}
   events: {match: "clock clock security system: HSE failed"}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

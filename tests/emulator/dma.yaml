@@ -9,3 +9,4 @@ duration_s: 0.1
 criteria:
   console: {match: "PASS dma_mem2mem\nPASS dma_usart_tx\n", never: "FAIL"}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

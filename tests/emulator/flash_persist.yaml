@@ -11,3 +11,4 @@ criteria:
   resets: {min: 1, max: 1}
   console: {match: "PASS flash_half_words_programmed\nresetting\n[^$]*PASS flash_page_survives_software_reset", never: "FAIL"}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

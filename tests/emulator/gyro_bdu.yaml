@@ -17,3 +17,4 @@ faults:
 criteria:
   console: {match: "PASS gyro_six_byte_read_is_the_sample\n[^$]*PASS gyro_bdu_holds_the_high_byte\nPASS gyro_without_bdu_the_high_byte_moves_on\ndone", never: "FAIL"}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

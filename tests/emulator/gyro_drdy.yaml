@@ -12,3 +12,4 @@ duration_s: 0.8
 criteria:
   console: {match: "PASS gyro_drdy_380hz", never: "FAIL", from_s: 0.0, to_s: 0.8}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

@@ -13,3 +13,4 @@ duration_s: 2.0
 criteria:
   console: {match: "PASS hal_poll_200_reads", never: "FAIL", from_s: 0.9, to_s: 1.6}   # 200 periods of 5 ms after start-up
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

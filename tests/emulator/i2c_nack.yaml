@@ -11,3 +11,4 @@ criteria:
   console: {match: "PASS i2c_absent_address_sets_nackf\nPASS i2c_nackf_comes_before_stopf\n[^$]*PASS i2c_bus_free_after_stop\nPASS i2c_icr_clears_nackf_and_stopf\ndone", never: "FAIL"}
   events: {match: "i2c I2C1 addr 0x50 W NACK"}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

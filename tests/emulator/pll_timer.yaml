@@ -10,3 +10,4 @@ duration_s: 0.05
 criteria:
   console: {match: "PASS pll_sysclk_switched\n[^$]*PASS timer_counts_8mhz_on_hsi\nPASS timer_counts_six_times_faster_on_the_pll", never: "FAIL"}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

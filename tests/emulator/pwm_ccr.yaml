@@ -15,3 +15,4 @@ criteria:
   events: {match: "pwm_wave ch1 high 250\\.000 us period 1000\\.000 us\n(?:[^\n]*\n)*ccr_write TIM3 CCR1\n(?:(?:[^p\n]|p[^w\n]|pw[^m\n]|pwm[^_\n]|pwm_[^w\n])[^\n]*\n)*pwm_load TIM3 update loaded CCR\n(?:(?:[^p\n]|p[^w\n]|pw[^m\n]|pwm[^_\n]|pwm_[^w\n])[^\n]*\n)*pwm_wave ch1 high 600\\.000 us period 1000\\.000 us\n"}
   max_esc_us: {min: 599.5, max: 600.5}   # ESC1 is wired to PA6: the rig sees the pin
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

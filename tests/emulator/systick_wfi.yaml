@@ -10,3 +10,4 @@ duration_s: 1.5
 criteria:
   console: {match: "PASS systick_1khz_with_wfi", never: "FAIL"}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

@@ -10,3 +10,4 @@ duration_s: 0.05
 criteria:
   console: {match: "PASS uart_one_byte_is_ten_bit_times\nuart_ten_bytes_back_to_back took [0-9]+ us\nPASS uart_ten_bytes_back_to_back", never: "FAIL"}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}

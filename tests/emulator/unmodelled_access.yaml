@@ -1,5 +1,6 @@
-# Unmodelled blocks and clock-gated peripherals are loud: every access is a
-# guest error with address and PC, counted in the bundle.
+# The bench's gap and the firmware's mistake, apart: a read of PWR (not modelled) is one
+# unmodelled access, a write to TIM3 with its clock off (RM0091 6.4.7) one guest error;
+# each is logged with its address and the guest PC, and counted, while the image runs on.
 name: unmodelled_access
 labels: [emulator]
 link: false
@@ -7,5 +8,7 @@ mode: off
 arm_at_s: null
 duration_s: 0.2
 criteria:
-  guest_errors: {min: 2, max: 2}
+  unmodelled_accesses: {min: 1, max: 1}
+  guest_errors: {min: 1, max: 1}
+  events: {match: "unmodelled addr 0x40007000 pc 0x080[0-9A-F]+: PWR not modelled \\(read, size 4\\)"}
   console: {match: "PASS still_running_after_unmodelled_accesses"}

@@ -207,8 +207,8 @@ TEST(GyroFifo, TriggerModesAreReportedAndLeaveTheFifoInBypass) {
     TestSink sink;
     L3gd20 gyro(sink, gyro_ramp, noiseless_gyro());
     gyro_fifo_on(gyro, l3gd20::kFmStreamToFifo, 0);
-    ASSERT_EQ(sink.errors.size(), 1u);
-    EXPECT_NE(sink.errors[0].find("0x2E = 0x60"), std::string::npos) << sink.errors[0];
+    ASSERT_EQ(sink.gaps.size(), 1u);
+    EXPECT_NE(sink.gaps[0].find("0x2E = 0x60"), std::string::npos) << sink.gaps[0];
     EXPECT_EQ(read_reg(gyro, l3gd20::FIFO_SRC_REG, after_sample(5, kGyroOdr)), StFifo::EMPTY.bit());
 }
 
@@ -292,9 +292,9 @@ TEST(GyroHighPass, AutoresetAndLpf2AreReportedAsUnmodelled) {
     L3gd20 gyro(sink, gyro_constant, noiseless_gyro());
     write_reg(gyro, l3gd20::CTRL_REG2, gyro_high_pass(l3gd20::kHpAutoreset), 0);
     write_reg(gyro, l3gd20::CTRL_REG5, l3gd20::HPEN.bit() | l3gd20::OUT_SEL.put(0, 2), 0);  // Out_Sel 10: LPF2
-    ASSERT_EQ(sink.errors.size(), 2u);
-    EXPECT_NE(sink.errors[0].find("0x21 = 0x30"), std::string::npos) << sink.errors[0];
-    EXPECT_NE(sink.errors[1].find("0x24 = 0x12"), std::string::npos) << sink.errors[1];
+    ASSERT_EQ(sink.gaps.size(), 2u);
+    EXPECT_NE(sink.gaps[0].find("0x21 = 0x30"), std::string::npos) << sink.gaps[0];
+    EXPECT_NE(sink.gaps[1].find("0x24 = 0x12"), std::string::npos) << sink.gaps[1];
 }
 
 TEST(AccelFifo, FifoModeFillsThirtyTwoSetsSetsOverrunAndStops) {
@@ -361,8 +361,8 @@ TEST(AccelFifo, TriggerModeIsReported) {
     const Lsm303Params params = noiseless_accel();
     Lsm303Accel accel(sink, accel_ramp, params);
     accel_fifo_on(accel, lsm303::kFmTrigger, 0);
-    ASSERT_EQ(sink.errors.size(), 1u);
-    EXPECT_NE(sink.errors[0].find("0x2E = 0xC0"), std::string::npos) << sink.errors[0];
+    ASSERT_EQ(sink.gaps.size(), 1u);
+    EXPECT_NE(sink.gaps[0].find("0x2E = 0xC0"), std::string::npos) << sink.gaps[0];
     EXPECT_EQ(read_reg(accel, lsm303::FIFO_SRC_REG_A, after_sample(5, kAccelOdr)), StFifo::EMPTY.bit());
 }
 

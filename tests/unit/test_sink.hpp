@@ -6,10 +6,12 @@
 
 #include "hil/periph.hpp"
 
+// errors: the firmware's mistakes (guest_error); gaps: what the models lack (unmodelled).
 struct TestSink : hil::EventSink {
-    std::vector<std::string> events, errors;
+    std::vector<std::string> events, errors, gaps;
     void event(hil::Time, const char *kind, const std::string &text) override { events.push_back(std::string(kind) + ": " + text); }
     void guest_error(hil::Time, uint32_t, const std::string &what) override { errors.push_back(what); }
+    void unmodelled(hil::Time, uint32_t, const std::string &what, hil::GapScope) override { gaps.push_back(what); }
 };
 
 // A pin edge as a sensor's interrupt output drives it.

@@ -121,7 +121,7 @@ TEST_F(RccTest, CrystalLossWithoutCssIsLoud) {
     crystal_ok = false;
     rcc.crystal_stopped(5'000'000);
     EXPECT_FALSE(nmi);
-    EXPECT_FALSE(sink.errors.empty()) << "a SYSCLK without a clock (CSSON=0) must be reported";
+    EXPECT_FALSE(sink.gaps.empty()) << "a SYSCLK without a clock (CSSON=0) must be reported (a stopped core is not modelled)";
 }
 
 TEST_F(RccTest, ReadyInterruptFlagsOnlyWithTheirEnable) {

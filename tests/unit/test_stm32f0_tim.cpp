@@ -304,9 +304,10 @@ TEST(TimOutputCompare, CentreAlignedToggleIsReportedUnmodelled) {
     r.wr(CCER, CCE.bit(), 0);
     r.wr(CR1, CMS.put(0, kCenter3) | CEN.bit(), 0);
     r.wr(CCMR1, OCM.put(0, kToggle), 0);
-    ASSERT_EQ(r.sink.errors.size(), 1u) << r.errors();
-    EXPECT_NE(r.sink.errors[0].find("TIM3_CCMR1"), std::string::npos) << r.errors();
-    EXPECT_NE(r.sink.errors[0].find("toggle"), std::string::npos) << r.errors();
+    EXPECT_TRUE(r.sink.errors.empty()) << "a mode the model lacks is the bench's gap, not the firmware's mistake" << r.errors();
+    ASSERT_EQ(r.sink.gaps.size(), 1u) << r.errors();
+    EXPECT_NE(r.sink.gaps[0].find("TIM3_CCMR1"), std::string::npos) << r.errors();
+    EXPECT_NE(r.sink.gaps[0].find("toggle"), std::string::npos) << r.errors();
     EXPECT_EQ(r.tim.wave(0).period_s, 0.0) << "an unmodelled mode must not show a wave";
 }
 

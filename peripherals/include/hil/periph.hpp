@@ -30,14 +30,24 @@ struct Field {
     constexpr uint32_t bit() const { return mask(); }
 };
 
+// How far one report of the bench's gap reaches: the access it was made for, or every
+// access to a block the bench leaves out on purpose (USB, CAN, CEC, TSC), which is then
+// reported once for the whole block.
+enum class GapScope { access, block };
+
 // Where models report what a logic analyser or a debugger would see.
 class EventSink {
 public:
     virtual ~EventSink() = default;
     // kind: short tag ("i2c", "pwm", "uart_tx", "guest_error", ...); text: details.
     virtual void event(Time t, const char *kind, const std::string &text) = 0;
-    // An access the models do not implement, or one the manual calls invalid.
+    // The firmware's mistake (QEMU's LOG_GUEST_ERROR): an access the manual calls invalid or
+    // without effect, such as a block whose clock is off, a reserved offset or bit, a write to
+    // a read-only register, or a register written while the manual says it must not be.
     virtual void guest_error(Time t, uint32_t addr, const std::string &what) = 0;
+    // The bench's gap (QEMU's LOG_UNIMP): a block or a feature the models do not implement,
+    // used by an access that silicon would serve.
+    virtual void unmodelled(Time t, uint32_t addr, const std::string &what, GapScope scope = GapScope::access) = 0;
     // Whether event() keeps what it is given: a frequent event's text need not be formatted
     // otherwise (a run without recording).
     virtual bool recording() const { return true; }
@@ -51,6 +61,10 @@ public:
     // offset from the block's base; size 1, 2 or 4 bytes.
     virtual uint32_t read(uint32_t offset, unsigned size, Time now) = 0;
     virtual void write(uint32_t offset, unsigned size, uint32_t value, Time now) = 0;
+    // What an attached debugger reads: the register without the effects of reading it. The
+    // default serves blocks whose reads change nothing; a block with a read that does (a data
+    // register that clears RXNE or pops a FIFO) overrides it.
+    virtual uint32_t peek(uint32_t offset, Time now) { return read(offset, 4, now); }
     virtual void reset(Time now) = 0;
 };
 

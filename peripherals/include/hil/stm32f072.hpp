@@ -49,6 +49,14 @@ public:
     // Bus entry point: false means a bus error (the core takes a HardFault).
     bool read(uint32_t addr, unsigned size, Time now, uint32_t &value);
     bool write(uint32_t addr, unsigned size, uint32_t value, Time now);
+    // What a debugger reads at addr: no effect of the read on the models (BusBlock::peek).
+    bool peek(uint32_t addr, unsigned size, Time now, uint32_t &value);
+    // The block addr decodes to, for reports: its name ("none" if nothing) and base.
+    struct BlockAt {
+        const char *name;
+        uint32_t base;
+    };
+    BlockAt block_at(uint32_t addr) const;
     void system_reset(Time now, Stm32f0Rcc::ResetCause cause);
     // Lets DMA serve the requests peripherals raise; call after every event.
     void service_dma(Time now) { dma.service(now); }
@@ -59,6 +67,9 @@ public:
         BlockSink(EventSink &up, uint32_t base) : up_(up), base_(base) {}
         void event(Time t, const char *kind, const std::string &text) override { up_.event(t, kind, text); }
         void guest_error(Time t, uint32_t offset, const std::string &what) override { up_.guest_error(t, base_ + offset, what); }
+        void unmodelled(Time t, uint32_t offset, const std::string &what, GapScope scope) override {
+            up_.unmodelled(t, base_ + offset, what, scope);
+        }
         bool recording() const override { return up_.recording(); }
     private:
         EventSink &up_;
@@ -72,6 +83,8 @@ private:
         BusBlock *block;           // nullptr: known block, not modelled
         const char *name;
         std::function<bool()> clocked;
+        std::string gap_note = {};  // of a block not modelled: what its accesses report
+        GapScope gap_scope = GapScope::access;
     };
     const Mapping *find(uint32_t addr) const;
     bool dma_read(uint32_t addr, unsigned size, Time now, uint32_t &value);

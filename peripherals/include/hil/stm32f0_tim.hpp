@@ -188,7 +188,8 @@ private:
     bool update_observable() const;
     uint32_t accept(uint32_t offset, uint32_t value, uint32_t writable, Time now);
     bool present(uint32_t offset) const;
-    void report(Time now, uint32_t offset, const std::string &what);
+    void report(Time now, uint32_t offset, const std::string &what);      // the firmware's mistake
+    void report_gap(Time now, uint32_t offset, const std::string &what);  // what the model lacks
     void report_unmodelled_outputs(Time now, uint32_t offset);
     void on_event(Time t) override;
     void update_irq();
