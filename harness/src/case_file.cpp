@@ -314,6 +314,7 @@ const std::vector<CaseKeySpec> &case_key_specs() {
         {"rig_overrides", "mapping", "rig parameters below", "{}", "changes to the preset"},
         {"plant", "rig | linear", "", "rig", "the Bullet hinge rig, or the linear rate model"},
         {"linear_model", "{b0, a1, a0, period_s}", "rad/s, -, -, s", "paper (7), 0.005 s", "the model plant: linear runs"},
+        {"gyro_bus", "i2c1 | spi2", "", "i2c1", "the L3GD20 on I2C1 (address 0x6B), or alone on SPI2 (PB13-PB15, CS on PC0) as the STM32F072B-Discovery wires it"},
         {"sensors", "mapping", "gyro_bias_dps [x,y,z], gyro_noise_density_dps_rtHz, gyro_scale_error, gyro_cross_axis, accel_bias_g [x,y,z], "
                               "accel_noise_density_g_rtHz, accel_cross_axis", "datasheet values", "sensor error parameters"},
         {"initial_angle_rad", "number", "rad, [-1.5, 1.5]", "0", "hinge angle at power-on"},
@@ -561,6 +562,10 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     c.max_file_bytes = static_cast<uint64_t>(r.number(root, "max_file_mb", 1, 65536, static_cast<double>(c.max_file_bytes >> 20))) << 20;
     c.max_bundle_bytes = static_cast<uint64_t>(r.number(root, "max_bundle_mb", 1, 262144, static_cast<double>(c.max_bundle_bytes >> 20))) << 20;
     if (root["observer"]) c.observer = r.boolean(root["observer"], "observer");
+    if (root["gyro_bus"]) {
+        c.gyro_bus = r.text(root["gyro_bus"], "gyro_bus", 8);
+        if (c.gyro_bus != "i2c1" && c.gyro_bus != "spi2") r.fail(root["gyro_bus"], "'gyro_bus' must be i2c1 or spi2");
+    }
     if (root["mode"]) {
         c.mode = r.text(root["mode"], "mode", 16);
         if (c.mode != "off" && c.mode != "pd" && c.mode != "cnf" && c.mode != "identify")

@@ -61,6 +61,7 @@ struct Case {
     double link_heartbeat_s = 0.1;    // the bench re-sends the reference this often (0: never)
     std::string mode = "cnf";         // off | pd | cnf | identify
     bool observer = false;            // the disturbance observer of Fig. 2 on top of the mode
+    std::string gyro_bus = "i2c1";    // where the L3GD20 sits: i2c1 (this board) | spi2 (CS PC0, as the STM32F072B-Discovery)
     std::map<std::string, double> params;  // firmware parameters (link ParamId names)
     double setup_at_s = 0.05;         // when mode and parameters are sent
     std::optional<double> arm_at_s = 1.5;

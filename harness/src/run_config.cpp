@@ -64,6 +64,7 @@ std::string to_json(const RunConfig &c) {
         {"wall_timeout_s", c.wall_timeout_s},
         {"parent_pid", c.parent_pid},
     };
+    if (c.gyro_bus != "i2c1") j["gyro_bus"] = c.gyro_bus;  // absent for the default: run.json as before
     return j.dump(1);
 }
 
@@ -88,6 +89,7 @@ RunConfig run_config_from_json(const std::string &text) {
         c.gyro.seed = j.at("gyro").at("seed").get<uint64_t>();
         c.imu.seed = j.at("imu").at("seed").get<uint64_t>();
         c.link_baud = j.at("link_baud").get<double>();
+        c.gyro_bus = j.value("gyro_bus", std::string("i2c1"));
         for (const auto &t : j.at("link_tx"))
             c.link_tx.push_back({t.at("t_ns").get<int64_t>(), t.at("bytes").get<std::vector<uint8_t>>(), t.at("what").get<std::string>()});
         c.reference_rad = timed_from(j.at("reference_rad"));

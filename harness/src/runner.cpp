@@ -63,6 +63,7 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     r.initial_angle_rad = c.initial_angle_rad;
     r.gyro = c.gyro;
     r.imu = c.imu;
+    r.gyro_bus = c.gyro_bus;
     r.record = c.record;
     r.null_plant = c.null_plant;
     r.max_file_bytes = c.max_file_bytes;

@@ -43,6 +43,9 @@ constexpr uint32_t kGpioBase = 0x48000000u;  // GPIOA..F (RM0091 2.2.2)
 // The sensors' data-ready lines (firmware/README.md pin table): L3GD20 DRDY/INT2 on PC1,
 // LSM303DLHC INT1 on PC2.
 constexpr BoardPin kGyroDrdyPin = {2, 1}, kAccelInt1Pin = {2, 2};
+// gyro_bus spi2: the L3GD20 as the STM32F072B-Discovery wires it (ST's BSP stm32f072b_discovery.h):
+// SPI2 SCK/MISO/MOSI on PB13/PB14/PB15 (AF0), chip select on PC0.
+constexpr Stm32f072::SpiWiring kGyroOnSpi2 = {2, {1, 13, 0}, {1, 14, 0}, {1, 15, 0}, 2, 0};
 
 // One line of a recording, formatted with std::to_chars (printf's cost dominated recording).
 class Line {
@@ -146,7 +149,7 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
         }
         return I2cBus::LineFault::none;
     };
-    i2c1_bus_.attach(kGyroAddress, gyro_probe_.get());
+    if (cfg_.gyro_bus == "i2c1") i2c1_bus_.attach(kGyroAddress, gyro_probe_.get());
     i2c1_bus_.attach(kAccelAddress, accel_probe_.get());
     i2c1_bus_.attach(kMagAddress, mag_probe_.get());
     for (const auto &f : cfg_.faults) {
@@ -180,6 +183,7 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
         [this](uint32_t off, const void *buf, unsigned n) { return host_.flash_store(host_.ctx, off, buf, n) == 0; },
     };
     chip_ = std::make_unique<Stm32f072>(*this, sched_, i2c1_bus_, chip_host);
+    if (cfg_.gyro_bus == "spi2") chip_->attach_spi(kGyroOnSpi2, *gyro_);
     chip_->rcc.crystal_fails = [this](Time t) { return fault_active("crystal_failure", "hse", t); };
     gyro_->attach_drdy(sched_, [this](Time t, bool level) { chip_->gpio[kGyroDrdyPin.port]->drive(kGyroDrdyPin.pin, level, t); });
     accel_->attach_int1(sched_, [this](Time t, bool level) { chip_->gpio[kAccelInt1Pin.port]->drive(kAccelInt1Pin.pin, level, t); });
@@ -509,6 +513,7 @@ int Session::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
         debugger_access_ = true;
         const bool ok = chip_->peek(addr, size, now, value);
         debugger_access_ = false;
+        after_activity();  // a model settled to now may have moved its next event
         return ok ? HIL_BUS_OK : HIL_BUS_ERROR;
     }
     ++accesses_;

@@ -4,7 +4,7 @@
 // high-pass filter in normal and reference mode, the 32-level FIFO (bypass,
 // FIFO, stream) and the DRDY/INT2 pin with the FIFO's events; samples the
 // plant's angular rate at the chip's own output data rate.
-// Datasheet DocID022116 Rev 2: 4.2 (FIFO), 5.1 (I2C), 7 (registers), table 4
+// Datasheet DocID022116 Rev 2: 4.2 (FIFO), 5.1 (I2C), 5.2 (SPI), 7 (registers), table 4
 // (sensitivity), tables 26-27 (high-pass filter mode and cut-off).
 #include "hil/l3gd20.hpp"
 
@@ -307,5 +307,54 @@ uint8_t L3gd20::read(Time t) {
 }
 
 void L3gd20::stop(Time) { expect_sub_ = false; }
+
+void L3gd20::select(Time) {
+    spi_bit_ = 0;
+    spi_command_done_ = spi_read_ = false;
+    expect_sub_ = false;
+}
+
+void L3gd20::deselect(Time) {
+    spi_bit_ = 0;  // a byte cut short by CS rising is dropped
+    spi_command_done_ = spi_read_ = false;
+}
+
+// The chip as an 8-bit shift register under the SPI clock: bytes are whole whatever the
+// controller's frame size. Register reads happen when their byte starts to shift out, so a
+// read ends where the controller stops clocking (no register is read ahead).
+uint32_t L3gd20::exchange(Time t, uint32_t mosi, unsigned bits, unsigned mode) {
+    const bool sampling_mode = mode == 0 || mode == 3;
+    if (!sampling_mode && !spi_mode_reported_) {
+        spi_mode_reported_ = true;
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "L3GD20 SPI clocked in mode %u: the chip samples SDI on SPC rising edges and "
+                                       "drives SDO on falling ones (datasheet 5.2: mode 0 or 3); bits are skewed", mode);
+        sink_.guest_error(t, 0, msg);
+    }
+    if ((regs_[CTRL_REG4] & 1u) && !spi_3wire_reported_) {  // CTRL_REG4 SIM (7.5)
+        spi_3wire_reported_ = true;
+        sink_.unmodelled(t, CTRL_REG4, "L3GD20 3-wire SPI (SIM = 1) not modelled; the bus stays 4-wire");
+    }
+    uint32_t out = 0;
+    for (unsigned i = bits; i-- > 0;) {
+        if (spi_bit_ == 0) spi_out_ = spi_command_done_ && spi_read_ ? read(t) : 0xFF;  // SDO driven in data bytes only
+        const bool wire_bit = ((mosi >> i) & 1u) != 0;
+        const bool in_bit = sampling_mode ? wire_bit : spi_last_bit_;
+        spi_last_bit_ = wire_bit;
+        out = (out << 1) | ((spi_out_ >> 7) & 1u);
+        spi_out_ = static_cast<uint8_t>(spi_out_ << 1);
+        spi_in_ = static_cast<uint8_t>((spi_in_ << 1) | (in_bit ? 1u : 0u));
+        if (++spi_bit_ < 8) continue;
+        spi_bit_ = 0;
+        if (!spi_command_done_) {
+            spi_command_done_ = true;
+            spi_read_ = (spi_in_ & 0x80u) != 0;
+            sub_ = static_cast<uint8_t>(((spi_in_ & 0x40u) ? kAutoIncrement : 0u) | (spi_in_ & 0x3Fu));
+        } else if (!spi_read_) {
+            write(t, spi_in_);  // the I2C path's register write and auto-increment
+        }
+    }
+    return out;
+}
 
 }  // namespace hil

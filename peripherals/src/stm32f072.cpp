@@ -17,8 +17,8 @@ namespace {
 // AHBENR / APB1ENR / APB2ENR bits (RM0091 6.4.6-6.4.8).
 enum : unsigned {
     kDmaEn = 0, kCrcEn = 6, kIopaEn = 17,                                                                        // AHBENR
-    kTim2En = 0, kTim3En = 1, kTim14En = 8, kWwdgEn = 11, kUsart2En = 17, kI2c1En = 21, kI2c2En = 22,  // APB1ENR
-    kSyscfgEn = 0, kTim1En = 11, kUsart1En = 14, kTim15En = 16, kTim16En = 17, kTim17En = 18,         // APB2ENR
+    kTim2En = 0, kTim3En = 1, kTim14En = 8, kWwdgEn = 11, kUsart2En = 17, kSpi2En = 14, kI2c1En = 21, kI2c2En = 22,  // APB1ENR
+    kSyscfgEn = 0, kTim1En = 11, kSpi1En = 12, kUsart1En = 14, kTim15En = 16, kTim16En = 17, kTim17En = 18,         // APB2ENR
 };
 constexpr uint32_t kDbgmcuBase = 0x40015800u;
 constexpr uint32_t kUidBase = 0x1FFFF7ACu;
@@ -31,10 +31,10 @@ struct KnownBlock {
 // Blocks of the STM32F072 that the models do not implement yet (RM0091 table 1).
 constexpr KnownBlock kUnmodelled[] = {
     {0x40001000, "TIM6"}, {0x40001400, "TIM7"},
-    {0x40002800, "RTC"}, {0x40003800, "SPI2"},
+    {0x40002800, "RTC"},
     {0x40004800, "USART3"}, {0x40004C00, "USART4"},
     {0x40005C00, "USB"}, {0x40006000, "USB_SRAM"}, {0x40006400, "CAN"}, {0x40006C00, "CRS"},
-    {0x40007000, "PWR"}, {0x40007400, "DAC"}, {0x40007800, "CEC"}, {0x40012400, "ADC"}, {0x40013000, "SPI1"},
+    {0x40007000, "PWR"}, {0x40007400, "DAC"}, {0x40007800, "CEC"}, {0x40012400, "ADC"},
     {0x40024000, "TSC"},
 };
 
@@ -102,6 +102,8 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
               host_.set_irq(line, any);
           }),
       crc(sink_at(crc::kBase)),
+      spi1("SPI1", sink_at(0x40013000), sched, [this](bool l) { host_.set_irq(kIrqSpi1, l); }, [this] { return rcc.pclk_hz(); }),
+      spi2("SPI2", sink_at(0x40003800), sched, [this](bool l) { host_.set_irq(kIrqSpi2, l); }, [this] { return rcc.pclk_hz(); }),
       syscfg(sink_at(0x40010000)),
       exti(sink_at(0x40010400), [this](unsigned line, bool level) { host_.set_irq(line, level); }) {
     tim1.split_cc_irq([this](bool l) { host_.set_irq(kIrqTim1Cc, l); });
@@ -143,6 +145,12 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     route(7, when(I2C1_DMA_RMP, true), [this] { return i2c1.dma_rx_request(); });
     route(4, always, [this] { return i2c2.dma_tx_request(); });
     route(5, always, [this] { return i2c2.dma_rx_request(); });
+    route(2, always, [this] { return spi1.dma_rx_request(); });
+    route(3, always, [this] { return spi1.dma_tx_request(); });
+    route(4, when(SPI2_DMA_RMP, false), [this] { return spi2.dma_rx_request(); });
+    route(5, when(SPI2_DMA_RMP, false), [this] { return spi2.dma_tx_request(); });
+    route(6, when(SPI2_DMA_RMP, true), [this] { return spi2.dma_rx_request(); });
+    route(7, when(SPI2_DMA_RMP, true), [this] { return spi2.dma_tx_request(); });
     route(2, when(TIM1_DMA_RMP, false), timer(tim1, tim::kDmaCc1));
     route(3, when(TIM1_DMA_RMP, false), timer(tim1, tim::kDmaCc2));
     route(5, when(TIM1_DMA_RMP, false), timer(tim1, tim::kDmaCc3));
@@ -190,7 +198,10 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
         gpio[p] = std::make_unique<Stm32f0Gpio>(sink_at(base), static_cast<char>('A' + p));
         const unsigned bit = kIopaEn + static_cast<unsigned>(p);
         map_.push_back({base, 0x400, gpio[p].get(), gpio[p]->name(), [this, bit] { return rcc.enabled_ahb(bit); }});
-        gpio[p]->on_input_change = [this](Time t, uint32_t) { route_exti(t); };
+        gpio[p]->on_input_change = [this](Time t, uint32_t) {
+            route_exti(t);
+            update_chip_selects(t);
+        };
     }
     syscfg.on_exti_mux = [this](Time t) { route_exti(t); };
     map_.push_back({0x40010000, 0x400, &syscfg, "SYSCFG", [this] { return rcc.enabled_apb2(kSyscfgEn); }});
@@ -213,6 +224,12 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     map_.push_back({0x40005400, 0x400, &i2c1, "I2C1", [this] { return rcc.enabled_apb1(kI2c1En); }});
     map_.push_back({0x40005800, 0x400, &i2c2, "I2C2", [this] { return rcc.enabled_apb1(kI2c2En); }});
     map_.push_back({0x40004400, 0x400, &usart2, "USART2", [this] { return rcc.enabled_apb1(kUsart2En); }});
+    map_.push_back({0x40013000, 0x400, &spi1, "SPI1", [this] { return rcc.enabled_apb2(kSpi1En); }});
+    map_.push_back({0x40003800, 0x400, &spi2, "SPI2", [this] { return rcc.enabled_apb1(kSpi2En); }});
+    for (unsigned n : {1u, 2u}) {
+        Stm32f0Spi &spi = n == 1 ? spi1 : spi2;
+        spi.nss_input_low = [this, n] { return spi_nss_low(n); };
+    }
     map_.push_back({0x40013800, 0x400, &usart1, "USART1", [this] { return rcc.enabled_apb2(kUsart1En); }});
     map_.push_back({0x40003000, 0x400, &iwdg, "IWDG", nullptr});  // clocked by LSI, not gated by RCC
     map_.push_back({0x40002C00, 0x400, &wwdg, "WWDG", [this] { return rcc.enabled_apb1(kWwdgEn); }});
@@ -238,6 +255,8 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
         else if (reg == rcc::APB1RSTR && bit == kI2c2En) i2c2.reset(now);
         else if (reg == rcc::APB1RSTR && bit == kUsart2En) usart2.reset(now);
         else if (reg == rcc::APB2RSTR && bit == kUsart1En) usart1.reset(now);
+        else if (reg == rcc::APB2RSTR && bit == kSpi1En) spi1.reset(now);
+        else if (reg == rcc::APB1RSTR && bit == kSpi2En) spi2.reset(now);
         else if (reg == rcc::APB2RSTR && bit == kSyscfgEn) { syscfg.reset(now); route_exti(now); }
         else if (reg == rcc::APB1RSTR && bit == kWwdgEn) wwdg.reset(now);
         else if (reg == rcc::AHBRSTR && bit >= kIopaEn && bit < kIopaEn + 6) gpio[bit - kIopaEn]->reset(now);
@@ -251,6 +270,55 @@ void Stm32f072::route_exti(Time now) {
         const unsigned port = syscfg.exti_port(line);
         exti.input(line, (gpio[port]->input_levels() >> line) & 1u, now);
     }
+}
+
+void Stm32f072::attach_spi(const SpiWiring &wiring, SpiTarget &target) {
+    Stm32f0Spi &spi = wiring.spi == 1 ? spi1 : spi2;
+    spi_devices_.push_back({wiring, &spi, &target, false});
+    spi.exchange = [this, &spi](Time t, uint32_t mosi, unsigned bits, unsigned mode) {
+        return spi_exchange(spi, t, mosi, bits, mode);
+    };
+}
+
+// A chip select follows its pin while the firmware drives it as an output; a pin in any other
+// mode selects nothing.
+void Stm32f072::update_chip_selects(Time now) {
+    for (auto &d : spi_devices_) {
+        const Stm32f0Gpio &port = *gpio[d.wiring.cs_port];
+        const bool selected = port.mode(d.wiring.cs_pin) == gpio::kOutput && !((port.input_levels() >> d.wiring.cs_pin) & 1u);
+        if (selected == d.selected) continue;
+        d.selected = selected;
+        if (selected) d.target->select(now);
+        else d.target->deselect(now);
+    }
+}
+
+// One frame on the bus of `spi`: every selected device whose SCK and MOSI pins are routed sees
+// it; MISO reads what the devices drive (1 where none does), or 0 from a MISO pin not routed.
+uint32_t Stm32f072::spi_exchange(Stm32f0Spi &spi, Time t, uint32_t mosi, unsigned bits, unsigned mode) {
+    update_chip_selects(t);
+    uint32_t miso = ~0u;
+    bool miso_routed = false;
+    for (auto &d : spi_devices_) {
+        if (d.spi != &spi) continue;
+        const bool miso_pin = spi_pin_routed(d.wiring.miso);
+        miso_routed = miso_routed || miso_pin;
+        if (!d.selected || !spi_pin_routed(d.wiring.sck) || !spi_pin_routed(d.wiring.mosi)) continue;
+        const uint32_t out = d.target->exchange(t, mosi, bits, mode);
+        if (miso_pin) miso &= out;
+    }
+    return miso_routed ? miso : 0u;
+}
+
+// The NSS pins of datasheet table 14 (alternate function 0): SPI1_NSS on PA4 or PA15,
+// SPI2_NSS on PB12. A pin not routed to NSS leaves the input high.
+bool Stm32f072::spi_nss_low(unsigned spi) const {
+    const SpiPin pins[] = {{0, 4, 0}, {0, 15, 0}, {1, 12, 0}};
+    for (const SpiPin &p : pins) {
+        if ((spi == 1) != (p.port == 0) || !spi_pin_routed(p)) continue;
+        if (!((gpio[p.port]->input_levels() >> p.pin) & 1u)) return true;
+    }
+    return false;
 }
 
 const Stm32f072::Mapping *Stm32f072::find(uint32_t addr) const {
@@ -268,6 +336,8 @@ void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
     for (auto *t : timers_) t->reset(now);
     usart1.reset(now);
     usart2.reset(now);
+    spi1.reset(now);
+    spi2.reset(now);
     iwdg.reset(now);
     wwdg.reset(now);
     dma.reset(now);

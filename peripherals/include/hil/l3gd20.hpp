@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-// ST L3GD20 three-axis gyroscope on I2C (datasheet DocID022116, sections 4.2 and 5-7).
+// ST L3GD20 three-axis gyroscope on I2C or SPI (datasheet DocID022116, sections 4.2 and 5-7).
 #pragma once
 #include "hil/data_ready_pin.hpp"
 #include "hil/i2c_bus.hpp"
 #include "hil/sensor_truth.hpp"
+#include "hil/spi_bus.hpp"
 #include "hil/st_axis_outputs.hpp"
 #include "hil/st_fifo.hpp"
 
@@ -39,13 +40,20 @@ struct L3gd20Params {
     uint64_t seed = 1;
 };
 
-class L3gd20 : public I2cTarget {
+// One register file behind both interfaces (datasheet 5: CS high selects I2C, low SPI).
+class L3gd20 : public I2cTarget, public SpiTarget {
 public:
     L3gd20(EventSink &sink, TruthFn truth, L3gd20Params params);
     bool start(Time t, bool read) override;
     bool write(Time t, uint8_t byte) override;
     uint8_t read(Time t) override;
     void stop(Time t) override;
+    // SPI, 4-wire (5.2): the first byte is RW (bit 7, 1 = read), MS (bit 6, auto-increment)
+    // and the address; data follow MSB first. SDI is sampled on SPC rising edges and SDO
+    // changes on falling ones, so the controller must clock in mode 0 or 3.
+    void select(Time t) override;
+    void deselect(Time t) override;
+    uint32_t exchange(Time t, uint32_t mosi, unsigned bits, unsigned mode) override;
     void power_on_reset(Time t);
     // Fault insertion: while it holds, new samples repeat the last output (a stuck value).
     std::function<bool(Time)> output_frozen;
@@ -95,6 +103,12 @@ private:
     uint8_t sub_ = 0;
     bool expect_sub_ = false;
     DataReadyPin drdy_;
+    // SPI transaction state: the byte shifting in and out, its bit count, whether the command
+    // byte has come and whether it asked for a read.
+    uint8_t spi_in_ = 0, spi_out_ = 0xFF;
+    unsigned spi_bit_ = 0;
+    bool spi_command_done_ = false, spi_read_ = false, spi_mode_reported_ = false, spi_3wire_reported_ = false;
+    bool spi_last_bit_ = true;  // for a clock in mode 1 or 2: the bit the chip samples is the previous one
 };
 
 }  // namespace hil

@@ -17,6 +17,8 @@
 #include "hil/stm32f0_iwdg.hpp"
 #include "hil/stm32f0_wwdg.hpp"
 #include "hil/stm32f0_rcc.hpp"
+#include "hil/spi_bus.hpp"
+#include "hil/stm32f0_spi.hpp"
 #include "hil/stm32f0_syscfg.hpp"
 #include "hil/stm32f0_tim.hpp"
 #include "hil/stm32f0_usart.hpp"
@@ -27,7 +29,7 @@ namespace hil {
 enum Stm32f072Irq : unsigned {
     kIrqWwdg = 0, kIrqRccCrs = 4, kIrqFlash = 3, kIrqDma1Ch1 = 9, kIrqDma1Ch2_3 = 10, kIrqDma1Ch4_7 = 11, kIrqTim1BrkUp = 13,
     kIrqTim1Cc = 14, kIrqTim2 = 15, kIrqTim3 = 16, kIrqTim14 = 19, kIrqTim15 = 20, kIrqTim16 = 21, kIrqTim17 = 22,
-    kIrqI2c1 = 23, kIrqI2c2 = 24, kIrqUsart1 = 27, kIrqUsart2 = 28,
+    kIrqI2c1 = 23, kIrqI2c2 = 24, kIrqSpi1 = 25, kIrqSpi2 = 26, kIrqUsart1 = 27, kIrqUsart2 = 28,
     kNmi = 32,  // the core's NMI input (HIL_BRIDGE_IRQ_NMI): the clock security system
 };
 
@@ -58,6 +60,18 @@ public:
     };
     BlockAt block_at(uint32_t addr) const;
     void system_reset(Time now, Stm32f0Rcc::ResetCause cause);
+    // A device on SPI1 or SPI2 as a board wires it: the SPI's SCK, MISO and MOSI on pins routed
+    // to their alternate function (STM32F072 datasheet table 14), the chip select on a GPIO pin
+    // that the firmware drives as an output (low selects the device). Ports count from 0 (A).
+    struct SpiPin {
+        unsigned port, pin, af;
+    };
+    struct SpiWiring {
+        unsigned spi;  // 1 or 2
+        SpiPin sck, miso, mosi;
+        unsigned cs_port, cs_pin;
+    };
+    void attach_spi(const SpiWiring &wiring, SpiTarget &target);
     // Lets DMA serve the requests peripherals raise; call after every event.
     void service_dma(Time now) { dma.service(now); }
 
@@ -120,11 +134,23 @@ public:
     Stm32f0Wwdg wwdg;
     Stm32f0Dma dma;
     Stm32f0Crc crc;
+    Stm32f0Spi spi1, spi2;
     Stm32f0Syscfg syscfg;
     Stm32f0Exti exti;
 
 private:
     void route_exti(Time now);  // GPIO pins to EXTI lines 0-15 through SYSCFG's multiplexers
+    struct SpiDevice {
+        SpiWiring wiring;
+        Stm32f0Spi *spi;
+        SpiTarget *target;
+        bool selected;
+    };
+    std::vector<SpiDevice> spi_devices_;
+    bool spi_pin_routed(const SpiPin &p) const { return gpio[p.port]->routed(p.pin, p.af); }
+    void update_chip_selects(Time now);  // each device's select/deselect from its CS pin
+    uint32_t spi_exchange(Stm32f0Spi &spi, Time t, uint32_t mosi, unsigned bits, unsigned mode);
+    bool spi_nss_low(unsigned spi) const;  // the hardware NSS input, when its pin is routed
 
     std::vector<Mapping> map_;
     // Every block is 1 KiB at a 1 KiB boundary: its index in map_ by 1 KiB page, for the
