@@ -68,6 +68,7 @@ void Stm32f0Tim::reset(Time now) {
     compare_written_ = false;
     dma_pending_ = 0;
     epoch_ = now;
+    epoch_cycle_ = 0;
     hz_ = kernel_hz_();
     base_cycle_ = 0;
     base_cnt_ = stopped_cnt_ = 0;
@@ -81,11 +82,12 @@ void Stm32f0Tim::reset(Time now) {
 // ---- time and the counter ----
 
 uint64_t Stm32f0Tim::cycles_at(Time t) const {
-    return static_cast<uint64_t>((static_cast<unsigned __int128>(t - epoch_) * hz_) / kNsPerS);
+    return epoch_cycle_ + static_cast<uint64_t>((static_cast<unsigned __int128>(t - epoch_) * hz_) / kNsPerS);
 }
 
 Time Stm32f0Tim::time_of(uint64_t cycle) const {
-    const unsigned __int128 ns = static_cast<unsigned __int128>(cycle) * kNsPerS;
+    if (cycle <= epoch_cycle_) return epoch_;
+    const unsigned __int128 ns = static_cast<unsigned __int128>(cycle - epoch_cycle_) * kNsPerS;
     return epoch_ + static_cast<Time>((ns + hz_ - 1) / hz_);
 }
 
@@ -136,10 +138,19 @@ uint32_t Stm32f0Tim::counter(Time now) const {
     return value_at(ticks_at(now));
 }
 
-void Stm32f0Tim::rebase(Time now, uint32_t cnt, bool down) {
+void Stm32f0Tim::rebase(Time now, uint32_t cnt, bool down, uint64_t prescaler_count) {
     epoch_ = now;
+    epoch_cycle_ = prescaler_count;
     hz_ = kernel_hz_();
     restart_segment(0, cnt, down);
+}
+
+// PSC_CNT (RM0091 17.3.1, 18.3.1: the prescaler is a counter of CK_PSC periods): the kernel
+// clock periods counted toward the next CNT tick; 0 while the counter is stopped or blocked.
+uint64_t Stm32f0Tim::prescaler_count(Time now) const {
+    if (!CEN.on(cr1_) || !hz_ || segment_ticks() == 0) return 0;
+    const uint64_t c = cycles_at(now);
+    return c > base_cycle_ ? (c - base_cycle_) % (uint64_t{psc_active_} + 1) : 0;
 }
 
 void Stm32f0Tim::restart_segment(uint64_t cycle, uint32_t cnt, bool down) {
@@ -411,10 +422,14 @@ void Stm32f0Tim::publish(Time t) {
     }
 }
 
+// RM0091 17.3.1, 18.3.1 (time-base unit, prescaler): the prescaler counts CK_PSC periods up
+// to PSC and then ticks CNT. A TIMCLK change does not reset that counter, so the periods
+// counted in the current step at the old rate stay counted and only the rest of the step
+// (PSC + 1 minus those) runs at the new rate.
 void Stm32f0Tim::clock_changed(Time now) {
     advance(now);
     const uint32_t cnt = counter(now);
-    rebase(now, cnt, down_);
+    rebase(now, cnt, down_, prescaler_count(now));
     if (!CEN.on(cr1_)) stopped_cnt_ = cnt;
     publish(now);
     update_irq();

@@ -388,3 +388,54 @@ TEST(TimShapes, Tim2CountsThirtyTwoBits) {
     EXPECT_EQ(t3.rd(CNT, 0), 0x2345u);
     EXPECT_EQ(t3.sink.errors.size(), 1u) << t3.errors();
 }
+
+// RM0091 17.3.1, 18.3.1 (time-base unit, prescaler): the prescaler is a counter of CK_PSC
+// periods that ticks CNT when it passes PSC; a TIMCLK change does not reset it, so the
+// periods it has counted in the current step stay counted and only the rest of the step
+// runs at the new clock. PSC 47999 at 48 MHz: 1 ms ticks. Switched to 8 MHz half-way
+// through the step after CNT = 3 (24000 periods counted), the other 24000 take 3 ms: CNT
+// reads 4 at 6.5 ms (a step restarted at the switch would put it at 9.5 ms), and the update
+// event at ARR = 9 comes 6 steps of 6 ms later, at 42.5 ms. Then back to 48 MHz a quarter
+// into a step (12000 periods at 8 MHz): the other 36000 take 0.75 ms. One model serves every
+// instance, so all seven run it.
+TEST(TimPrescaler, ClockChangeMidStepKeepsThePeriodsCounted) {
+    const struct { const char *name; const Shape *shape; } timers[] = {
+        {"TIM1", &kTim1Shape},   {"TIM2", &kTim2Shape},   {"TIM3", &kTim3Shape},   {"TIM14", &kTim14Shape},
+        {"TIM15", &kTim15Shape}, {"TIM16", &kTim16Shape}, {"TIM17", &kTim17Shape},
+    };
+    constexpr uint64_t kFast = 48'000'000, kSlow = 8'000'000, kStep = 48'000;  // PSC + 1
+    for (const auto &t : timers) {
+        SCOPED_TRACE(t.name);
+        Rig r(t.name, *t.shape);
+        r.wr(PSC, kStep - 1, 0);
+        r.wr(ARR, 9, 0);
+        r.wr(EGR, UG.bit(), 0);  // loads PSC
+        r.wr(SR, 0, 0);
+        r.wr(DIER, UIE.bit(), 0);
+        r.wr(CR1, CEN.bit(), 0);
+
+        const Time slow_at = 3'500'000;
+        EXPECT_EQ(r.rd(CNT, slow_at), 3u);
+        r.hz = kSlow;
+        r.tim.clock_changed(slow_at);
+        const Time tick4 = slow_at + cycles_to_ns(kStep / 2, kSlow);  // 6.5 ms
+        EXPECT_EQ(r.rd(CNT, tick4 - 1), 3u);
+        EXPECT_EQ(r.rd(CNT, tick4), 4u) << "CNT did not tick " << kStep / 2 << " periods of 8 MHz after the switch "
+                                        << "at " << slow_at << " ns: the periods counted at 48 MHz were lost";
+        const Time update = tick4 + 6 * cycles_to_ns(kStep, kSlow);  // 42.5 ms
+        r.sched.run_due(update - 1);
+        EXPECT_FALSE(r.irq) << "update event before " << update << " ns";
+        r.sched.run_due(update);
+        EXPECT_TRUE(r.irq) << "no update event at " << update << " ns (ARR = 9, 6 steps of 6 ms after CNT = 4)";
+        EXPECT_EQ(r.rd(CNT, update), 0u);
+        r.wr(SR, ~UIF.bit(), update);
+
+        const Time fast_at = update + cycles_to_ns(kStep / 4, kSlow);  // 44.0 ms
+        r.hz = kFast;
+        r.tim.clock_changed(fast_at);
+        const Time tick1 = fast_at + cycles_to_ns(3 * kStep / 4, kFast);  // 44.75 ms
+        EXPECT_EQ(r.rd(CNT, tick1 - 1), 0u);
+        EXPECT_EQ(r.rd(CNT, tick1), 1u) << "the periods counted at 8 MHz were lost on the way back to 48 MHz";
+        EXPECT_TRUE(r.sink.errors.empty()) << r.errors();
+    }
+}

@@ -133,7 +133,8 @@ public:
     void reset(Time now) override;
     // TIM1_CC (RM0091 vector table, IRQ 14): CCxIF & CCxIE drive `cc_irq` instead of `irq`.
     void split_cc_irq(IrqFn cc_irq);
-    // The kernel clock is about to change: settle at the old rate, then rebase.
+    // The kernel clock is about to change: settle at the old rate, then go on at the new
+    // one, the prescaler keeping the periods it has counted in its step.
     void clock_changed(Time now);
     const tim::Shape &shape() const { return shape_; }
     PwmWave wave(unsigned ch) const { return wave_[ch]; }
@@ -165,7 +166,10 @@ private:
     uint32_t value_at(uint64_t tick) const;
     uint64_t match_tick(unsigned ch, uint64_t segment) const;
     uint32_t counter(Time now) const;
-    void rebase(Time now, uint32_t cnt, bool down);
+    // A new count from `now` at the current kernel clock, the prescaler having already
+    // counted `prescaler_count` periods of its step (0: the step starts now).
+    void rebase(Time now, uint32_t cnt, bool down, uint64_t prescaler_count = 0);
+    uint64_t prescaler_count(Time now) const;
     void restart_segment(uint64_t cycle, uint32_t cnt, bool down);
     void restart_here(Time now, uint32_t cnt, bool down);
     void advance(Time now);
@@ -206,10 +210,13 @@ private:
     bool compare_written_ = false;
     uint32_t dma_pending_ = 0;         // bit per tim::DmaLine
     uint32_t reserved_reported_ = 0;   // bit per register (offset / 4): reserved-bit write already logged
-    // Counting: kernel clock `hz_` since `epoch_`. The current segment (a run in one
-    // direction up to the next overflow or underflow) began with the counter at
-    // `base_cnt_` at cycle `base_cycle_`; its ticks up to `done_ticks_` are settled.
+    // Counting: kernel clock `hz_` since `epoch_`, where the cycle count is `epoch_cycle_`
+    // (the periods the prescaler had counted in its step when the clock last changed).
+    // The current segment (a run in one direction up to the next overflow or underflow)
+    // began with the counter at `base_cnt_` at cycle `base_cycle_`; its ticks up to
+    // `done_ticks_` are settled.
     Time epoch_ = 0;
+    uint64_t epoch_cycle_ = 0;
     uint64_t hz_ = 0;
     uint64_t base_cycle_ = 0;
     uint32_t base_cnt_ = 0;
