@@ -109,6 +109,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     tim1.split_cc_irq([this](bool l) { host_.set_irq(kIrqTim1Cc, l); });
     rcc.irq = [this](bool l) { host_.set_irq(kIrqRccCrs, l); };
     rcc.nmi = [this](bool l) { host_.set_irq(kNmi, l); };  // RM0091 6.2.7: CSSI is linked to the NMI
+    iwdg.on_start = [this](Time t) { rcc.force_lsi_on(t); };  // RM0091 6.2: a started IWDG forces the LSI on
     // DMA requests of the STM32F07x (RM0091 table 30) with SYSCFG_CFGR1's remap bits (9.1.1).
     // The controller polls a channel's requests only to serve one at once
     // (Stm32f0Dma::service), so a timer's request is acknowledged when it is seen.

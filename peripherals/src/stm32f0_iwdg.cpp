@@ -78,6 +78,7 @@ void Stm32f0Iwdg::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             if (!running_) {
                 running_ = true;
                 sink_.event(now, "watchdog", "IWDG started");
+                if (on_start) on_start(now);
                 reload(now);
             }
             return;

@@ -52,6 +52,8 @@ void Stm32f0Rcc::reset(Time now) {
     apb1enr_ = apb2enr_ = ahbrstr_ = apb1rstr_ = apb2rstr_ = 0;
     hse_bypass_ = false;
     css_on_ = false;
+    lsi_forced_ = false;  // the reset stops the IWDG, and with it the forcing
+    run_lsi(now);
     ready_seen_ = 0;
     sws_ = kHsi;
     sched_.cancel(switch_event_);
@@ -178,6 +180,21 @@ void Stm32f0Rcc::check_ready(Time now) {
     if (next == kNever) sched_.cancel(ready_event_);
     else sched_.at(ready_event_, next);
     update_irq();
+}
+
+void Stm32f0Rcc::run_lsi(Time now) {
+    const bool on = lsion_ || lsi_forced_;
+    if (on && lsi_on_ == kNever) lsi_on_ = now;
+    if (!on) lsi_on_ = kNever;
+}
+
+// RM0091 6.2 (watchdog clock): a started IWDG forces the LSI on, and LSIRDY follows after the
+// oscillator's start-up time tsu(LSI) as it does for LSION (datasheet DS9826, LSI oscillator
+// characteristics: 85 us). LSION reads 1 while the LSI is forced: it cannot be cleared.
+void Stm32f0Rcc::force_lsi_on(Time now) {
+    lsi_forced_ = true;
+    run_lsi(now);
+    check_ready(now);
 }
 
 void Stm32f0Rcc::update_irq() {
@@ -326,8 +343,8 @@ void Stm32f0Rcc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         return;
     case CSR:
         if (RMVF.on(v)) csr_flags_ = 0;  // RM0091 6.4.10: RMVF clears the reset flags
-        if (LSION.on(v) && lsi_on_ == kNever) lsi_on_ = now;
-        if (!LSION.on(v)) lsi_on_ = kNever;
+        lsion_ = LSION.on(v);  // clearing it does not stop an LSI the IWDG forces on
+        run_lsi(now);
         check_ready(now);
         return;
     case CFGR2:

@@ -223,3 +223,31 @@ TEST(Stm32f072, Tim3Ch1DmaMovesToChannel6WithItsRemapBit) {
     EXPECT_FALSE(c.chip.dma.request[3]()) << "remapped: not on channel 4";
     EXPECT_TRUE(c.chip.dma.request[5]()) << "TIM3_CH1 on channel 6 with TIM3_DMA_RMP";
 }
+
+// RM0091 6.2 (watchdog clock): "If the independent watchdog (IWDG) is started by either
+// hardware option or software access, the LSI oscillator is forced ON and cannot be
+// disabled"; LSIRDY then follows after the LSI start-up time (datasheet DS9826, tsu(LSI)
+// 85 us), with its ready interrupt when LSIRDYIE is set (6.4.3). Checked through the bus:
+// the start key written to IWDG_KR must reach the RCC.
+TEST(Stm32f072, StartingTheIwdgForcesTheLsiOn) {
+    Chip c;
+    constexpr uint32_t kRccCir = 0x40021008u, kRccCsr = 0x40021024u, kIwdgKr = 0x40003000u;
+    constexpr uint32_t kLsion = 1u << 0, kLsirdy = 1u << 1, kLsirdyie = 1u << 8, kLsirdyf = 1u << 0;
+    constexpr Time kStart = 10'000, kLsiStartup = 85'000;
+    c.wr(kRccCir, kLsirdyie, 0);
+    EXPECT_EQ(c.rd(kRccCsr, kStart) & (kLsion | kLsirdy), 0u) << "the LSI runs out of reset";
+    c.wr(kIwdgKr, 0xCCCCu, kStart);
+    EXPECT_EQ(c.rd(kRccCsr, kStart) & (kLsion | kLsirdy), kLsion) << "the started IWDG did not force the LSI on";
+    EXPECT_FALSE(c.rd(kRccCsr, kStart + kLsiStartup - 1) & kLsirdy) << "LSIRDY before tsu(LSI) = 85 us";
+    c.sched.run_due(kStart + kLsiStartup);
+    EXPECT_TRUE(c.rd(kRccCsr, kStart + kLsiStartup) & kLsirdy)
+        << "LSIRDY still 0 " << kLsiStartup << " ns after the IWDG started (RCC_CSR = 0x" << std::hex
+        << c.rd(kRccCsr, kStart + kLsiStartup) << ")";
+    EXPECT_TRUE(c.rd(kRccCir, kStart + kLsiStartup) & kLsirdyf);
+    EXPECT_TRUE(c.nvic[kIrqRccCrs]) << "no RCC interrupt for LSIRDYF with LSIRDYIE set";
+    c.wr(kRccCsr, 0, 200'000);  // LSION cleared: the LSI is forced, it stays on
+    EXPECT_EQ(c.rd(kRccCsr, 200'000) & (kLsion | kLsirdy), kLsion | kLsirdy) << "LSION cleared under a running IWDG";
+    EXPECT_TRUE(c.sink.errors.empty());
+    c.chip.system_reset(300'000, Stm32f0Rcc::ResetCause::Iwdg);  // the reset stops the IWDG and its forcing
+    EXPECT_EQ(c.rd(kRccCsr, 300'000) & (kLsion | kLsirdy), 0u) << "the LSI still forced after the reset";
+}

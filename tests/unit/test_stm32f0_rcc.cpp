@@ -141,3 +141,25 @@ TEST_F(RccTest, ReadyInterruptFlagsOnlyWithTheirEnable) {
     run_until(sched, 3'000'000);
     EXPECT_FALSE(HSERDYF.on(rcc.read(CIR, 4, 3'000'000)));
 }
+
+// RM0091 6.2 (watchdog clock): the IWDG forces the LSI on; LSIRDY after tsu(LSI) (85 us);
+// LSION reads 1 and cannot be cleared while forced. An LSI that LSION started earlier keeps
+// running and stays ready; the system reset ends the forcing.
+TEST_F(RccTest, IwdgForcesTheLsiOnUntilReset) {
+    rcc.force_lsi_on(1'000);
+    EXPECT_EQ(rcc.read(CSR, 4, 1'000) & (LSION.bit() | LSIRDY.bit()), LSION.bit());
+    EXPECT_FALSE(LSIRDY.on(rcc.read(CSR, 4, 85'999)));
+    EXPECT_TRUE(LSIRDY.on(rcc.read(CSR, 4, 86'000)));
+    rcc.write(CSR, 4, 0, 100'000);
+    EXPECT_EQ(rcc.read(CSR, 4, 100'000) & (LSION.bit() | LSIRDY.bit()), LSION.bit() | LSIRDY.bit())
+        << "clearing LSION stopped the LSI the IWDG forces on";
+    rcc.system_reset(200'000, Stm32f0Rcc::ResetCause::Iwdg);
+    EXPECT_EQ(rcc.read(CSR, 4, 200'000) & (LSION.bit() | LSIRDY.bit()), 0u);
+
+    rcc.write(CSR, 4, LSION.bit(), 300'000);  // started by software, then forced: ready from the first start
+    rcc.force_lsi_on(350'000);
+    EXPECT_TRUE(LSIRDY.on(rcc.read(CSR, 4, 385'000)));
+    rcc.write(CSR, 4, 0, 400'000);
+    EXPECT_TRUE(LSIRDY.on(rcc.read(CSR, 4, 400'000))) << "clearing LSION under the IWDG restarted the LSI";
+    EXPECT_TRUE(sink.errors.empty());
+}

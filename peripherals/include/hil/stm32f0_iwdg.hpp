@@ -22,6 +22,9 @@ public:
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
     bool running() const { return running_; }
+    // Called when the start key (0xCCCC) starts the watchdog: the RCC forces the LSI on
+    // (RM0091 6.2, watchdog clock).
+    std::function<void(Time)> on_start;
     uint32_t counter(Time now) const;
 
 private:

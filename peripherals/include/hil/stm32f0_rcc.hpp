@@ -78,6 +78,9 @@ public:
     // clock security system (6.2.7) sets CSSF, raises the NMI, stops HSE (and a PLL fed by
     // it) and moves SYSCLK to HSI; without it a SYSCLK fed by HSE has no clock left.
     void crystal_stopped(Time now);
+    // The IWDG was started (its key 0xCCCC): RM0091 6.2, watchdog clock: "the LSI
+    // oscillator is forced ON and cannot be disabled", until the next system reset.
+    void force_lsi_on(Time now);
     // RCC_CRS interrupt (NVIC line 4): ready flags with their enables; NMI: CSSF.
     std::function<void(bool)> irq;
     std::function<void(bool)> nmi;
@@ -91,6 +94,7 @@ private:
     void update_irq();
     uint64_t pll_hz() const;
     uint64_t source_hz(uint32_t sws) const;
+    void run_lsi(Time now);  // start or stop the LSI as LSION and the IWDG's forcing want
 
     EventSink &sink_;
     Scheduler &sched_;
@@ -106,6 +110,8 @@ private:
     uint32_t sws_ = rcc::kHsi;
     bool hse_bypass_ = false;
     bool css_on_ = false;
+    bool lsion_ = false;      // RCC_CSR.LSION as software wrote it
+    bool lsi_forced_ = false;  // a started IWDG holds the LSI on (force_lsi_on)
     uint32_t ready_seen_ = 0;  // CIR flag bits whose oscillator's start-up has been looked at
     bool irq_level_ = false, nmi_level_ = false;
 };
