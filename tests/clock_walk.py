@@ -52,6 +52,48 @@ def clocks(name):
     return hclk, pclk, pclk if apb == 1 else 2 * pclk
 
 
+def clock_tree(name):
+    """{sysclk, hclk, pclk, timclk} in Hz, as an image's 'cfg' line names them."""
+    return dict(zip(("sysclk", "hclk", "pclk", "timclk"), (WALK[name][0],) + clocks(name)))
+
+
+def run_case(argv):
+    """Runs `hil run CASE --image IMAGE --out OUT_DIR` from argv (HIL CASE IMAGE OUT_DIR):
+    (OUT_DIR, the command to rerun, the failures so far)."""
+    hil, case, image, out = argv[1:5]
+    cmd = [hil, "run", case, "--image", image, "--out", out, "--quiet"]
+    run = subprocess.run(cmd, capture_output=True, text=True)
+    failures = []
+    if run.returncode != 0:
+        failures.append(f"hil run exited {run.returncode} (expected 0):\n{run.stdout}{run.stderr}")
+    return out, " ".join(cmd), failures
+
+
+def configuration(text, words, believed, failures):
+    """(name, BRR) of a 'cfg' line, the clocks it names in `believed` (keys of clock_tree)
+    checked against the clock tree; (None, None) for a configuration not in WALK."""
+    cfg, brr = words[1], int(words[words.index("brr") + 1])
+    if cfg not in WALK:
+        failures.append(f"unknown configuration {cfg!r} in line {text!r}")
+        return None, None
+    tree = clock_tree(cfg)
+    claimed = tuple(float(words[words.index(k) + 1]) for k in believed)
+    want = tuple(tree[k] for k in believed)
+    if claimed != want:
+        failures.append(f"{cfg}: the image believes {'/'.join(believed)} {claimed}, the clock tree says {want}")
+    return cfg, brr
+
+
+def verdict(failures, rerun, out):
+    """Prints the failures and the command to rerun, or PASS; returns the exit status."""
+    if failures:
+        print("\nFAIL: " + "\nFAIL: ".join(failures))
+        print(f"\nrerun: {rerun}\nbundle: {out}")
+        return 1
+    print(f"\nPASS: every interval within {TOLERANCE * 100:g} % of virtual time (bundle: {out})")
+    return 0
+
+
 def read_lines(path):
     """[(text, [(t_ns, char), ...])] per line of USART1 output."""
     lines, cur = [], []
@@ -71,14 +113,7 @@ def read_lines(path):
 
 
 def main():
-    hil, case, image, out = sys.argv[1:5]
-    cmd = [hil, "run", case, "--image", image, "--out", out, "--quiet"]
-    rerun = " ".join(cmd)
-    run = subprocess.run(cmd, capture_output=True, text=True)
-    failures = []
-    if run.returncode != 0:
-        failures.append(f"hil run exited {run.returncode} (expected 0):\n{run.stdout}{run.stderr}")
-
+    out, rerun, failures = run_case(sys.argv)
     lines = read_lines(out + "/uart1_tx.tsv")
     rows = {}       # config -> {measurement: relative error}
     seen = set()    # (config, measurement) checked
@@ -112,16 +147,9 @@ def main():
         if not words:
             continue
         if words[0] == "cfg":
-            cfg, brr = words[1], int(words[words.index("brr") + 1])
-            if cfg not in WALK:
-                failures.append(f"unknown configuration {cfg!r} in line {text!r}")
-                cfg = None
+            cfg, brr = configuration(text, words, ("hclk", "pclk", "timclk"), failures)
+            if cfg is None:
                 continue
-            hclk, pclk, timclk = clocks(cfg)
-            claimed = tuple(float(words[words.index(k) + 1]) for k in ("hclk", "pclk", "timclk"))
-            if claimed != (hclk, pclk, timclk):
-                failures.append(f"{cfg}: the image believes hclk/pclk/timclk {claimed}, the clock tree says "
-                                f"{(hclk, pclk, timclk)}")
             if pending_switch is not None:
                 chars0, cfg0, brr0 = pending_switch
                 switch_s = interval(chars0, cfg0, brr0, cfg, brr)
@@ -193,12 +221,7 @@ def main():
                   "HAL_InitTick drops the millisecond it interrupts)")
         else:
             print(name.ljust(30) + "".join((f"{r[c] * 100:+.4f}" if c in r else "").rjust(22) for c in cols))
-    if failures:
-        print("\nFAIL: " + "\nFAIL: ".join(failures))
-        print(f"\nrerun: {rerun}\nbundle: {out}")
-        return 1
-    print(f"\nPASS: every interval within {TOLERANCE * 100:g} % of virtual time (bundle: {out})")
-    return 0
+    return verdict(failures, rerun, out)
 
 
 if __name__ == "__main__":

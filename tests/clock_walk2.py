@@ -32,11 +32,11 @@ Each within 0.1 %. The table of errors is printed whether it passes or not.
 
 usage: clock_walk2.py HIL CASE IMAGE OUT_DIR"""
 import os
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from clock_walk import FRAME_BITS, HSI_HZ, TOLERANCE, WALK, clocks, read_lines  # noqa: E402
+from clock_walk import (  # noqa: E402
+    FRAME_BITS, HSI_HZ, TOLERANCE, WALK, clocks, configuration, read_lines, run_case, verdict)
 
 LSI_HZ = 40e3                   # the bench's LSI: datasheet 6.3.8 typical (30..50 kHz)
 LSI_RANGE_HZ = (30e3, 50e3)
@@ -86,14 +86,7 @@ def i2c_byte_ends(events, lo_ns, hi_ns):
 
 
 def main():
-    hil, case, image, out = sys.argv[1:5]
-    cmd = [hil, "run", case, "--image", image, "--out", out, "--quiet"]
-    rerun = " ".join(cmd)
-    run = subprocess.run(cmd, capture_output=True, text=True)
-    failures = []
-    if run.returncode != 0:
-        failures.append(f"hil run exited {run.returncode} (expected 0):\n{run.stdout}{run.stderr}")
-
+    out, rerun, failures = run_case(sys.argv)
     lines = read_lines(out + "/uart1_tx.tsv")
     events = read_events(out + "/events.tsv")
     iwdg_resets = [t for t, kind, d in events if kind == "watchdog" and d.startswith("IWDG counter reached 0")]
@@ -127,16 +120,7 @@ def main():
         if not w:
             continue
         if w[0] == "cfg":
-            cfg, brr = w[1], int(w[w.index("brr") + 1])
-            if cfg not in WALK:
-                failures.append(f"unknown configuration {cfg!r} in line {text!r}")
-                cfg = None
-                continue
-            hclk, pclk, _ = clocks(cfg)
-            claimed = tuple(float(w[w.index(k) + 1]) for k in ("sysclk", "hclk", "pclk"))
-            if claimed != (sysclk(cfg), hclk, pclk):
-                failures.append(f"{cfg}: the image believes sysclk/hclk/pclk {claimed}, the clock tree says "
-                                f"{(sysclk(cfg), hclk, pclk)}")
+            cfg, brr = configuration(text, w, ("sysclk", "hclk", "pclk"), failures)
             continue
         if w[0] == "xdma":
             xdma_chars = [ns for ns, c in chars if c == "S"]
@@ -245,12 +229,7 @@ def main():
         print(name.ljust(24) + "".join((f"{r[c] * 100:+.4f}" if c in r else "").rjust(15) for c in COLUMNS))
     for n in sorted(set(notes)):
         print("note: " + n)
-    if failures:
-        print("\nFAIL: " + "\nFAIL: ".join(failures))
-        print(f"\nrerun: {rerun}\nbundle: {out}")
-        return 1
-    print(f"\nPASS: every interval within {TOLERANCE * 100:g} % of virtual time (bundle: {out})")
-    return 0
+    return verdict(failures, rerun, out)
 
 
 if __name__ == "__main__":

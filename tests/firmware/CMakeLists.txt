@@ -13,6 +13,10 @@ foreach(image systick_wfi unmodelled_access lockup spin_irq_off iwdg_reset dma h
   target_compile_options(${image} PRIVATE ${common_flags})
   target_link_options(${image} PRIVATE ${link_flags})
 endforeach()
+# The clock walks switch SYSCLK through the shared walk (clocks.c).
+foreach(image clock_walk clock_walk2)
+  target_sources(${image} PRIVATE clocks.c)
+endforeach()
 
 # Cost probes of the speed benchmark (bench/hil_bench.cpp): one image per probe.
 foreach(probe 1 2 3 4 5)

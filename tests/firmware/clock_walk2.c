@@ -29,36 +29,9 @@
  * then SYSCLK switched to the next configuration while it counts; the checker times its
  * reset in events.tsv, which must not depend on SYSCLK. The boot index survives the IWDG
  * reset in SRAM (not cleared by a system reset); after the last IWDG boot comes the walk. */
-#include "testlib.h"
+#include "clocks.h"
 
-/* RCC (RM0091 6.4) */
-#define RCC_CFGR2 REG32(RCC_BASE + 0x2C)
-#define RCC_CFGR3 REG32(RCC_BASE + 0x30)
-#define RCC_CR2 REG32(RCC_BASE + 0x34)
-#define RCC_CR_HSEON (1u << 16)
-#define RCC_CR_HSERDY (1u << 17)
-#define RCC_CR_PLLON (1u << 24)
-#define RCC_CR_PLLRDY (1u << 25)
-#define RCC_CR2_HSI48ON (1u << 16)
-#define RCC_CR2_HSI48RDY (1u << 17)
-#define RCC_CFGR_SW_SHIFT 0
-#define RCC_CFGR_SW_MASK (3u << 0)
-#define RCC_CFGR_SWS_SHIFT 2
-#define RCC_CFGR_SWS_MASK (3u << 2)
-#define RCC_CFGR_HPRE_MASK (0xFu << 4)
-#define RCC_CFGR_HPRE_DIV2 (0x8u << 4)
-#define RCC_CFGR_PPRE_SHIFT 8
-#define RCC_CFGR_PPRE_MASK (7u << 8)
-#define RCC_CFGR_PPRE_DIV2 (4u << 8)
-#define RCC_CFGR_PPRE_DIV4 (5u << 8)
-#define RCC_CFGR_PLLSRC_MASK (3u << 15)
-#define RCC_CFGR_PLLSRC_HSI_DIV2 (0u << 15)
-#define RCC_CFGR_PLLSRC_HSE_PREDIV (2u << 15)
-#define RCC_CFGR_PLLXTPRE (1u << 17)
-#define RCC_CFGR_PLLMUL_SHIFT 18
-#define RCC_CFGR_PLLMUL_MASK (0xFu << 18)
-#define RCC_CFGR2_PREDIV_MASK 0xFu /* divider - 1 */
-#define RCC_CFGR3_USART1SW_MASK (3u << 0)   /* 00: PCLK */
+/* RCC (RM0091 6.4) beyond clock switching */
 #define RCC_CFGR3_I2C1SW (1u << 4)          /* 0: HSI, 1: SYSCLK */
 #define RCC_CFGR3_USART2SW_SHIFT 16
 #define RCC_CFGR3_USART2SW_MASK (3u << 16)  /* 00: PCLK, 01: SYSCLK, 10: LSE, 11: HSI */
@@ -68,13 +41,6 @@
 #define RCC_CSR_RMVF (1u << 24)
 #define RCC_CSR_IWDGRSTF (1u << 29)
 #define RCC_CSR_WWDGRSTF (1u << 30)
-enum sysclk_source { SRC_HSI = 0, SRC_HSE = 1, SRC_PLL = 2, SRC_HSI48 = 3 };
-#define HSI_HZ 8000000u
-
-/* FLASH_ACR (RM0091 3.5.1): one wait state above 24 MHz, prefetch on; valid at any SYSCLK. */
-#define FLASH_ACR REG32(0x40022000u)
-#define FLASH_ACR_LATENCY_1WS 1u
-#define FLASH_ACR_PRFTBE (1u << 4)
 
 /* USART2 (RM0091 27.8) */
 #define USART2_BASE 0x40004400u
@@ -134,40 +100,9 @@ enum sysclk_source { SRC_HSI = 0, SRC_HSE = 1, SRC_PLL = 2, SRC_HSI48 = 3 };
 #define XDMA_OLD_BYTES 8u     /* sent before the switch */
 #define XDMA_STALE_BYTES 12u  /* sent after it on the old BRR */
 
-#define BAUD 115200u
 #define USART2_BYTES 64u  /* 5.6 ms: the polls around them are < 0.03 % of it */
-#define HSE_TIMEOUT_SPINS 2000000u
 #define FEED_HZ 100u  /* SysTick feeding the WWDG after the walk */
-#define SPIN_LIMIT 2000000u  /* bound of a poll for one event: 0.3 s of 32 ns instructions */
-
-struct clock_config {
-    const char *name;
-    enum sysclk_source source;
-    uint32_t pll_cfgr;    /* PLLSRC | PLLXTPRE | PLLMUL, for source PLL */
-    uint32_t prediv;      /* CFGR2.PREDIV + 1, for a PLL on HSE */
-    uint32_t hpre_ppre;   /* CFGR.HPRE | CFGR.PPRE */
-    uint32_t sysclk_hz;
-    uint32_t hclk_hz;
-    uint32_t pclk_hz;
-};
-#define PLLMUL(x) ((uint32_t)((x) - 2) << RCC_CFGR_PLLMUL_SHIFT)
-/* The walk of tests/firmware/clock_walk.c (its names; tests/clock_walk.py's clock tree). */
-static const struct clock_config kWalk[] = {
-    {"hsi8", SRC_HSI, 0, 1, 0, 8000000u, 8000000u, 8000000u},
-    {"hsi48", SRC_HSI48, 0, 1, 0, 48000000u, 48000000u, 48000000u},
-    {"pll_hsi2_x12", SRC_PLL, RCC_CFGR_PLLSRC_HSI_DIV2 | PLLMUL(12), 1, 0, 48000000u, 48000000u, 48000000u},
-    {"pll_hse_x6", SRC_PLL, RCC_CFGR_PLLSRC_HSE_PREDIV | PLLMUL(6), 1, 0, 48000000u, 48000000u, 48000000u},
-    {"pll_hse_x6_hpre2", SRC_PLL, RCC_CFGR_PLLSRC_HSE_PREDIV | PLLMUL(6), 1, RCC_CFGR_HPRE_DIV2, 48000000u, 24000000u,
-     24000000u},
-    {"pll_hse_x6_hpre2_ppre2", SRC_PLL, RCC_CFGR_PLLSRC_HSE_PREDIV | PLLMUL(6), 1,
-     RCC_CFGR_HPRE_DIV2 | RCC_CFGR_PPRE_DIV2, 48000000u, 24000000u, 12000000u},
-    {"pll_hse_x6_ppre4", SRC_PLL, RCC_CFGR_PLLSRC_HSE_PREDIV | PLLMUL(6), 1, RCC_CFGR_PPRE_DIV4, 48000000u, 48000000u,
-     12000000u},
-    {"pll_hse_div2_x9", SRC_PLL, RCC_CFGR_PLLSRC_HSE_PREDIV | RCC_CFGR_PLLXTPRE | PLLMUL(9), 2, 0, 36000000u, 36000000u,
-     36000000u},
-    {"hsi8_again", SRC_HSI, 0, 1, 0, 8000000u, 8000000u, 8000000u},
-};
-#define WALK_LEN (sizeof kWalk / sizeof kWalk[0])
+#define ANNOUNCED (ANNOUNCE_SYSCLK)  /* what tests/clock_walk2.py checks: sysclk, hclk, pclk */
 
 static int failures;
 static int wwdg_running, measuring;
@@ -185,104 +120,19 @@ static void check(int ok, const char *name, const char *what) {
     report(ok, name, what);
 }
 
-static int wait_reg(volatile uint32_t *reg, uint32_t mask, uint32_t want, uint32_t spins) {
-    for (uint32_t n = 0; n < spins; ++n) {
-        if ((*reg & mask) == want) return 1;
-        feed();
-    }
-    return 0;
-}
+/* Every wait is bounded by a spin count and feeds the WWDG while it polls. */
+static const struct wait_bound kFed = {SPIN_LIMIT, 0, feed};
+static const struct wait_bound kFedLong = {4u * SPIN_LIMIT, 0, feed};  /* refresh to EWIF: 63 WWDG steps */
+/* No tick is counted here: a timeout in ms does not bound a wait, the spins do. */
+#define NO_TIMEOUT_MS 0u
 
-static void puts_fed(const char *s) {
-    for (; *s; ++s) {
-        wait_reg(&USART1_ISR, USART_ISR_TXE, USART_ISR_TXE, SPIN_LIMIT);
-        USART1_TDR = (uint8_t)*s;
-    }
-}
-static void putu_fed(uint32_t v) {
-    char b[11];
-    int i = 10;
-    b[i] = 0;
-    do { b[--i] = (char)('0' + v % 10); v /= 10; } while (v && i > 0);
-    puts_fed(&b[i]);
-}
+static void puts_fed(const char *s) { uart_puts_bounded(&kFed, s); }
+static void putu_fed(uint32_t v) { uart_putu_bounded(&kFed, v); }
 static void puthex_fed(uint32_t v) {
     char b[11] = "0x";
     for (int i = 0; i < 8; ++i) b[2 + i] = "0123456789ABCDEF"[(v >> (28 - 4 * i)) & 0xFu];
     b[10] = 0;
     puts_fed(b);
-}
-
-/* USART1 (RM0091 27.8): BRR only while UE=0 (27.8.4), USARTDIV = f_ck / baud. */
-static void uart_drain(void) { wait_reg(&USART1_ISR, USART_ISR_TC, USART_ISR_TC, SPIN_LIMIT); }
-static uint32_t brr_for(uint32_t clk_hz) { return (clk_hz + BAUD / 2) / BAUD; }
-static uint32_t uart_set_baud(uint32_t pclk_hz) {
-    uart_drain();
-    USART1_CR1 = 0;
-    const uint32_t brr = brr_for(pclk_hz);
-    USART1_BRR = brr;
-    USART1_CR1 = USART_CR1_TE | USART_CR1_UE;
-    return brr;
-}
-/* A marker byte starts shifting at its TDR write: the transmitter is idle before it. */
-static void marker(char c) {
-    uart_drain();
-    USART1_TDR = (uint8_t)c;
-}
-
-/* RM0091 6.2, 6.4.1-6.4.2, as tests/firmware/clock_walk.c; `drain` false leaves USART1
- * (and a DMA feeding it) running through the switch. */
-static int set_clock(const struct clock_config *c, int drain) {
-    if (drain) uart_drain();
-    int ok = 1;
-    if (c->source == SRC_HSI48) {
-        RCC_CR2 |= RCC_CR2_HSI48ON;
-        ok &= wait_reg(&RCC_CR2, RCC_CR2_HSI48RDY, RCC_CR2_HSI48RDY, SPIN_LIMIT);
-    }
-    const int pll_on_hse = c->source == SRC_PLL && (c->pll_cfgr & RCC_CFGR_PLLSRC_MASK) == RCC_CFGR_PLLSRC_HSE_PREDIV;
-    if (pll_on_hse) {
-        RCC_CR |= RCC_CR_HSEON;
-        ok &= wait_reg(&RCC_CR, RCC_CR_HSERDY, RCC_CR_HSERDY, HSE_TIMEOUT_SPINS);
-    }
-    const uint32_t pll_fields = RCC_CFGR_PLLSRC_MASK | RCC_CFGR_PLLXTPRE | RCC_CFGR_PLLMUL_MASK;
-    const int pll_running = (RCC_CR & RCC_CR_PLLON) != 0;
-    const int pll_differs = (RCC_CFGR & pll_fields) != c->pll_cfgr || (RCC_CFGR2 & RCC_CFGR2_PREDIV_MASK) != c->prediv - 1u;
-    if (c->source == SRC_PLL && (!pll_running || pll_differs)) {
-        if ((RCC_CFGR & RCC_CFGR_SWS_MASK) == (SRC_PLL << RCC_CFGR_SWS_SHIFT)) {
-            RCC_CFGR = (RCC_CFGR & ~RCC_CFGR_SW_MASK) | SRC_HSI;  /* the PLL is reconfigured only while off */
-            ok &= wait_reg(&RCC_CFGR, RCC_CFGR_SWS_MASK, SRC_HSI << RCC_CFGR_SWS_SHIFT, SPIN_LIMIT);
-        }
-        RCC_CR &= ~RCC_CR_PLLON;
-        ok &= wait_reg(&RCC_CR, RCC_CR_PLLRDY, 0, SPIN_LIMIT);
-        RCC_CFGR2 = c->prediv - 1u;
-        RCC_CFGR = (RCC_CFGR & ~pll_fields) | c->pll_cfgr;
-        RCC_CR |= RCC_CR_PLLON;
-        ok &= wait_reg(&RCC_CR, RCC_CR_PLLRDY, RCC_CR_PLLRDY, SPIN_LIMIT);
-    }
-    RCC_CFGR = (RCC_CFGR & ~(RCC_CFGR_HPRE_MASK | RCC_CFGR_PPRE_MASK | RCC_CFGR_SW_MASK)) | c->hpre_ppre |
-               ((uint32_t)c->source << RCC_CFGR_SW_SHIFT);
-    ok &= wait_reg(&RCC_CFGR, RCC_CFGR_SWS_MASK, (uint32_t)c->source << RCC_CFGR_SWS_SHIFT, SPIN_LIMIT);
-    if (c->source != SRC_PLL) {
-        RCC_CR &= ~RCC_CR_PLLON;
-        ok &= wait_reg(&RCC_CR, RCC_CR_PLLRDY, 0, SPIN_LIMIT);
-    }
-    if (!pll_on_hse) RCC_CR &= ~RCC_CR_HSEON;
-    if (c->source != SRC_HSI48) RCC_CR2 &= ~RCC_CR2_HSI48ON;
-    return ok;
-}
-
-static void announce(const struct clock_config *c, uint32_t brr) {
-    puts_fed("cfg ");
-    puts_fed(c->name);
-    puts_fed(" sysclk ");
-    putu_fed(c->sysclk_hz);
-    puts_fed(" hclk ");
-    putu_fed(c->hclk_hz);
-    puts_fed(" pclk ");
-    putu_fed(c->pclk_hz);
-    puts_fed(" brr ");
-    putu_fed(brr);
-    puts_fed("\n");
 }
 
 /* --- DMA to USART1 ------------------------------------------------------------------ */
@@ -300,8 +150,8 @@ static void dma_start(const char *bytes, uint32_t n) {
 }
 
 static int dma_finish(void) {
-    const int ok = wait_reg(&DMA_ISR, DMA_ISR_TCIF(DMA_CH_USART1_TX), DMA_ISR_TCIF(DMA_CH_USART1_TX), SPIN_LIMIT);
-    uart_drain();
+    const int ok = wait_reg(&kFed, &DMA_ISR, DMA_ISR_TCIF(DMA_CH_USART1_TX), DMA_ISR_TCIF(DMA_CH_USART1_TX), NO_TIMEOUT_MS);
+    uart_drain(&kFed);
     USART1_CR3 &= ~USART_CR3_DMAT;
     DMA_CCR(DMA_CH_USART1_TX) = 0;
     DMA_IFCR = 0xFu << (4 * (DMA_CH_USART1_TX - 1));
@@ -310,7 +160,7 @@ static int dma_finish(void) {
 
 static void dma_burst_line(const struct clock_config *c) {
     puts_fed("dma ");
-    uart_drain();
+    uart_drain(&kFed);
     dma_start(dma_burst, DMA_BURST);
     const int ok = dma_finish();
     puts_fed("\n");
@@ -331,19 +181,15 @@ static uint32_t dma_wait_sent(uint32_t total, uint32_t n) {
  * the old clock, bytes n1..m on the new PCLK with the old BRR, bytes m+2.. on the new BRR. */
 static uint32_t dma_across_switch(const struct clock_config *from, const struct clock_config *to, uint32_t brr_old) {
     puts_fed("xdma ");
-    uart_drain();
+    uart_drain(&kFed);
     dma_start(xdma_bytes, XDMA_BYTES);
     const uint32_t s0 = dma_wait_sent(XDMA_BYTES, XDMA_OLD_BYTES);
-    int ok = set_clock(to, 0);
+    int ok = set_clock(&kFed, to, 0);
     const uint32_t n1 = dma_sent(XDMA_BYTES);
     dma_wait_sent(XDMA_BYTES, n1 + XDMA_STALE_BYTES);
     USART1_CR3 &= ~USART_CR3_DMAT;  /* pause the request; the byte in TDR still goes */
     const uint32_t m = dma_sent(XDMA_BYTES);
-    uart_drain();
-    USART1_CR1 = 0;
-    const uint32_t brr_new = brr_for(to->pclk_hz);
-    USART1_BRR = brr_new;
-    USART1_CR1 = USART_CR1_TE | USART_CR1_UE;
+    const uint32_t brr_new = uart_set_baud(&kFed, to->pclk_hz);
     USART1_CR3 |= USART_CR3_DMAT;
     ok &= dma_finish();
     puts_fed("\nxdma_info from ");
@@ -378,9 +224,9 @@ static void i2c_measure(const struct clock_config *c, int on_sysclk) {
     puthex_fed(timingr);
     puts_fed(" ");
     uint8_t buf[I2C_READ_BYTES];
-    marker('<');
+    marker(&kFed, '<');
     const int ok = i2c1_read(GYRO_ADDR, GYRO_OUT_X_L_AUTOINC, buf, I2C_READ_BYTES);
-    marker('>');
+    marker(&kFed, '>');
     puts_fed("\n");
     check(ok, on_sysclk ? "i2c_read_on_sysclk" : "i2c_read_on_hsi", c->name);
 }
@@ -399,13 +245,13 @@ static void usart2_measure(const struct clock_config *c, uint32_t sw) {
     puts_fed(sw == U2_PCLK ? "usart2 pclk brr " : sw == U2_SYSCLK ? "usart2 sysclk brr " : "usart2 hsi brr ");
     putu_fed(brr);
     puts_fed(" ");
-    marker('<');
+    marker(&kFed, '<');
     int ok = 1;
     for (unsigned i = 0; i < USART2_BYTES && ok; ++i) {
-        ok = wait_reg(&USART2_ISR, USART_ISR_TXE, USART_ISR_TXE, SPIN_LIMIT);
+        ok = wait_reg(&kFed, &USART2_ISR, USART_ISR_TXE, USART_ISR_TXE, NO_TIMEOUT_MS);
         USART2_TDR = 'u';
     }
-    ok = ok && wait_reg(&USART2_ISR, USART_ISR_TC, USART_ISR_TC, SPIN_LIMIT);
+    ok = ok && wait_reg(&kFed, &USART2_ISR, USART_ISR_TC, USART_ISR_TC, NO_TIMEOUT_MS);
     USART1_TDR = '>';  /* the transmitter is idle: nothing was sent since '<' */
     puts_fed("\n");
     check(ok, "usart2_sent", c->name);
@@ -439,7 +285,7 @@ static void wwdg_measure(const struct clock_config *c, int switch_ppre) {
         putu_fed(slower >> RCC_CFGR_PPRE_SHIFT);
     }
     puts_fed(" ");
-    uart_drain();
+    uart_drain(&kFed);
     wwdg_configure(tb);
     WWDG_SR = 0;
     measuring = 1;
@@ -450,14 +296,14 @@ static void wwdg_measure(const struct clock_config *c, int switch_ppre) {
     if (switch_ppre) {
         /* Into the step after 0x60, so the switch falls inside a prescaler period: '|' ends
          * (TC) at the switch, which the checker reads from its virtual time. */
-        ok = wait_reg(&WWDG_CR, WWDG_CR_T_MASK, WWDG_SWITCH_AT, SPIN_LIMIT);
+        ok = wait_reg(&kFed, &WWDG_CR, WWDG_CR_T_MASK, WWDG_SWITCH_AT, NO_TIMEOUT_MS);
         for (volatile uint32_t n = 0; n < WWDG_SWITCH_SPINS; ++n) {
         }
         USART1_TDR = '|';
-        uart_drain();
+        uart_drain(&kFed);
         RCC_CFGR = (RCC_CFGR & ~RCC_CFGR_PPRE_MASK) | slower;
     }
-    ok = ok && wait_reg(&WWDG_SR, WWDG_SR_EWIF, WWDG_SR_EWIF, 4u * SPIN_LIMIT);
+    ok = ok && wait_reg(&kFedLong, &WWDG_SR, WWDG_SR_EWIF, WWDG_SR_EWIF, NO_TIMEOUT_MS);
     RCC_CFGR = (RCC_CFGR & ~RCC_CFGR_PPRE_MASK) | (c->hpre_ppre & RCC_CFGR_PPRE_MASK);
     USART1_TDR = '>';
     measuring = 0;
@@ -471,11 +317,11 @@ static void wwdg_measure(const struct clock_config *c, int switch_ppre) {
 /* --- IWDG: one boot per configuration ------------------------------------------------- */
 
 static void iwdg_boot(unsigned k) {
-    const struct clock_config *c = &kWalk[k], *next = &kWalk[(k + 1) % WALK_LEN];
-    const int switched = set_clock(c, 1);
-    const uint32_t brr = uart_set_baud(c->pclk_hz);  /* before any output on the new clock */
+    const struct clock_config *c = &clock_walk[k], *next = &clock_walk[(k + 1) % CLOCK_WALK_LEN];
+    const int switched = set_clock(&kFed, c, 1);
+    const uint32_t brr = uart_set_baud(&kFed, c->pclk_hz);  /* before any output on the new clock */
     check(switched, "clock_switched", c->name);
-    announce(c, brr);
+    announce(&kFed, c, brr, ANNOUNCED);
     BOOT_STATE = BOOT_MAGIC | (k + 1u);
     puts_fed("iwdg pr 0 rlr ");
     putu_fed(IWDG_RLR_50MS);
@@ -484,13 +330,13 @@ static void iwdg_boot(unsigned k) {
     IWDG_KR = IWDG_KEY_ACCESS;
     IWDG_PR = IWDG_PR_DIV4;
     IWDG_RLR = IWDG_RLR_50MS;
-    wait_reg(&IWDG_SR, 0x7u, 0, SPIN_LIMIT);  /* PVU, RVU, WVU: the values reached the LSI domain */
-    marker('<');
+    wait_reg(&kFed, &IWDG_SR, 0x7u, 0, NO_TIMEOUT_MS);  /* PVU, RVU, WVU: the values reached the LSI domain */
+    marker(&kFed, '<');
     IWDG_KR = IWDG_KEY_RELOAD;
     /* RM0091 6.2.5, 25.3: a started IWDG forces the LSI on. */
     const uint32_t lsirdy = (RCC_CSR & RCC_CSR_LSIRDY) != 0;
-    const int switched_next = set_clock(next, 1);
-    uart_set_baud(next->pclk_hz);
+    const int switched_next = set_clock(&kFed, next, 1);
+    uart_set_baud(&kFed, next->pclk_hz);
     puts_fed("\niwdg_counting_on ");
     puts_fed(next->name);
     puts_fed(" lsirdy ");
@@ -503,14 +349,14 @@ static void iwdg_boot(unsigned k) {
 
 static void walk(void) {
     uint32_t brr = 0;
-    for (unsigned i = 0; i < WALK_LEN; ++i) {
-        const struct clock_config *c = &kWalk[i];
+    for (unsigned i = 0; i < CLOCK_WALK_LEN; ++i) {
+        const struct clock_config *c = &clock_walk[i];
         if (i == 0) {
-            const int switched = set_clock(c, 1);
-            brr = uart_set_baud(c->pclk_hz);
+            const int switched = set_clock(&kFed, c, 1);
+            brr = uart_set_baud(&kFed, c->pclk_hz);
             check(switched, "clock_switched", c->name);
         }
-        announce(c, brr);
+        announce(&kFed, c, brr, ANNOUNCED);
         dma_burst_line(c);
         i2c_measure(c, 0);
         i2c_measure(c, 1);
@@ -519,7 +365,7 @@ static void walk(void) {
         usart2_measure(c, U2_HSI);
         wwdg_measure(c, 0);
         wwdg_measure(c, 1);
-        if (i + 1 < WALK_LEN) brr = dma_across_switch(c, &kWalk[i + 1], brr);
+        if (i + 1 < CLOCK_WALK_LEN) brr = dma_across_switch(c, &clock_walk[i + 1], brr);
     }
 }
 
@@ -538,7 +384,7 @@ int main(void) {
         report(0, "no_wwdg_reset", "the WWDG reset the MCU: a wait went unfed");
         idle_forever();
     }
-    if (boot < WALK_LEN) iwdg_boot(boot);
+    if (boot < CLOCK_WALK_LEN) iwdg_boot(boot);
     BOOT_STATE = 0;
     for (unsigned i = 0; i < DMA_BURST; ++i) dma_burst[i] = 'D';
     for (unsigned i = 0; i < XDMA_BYTES; ++i) xdma_bytes[i] = 'S';
@@ -549,7 +395,7 @@ int main(void) {
     walk();
     puts_fed(failures ? "clock_walk2 failed\n" : "clock_walk2 done\n");
     /* The WWDG cannot be stopped (RM0091 25.3): SysTick feeds it while the core sleeps. */
-    SYST_RVR = kWalk[WALK_LEN - 1].hclk_hz / FEED_HZ - 1u;
+    SYST_RVR = clock_walk[CLOCK_WALK_LEN - 1].hclk_hz / FEED_HZ - 1u;
     SYST_CVR = 0;
     SYST_CSR = SYST_CSR_CLKSOURCE | SYST_CSR_TICKINT | SYST_CSR_ENABLE;
     idle_forever();

@@ -6,13 +6,6 @@
  * count them all and log them once, and stay fast and uncapped. */
 #include "testlib.h"
 
-#define RCC_APB1ENR_TIM2EN (1u << 0)
-#define TIM2_BASE 0x40000000u
-#define TIM2_CR1 REG32(TIM2_BASE + 0x00)
-#define TIM2_EGR REG32(TIM2_BASE + 0x14)
-#define TIM2_CNT REG32(TIM2_BASE + 0x24)
-#define TIM2_PSC REG32(TIM2_BASE + 0x28)
-#define TIM2_ARR REG32(TIM2_BASE + 0x2C)
 #define USB_ISTR REG32(0x40005C44u)
 #define USB_ISTR_RESET (1u << 10)
 

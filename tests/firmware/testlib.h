@@ -17,6 +17,7 @@
 #define RCC_AHBENR_IOPAEN (1u << 17)
 #define RCC_AHBENR_IOPBEN (1u << 18)
 #define RCC_APB2ENR_USART1EN (1u << 14)
+#define RCC_APB1ENR_TIM2EN (1u << 0)
 #define RCC_APB1ENR_TIM3EN (1u << 1)
 #define RCC_APB1ENR_I2C1EN (1u << 21)
 
@@ -27,6 +28,14 @@
 #define GPIO_OTYPER(b) REG32((b) + 0x04)
 #define GPIO_AFRL(b) REG32((b) + 0x20)
 #define GPIO_AFRH(b) REG32((b) + 0x24)
+
+/* TIM2, the 32-bit general-purpose timer (RM0091 18.4) */
+#define TIM2_BASE 0x40000000u
+#define TIM2_CR1 REG32(TIM2_BASE + 0x00)
+#define TIM2_EGR REG32(TIM2_BASE + 0x14)
+#define TIM2_CNT REG32(TIM2_BASE + 0x24)
+#define TIM2_PSC REG32(TIM2_BASE + 0x28)
+#define TIM2_ARR REG32(TIM2_BASE + 0x2C)
 
 /* TIM3 (RM0091 18.4) */
 #define TIM3_BASE 0x40000400u
