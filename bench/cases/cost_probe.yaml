@@ -9,3 +9,4 @@ arm_at_s: null
 duration_s: 2.0
 criteria:
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -8,3 +8,4 @@ arm_at_s: null
 duration_s: 0.01
 criteria:
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

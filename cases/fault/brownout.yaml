@@ -18,3 +18,4 @@ criteria:
   firmware.fault_reports: {max: 0}
   failsafe_latency_ms: {max: 2}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

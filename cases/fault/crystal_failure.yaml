@@ -16,3 +16,4 @@ criteria:
   steady_state_error_rad: {max: 0.02}
   deadline.missed_periods: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

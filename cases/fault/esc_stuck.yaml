@@ -17,3 +17,4 @@ criteria:
   max_esc_us: {min: 1700}    # the loop pushes motor 3 hard to stop the swing
   resets: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

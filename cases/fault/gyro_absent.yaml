@@ -18,4 +18,5 @@ criteria:
   deadline.unsampled_periods: {min: 99, max: 101}   # 0.5 s of periods without a gyro sample
   steady_state_error_rad: {max: 0.05}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model
   resets: {max: 0}

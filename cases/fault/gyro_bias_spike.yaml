@@ -22,3 +22,4 @@ criteria:
   steady_state_error_rad: {max: 0.02}   # 0.25 when the implausible rate was integrated
   resets: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -17,3 +17,4 @@ faults:
 criteria:
   steady_state_error_rad: {max: 0.25}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -16,3 +16,4 @@ criteria:
   failsafe_latency_ms: {max: 120}
   recovery_ms: {max: 12}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -19,3 +19,4 @@ criteria:
   recovery_ms: {max: 12}
   resets: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -15,4 +15,5 @@ criteria:
   failsafe_latency_ms: {max: 12}   # the first sample after the fault, plus one period
   recovery_ms: {max: 12}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model
   resets: {max: 0}

@@ -21,3 +21,4 @@ criteria:
   steady_state_error_rad: {max: 0.05}
   resets: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

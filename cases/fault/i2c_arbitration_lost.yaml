@@ -16,4 +16,5 @@ criteria:
   recovery_ms: {max: 12}
   deadline.missed_periods: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model
   events: {match: "i2c I2C1 arbitration lost \\(ARLO\\)", from_s: 7.0, to_s: 7.005}

@@ -18,3 +18,4 @@ criteria:
   deadline.missed_periods: {max: 0}
   resets: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -17,3 +17,4 @@ criteria:
   firmware.boot_reset_flags: {min: 32, max: 63}   # IWDGRSTF set (bit 29 of RCC_CSR)
   failsafe_latency_ms: {max: 110}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -16,3 +16,4 @@ criteria:
   failsafe_latency_ms: {min: 400, max: 620}   # not before the timeout, not much after
   recovery_ms: {max: 120}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -19,3 +19,4 @@ criteria:
   recovery_ms: {max: 12}       # the delayed frames arrive from 5.8 s, before the window ends
   steady_state_error_rad: {max: 0.05}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

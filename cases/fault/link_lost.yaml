@@ -18,3 +18,4 @@ criteria:
   recovery_ms: {max: 120}                     # the first heartbeat after the cut
   steady_state_error_rad: {max: 0.05}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -19,3 +19,4 @@ criteria:
   min_esc_us: {min: 1000}
   resets: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -20,3 +20,4 @@ criteria:
   firmware.boot_faults: {min: 512, max: 512}     # FaultParamsDefault only
   firmware.param.kp: {min: 0.0999, max: 0.1001}  # the default (f32)
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -21,3 +21,4 @@ criteria:
   firmware.param.kd: {min: 0.0499, max: 0.0501}
   resets: {min: 1, max: 1}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

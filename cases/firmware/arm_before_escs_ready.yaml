@@ -14,3 +14,4 @@ criteria:
   firmware.boots: {min: 1, max: 1}      # the firmware runs (not a silent image) ...
   deadline.missed_periods: {max: 0}     # ... and writes the safe pulse every period
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

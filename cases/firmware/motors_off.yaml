@@ -12,3 +12,4 @@ criteria:
   max_esc_us: {max: 1000.5}
   deadline.missed_periods: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

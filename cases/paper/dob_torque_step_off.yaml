@@ -16,3 +16,4 @@ criteria:
   steady_state_error_rad: {min: 0.1}    # without the observer the torque leaves an offset (about 0.18 rad)
   deadline.missed_periods: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

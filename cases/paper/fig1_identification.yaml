@@ -10,4 +10,5 @@ params: {ident_amplitude: 0.005, ident_unit_s: 0.2, ident_sequence: 0}
 arm_at_s: 1.5
 criteria:
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model
   deadline.missed_periods: {max: 0}

@@ -13,3 +13,4 @@ disturbance:
 criteria:
   model_fit_pct: {max: 50}     # the disturbance dominates the prediction error
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

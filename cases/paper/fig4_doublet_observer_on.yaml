@@ -15,3 +15,4 @@ disturbance:
 criteria:
   model_fit_pct: {min: 70}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -23,6 +23,7 @@ criteria:
   deadline.missed_periods: {max: 0}
   deadline.worst_latency_us: {max: 5000}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model
   resets: {max: 0}
   # The firmware's own margins (telemetry): its period's work (sample, law, command,
   # telemetry queued) well inside the 2.5 ms before the PWM update that loads the

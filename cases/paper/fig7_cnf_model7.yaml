@@ -24,4 +24,5 @@ criteria:
   deadline.missed_periods: {max: 0}
   deadline.worst_latency_us: {max: 5000}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model
   resets: {max: 0}

@@ -20,3 +20,4 @@ criteria:
   tracking_iae_rad_s: {max: 3.0}      # CNF with the printed gains is slow (rise about 2 s): it lags
   deadline.missed_periods: {max: 0}
   guest_errors: {max: 0}
+  unmodelled_accesses: {max: 0}   # and nothing the bench does not model

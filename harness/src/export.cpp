@@ -224,7 +224,7 @@ ExportCounts export_bundle(const std::string &dir) {
                 slice(100 + line, "IRQ " + std::to_string(line), irq_up[line], e.t_ns);
                 irq_up.erase(line);
             }
-        } else if (e.kind == "reset" || e.kind == "fw_boot" || e.kind == "fw_fault_report" || e.kind == "guest_error" ||
+        } else if (e.kind == "reset" || e.kind == "fw_boot" || e.kind == "fw_fault_report" || e.kind == "guest_error" || e.kind == "unmodelled" ||
                    e.kind == "watchdog" || e.kind == "flash") {
             instant(6, e.kind, e.t_ns, e.detail);
         }

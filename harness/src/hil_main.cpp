@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <thread>
+#include <tuple>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -103,20 +104,25 @@ void print_summary(const nlohmann::json &m, const Verdict &v, const std::string 
         };
         std::printf("metrics:\n");
         for (const char *k : {"rise_time_s", "overshoot_pct", "settling_time_s", "settling_time_5pct_s",
-                              "steady_state_error_rad", "iae_rad_s", "peak_command", "guest_errors", "resets"})
+                              "steady_state_error_rad", "iae_rad_s", "peak_command", "guest_errors", "unmodelled_accesses",
+                              "resets"})
             show(k, m[k]);
         for (const char *k : {"failsafe_latency_ms", "recovery_ms"})
             if (!m[k].is_null()) show(k, m[k]);
         const auto &d = m["deadline"];
         for (const char *k : {"periods", "missed_periods", "worst_latency_us", "p99_latency_us", "mean_latency_us"})
             show((std::string("deadline.") + k).c_str(), d[k]);
-        if (m.value("guest_errors", 0) > 0) {
+        // The first few of each (the firmware's mistakes; the bench's gaps), from the event log.
+        for (const auto &[count, tag, label] : {std::tuple{"guest_errors", "\tguest_error\t", "guest error"},
+                                                std::tuple{"unmodelled_accesses", "\tunmodelled\t", "unmodelled"}}) {
+            if (m.value(count, 0) == 0) continue;
             std::ifstream ev(dir + "/events.tsv");
             std::string line;
             int shown = 0;
+            const size_t skip = std::strlen(tag);
             while (std::getline(ev, line) && shown < 5)
-                if (line.find("\tguest_error\t") != std::string::npos) {
-                    std::printf("  guest error: %s\n", line.substr(line.find("\tguest_error\t") + 13).c_str());
+                if (const size_t at = line.find(tag); at != std::string::npos) {
+                    std::printf("  %s: %s\n", label, line.substr(at + skip).c_str());
                     ++shown;
                 }
         }

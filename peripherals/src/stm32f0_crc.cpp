@@ -12,12 +12,6 @@ namespace hil {
 using namespace crc;
 
 namespace {
-uint32_t reverse_bits(uint32_t v, unsigned bits) {
-    uint32_t r = 0;
-    for (unsigned i = 0; i < bits; ++i) r |= ((v >> i) & 1u) << (bits - 1 - i);
-    return r;
-}
-uint32_t low_mask(unsigned bits) { return bits >= 32 ? 0xFFFFFFFFu : (1u << bits) - 1u; }
 // Each group of `unit` bits of a `bits`-wide value bit-reversed in place (7.3: 0x1A2B3C4D is
 // processed as 0x58D43CB2 by byte, 0xD458B23C by half-word, 0xB23CD458 by word).
 uint32_t reverse_groups(uint32_t v, unsigned bits, unsigned unit) {

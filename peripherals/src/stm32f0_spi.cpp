@@ -15,12 +15,6 @@ namespace hil {
 using namespace spi;
 
 namespace {
-uint32_t reverse_bits(uint32_t v, unsigned bits) {
-    uint32_t r = 0;
-    for (unsigned i = 0; i < bits; ++i) r |= ((v >> i) & 1u) << (bits - 1 - i);
-    return r;
-}
-uint32_t low_mask(unsigned bits) { return bits >= 32 ? 0xFFFFFFFFu : (1u << bits) - 1u; }
 // FTLVL/FRLVL (28.9.3): 00 empty, 01 a quarter, 10 a half, 11 more than a half (full).
 uint32_t fifo_level(size_t bytes) { return bytes >= 3 ? 3u : static_cast<uint32_t>(bytes); }
 // The SPI CRC (28.5.12): a serial CRC of `width` bits over the frame's bits in wire order.

@@ -14,20 +14,12 @@
 #include "case_file.hpp"
 #include "pattern.hpp"
 #include "runner.hpp"
+#include "input_error.hpp"
 #include "temp_file.hpp"
 
 using namespace hil;
 
 namespace {
-std::string error_of(const std::function<void()> &f) {
-    try {
-        f();
-    } catch (const InputError &e) {
-        return e.what();
-    }
-    return "";
-}
-std::string rigs() { return std::string(HIL_SOURCE_DIR) + "/cases/rigs"; }
 Case parse(const std::string &text) { return parse_case(text, "/tmp/hil_unit_case.yaml", rigs()); }
 std::string slurp(const std::string &path) {
     std::ifstream in(path, std::ios::binary);

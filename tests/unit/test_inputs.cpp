@@ -8,22 +8,11 @@
 
 #include "case_file.hpp"
 #include "image.hpp"
+#include "input_error.hpp"
 #include "temp_file.hpp"
 
 using namespace hil;
 namespace fs = std::filesystem;
-
-namespace {
-std::string error_of(const std::function<void()> &f) {
-    try {
-        f();
-    } catch (const InputError &e) {
-        return e.what();
-    }
-    return "";
-}
-std::string rigs() { return std::string(HIL_SOURCE_DIR) + "/cases/rigs"; }
-}  // namespace
 
 TEST(Image, TruncatedElfIsRejected) {
     const std::string p = write_temp("trunc.elf", std::string("\x7f" "ELF\x01\x01\x01", 7));

@@ -19,6 +19,16 @@ inline Time cycles_to_ns(uint64_t cycles, uint64_t hz) {
     return hz ? static_cast<Time>((static_cast<unsigned __int128>(cycles) * kNsPerS) / hz) : kNever;
 }
 
+// The low `bits` bits set (bits 0..32).
+constexpr uint32_t low_mask(unsigned bits) { return bits >= 32 ? 0xFFFFFFFFu : (1u << bits) - 1u; }
+
+// The low `bits` bits of v in reverse order (the CRC unit's and SPI's LSB-first reversals).
+constexpr uint32_t reverse_bits(uint32_t v, unsigned bits) {
+    uint32_t r = 0;
+    for (unsigned i = 0; i < bits; ++i) r |= ((v >> i) & 1u) << (bits - 1 - i);
+    return r;
+}
+
 // A register field: bit position and width, so code names fields, not masks.
 struct Field {
     unsigned shift;
