@@ -20,7 +20,11 @@ void bound_this_process(const hil::RunConfig &c) {
     constexpr double kGrace_s = 10;  // the harness's own limit comes first
     if (c.parent_pid > 0) {
         prctl(PR_SET_PDEATHSIG, SIGKILL);
-        if (getppid() != static_cast<pid_t>(c.parent_pid)) _exit(3);
+        if (getppid() != static_cast<pid_t>(c.parent_pid)) {
+            std::fprintf(stderr, "hil-bridge: the hil run that started this emulator (pid %lld) is gone; ending\n",
+                         static_cast<long long>(c.parent_pid));
+            _exit(3);
+        }
     }
     if (c.wall_timeout_s > 0)
         std::thread([limit = c.wall_timeout_s + kGrace_s] {
