@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "chip_host.hpp"
 #include "hil/findings.hpp"
 #include "hil/stm32f072.hpp"
 
@@ -36,10 +37,7 @@ struct Chip {
     Scheduler sched;
     I2cBus bus;
     Stm32f072 chip{sink, sched, bus,
-                   Stm32f072::Host{[](unsigned, bool) {}, [](uint64_t) {}, [](Time, Stm32f0Rcc::ResetCause, const char *) {},
-                                   [](uint32_t, void *, unsigned) { return true; },
-                                   [](uint32_t, const void *, unsigned) { return true; },
-                                   [](uint32_t, const void *, unsigned) { return true; }}};
+                   test_host()};
     Chip() { chip.system_reset(0, Stm32f0Rcc::ResetCause::PowerOn); }
     uint32_t rd(uint32_t a, Time t = 0) {
         uint32_t v = 0;

@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "chip_host.hpp"
 #include "hil/stm32f072.hpp"
 #include "test_sink.hpp"
 
@@ -20,10 +21,7 @@ struct Chip {
     I2cBus bus;
     std::vector<uint8_t> flash_bytes = std::vector<uint8_t>(128 * 1024, 0xFF);
     Stm32f072 chip{sink, sched, bus,
-                   Stm32f072::Host{[this](unsigned line, bool level) { nvic[line] = level; }, [](uint64_t) {}, [](Time, Stm32f0Rcc::ResetCause, const char *) {},
-                                   [](uint32_t, void *, unsigned) { return true; },
-                                   [](uint32_t, const void *, unsigned) { return true; },
-                                   [](uint32_t, const void *, unsigned) { return true; }}};
+                   test_host([this](unsigned line, bool level) { nvic[line] = level; })};
     uint32_t rd(uint32_t a, Time t) {
         uint32_t v = 0;
         chip.read(a, 4, t, v);

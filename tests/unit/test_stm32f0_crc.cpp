@@ -8,6 +8,7 @@
 #include <cstring>
 #include <vector>
 
+#include "chip_host.hpp"
 #include "hil/stm32f072.hpp"
 #include "hil/stm32f0_crc.hpp"
 #include "test_sink.hpp"
@@ -186,10 +187,7 @@ TEST(Stm32f072Crc, AnswersOnceCrcenIsSetAndTakesByteWrites) {
     Scheduler sched;
     I2cBus bus;
     Stm32f072 chip{sink, sched, bus,
-                   Stm32f072::Host{[](unsigned, bool) {}, [](uint64_t) {}, [](Time, Stm32f0Rcc::ResetCause, const char *) {},
-                                   [](uint32_t, void *, unsigned) { return true; },
-                                   [](uint32_t, const void *, unsigned) { return true; },
-                                   [](uint32_t, const void *, unsigned) { return true; }}};
+                   test_host()};
     uint32_t v = 0;
     chip.read(kBase + DR, 4, 0, v);
     EXPECT_EQ(v, 0u) << "clock off: reads zero";

@@ -11,6 +11,7 @@
 
 #include <vector>
 
+#include "chip_host.hpp"
 #include "hil/l3gd20.hpp"
 #include "hil/stm32f072.hpp"
 #include "hil/stm32f0_spi.hpp"
@@ -357,11 +358,7 @@ TEST(Stm32f072Spi, GyroOnSpi2WithGpioChipSelect) {
     I2cBus bus;
     bool nvic[33] = {};
     Stm32f072 chip{sink, sched, bus,
-                   Stm32f072::Host{[&](unsigned line, bool level) { nvic[line] = level; }, [](uint64_t) {},
-                                   [](Time, Stm32f0Rcc::ResetCause, const char *) {},
-                                   [](uint32_t, void *, unsigned) { return true; },
-                                   [](uint32_t, const void *, unsigned) { return true; },
-                                   [](uint32_t, const void *, unsigned) { return true; }}};
+                   test_host([&](unsigned line, bool level) { nvic[line] = level; })};
     L3gd20 g(sink, turning, noiseless());
     chip.attach_spi({2, {1, 13, 0}, {1, 14, 0}, {1, 15, 0}, 2, 0}, g);
     const auto wr = [&](uint32_t a, uint32_t v, unsigned size = 4) { chip.write(a, size, v, 0); };
