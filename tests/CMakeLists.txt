@@ -6,7 +6,7 @@ add_executable(unit_tests
   unit/test_stm32f0_usart.cpp unit/test_link_protocol.cpp unit/test_inputs.cpp unit/test_hinge_rig.cpp
   unit/test_control.cpp unit/test_param_store.cpp unit/test_stm32f0_misc.cpp unit/test_stm32f0_dma.cpp
   unit/test_stm32f072.cpp unit/test_sensor_pins.cpp unit/test_sensor_fifo.cpp unit/test_recordings.cpp unit/test_fail_closed.cpp
-  unit/test_image_trailer.cpp
+  unit/test_image_trailer.cpp unit/test_board_file.cpp
   unit/test_findings.cpp
   unit/test_stm32f0_crc.cpp unit/test_stm32f0_spi.cpp
   # the firmware's pure control code, compiled for the host
@@ -249,6 +249,9 @@ set_tests_properties(harness.events_criterion_fails_on_a_forbidden_line PROPERTI
 add_test(NAME harness.schema_doc_is_current
   COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DDOC=${CMAKE_SOURCE_DIR}/docs/CASES.md -P ${CMAKE_CURRENT_SOURCE_DIR}/schema.cmake)
 set_tests_properties(harness.schema_doc_is_current PROPERTIES LABELS harness)
+add_test(NAME harness.board_schema_doc_is_current
+  COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DARGS=--boards -DDOC=${CMAKE_SOURCE_DIR}/docs/BOARDS.md -P ${CMAKE_CURRENT_SOURCE_DIR}/schema.cmake)
+set_tests_properties(harness.board_schema_doc_is_current PROPERTIES LABELS harness)
 # A firmware that never configures its clock and floods the link: every case gets a
 # clear verdict in bounded time and the gate refuses it.
 add_test(NAME gate.flooding_unclocked_image_is_refused

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,174 +13,15 @@
 #include <sstream>
 
 #include "link_protocol.hpp"
+#include "board_file.hpp"
+#include "hil/stm32f072.hpp"
 #include "pattern.hpp"
+#include "yaml_reader.hpp"
 
 namespace hil {
 namespace fs = std::filesystem;
 
 namespace {
-
-class Reader {
-public:
-    // echo: whether errors may quote the file's text. Off for a file the case only names
-    // (params_file): an error must not print the content of a file that is not a case.
-    explicit Reader(std::string file, bool echo = true) : file_(std::move(file)), echo_(echo) {}
-
-    // A value from the file as an error quotes it: 'text', or nothing where it must not be shown.
-    std::string quoted(const std::string &text) const { return echo_ ? "'" + text + "'" : "(value not shown)"; }
-
-    [[noreturn]] void fail(const YAML::Node &n, const std::string &msg) const {
-        std::ostringstream os;
-        os << file_ << ":" << (n.Mark().line >= 0 ? n.Mark().line + 1 : 0) << ": " << msg;
-        throw InputError(os.str());
-    }
-
-    void only(const YAML::Node &map, const std::string &where, std::initializer_list<const char *> keys) const {
-        only(map, where, std::vector<std::string>(keys.begin(), keys.end()));
-    }
-    void only(const YAML::Node &map, const std::string &where, const std::vector<std::string> &keys) const {
-        if (!map.IsMap()) fail(map, where + " must be a mapping");
-        std::set<std::string> allowed(keys.begin(), keys.end());
-        for (const auto &kv : map) {
-            const std::string k = kv.first.Scalar();
-            if (!allowed.count(k)) {
-                std::string list;
-                for (const auto &a : allowed) list += (list.empty() ? "" : ", ") + a;
-                fail(kv.first, "unknown key '" + k + "' in " + where + " (allowed: " + list + ")");
-            }
-        }
-    }
-
-    double number(const YAML::Node &n, const std::string &key, double min, double max) const {
-        if (!n.IsScalar()) fail(n, "'" + key + "' must be a number");
-        double v;
-        try {
-            v = n.as<double>();
-        } catch (const YAML::Exception &) {
-            fail(n, "'" + key + "' must be a number, got " + quoted(n.Scalar()));
-        }
-        if (!std::isfinite(v) || v < min || v > max) {
-            std::ostringstream os;
-            os << "'" << key << "' = " << (echo_ ? n.Scalar() : std::string("(value not shown)")) << " is out of range ["
-               << min << ", " << max << "]";
-            fail(n, os.str());
-        }
-        return v;
-    }
-
-    double number(const YAML::Node &map, const char *key, double min, double max, double dflt) const {
-        const YAML::Node n = map[key];
-        return n ? number(n, key, min, max) : dflt;
-    }
-
-    std::string text(const YAML::Node &n, const std::string &key, size_t max_len = 4096) const {
-        if (!n.IsScalar()) fail(n, "'" + key + "' must be a string");
-        if (n.Scalar().size() > max_len) fail(n, "'" + key + "' is longer than " + std::to_string(max_len) + " characters");
-        return n.Scalar();
-    }
-
-    bool boolean(const YAML::Node &n, const std::string &key) const {
-        try {
-            return n.as<bool>();
-        } catch (const YAML::Exception &) {
-            fail(n, "'" + key + "' must be true or false");
-        }
-    }
-
-    const std::string &file() const { return file_; }
-
-private:
-    std::string file_;
-    bool echo_;
-};
-
-constexpr int kMaxYamlDepth = 32;
-
-// What YAML allows but a case must not have: a key that is not a plain scalar (a list or a
-// mapping as a key), and a key given twice in one mapping (yaml-cpp keeps both and a
-// lookup finds only the first, so a second `criteria:` would be dropped in silence).
-constexpr size_t kMaxYamlNodes = 1u << 18;  // aliases can expand a small file into a vast tree
-
-void check_structure(const Reader &r, const YAML::Node &n, int depth, size_t &nodes) {
-    if (depth > kMaxYamlDepth) r.fail(n, "nested deeper than " + std::to_string(kMaxYamlDepth) + " levels");
-    if (++nodes > kMaxYamlNodes) r.fail(n, "more than " + std::to_string(kMaxYamlNodes) + " values (aliases expanding?)");
-    if (n.IsSequence())
-        for (const auto &x : n) check_structure(r, x, depth + 1, nodes);
-    if (!n.IsMap()) return;
-    std::map<std::string, int> seen;  // key -> its line
-    for (const auto &kv : n) {
-        if (!kv.first.IsScalar()) r.fail(kv.first, "a key must be a plain word, not a list, a mapping or null");
-        const std::string &k = kv.first.Scalar();
-        const int line = kv.first.Mark().line + 1;
-        if (const auto it = seen.find(k); it != seen.end())
-            r.fail(kv.first, "key " + r.quoted(k) + " given twice in one mapping (first on line " + std::to_string(it->second) + ")");
-        seen.emplace(k, line);
-        check_structure(r, kv.second, depth + 1, nodes);
-    }
-}
-
-YAML::Node load_yaml(const Reader &r, const std::string &text) {
-    if (text.size() > (1u << 20)) throw InputError(r.file() + ": larger than 1 MiB; not a case file");
-    YAML::Node root;
-    try {
-        root = YAML::Load(text);
-    } catch (const YAML::Exception &e) {
-        std::ostringstream os;
-        os << r.file() << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg;
-        throw InputError(os.str());
-    }
-    size_t nodes = 0;
-    check_structure(r, root, 0, nodes);
-    return root;
-}
-
-// The folder a case's file references must stay in: the Git work tree holding the case
-// file, or the case's folder if it is in none.
-fs::path case_tree(const std::string &case_path) {
-    std::error_code ec;
-    fs::path dir = fs::weakly_canonical(fs::absolute(case_path).parent_path(), ec);
-    for (fs::path p = dir; !p.empty(); p = p.parent_path()) {
-        if (fs::exists(p / ".git", ec)) return p;
-        if (p == p.parent_path()) break;
-    }
-    return dir;
-}
-
-bool inside(const fs::path &file, const fs::path &dir) {
-    const auto [d, f] = std::mismatch(dir.begin(), dir.end(), file.begin(), file.end());
-    return d == dir.end();
-}
-
-// A file a case names (image, params_file): relative to the case file, a regular file (not
-// a device, a FIFO or a folder) of at most max_bytes, inside the case's tree unless allowed.
-std::string case_file_ref(const Reader &r, const YAML::Node &n, const std::string &key, const std::string &case_path,
-                          uintmax_t max_bytes, const CaseOptions &opt) {
-    fs::path p = r.text(n, key);
-    if (p.empty()) r.fail(n, "'" + key + "' is empty");
-    if (p.is_relative()) p = fs::path(case_path).parent_path() / p;
-    std::error_code ec;
-    const fs::path real = fs::weakly_canonical(fs::absolute(p), ec);
-    if (ec || !fs::exists(real, ec)) r.fail(n, "'" + key + "': no such file " + p.lexically_normal().string());
-    if (!fs::is_regular_file(real, ec)) r.fail(n, "'" + key + "': " + real.string() + " is not a regular file");
-    if (fs::file_size(real, ec) > max_bytes)
-        r.fail(n, "'" + key + "': " + real.string() + " is larger than " + std::to_string(max_bytes >> 20) + " MiB");
-    const fs::path tree = case_tree(case_path);
-    if (!opt.allow_outside_paths && !inside(real, tree))
-        r.fail(n, "'" + key + "': " + real.string() + " lies outside the case's tree " + tree.string() +
-                      " (a case may name only files beside it; hil run --allow-outside-paths lifts this for a trusted case)");
-    return real.string();
-}
-
-std::string read_small_file(const std::string &path) {
-    std::ifstream in(path, std::ios::binary);
-    std::string text;
-    char buf[65536];
-    while (in && text.size() <= (1u << 20)) {
-        in.read(buf, sizeof buf);
-        text.append(buf, static_cast<size_t>(in.gcount()));
-    }
-    return text;
-}
 
 void apply_rig(const Reader &r, const YAML::Node &map, const std::string &where, RigParams &rig) {
     if (!map.IsMap()) r.fail(map, where + " must be a mapping");
@@ -191,6 +33,35 @@ void apply_rig(const Reader &r, const YAML::Node &map, const std::string &where,
         if (!spec) r.fail(kv.first, "unknown rig parameter '" + k + "' in " + where + " (see docs/CASES.md)");
         rig.*(spec->field) = r.number(kv.second, k, spec->min, spec->max);
     }
+}
+
+// A rig or board a case names: NAME, a file in the bench's folder dir, or a path to a .yaml
+// file relative to the case (its copy beside case.yaml when the case is a bundle's).
+std::string preset_file(const Reader &r, const YAML::Node &n, const std::string &key, const std::string &value,
+                        const std::string &dir, const std::string &case_path, const CaseOptions &options) {
+    if (is_preset_name(value)) {
+        const std::string file = dir + "/" + value + ".yaml";
+        if (!fs::is_regular_file(file)) {
+            std::string known;
+            std::error_code ec;
+            std::vector<std::string> names;
+            for (const auto &e : fs::directory_iterator(dir, ec))
+                if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+            std::sort(names.begin(), names.end());
+            for (const auto &x : names) known += (known.empty() ? "" : ", ") + x;
+            r.fail(n ? n : YAML::Node(), "unknown " + key + " '" + value + "' (" + (known.empty() ? "none in " + dir : "known: " + known) +
+                                             "; or a path to a .yaml file beside the case)");
+        }
+        return file;
+    }
+    if (value.size() < 6 || value.compare(value.size() - 5, 5, ".yaml") != 0)
+        r.fail(n, "'" + key + "' is a name (letters, digits, '-', '_') or a path to a .yaml file, not '" + value + "'");
+    if (!options.bundle_dir.empty()) {  // the bundle keeps the file it ran with
+        const std::string copy = options.bundle_dir + "/" + key + ".yaml";
+        if (!fs::is_regular_file(copy)) r.fail(n, "'" + key + "': the bundle has no copy " + copy);
+        return copy;
+    }
+    return file_ref(r, n, key, case_path, 1u << 20, options.allow_outside_paths);
 }
 
 void load_sensors(const Reader &r, const YAML::Node &n, Case &c) {
@@ -302,6 +173,28 @@ std::vector<Segment> load_shapes(const Reader &r, const YAML::Node &list, const 
     return out;
 }
 
+// Why a fault cannot act on this board ("" if it can): its target must be something the
+// board has, and a fault of the I2C lines needs its sensor on I2C.
+std::string fault_off_board(const FaultSpec &f, const Board &b) {
+    const std::string on = " on board " + b.name + " (" + b.file + ")";
+    if (f.target == "gyro" || f.target == "accel" || f.target == "mag") {
+        const SensorWiring *s = b.sensor(f.target);
+        if (!s) return "there is no " + f.target + on;
+        const bool i2c_only = f.type == "clock_stretch" || f.type == "i2c_data_nack" || f.type == "i2c_corrupt";
+        if (i2c_only && s->bus.rfind("i2c", 0) != 0) return "'" + f.type + "' acts on I2C, and the " + f.target + " is on " + s->bus + on;
+    } else if (f.target == "i2c1" || f.target == "i2c2") {
+        if (f.type != "irq_stuck" && f.type != "bus_error" && !b.bus(f.target)) return "the board wires no " + f.target + on;
+    } else if (f.target.size() == 1 && f.target[0] >= '1' && f.target[0] <= '4') {
+        const bool wired = std::any_of(b.escs.begin(), b.escs.end(), [&](const EscWiring &e) { return e.motor == unsigned(f.target[0] - '0'); });
+        if (!wired) return "motor " + f.target + " has no ESC" + on;
+    } else if (f.target == "rx") {
+        if (!b.link.usart) return "there is no link USART" + on;
+    } else if (f.target == "hse") {
+        if (!b.crystal_hz) return "there is no crystal" + on;
+    }
+    return "";
+}
+
 }  // namespace
 
 const std::vector<CaseKeySpec> &case_key_specs() {
@@ -310,11 +203,12 @@ const std::vector<CaseKeySpec> &case_key_specs() {
         {"description", "text", "", "", "one line for reports"},
         {"labels", "list of words", "", "[]", "ctest labels (ctest -L NAME)"},
         {"image", "path", "", "build/firmware/flight.elf", "ELF, Intel HEX or bin to run, relative to the case file"},
-        {"rig", "preset name", "cases/rigs/NAME.yaml", "paper-450", "the rig's physical parameters"},
+        {"rig", "preset name or path", "cases/rigs/NAME.yaml, or a .yaml path relative to the case", "paper-450", "the rig's physical parameters"},
         {"rig_overrides", "mapping", "rig parameters below", "{}", "changes to the preset"},
         {"plant", "rig | linear", "", "rig", "the Bullet hinge rig, or the linear rate model"},
         {"linear_model", "{b0, a1, a0, period_s}", "rad/s, -, -, s", "paper (7), 0.005 s", "the model plant: linear runs"},
-        {"gyro_bus", "i2c1 | spi2", "", "i2c1", "the L3GD20 on I2C1 (address 0x6B), or alone on SPI2 (PB13-PB15, CS on PC0) as the STM32F072B-Discovery wires it"},
+        {"board", "board name or path", "boards/NAME.yaml, or a .yaml path relative to the case", "paper-rig",
+         "the board's wiring: which pins, timers, buses and USARTs connect the chip to the ESCs, sensors and link (docs/BOARDS.md)"},
         {"sensors", "mapping", "gyro_bias_dps [x,y,z], gyro_noise_density_dps_rtHz, gyro_scale_error, gyro_cross_axis, accel_bias_g [x,y,z], "
                               "accel_noise_density_g_rtHz, accel_cross_axis", "datasheet values", "sensor error parameters"},
         {"initial_angle_rad", "number", "rad, [-1.5, 1.5]", "0", "hinge angle at power-on"},
@@ -420,19 +314,23 @@ const std::vector<FaultTypeSpec> &fault_type_specs() {
     const auto imu = [](T t) { return t == "gyro" || t == "accel"; };
     const auto motor = [](T t) { return t.size() == 1 && t[0] >= '1' && t[0] <= '4'; };
     const auto rx = [](T t) { return t == "rx"; };
+    const auto i2c_bus = [](T t) { return t == "i2c1" || t == "i2c2"; };
+    const auto irq_block = [](T t) { return Stm32f072::irq_block(t) != nullptr; };
+    const auto bus_block = [](T t) { return Stm32f072::irq_block(t) && t.rfind("dma", 0) != 0; };
     static const std::vector<FaultTypeSpec> specs = {
-        {"device_absent", "gyro, accel or mag", sensor, nullptr, 0, 0, "NACKs its address"},
-        {"clock_stretch", "gyro, accel or mag", sensor, nullptr, 0, 0, "holds SCL low until end_s (a hung bus)"},
-        {"sda_low", "i2c1 (the bus)", [](T t) { return t == "i2c1"; }, nullptr, 0, 0,
+        {"device_absent", "gyro, accel or mag", sensor, nullptr, 0, 0,
+         "off its bus: on I2C its address is not acknowledged; on SPI it ignores its chip select (MISO undriven)"},
+        {"clock_stretch", "gyro, accel or mag (on I2C)", sensor, nullptr, 0, 0, "holds SCL low until end_s (a hung bus)"},
+        {"sda_low", "an I2C bus (i2c1, i2c2)", i2c_bus, nullptr, 0, 0,
          "SDA held low until end_s: no START can be made, the bus stays busy"},
-        {"i2c_arbitration_lost", "i2c1 (the bus)", [](T t) { return t == "i2c1"; }, nullptr, 0, 0,
+        {"i2c_arbitration_lost", "an I2C bus (i2c1, i2c2)", i2c_bus, nullptr, 0, 0,
          "another driver pulls SDA low while the MCU sends a 1 (EMI, a second master): each address or byte on "
          "the lines in the window ends in ARLO, the bus released with no STOP (RM0091 26.4.15)"},
-        {"i2c_bus_error", "i2c1 (the bus)", [](T t) { return t == "i2c1"; }, nullptr, 0, 0,
+        {"i2c_bus_error", "an I2C bus (i2c1, i2c2)", i2c_bus, nullptr, 0, 0,
          "a START or STOP out of place (a glitch while SCL is high): each address or byte in the window ends in "
          "BERR and the bus is released"},
-        {"i2c_data_nack", "gyro, accel or mag", sensor, nullptr, 0, 0, "NACKs the data bytes written to it"},
-        {"i2c_corrupt", "gyro, accel or mag", sensor, nullptr, 0, 0, "every byte it sends has bit 0 flipped"},
+        {"i2c_data_nack", "gyro, accel or mag (on I2C)", sensor, nullptr, 0, 0, "NACKs the data bytes written to it"},
+        {"i2c_corrupt", "gyro, accel or mag (on I2C)", sensor, nullptr, 0, 0, "every byte it sends has bit 0 flipped"},
         {"sensor_stuck", "gyro or accel", imu, nullptr, 0, 0, "new samples repeat the last output"},
         {"sensor_dropout", "gyro or accel", imu, nullptr, 0, 0, "no new sample at all (data-ready never set)"},
         {"sensor_bias", "gyro or accel", imu, "dps (gyro) or g (accel)", -2000, 2000, "added to every axis's input (a spike: a short window)"},
@@ -448,16 +346,15 @@ const std::vector<FaultTypeSpec> &fault_type_specs() {
         {"link_lost", "rx (the bytes the bench sends)", rx, nullptr, 0, 0, "the bytes never arrive"},
         {"link_corrupt", "rx (the bytes the bench sends)", rx, nullptr, 0, 0, "bit 4 of every byte flipped"},
         {"link_delay", "rx (the bytes the bench sends)", rx, "s", 0, 10, "what is sent in the window arrives this much later"},
-        {"crystal_failure", "hse (the 8 MHz crystal)", [](T t) { return t == "hse"; }, nullptr, 0, 0,
+        {"crystal_failure", "hse (the board's crystal)", [](T t) { return t == "hse"; }, nullptr, 0, 0,
          "the crystal stops oscillating: at start, HSERDY never set and no PLL from HSE; later, the clock security system (CSSON) moves SYSCLK to HSI and raises the NMI"},
         {"mcu_reset", "pin (NRST) or power (a brown-out: SRAM lost)", [](T t) { return t == "pin" || t == "power"; }, nullptr, 0, 0,
          "a reset at start_s"},
         {"flash_corrupt", "params (the parameter page)", [](T t) { return t == "params"; }, nullptr, 0, 0,
          "one bit of the parameter page flipped at start_s"},
-        {"irq_stuck", "usart1, tim3, i2c1 or dma1_ch2_3",
-         [](T t) { return t == "usart1" || t == "tim3" || t == "i2c1" || t == "dma1_ch2_3"; }, nullptr, 0, 0,
-         "the NVIC line held active (an interrupt storm)"},
-        {"bus_error", "usart1, tim3 or i2c1", [](T t) { return t == "usart1" || t == "tim3" || t == "i2c1"; }, nullptr, 0, 0,
+        {"irq_stuck", "a block with an NVIC line: tim1-3, tim14-17, i2c1-2, spi1-2, usart1-2, dma1_ch1, dma1_ch2_3, dma1_ch4_7",
+         irq_block, nullptr, 0, 0, "the NVIC line held active (an interrupt storm)"},
+        {"bus_error", "a timer, I2C, SPI or USART block (tim3, i2c2, usart1 ...)", bus_block, nullptr, 0, 0,
          "every access to the block is a bus error (HardFault)"},
     };
     return specs;
@@ -482,10 +379,13 @@ Case load_case(const std::string &path, const std::string &presets_dir, const Ca
 Case load_bundle_case(const std::string &bundle_dir, const std::string &presets_dir) {
     CaseOptions options;
     options.open_files = false;
+    options.bundle_dir = bundle_dir;
     return load_case(bundle_dir + "/case.yaml", presets_dir, options);
 }
 
-Case parse_case(const std::string &text, const std::string &path, const std::string &presets_dir, const CaseOptions &options) {
+Case parse_case(const std::string &text, const std::string &path, const std::string &presets_dir, const CaseOptions &given) {
+    CaseOptions options = given;
+    if (options.boards_dir.empty()) options.boards_dir = default_boards_dir();
     const Reader r(path);
     const YAML::Node root = load_yaml(r, text);
     if (!root.IsMap()) r.fail(root, "a case is a mapping of keys (name, duration_s, reference, criteria, ...)");
@@ -511,18 +411,26 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
         }
     }
     if (const YAML::Node img = root["image"])
-        c.image = options.open_files ? case_file_ref(r, img, "image", path, 64u << 20, options) : r.text(img, "image");
+        c.image = options.open_files ? file_ref(r, img, "image", path, 64u << 20, options.allow_outside_paths) : r.text(img, "image");
     // Rig: preset first, then the case's overrides.
-    c.rig_preset = root["rig"] ? r.text(root["rig"], "rig", 100) : "paper-450";
-    if (c.rig_preset.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
-        r.fail(root["rig"], "a rig preset name is letters, digits, '-' and '_' (a file in cases/rigs/)");
+    c.rig_preset = root["rig"] ? r.text(root["rig"], "rig", 1000) : "paper-450";
     {
-        const std::string preset_path = presets_dir + "/" + c.rig_preset + ".yaml";
-        if (!fs::is_regular_file(preset_path)) r.fail(root["rig"] ? root["rig"] : root, "unknown rig preset '" + c.rig_preset + "' (no " + preset_path + ")");
+        const std::string preset_path = c.rig_file = preset_file(r, root["rig"], "rig", c.rig_preset, presets_dir, path, options);
         const Reader pr(preset_path);
         const YAML::Node preset = load_yaml(pr, read_small_file(preset_path));
         pr.only(preset, "the rig preset", {"name", "description", "params"});
         if (preset["params"]) apply_rig(pr, preset["params"], "params", c.rig);
+    }
+    c.board_ref = root["board"] ? r.text(root["board"], "board", 1000) : kDefaultBoard;
+    if (!options.bundle_dir.empty() && fs::is_regular_file(options.bundle_dir + "/board.yaml")) {
+        c.board = load_board(options.bundle_dir + "/board.yaml", options.boards_dir);  // the board the bundle ran on
+    } else if (!options.board_override.empty()) {  // hil run --board: the user's word, from the command line
+        c.board_ref = options.board_override;
+        const std::string file = is_preset_name(c.board_ref) ? options.boards_dir + "/" + c.board_ref + ".yaml" : c.board_ref;
+        if (!fs::is_regular_file(file)) throw InputError("--board " + c.board_ref + ": no board file " + file);
+        c.board = load_board(file, options.boards_dir);
+    } else {
+        c.board = load_board(preset_file(r, root["board"], "board", c.board_ref, options.boards_dir, path, options), options.boards_dir);
     }
     if (root["rig_overrides"]) apply_rig(r, root["rig_overrides"], "rig_overrides", c.rig);
     if (root["plant"]) {
@@ -562,10 +470,6 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     c.max_file_bytes = static_cast<uint64_t>(r.number(root, "max_file_mb", 1, 65536, static_cast<double>(c.max_file_bytes >> 20))) << 20;
     c.max_bundle_bytes = static_cast<uint64_t>(r.number(root, "max_bundle_mb", 1, 262144, static_cast<double>(c.max_bundle_bytes >> 20))) << 20;
     if (root["observer"]) c.observer = r.boolean(root["observer"], "observer");
-    if (root["gyro_bus"]) {
-        c.gyro_bus = r.text(root["gyro_bus"], "gyro_bus", 8);
-        if (c.gyro_bus != "i2c1" && c.gyro_bus != "spi2") r.fail(root["gyro_bus"], "'gyro_bus' must be i2c1 or spi2");
-    }
     if (root["mode"]) {
         c.mode = r.text(root["mode"], "mode", 16);
         if (c.mode != "off" && c.mode != "pd" && c.mode != "cnf" && c.mode != "identify")
@@ -574,7 +478,7 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     if (const YAML::Node pf = root["params_file"]; pf && !options.open_files) {
         r.text(pf, "params_file");
     } else if (pf) {  // e.g. hil identify's identified_params.yaml
-        const std::string file = case_file_ref(r, pf, "params_file", path, 1u << 20, options);
+        const std::string file = file_ref(r, pf, "params_file", path, 1u << 20, options.allow_outside_paths);
         const Reader fr(file, false);  // not a case: its errors quote none of its text
         const YAML::Node params = load_yaml(fr, read_small_file(file));
         if (!params.IsMap()) fr.fail(params, "a params file is a mapping of firmware parameters");
@@ -633,6 +537,7 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
             }
             if (!ft->target_ok(spec.target))
                 r.fail(f["target"], "'" + spec.type + "' targets " + ft->targets + ", not '" + spec.target + "'");
+            if (const std::string why = fault_off_board(spec, c.board); !why.empty()) r.fail(f["target"], why);
             if (ft->value_unit && !f["value"])
                 r.fail(f, "'" + spec.type + "' needs 'value' [" + ft->value_unit + "]");
             if (!ft->value_unit && f["value"]) r.fail(f["value"], "'" + spec.type + "' takes no 'value'");

@@ -10,14 +10,9 @@
 
 #include "hil/run_config.hpp"
 #include "signals.hpp"
+#include "yaml_reader.hpp"
 
 namespace hil {
-
-// A user error in an input file: "file:line: message".
-class InputError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
 
 struct ReferenceStep {
     double at_s;
@@ -45,7 +40,10 @@ struct Case {
     std::string description;
     std::vector<std::string> labels;
     std::string image;                // resolved path; empty = the project's flight firmware
-    std::string rig_preset;
+    std::string rig_preset;           // as the case names it: a preset name or a path
+    std::string rig_file;             // the preset file it resolved to
+    std::string board_ref;            // likewise the board (board.file: the file it resolved to)
+    Board board;
     RigParams rig;
     std::string plant = "rig";        // rig (Bullet) | linear (the rate model `linear`)
     LinearModelParams linear;         // paper (7) unless the case gives another
@@ -61,7 +59,6 @@ struct Case {
     double link_heartbeat_s = 0.1;    // the bench re-sends the reference this often (0: never)
     std::string mode = "cnf";         // off | pd | cnf | identify
     bool observer = false;            // the disturbance observer of Fig. 2 on top of the mode
-    std::string gyro_bus = "i2c1";    // where the L3GD20 sits: i2c1 (this board) | spi2 (CS PC0, as the STM32F072B-Discovery)
     std::map<std::string, double> params;  // firmware parameters (link ParamId names)
     double setup_at_s = 0.05;         // when mode and parameters are sent
     std::optional<double> arm_at_s = 1.5;
@@ -91,6 +88,9 @@ struct Case {
 struct CaseOptions {
     bool allow_outside_paths = false;
     bool open_files = true;  // false: image and params_file are read as text, not opened (hil evaluate)
+    std::string boards_dir;  // where `board: NAME` finds NAME.yaml (and boards_dir/mcu the MCU tables)
+    std::string bundle_dir;  // a bundle's case: a rig or board given by path is the bundle's copy
+    std::string board_override;  // hil run --board NAME|FILE: this board, whatever the case names
 };
 
 // A case's name, as it names bundle folders and reports: 1-100 of A-Z a-z 0-9 . _ -,

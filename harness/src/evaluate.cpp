@@ -473,7 +473,7 @@ std::string unjudgeable_bundle(const std::string &dir, const Case &c) {
         return "status.json is not a run status the bench wrote";
     if (status["ended"] != "duration")
         return "the run did not complete: it ended by '" + status["ended"].get<std::string>() + "', not at the case's duration";
-    for (const char *f : {"trace.csv", "events.tsv", "uart1_tx.tsv", "console.txt"}) {
+    for (const std::string &f : {std::string("trace.csv"), std::string("events.tsv"), link_tx_file(c.board), std::string("console.txt")}) {
         const std::string path = dir + "/" + f;
         if (!fs::exists(fs::symlink_status(path, ec))) continue;
         if (!fs::is_regular_file(fs::symlink_status(path, ec))) return std::string(f) + " is not a regular file";
@@ -628,7 +628,7 @@ Verdict evaluate_bundle(const std::string &dir, const Case &c) {
     };
     const bool has_text = std::ifstream(dir + "/console.txt").good();
     const std::vector<UartByte> console =
-        wants("console") || !has_text ? read_uart(dir + "/uart1_tx.tsv") : std::vector<UartByte>{};
+        wants("console") || !has_text ? read_uart(dir + "/" + link_tx_file(c.board)) : std::vector<UartByte>{};
     if (!has_text) write_file(dir + "/console.txt", console_text(console));
     const std::vector<Event> events = wants("events") ? read_events(dir + "/events.tsv") : std::vector<Event>{};
     Verdict v = judge(m, console, events, c);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "case_file.hpp"
+#include "runner.hpp"
 #include "evaluate.hpp"
 
 namespace hil {
@@ -47,7 +48,7 @@ public:
         for (const auto &[id, name] : names_) out << "$var wire 1 " << id << " " << name << " $end\n";
         out << "$upscope $end\n$enddefinitions $end\n#0\n$dumpvars\n";
         for (const auto &[id, name] : names_)  // idle lines: UART TX and the I2C lines are high
-            out << (name == "usart1_tx" || name.rfind("i2c1_", 0) == 0 ? '1' : '0') << id << "\n";
+            out << (name.rfind("usart", 0) == 0 || name.rfind("i2c", 0) == 0 ? '1' : '0') << id << "\n";
         out << "$end\n";
         int64_t last = -1;
         for (const auto &c : changes_) {
@@ -74,7 +75,9 @@ private:
 ExportCounts export_bundle(const std::string &dir) {
     if (!std::ifstream(dir + "/events.tsv")) throw InputError(dir + "/events.tsv: missing (was the run recorded?)");
     const std::vector<Event> ev = read_events(dir + "/events.tsv");
-    const std::vector<UartByte> tx = read_uart(dir + "/uart1_tx.tsv");
+    // The wiring the run had: which USART the link is, which bus each sensor address is on.
+    const Board board = load_bundle_case(dir, Installation::locate().rigs_dir).board;
+    const std::vector<UartByte> tx = read_uart(dir + "/" + link_tx_file(board));
     const int64_t end_ns = ev.empty() ? 0 : ev.back().t_ns;
     ExportCounts counts;
 
@@ -82,7 +85,8 @@ ExportCounts export_bundle(const std::string &dir) {
     Vcd vcd;
     char esc[4];
     for (int m = 0; m < 4; ++m) esc[m] = vcd.add("esc" + std::to_string(m + 1) + "_pwm");
-    const char utx = vcd.add("usart1_tx");
+    const std::string link_name = "usart" + std::to_string(board.link.usart ? board.link.usart : 1);
+    const char utx = vcd.add(link_name + "_tx");
     std::map<int, char> irq_id;
     for (const auto &e : ev)
         if (e.kind == "irq") {
@@ -90,7 +94,18 @@ ExportCounts export_bundle(const std::string &dir) {
             if (!irq_id.count(line)) irq_id[line] = 0;
         }
     for (auto &[line, id] : irq_id) id = vcd.add("nvic_irq" + std::to_string(line));
-    const char scl = vcd.add("i2c1_scl"), sda = vcd.add("i2c1_sda");
+    // Each I2C bus a sensor sits on: its two lines, and the addresses on it.
+    std::map<std::string, std::pair<char, char>> bus_lines;
+    std::map<unsigned, std::pair<char, char>> lines_of_address;
+    for (const SensorWiring &s : board.sensors) {
+        if (s.bus.rfind("i2c", 0) != 0) continue;
+        if (!bus_lines.count(s.bus)) bus_lines[s.bus] = {vcd.add(s.bus + "_scl"), vcd.add(s.bus + "_sda")};
+        lines_of_address[s.address] = bus_lines[s.bus];
+    }
+    // Each channel's wave drives the ESC of the motor the board wires to it (pwm_wave events
+    // name the channel, not the timer: a board with ESCs on two timers is drawn by the first).
+    std::map<unsigned, int> motor_of;  // channel -> motor index
+    for (const EscWiring &e : board.escs) motor_of.emplace(e.channel, static_cast<int>(e.motor) - 1);
     // PWM: each wave holds until the next wave of its channel.
     struct Wave { int64_t t; double high_ns, period_ns; };
     std::vector<Wave> waves[4];
@@ -98,8 +113,8 @@ ExportCounts export_bundle(const std::string &dir) {
         unsigned ch = 0;
         double high = 0, period = 0;
         if (e.kind == "pwm_wave" && std::sscanf(e.detail.c_str(), "ch%u high %lf us period %lf us", &ch, &high, &period) == 3 &&
-            ch >= 1 && ch <= 4)
-            waves[ch - 1].push_back({e.t_ns, high * 1e3, period * 1e3});
+            motor_of.count(ch))
+            waves[motor_of.at(ch)].push_back({e.t_ns, high * 1e3, period * 1e3});
     }
     for (int m = 0; m < 4; ++m) {
         for (size_t i = 0; i < waves[m].size(); ++i) {
@@ -147,7 +162,8 @@ ExportCounts export_bundle(const std::string &dir) {
         in >> word >> addr >> rw >> ack >> word >> p >> word >> t0 >> end_kind;
         if (end_kind == "stop") in >> stop_t;
         in >> word;  // "bytes"
-        if (p <= 0) continue;
+        if (p <= 0 || !lines_of_address.count(addr)) continue;
+        const auto [scl, sda] = lines_of_address.at(addr);
         struct WireByte { unsigned value; bool nack; int64_t end; };
         std::vector<WireByte> bytes = {{(addr << 1) | (rw == "R" ? 1u : 0u), ack != "ack", t0}};
         for (std::string b; in >> b;) {
@@ -193,8 +209,8 @@ ExportCounts export_bundle(const std::string &dir) {
     };
     events.push_back({{"ph", "M"}, {"pid", 1}, {"name", "process_name"}, {"args", {{"name", "hilbench: " + dir}}}});
     track(1, "control period: gyro sample -> PWM load");
-    track(2, "I2C1");
-    track(3, "USART1 TX frames");
+    track(2, "sensor buses");
+    track(3, "USART" + link_name.substr(5) + " TX frames");
     track(4, "link RX (bench -> firmware)");
     track(5, "faults");
     track(6, "chip: resets, boot, errors");

@@ -16,9 +16,11 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "board_file.hpp"
 #include "case_file.hpp"
 #include "children.hpp"
 #include "cli.hpp"
@@ -59,8 +61,12 @@ const char *kUsageText =
     "        one page over several runs: responses overlaid, fault windows, latency, metrics\n"
     "  export BUNDLE_DIR\n"
     "        the pins as a VCD (GTKWave, sigrok), the timing as a Perfetto trace\n"
-    "  schema\n"
-    "        the case file schema as Markdown (docs/CASES.md is its output)\n"
+    "  schema [--boards]\n"
+    "        the case file schema as Markdown (docs/CASES.md is its output; --boards: docs/BOARDS.md)\n"
+    "  boards\n"
+    "        list the boards (boards/*.yaml): what each wires where\n"
+    "  board-header BOARD [--out FILE]\n"
+    "        the flight firmware's board_config.hpp for a board (a name or a board file)\n"
     "  faults\n"
     "        list the fault types a case can insert, their targets and values\n"
     "  identify BUNDLE_DIR\n"
@@ -89,6 +95,8 @@ const char *kRunHelp =
     "  --param NAME=VALUE  set a firmware parameter (overrides the case's params)\n"
     "  --gdb PORT    QEMU waits for gdb-multiarch on 127.0.0.1:PORT before the first\n"
     "                instruction (target remote 127.0.0.1:PORT); no wall-time limit\n"
+    "  --board NAME|FILE  run on this board (boards/NAME.yaml or a board file) whatever the\n"
+    "                case names; its copy goes into the bundle as board.yaml\n"
     "  --allow-outside-paths  let the case name files (image, params_file) outside its own\n"
     "                tree (the Git work tree holding it); for a case you trust\n"
     "\n"
@@ -151,6 +159,7 @@ int cmd_run(const std::vector<std::string> &args) {
         else if (a == "--null-plant") null_plant = true;
         else if (a == "--no-record") no_record = true;
         else if (a == "--allow-outside-paths") case_options.allow_outside_paths = true;
+        else if (a == "--board" && i + 1 < args.size()) case_options.board_override = args[++i];
         else if (a == "--param" && i + 1 < args.size()) {
             const std::string kv = args[++i];
             const size_t eq = kv.find('=');
@@ -204,6 +213,13 @@ int cmd_run(const std::vector<std::string> &args) {
     if (ec) { std::fprintf(stderr, "hil: cannot create bundle folder %s: %s\n", out.c_str(), ec.message().c_str()); return kHarnessError; }
     out = fs::absolute(out).lexically_normal().string();
     fs::copy_file(case_path, out + "/case.yaml", fs::copy_options::overwrite_existing, ec);
+    // A rig or board the case names by path travels with it: `hil evaluate` reads the copies.
+    const bool board_as_named = is_preset_name(c.board_ref) && case_options.board_override.empty();
+    for (const auto &[named, file, copy] : {std::tuple{is_preset_name(c.rig_preset), c.rig_file, "rig.yaml"},
+                                            std::tuple{board_as_named, c.board.file, "board.yaml"}}) {
+        if (named) fs::remove(out + "/" + copy, ec);
+        else fs::copy_file(file, out + "/" + copy, fs::copy_options::overwrite_existing, ec);
+    }
     for (const char *f : {"metrics.json", "verdict.json", "junit.xml", "status.json"}) fs::remove(out + "/" + f, ec);
     const std::string image_path = !image_override.empty() ? image_override : (!c.image.empty() ? c.image : inst.firmware);
     FlashImage image;
@@ -432,6 +448,76 @@ int cmd_faults(const std::vector<std::string> &args) {
     return kPass;
 }
 
+int cmd_boards(const std::vector<std::string> &args) {
+    if (!args.empty()) {
+        std::fputs("usage: hil boards\n  lists the boards in boards/ ($HIL_BOARDS_DIR): what each wires where\n",
+                   args[0] == "--help" ? stdout : stderr);
+        return args[0] == "--help" ? kPass : kUsage;
+    }
+    try {
+        for (const Board &b : list_boards(default_boards_dir())) {
+            std::printf("%s  (%s)\n  %s\n  crystal: %s\n", b.name.c_str(), b.file.c_str(), b.description.c_str(),
+                        b.crystal_hz ? (std::to_string(b.crystal_hz / 1000000.0).substr(0, 4) + " MHz").c_str() : "none");
+            for (const EscWiring &e : b.escs)
+                std::printf("  motor %u ESC: TIM%u CH%u on %s (AF%u), %s\n", e.motor, e.timer, e.channel, e.pin.name().c_str(), e.pin.af,
+                            e.protocol.c_str());
+            for (const SensorWiring &s : b.sensors) {
+                std::printf("  %-5s %s on %s", s.role.c_str(), s.chip.c_str(), s.bus.c_str());
+                if (s.cs.wired()) std::printf(", CS %s", s.cs.name().c_str());
+                else std::printf(" at 0x%02X", s.address);
+                if (s.data_ready.wired()) std::printf(", data ready on %s", s.data_ready.name().c_str());
+                std::printf("\n");
+            }
+            for (const BusWiring &w : b.buses) {
+                if (w.scl.wired()) std::printf("  %s: SCL %s, SDA %s\n", w.bus.c_str(), w.scl.name().c_str(), w.sda.name().c_str());
+                else std::printf("  %s: SCK %s, MISO %s, MOSI %s\n", w.bus.c_str(), w.sck.name().c_str(), w.miso.name().c_str(), w.mosi.name().c_str());
+            }
+            if (b.link.usart)
+                std::printf("  link: USART%u TX %s, RX %s, %.0f baud\n", b.link.usart, b.link.tx.name().c_str(), b.link.rx.name().c_str(), b.link.baud);
+            if (b.console.usart && b.console.usart != b.link.usart)
+                std::printf("  console: USART%u TX %s\n", b.console.usart, b.console.tx.name().c_str());
+            for (const auto &[what, pins] : {std::pair{"led", &b.leds}, std::pair{"button", &b.buttons}, std::pair{"analog", &b.analog},
+                                             std::pair{"debug", &b.debug}})
+                for (const NamedPin &p : *pins) std::printf("  %s %s on %s%s\n", what, p.name.c_str(), p.pin.name().c_str(), p.active_high ? "" : " (active low)");
+        }
+    } catch (const InputError &e) {
+        std::fprintf(stderr, "hil boards: %s\n", e.what());
+        return kHarnessError;
+    }
+    return kPass;
+}
+
+int cmd_board_header(const std::vector<std::string> &args) {
+    const char *usage = "usage: hil board-header BOARD [--out FILE]\n  writes the flight firmware's board_config.hpp for BOARD\n"
+                        "  (a name in boards/ or a board file); --out writes FILE only if its text changes\n";
+    std::string board, out;
+    for (size_t i = 0; i < args.size(); ++i) {
+        if (args[i] == "--help") { std::fputs(usage, stdout); return kPass; }
+        if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
+        else if (board.empty() && !args[i].empty() && args[i][0] != '-') board = args[i];
+        else { std::fputs(usage, stderr); return kUsage; }
+    }
+    if (board.empty()) { std::fputs(usage, stderr); return kUsage; }
+    try {
+        const std::string dir = default_boards_dir();
+        const std::string file = is_preset_name(board) ? dir + "/" + board + ".yaml" : board;
+        if (!fs::is_regular_file(file)) throw InputError(board + ": no board file " + file);
+        const std::string text = board_header(load_board(file, dir));
+        if (out.empty()) { std::fputs(text.c_str(), stdout); return kPass; }
+        std::ifstream old(out);
+        std::stringstream was;
+        was << old.rdbuf();
+        if (was.str() == text) return kPass;  // unchanged: the firmware is not rebuilt
+        std::ofstream o(out);
+        o << text;
+        if (!o) throw InputError(out + ": cannot write");
+    } catch (const InputError &e) {
+        std::fprintf(stderr, "hil board-header: %s\n", e.what());
+        return kHarnessError;
+    }
+    return kPass;
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -451,14 +537,18 @@ int main(int argc, char **argv) {
     if (args[0] == "merge") return cmd_merge(rest);
     if (args[0] == "faults") return cmd_faults(rest);
     if (args[0] == "schema") {
-        if (!rest.empty()) {
-            std::fputs("usage: hil schema\n  prints the case file schema as Markdown (docs/CASES.md is its output)\n",
+        const bool boards = rest.size() == 1 && rest[0] == "--boards";
+        if (!rest.empty() && !boards) {
+            std::fputs("usage: hil schema [--boards]\n  prints the case file schema as Markdown (docs/CASES.md is its output);\n"
+                       "  --boards: the board file schema (docs/BOARDS.md)\n",
                        rest[0] == "--help" ? stdout : stderr);
             return rest[0] == "--help" ? kPass : kUsage;
         }
-        std::fputs(case_schema_markdown().c_str(), stdout);
+        std::fputs(boards ? board_schema_markdown().c_str() : case_schema_markdown().c_str(), stdout);
         return kPass;
     }
+    if (args[0] == "boards") return cmd_boards(rest);
+    if (args[0] == "board-header") return cmd_board_header(rest);
     if (args[0] == "sweep") return cmd_sweep(rest);
     if (args[0] == "export") return cmd_export(rest);
     if (args[0] == "report") return cmd_report(rest);

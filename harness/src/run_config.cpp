@@ -26,6 +26,79 @@ std::vector<TimedValue> timed_from(const json &j) {
     for (const auto &x : j) v.push_back({x.at(0).get<double>(), x.at(1).get<double>()});
     return v;
 }
+json pin_json(const BoardPin &p) { return p.wired() ? json{p.port, p.pin, p.af} : json(); }
+BoardPin pin_from(const json &j) {
+    if (j.is_null()) return {};
+    return {j.at(0).get<int>(), j.at(1).get<unsigned>(), j.at(2).get<unsigned>()};
+}
+json usart_json(const UsartWiring &u) { return {{"usart", u.usart}, {"tx", pin_json(u.tx)}, {"rx", pin_json(u.rx)}, {"baud", u.baud}}; }
+UsartWiring usart_from(const json &j) {
+    return {j.at("usart").get<unsigned>(), pin_from(j.at("tx")), pin_from(j.at("rx")), j.at("baud").get<double>()};
+}
+json named_json(const std::vector<NamedPin> &v) {
+    json a = json::array();
+    for (const auto &n : v) a.push_back({{"name", n.name}, {"pin", pin_json(n.pin)}, {"active_high", n.active_high}});
+    return a;
+}
+std::vector<NamedPin> named_from(const json &j) {
+    std::vector<NamedPin> v;
+    for (const auto &n : j) v.push_back({n.at("name").get<std::string>(), pin_from(n.at("pin")), n.at("active_high").get<bool>()});
+    return v;
+}
+
+json board_json(const Board &b) {
+    json escs = json::array(), sensors = json::array(), buses = json::array();
+    for (const auto &e : b.escs)
+        escs.push_back({{"motor", e.motor}, {"timer", e.timer}, {"channel", e.channel}, {"pin", pin_json(e.pin)}, {"protocol", e.protocol}});
+    for (const auto &s : b.sensors) {
+        json other = json::array();
+        for (const auto &[name, pin] : s.other_pins) other.push_back({name, pin_json(pin)});
+        sensors.push_back({{"role", s.role}, {"chip", s.chip}, {"bus", s.bus}, {"address", s.address}, {"cs", pin_json(s.cs)},
+                           {"data_ready", pin_json(s.data_ready)}, {"other_pins", other}, {"axes", s.axes}});
+    }
+    for (const auto &w : b.buses)
+        buses.push_back({{"bus", w.bus}, {"scl", pin_json(w.scl)}, {"sda", pin_json(w.sda)}, {"sck", pin_json(w.sck)},
+                         {"miso", pin_json(w.miso)}, {"mosi", pin_json(w.mosi)}});
+    return {{"name", b.name}, {"description", b.description}, {"mcu", b.mcu}, {"file", b.file}, {"crystal_hz", b.crystal_hz},
+            {"escs", escs}, {"sensors", sensors}, {"buses", buses}, {"link", usart_json(b.link)}, {"console", usart_json(b.console)},
+            {"leds", named_json(b.leds)}, {"buttons", named_json(b.buttons)}, {"analog", named_json(b.analog)},
+            {"debug", named_json(b.debug)}};
+}
+
+Board board_from_json(const json &j) {
+    Board b;
+    b.name = j.at("name").get<std::string>();
+    b.description = j.at("description").get<std::string>();
+    b.mcu = j.at("mcu").get<std::string>();
+    b.file = j.at("file").get<std::string>();
+    b.crystal_hz = j.at("crystal_hz").get<uint64_t>();
+    for (const auto &e : j.at("escs"))
+        b.escs.push_back({e.at("motor").get<unsigned>(), e.at("timer").get<unsigned>(), e.at("channel").get<unsigned>(),
+                          pin_from(e.at("pin")), e.at("protocol").get<std::string>()});
+    for (const auto &s : j.at("sensors")) {
+        SensorWiring w;
+        w.role = s.at("role").get<std::string>();
+        w.chip = s.at("chip").get<std::string>();
+        w.bus = s.at("bus").get<std::string>();
+        w.address = s.at("address").get<unsigned>();
+        w.cs = pin_from(s.at("cs"));
+        w.data_ready = pin_from(s.at("data_ready"));
+        for (const auto &o : s.at("other_pins")) w.other_pins.push_back({o.at(0).get<std::string>(), pin_from(o.at(1))});
+        w.axes = s.at("axes").get<std::array<int, 3>>();
+        b.sensors.push_back(w);
+    }
+    for (const auto &w : j.at("buses"))
+        b.buses.push_back({w.at("bus").get<std::string>(), pin_from(w.at("scl")), pin_from(w.at("sda")), pin_from(w.at("sck")),
+                           pin_from(w.at("miso")), pin_from(w.at("mosi"))});
+    b.link = usart_from(j.at("link"));
+    b.console = usart_from(j.at("console"));
+    b.leds = named_from(j.at("leds"));
+    b.buttons = named_from(j.at("buttons"));
+    b.analog = named_from(j.at("analog"));
+    b.debug = named_from(j.at("debug"));
+    return b;
+}
+
 }  // namespace
 
 std::string to_json(const RunConfig &c) {
@@ -52,6 +125,7 @@ std::string to_json(const RunConfig &c) {
         {"initial_angle_rad", c.initial_angle_rad},
         {"gyro", {{"axis", gyro}, {"seed", c.gyro.seed}}},
         {"imu", {{"accel", accel}, {"mag", mag}, {"seed", c.imu.seed}}},
+        {"board", board_json(c.board)},
         {"link_baud", c.link_baud},
         {"link_tx", tx},
         {"reference_rad", timed_json(c.reference_rad)},
@@ -64,7 +138,6 @@ std::string to_json(const RunConfig &c) {
         {"wall_timeout_s", c.wall_timeout_s},
         {"parent_pid", c.parent_pid},
     };
-    if (c.gyro_bus != "i2c1") j["gyro_bus"] = c.gyro_bus;  // absent for the default: run.json as before
     return j.dump(1);
 }
 
@@ -89,7 +162,7 @@ RunConfig run_config_from_json(const std::string &text) {
         c.gyro.seed = j.at("gyro").at("seed").get<uint64_t>();
         c.imu.seed = j.at("imu").at("seed").get<uint64_t>();
         c.link_baud = j.at("link_baud").get<double>();
-        c.gyro_bus = j.value("gyro_bus", std::string("i2c1"));
+        c.board = board_from_json(j.at("board"));
         for (const auto &t : j.at("link_tx"))
             c.link_tx.push_back({t.at("t_ns").get<int64_t>(), t.at("bytes").get<std::vector<uint8_t>>(), t.at("what").get<std::string>()});
         c.reference_rad = timed_from(j.at("reference_rad"));

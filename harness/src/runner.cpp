@@ -63,7 +63,8 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     r.initial_angle_rad = c.initial_angle_rad;
     r.gyro = c.gyro;
     r.imu = c.imu;
-    r.gyro_bus = c.gyro_bus;
+    r.board = c.board;
+    r.link_baud = c.board.link.baud;
     r.record = c.record;
     r.null_plant = c.null_plant;
     r.max_file_bytes = c.max_file_bytes;

@@ -20,9 +20,6 @@
 namespace hil {
 
 namespace {
-constexpr uint8_t kGyroAddress = 0x6B;   // L3GD20 with SDO high
-constexpr uint8_t kAccelAddress = 0x19;  // LSM303DLHC accelerometer
-constexpr uint8_t kMagAddress = 0x1E;    // LSM303DLHC magnetometer
 constexpr size_t kHistorySteps = 256;
 constexpr double kSaturatingRate_rad_s = 40.0;  // 2292 dps
 constexpr double kRadPerDegree = 3.14159265358979323846 / 180.0;
@@ -34,18 +31,21 @@ constexpr uint32_t kParamPageOffset = 0x1F800;
 constexpr uint32_t kCorruptByte = 12;
 constexpr uint64_t kGuestErrorsToStderr = 20;  // of the reports logged whole, the first few also on stderr (qemu.log)
 constexpr size_t kFindingRowsInStatus = 32;    // status.json's table of the most counted keys
-// ESC i is wired to TIM3 channel i on these pins, alternate function 1 (STM32F072 datasheet table 14).
-struct BoardPin { int port; unsigned pin; };
-constexpr BoardPin kEscPins[4] = {{0, 6}, {0, 7}, {1, 0}, {1, 1}};
-constexpr unsigned kTim3Af = 1, kUsart1Af = 1;
-constexpr unsigned kUsart1TxPin = 9, kUsart1RxPin = 10;  // PA9, PA10
 constexpr uint32_t kGpioBase = 0x48000000u;  // GPIOA..F (RM0091 2.2.2)
-// The sensors' data-ready lines (firmware/README.md pin table): L3GD20 DRDY/INT2 on PC1,
-// LSM303DLHC INT1 on PC2.
-constexpr BoardPin kGyroDrdyPin = {2, 1}, kAccelInt1Pin = {2, 2};
-// gyro_bus spi2: the L3GD20 as the STM32F072B-Discovery wires it (ST's BSP stm32f072b_discovery.h):
-// SPI2 SCK/MISO/MOSI on PB13/PB14/PB15 (AF0), chip select on PC0.
-constexpr Stm32f072::SpiWiring kGyroOnSpi2 = {2, {1, 13, 0}, {1, 14, 0}, {1, 15, 0}, 2, 0};
+constexpr uint8_t kSpiReadBit = 0x80;         // L3GD20 SPI command byte: read (datasheet 5.2)
+
+// What a chip mounted with these axes reads: its axis i is the board's axis |axes[i]|, reversed if negative.
+void mount(double (&v)[3], const std::array<int, 3> &axes) {
+    const double in[3] = {v[0], v[1], v[2]};
+    for (int i = 0; i < 3; ++i) v[i] = axes[i] > 0 ? in[axes[i] - 1] : -in[-axes[i] - 1];
+}
+SensorTruth mounted(SensorTruth s, const std::array<int, 3> &axes) {
+    if (axes == std::array<int, 3>{1, 2, 3}) return s;
+    mount(s.rate_rad_s, axes);
+    mount(s.specific_force_m_s2, axes);
+    mount(s.field_gauss, axes);
+    return s;
+}
 
 // One line of a recording, formatted with std::to_chars (printf's cost dominated recording).
 class Line {
@@ -102,7 +102,7 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
         budget_.left = cfg_.max_bundle_bytes;
         trace_.open(cfg_.bundle_dir + "/trace.csv", cfg_.max_file_bytes, budget_);
         events_.open(cfg_.bundle_dir + "/events.tsv", cfg_.max_file_bytes, budget_);
-        uart_.open(cfg_.bundle_dir + "/uart1_tx.tsv", cfg_.max_file_bytes, budget_);
+        uart_.open(cfg_.bundle_dir + "/" + link_tx_file(cfg_.board), cfg_.max_file_bytes, budget_);
         console_.open(cfg_.bundle_dir + "/console.txt", cfg_.max_file_bytes, budget_);
         write_headers();
     }
@@ -110,48 +110,17 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
     if (cfg_.plant == "linear") rig_ = std::make_unique<LinearModelPlant>(cfg_.rig, cfg_.linear, cfg_.initial_angle_rad);
     else rig_ = std::make_unique<HingeRig>(cfg_.rig, cfg_.initial_angle_rad);
     history_.push_back(rig_->state());
-    const TruthFn truth = [this](Time t) { return truth_at(t); };
+    const SensorWiring *mag_wiring = cfg_.board.sensor("mag");
+    const std::array<int, 3> mag_axes = mag_wiring ? mag_wiring->axes : std::array<int, 3>{1, 2, 3};
     gyro_ = std::make_unique<L3gd20>(gyro_sink_, [this](Time t) { return sensor_input("gyro", t); }, cfg_.gyro);
     accel_ = std::make_unique<Lsm303Accel>(accel_sink_, [this](Time t) { return sensor_input("accel", t); }, cfg_.imu);
-    mag_ = std::make_unique<Lsm303Mag>(mag_sink_, truth, cfg_.imu);
+    mag_ = std::make_unique<Lsm303Mag>(mag_sink_, [this, mag_axes](Time t) { return mounted(truth_at(t), mag_axes); }, cfg_.imu);
     // A stuck sensor keeps publishing samples (data-ready set) with its last output; a
     // dropped-out one publishes none (data-ready never set).
     gyro_->output_frozen = [this](Time t) { return active_fault("sensor_stuck", "gyro", t) != nullptr; };
     accel_->output_frozen = [this](Time t) { return active_fault("sensor_stuck", "accel", t) != nullptr; };
     gyro_->output_stalled = [this](Time t) { return active_fault("sensor_dropout", "gyro", t) != nullptr; };
     accel_->output_stalled = [this](Time t) { return active_fault("sensor_dropout", "accel", t) != nullptr; };
-    const auto faults_of = [this](const char *device) {
-        return [this, device](const char *type, Time t) { return active_fault(type, device, t); };
-    };
-    const auto scl_ns = [this] { return chip_->i2c1.scl_period(); };
-    gyro_probe_ = std::make_unique<I2cProbe>(kGyroAddress, *gyro_, [this](Time t, uint8_t reg) {
-        if ((reg & 0x7F) == l3gd20::OUT_X_L) event(t, "gyro_read", "OUT_X_L");
-    }, faults_of("gyro"), scl_ns, *this);
-    accel_probe_ = std::make_unique<I2cProbe>(kAccelAddress, *accel_, [this](Time t, uint8_t reg) {
-        if ((reg & 0x7F) == lsm303::OUT_X_L_A) event(t, "accel_read", "OUT_X_L_A");
-    }, faults_of("accel"), scl_ns, *this);
-    mag_probe_ = std::make_unique<I2cProbe>(kMagAddress, *mag_, [](Time, uint8_t) {}, faults_of("mag"), scl_ns, *this);
-    i2c1_bus_.sda_low_until = [this](Time t) {
-        const FaultSpec *f = active_fault("sda_low", "i2c1", t);
-        return f ? static_cast<Time>(std::llround(f->end_s * 1e9)) : t;
-    };
-    // A disturbance hits the address or byte whose time on the lines overlaps the window.
-    // Installed only for a case that has one: the controller asks at every byte.
-    const bool disturbed_bus = std::any_of(cfg_.faults.begin(), cfg_.faults.end(), [](const FaultSpec &f) {
-        return f.type == "i2c_arbitration_lost" || f.type == "i2c_bus_error";
-    });
-    if (disturbed_bus) i2c1_bus_.disturbance = [this](Time from, Time to) {
-        const double from_s = to_seconds(from), to_s = to_seconds(to);
-        for (const auto &f : cfg_.faults) {
-            if (f.target != "i2c1" || f.end_s <= from_s || f.start_s >= to_s) continue;
-            if (f.type == "i2c_arbitration_lost") return I2cBus::LineFault::arbitration_lost;
-            if (f.type == "i2c_bus_error") return I2cBus::LineFault::bus_error;
-        }
-        return I2cBus::LineFault::none;
-    };
-    if (cfg_.gyro_bus == "i2c1") i2c1_bus_.attach(kGyroAddress, gyro_probe_.get());
-    i2c1_bus_.attach(kAccelAddress, accel_probe_.get());
-    i2c1_bus_.attach(kMagAddress, mag_probe_.get());
     for (const auto &f : cfg_.faults) {
         const std::string what = f.type + " " + f.target;
         sched_.at(sched_.add([this, what, f](Time t) {
@@ -161,7 +130,7 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
                   static_cast<Time>(std::llround(f.start_s * 1e9)));
         sched_.at(sched_.add([this, what, f](Time t) {
                       event(t, "fault_end", what);
-                      if (f.type == "irq_stuck") drive_irq(fault_block(f.target).irq, t);
+                      if (f.type == "irq_stuck") drive_irq(Stm32f072::irq_block(f.target)->irq, t);
                   }),
                   static_cast<Time>(std::llround(f.end_s * 1e9)));
     }
@@ -182,27 +151,14 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
         [this](uint32_t a, const void *buf, unsigned n) { return host_.mem_write(host_.ctx, a, buf, n) == 0; },
         [this](uint32_t off, const void *buf, unsigned n) { return host_.flash_store(host_.ctx, off, buf, n) == 0; },
     };
-    chip_ = std::make_unique<Stm32f072>(*this, sched_, i2c1_bus_, chip_host);
-    if (cfg_.gyro_bus == "spi2") chip_->attach_spi(kGyroOnSpi2, *gyro_);
-    chip_->rcc.crystal_fails = [this](Time t) { return fault_active("crystal_failure", "hse", t); };
-    gyro_->attach_drdy(sched_, [this](Time t, bool level) { chip_->gpio[kGyroDrdyPin.port]->drive(kGyroDrdyPin.pin, level, t); });
-    accel_->attach_int1(sched_, [this](Time t, bool level) { chip_->gpio[kAccelInt1Pin.port]->drive(kAccelInt1Pin.pin, level, t); });
-    chip_->tim3.on_wave = [this](Time t, unsigned ch, PwmWave w) {
-        advance_plant(t);
-        if (recording()) {  // a CCR written in a loop changes the wave each time
-            char b[96];
-            std::snprintf(b, sizeof b, "ch%u high %.3f us period %.3f us", ch + 1, w.high_s * 1e6, w.period_s * 1e6);
-            event(t, "pwm_wave", b);
-        }
-        apply_esc_inputs();
-    };
-    chip_->tim3.on_compare_write = [this](Time t, unsigned ch) {
-        if (recording()) event(t, "ccr_write", "TIM3 CCR" + std::to_string(ch + 1));
-    };
-    chip_->tim3.on_compare_load = [this](Time t) {
-        if (recording()) event(t, "pwm_load", "TIM3 update loaded CCR");
-    };
-    chip_->usart1.on_transmit = [this](Time t, uint8_t b) { on_uart_tx(t, b); };
+    RccTiming rcc_timing;
+    if (cfg_.board.crystal_hz) rcc_timing.hse_hz = cfg_.board.crystal_hz;
+    chip_ = std::make_unique<Stm32f072>(*this, sched_, i2c1_bus_, chip_host, rcc_timing);
+    // A board without a crystal: HSEON never brings HSERDY (as if the crystal had failed).
+    chip_->rcc.crystal_fails = [this](Time t) { return cfg_.board.crystal_hz == 0 || fault_active("crystal_failure", "hse", t); };
+    wire_sensors();
+    wire_escs();
+    wire_link();
 
     // The link partner's bytes, each one frame time after the previous at the bench's baud.
     // A message that is due while the previous one is still on the wire waits for it.
@@ -230,19 +186,117 @@ Session::Session(const hil_host &host, const std::string &config_path) : host_(h
     sched_.at(end_event_, static_cast<Time>(std::llround(cfg_.duration_s * 1e9)));
 }
 
-const Session::FaultBlock &Session::fault_block(const std::string &target) {
-    // The blocks the irq_stuck and bus_error faults act on (the case loader allows no other).
-    static const FaultBlock blocks[] = {{"usart1", kIrqUsart1, 0x40013800u}, {"tim3", kIrqTim3, 0x40000400u},
-                                        {"i2c1", kIrqI2c1, 0x40005400u}, {"dma1_ch2_3", kIrqDma1Ch2_3, 0x40020000u}};
-    for (const auto &b : blocks)
-        if (target == b.name) return b;
-    return blocks[0];
+// Board wiring: each sensor on its bus at its address or chip select, its data-ready line on
+// its pin; each I2C bus with the faults of its lines.
+void Session::wire_sensors() {
+    const auto faults_of = [this](const std::string &role) {
+        return [this, role](const char *type, Time t) { return active_fault(type, role, t); };
+    };
+    const auto read_event = [this](const char *kind, uint8_t reg_of_interest, uint8_t mask) {
+        return [this, kind, reg_of_interest, mask](Time t, uint8_t reg) {
+            if ((reg & mask) == reg_of_interest) event(t, kind, std::string(kind) == "gyro_read" ? "OUT_X_L" : "OUT_X_L_A");
+        };
+    };
+    for (const SensorWiring &s : cfg_.board.sensors) {
+        I2cTarget *chip = s.role == "gyro" ? static_cast<I2cTarget *>(gyro_.get())
+                          : s.role == "accel" ? static_cast<I2cTarget *>(accel_.get())
+                                              : static_cast<I2cTarget *>(mag_.get());
+        std::function<void(Time, uint8_t)> on_read = [](Time, uint8_t) {};
+        if (s.role == "gyro") on_read = read_event("gyro_read", l3gd20::OUT_X_L, s.bus.rfind("spi", 0) == 0 ? 0x3F : 0x7F);
+        if (s.role == "accel") on_read = read_event("accel_read", lsm303::OUT_X_L_A, 0x7F);
+        if (s.bus.rfind("spi", 0) == 0) {  // the L3GD20 (the loader allows no other chip on SPI)
+            const BusWiring &w = *cfg_.board.bus(s.bus);
+            const auto pin = [](const BoardPin &p) { return Stm32f072::SpiPin{static_cast<unsigned>(p.port), p.pin, p.af}; };
+            auto spi_read = [on_read](Time t, uint8_t command) {
+                if (command & kSpiReadBit) on_read(t, command);
+            };
+            spi_probe_ = std::make_unique<SpiProbe>(*gyro_, spi_read, [this, role = s.role](Time t) { return fault_active("device_absent", role, t); });
+            chip_->attach_spi({static_cast<unsigned>(s.bus[3] - '0'), pin(w.sck), pin(w.miso), pin(w.mosi),
+                               static_cast<unsigned>(s.cs.port), s.cs.pin}, *spi_probe_);
+        } else {
+            const BusWiring *w = cfg_.board.bus(s.bus);
+            Stm32f0I2c &block = i2c_block(s.bus);
+            i2c_probes_.push_back(std::make_unique<I2cProbe>(
+                static_cast<uint8_t>(s.address), *chip, on_read, faults_of(s.role), [&block] { return block.scl_period(); },
+                [this, w] { return routed(w->scl) && routed(w->sda); }, *this));
+            i2c_bus(s.bus).attach(static_cast<uint8_t>(s.address), i2c_probes_.back().get());
+        }
+        if (!s.data_ready.wired()) continue;
+        const BoardPin p = s.data_ready;
+        const auto drive = [this, p](Time t, bool level) { chip_->gpio[p.port]->drive(p.pin, level, t); };
+        if (s.role == "gyro") gyro_->attach_drdy(sched_, drive);
+        else if (s.role == "accel") accel_->attach_int1(sched_, drive);
+    }
+    // A disturbance hits the address or byte whose time on the lines overlaps the window.
+    // Installed only for a case that has one: the controller asks at every byte.
+    for (const BusWiring &w : cfg_.board.buses) {
+        if (w.bus.rfind("i2c", 0) != 0) continue;
+        const std::string bus = w.bus;
+        I2cBus &lines = i2c_bus(bus);
+        lines.sda_low_until = [this, bus](Time t) {
+            const FaultSpec *f = active_fault("sda_low", bus, t);
+            return f ? static_cast<Time>(std::llround(f->end_s * 1e9)) : t;
+        };
+        const bool disturbed = std::any_of(cfg_.faults.begin(), cfg_.faults.end(), [&](const FaultSpec &f) {
+            return f.target == bus && (f.type == "i2c_arbitration_lost" || f.type == "i2c_bus_error");
+        });
+        if (disturbed) lines.disturbance = [this, bus](Time from, Time to) {
+            const double from_s = to_seconds(from), to_s = to_seconds(to);
+            for (const auto &f : cfg_.faults) {
+                if (f.target != bus || f.end_s <= from_s || f.start_s >= to_s) continue;
+                if (f.type == "i2c_arbitration_lost") return I2cBus::LineFault::arbitration_lost;
+                if (f.type == "i2c_bus_error") return I2cBus::LineFault::bus_error;
+            }
+            return I2cBus::LineFault::none;
+        };
+    }
 }
+
+// Each ESC input follows its timer channel: the plant reaches the moment a wave changes.
+void Session::wire_escs() {
+    std::vector<Stm32f0Tim *> hooked;
+    for (const EscWiring &e : cfg_.board.escs) {
+        Stm32f0Tim *tim = chip_->timer(e.timer);
+        escs_.push_back({&e, tim});
+        if (std::find(hooked.begin(), hooked.end(), tim) != hooked.end()) continue;
+        hooked.push_back(tim);
+        const std::string name = tim->name();
+        tim->on_wave = [this](Time t, unsigned ch, PwmWave w) {
+            advance_plant(t);
+            if (recording()) {  // a CCR written in a loop changes the wave each time
+                char b[96];
+                std::snprintf(b, sizeof b, "ch%u high %.3f us period %.3f us", ch + 1, w.high_s * 1e6, w.period_s * 1e6);
+                event(t, "pwm_wave", b);
+            }
+            apply_esc_inputs();
+        };
+        tim->on_compare_write = [this, name](Time t, unsigned ch) {
+            if (recording()) event(t, "ccr_write", name + " CCR" + std::to_string(ch + 1));
+        };
+        tim->on_compare_load = [this, name](Time t) {
+            if (recording()) event(t, "pwm_load", name + " update loaded CCR");
+        };
+    }
+}
+
+void Session::wire_link() {
+    link_usart_ = cfg_.board.link.usart ? chip_->usart(cfg_.board.link.usart) : nullptr;
+    console_usart_ = cfg_.board.console.usart ? chip_->usart(cfg_.board.console.usart) : nullptr;
+    if (link_usart_) link_usart_->on_transmit = [this](Time t, uint8_t b) { on_uart_tx(t, b); };
+    if (console_usart_ && console_usart_ != link_usart_)
+        console_usart_->on_transmit = [this](Time t, uint8_t b) {
+            if (console_ && routed(cfg_.board.console.tx)) console_.put(b >= 0x20 && b < 0x7F ? static_cast<char>(b) : b == '\n' ? '\n' : '.');
+        };
+}
+
+I2cBus &Session::i2c_bus(const std::string &bus) { return bus == "i2c2" ? chip_->i2c2_bus : i2c1_bus_; }
+Stm32f0I2c &Session::i2c_block(const std::string &bus) { return bus == "i2c2" ? chip_->i2c2 : chip_->i2c1; }
+bool Session::routed(const BoardPin &p) const { return p.wired() && chip_->gpio[p.port]->routed(p.pin, p.af); }
 
 void Session::drive_irq(unsigned line, Time t) {
     bool stuck = false;
     for (const auto &f : cfg_.faults)
-        stuck = stuck || (f.type == "irq_stuck" && fault_block(f.target).irq == line && f.active(to_seconds(t)));
+        stuck = stuck || (f.type == "irq_stuck" && Stm32f072::irq_block(f.target)->irq == line && f.active(to_seconds(t)));
     const bool level = irq_level_[line] || stuck;
     host_.set_irq(host_.ctx, line, level ? 1 : 0);
     if (level != irq_seen_[line]) {  // for the timing views (hil export): IRQ line changes
@@ -270,7 +324,7 @@ void Session::fault_begins(Time t, const FaultSpec &f) {
         host_.flash_store(host_.ctx, kParamPageOffset + kCorruptByte, &b, 1);
         event(t, "flash", "fault: bit 0 of the parameter page's byte 12 flipped");
     } else if (f.type == "irq_stuck") {
-        drive_irq(fault_block(f.target).irq, t);
+        drive_irq(Stm32f072::irq_block(f.target)->irq, t);
     }
 }
 
@@ -301,7 +355,8 @@ bool Session::fault_active(const char *type, const std::string &target, Time t) 
 // (bias, scale, extra noise, saturation) applied in physical units, so the chip
 // quantises and saturates them as it would a real input.
 SensorTruth Session::sensor_input(const char *sensor, Time t) {
-    SensorTruth s = truth_at(t);
+    const SensorWiring *wiring = cfg_.board.sensor(sensor);
+    SensorTruth s = wiring ? mounted(truth_at(t), wiring->axes) : truth_at(t);
     const bool gyro = std::strcmp(sensor, "gyro") == 0;
     double *v = gyro ? s.rate_rad_s : s.specific_force_m_s2;
     const double unit = gyro ? kRadPerDegree : kStandardGravity_m_s2;  // value is in dps or g
@@ -321,15 +376,15 @@ SensorTruth Session::sensor_input(const char *sensor, Time t) {
 }
 
 void Session::apply_esc_inputs() {
-    for (unsigned m = 0; m < 4; ++m) {
-        const auto &pin = kEscPins[m];
-        PwmWave w = chip_->gpio[pin.port]->routed(pin.pin, kTim3Af) ? chip_->tim3.wave(m) : PwmWave{};
-        const std::string motor = std::to_string(m + 1);
+    for (const Esc &esc : escs_) {
+        const EscWiring &e = *esc.wiring;
+        PwmWave w = routed(e.pin) ? esc.timer->wave(e.channel - 1) : PwmWave{};
+        const std::string motor = std::to_string(e.motor);
         if (fault_active("motor_out", motor, plant_t_)) w = PwmWave{};  // the ESC sees no signal
         if (const FaultSpec *f = active_fault("esc_stuck", motor, plant_t_)) w.high_s = f->value * 1e-6;
         if (const FaultSpec *f = active_fault("weak_motor", motor, plant_t_); f && w.high_s > cfg_.rig.esc_min_pulse_s)
             w.high_s = cfg_.rig.esc_min_pulse_s + f->value * (w.high_s - cfg_.rig.esc_min_pulse_s);  // value of the thrust command
-        rig_->set_esc_input(m, w.high_s, w.period_s);
+        rig_->set_esc_input(e.motor - 1, w.high_s, w.period_s);
     }
 }
 
@@ -379,17 +434,18 @@ void Session::deliver_link_byte(Time t) {
         rx_queue_.pop_front();
         if (fault_active("link_lost", "rx", when)) continue;  // the cable is cut: the byte never arrives
         const uint8_t b = fault_active("link_corrupt", "rx", when) ? static_cast<uint8_t>(byte ^ 0x10u) : byte;  // one bit flipped
-        if (chip_->gpio[0]->routed(kUsart1RxPin, kUsart1Af)) chip_->usart1.receive(when, b, cfg_.link_baud);
-        else event(when, "uart_rx_lost", "PA10 not routed to USART1_RX");
+        if (link_usart_ && routed(cfg_.board.link.rx)) link_usart_->receive(when, b, cfg_.link_baud);
+        else event(when, "uart_rx_lost", cfg_.board.link.rx.name() + " not routed to USART" + std::to_string(cfg_.board.link.usart) + "_RX");
     }
     if (!rx_queue_.empty()) sched_.at(rx_event_, rx_queue_.front().first);
 }
 
 void Session::on_uart_tx(Time t, uint8_t byte) {
-    if (!chip_->gpio[0]->routed(kUsart1TxPin, kUsart1Af)) return;  // the pin is not driven by USART1_TX
+    if (!routed(cfg_.board.link.tx)) return;  // the pin is not driven by the USART's TX
     const bool printable = byte >= 0x20 && byte < 0x7F;
     if (uart_) Line().i(t).ch('\t').hex2(byte).ch('\t').ch(printable ? static_cast<char>(byte) : '.').write(uart_);
-    if (console_) console_.put(printable || byte == '\n' ? static_cast<char>(byte) : '.');  // as console_text() renders it
+    if (console_ && console_usart_ == link_usart_)
+        console_.put(printable || byte == '\n' ? static_cast<char>(byte) : '.');  // as console_text() renders it
     // A frame's bytes come back to back; a gap this long means the sender stopped mid-frame.
     constexpr Time kFrameGap_ns = 1'000'000;
     if (t - last_tx_byte_ns_ > kFrameGap_ns) tx_parser_.resync();
@@ -498,7 +554,7 @@ void Session::after_activity() {
 bool Session::bus_error_injected(uint32_t addr, Time now) {
     for (const auto &f : cfg_.faults) {
         if (f.type != "bus_error" || !f.active(to_seconds(now))) continue;
-        const uint32_t base = fault_block(f.target).base;
+        const uint32_t base = Stm32f072::irq_block(f.target)->base;
         if (addr >= base && addr < base + 0x400) {
             event(now, "bus_error", "fault: access to " + f.target + " answered with a bus error");
             return true;

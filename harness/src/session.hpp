@@ -30,13 +30,16 @@ class I2cProbe : public I2cTarget {
 public:
     // The fault of a type active on this device at t, or nullptr.
     using FaultAt = std::function<const FaultSpec *(const char *type, Time t)>;
+    // lines_routed: whether the bus's SCL and SDA pins are routed to the I2C block (a device
+    // on pins the block does not drive sees no traffic, and acknowledges nothing).
     I2cProbe(uint8_t address7, I2cTarget &inner, std::function<void(Time, uint8_t reg)> on_data_read, FaultAt fault,
-             std::function<Time()> scl_ns, EventSink &sink)
+             std::function<Time()> scl_ns, std::function<bool()> lines_routed, EventSink &sink)
         : address7_(address7), inner_(inner), on_data_read_(std::move(on_data_read)), fault_(std::move(fault)),
-          scl_ns_(std::move(scl_ns)), sink_(sink) {}
+          scl_ns_(std::move(scl_ns)), lines_routed_(std::move(lines_routed)), sink_(sink) {}
     bool start(Time t, bool read) override {
         flush(t, false);
-        const bool ack = !fault_("device_absent", t) && inner_.start(t, read);  // off the bus: its address is not acknowledged
+        // Off the bus (a fault) or on pins not routed to the block: its address is not acknowledged.
+        const bool ack = !fault_("device_absent", t) && lines_routed_() && inner_.start(t, read);
         seg_ = {true, t, read, ack, {}};
         if (!ack) return false;
         if (!read) sub_pending_ = true;
@@ -86,10 +89,44 @@ private:
     std::function<void(Time, uint8_t)> on_data_read_;
     FaultAt fault_;
     std::function<Time()> scl_ns_;
+    std::function<bool()> lines_routed_;
     EventSink &sink_;
     Segment seg_{false, 0, false, false, {}};
     uint8_t sub_ = 0;
     bool sub_pending_ = false, first_read_ = false;
+};
+
+// The same for a device on SPI: the device_absent fault (the chip ignores its select, MISO
+// undriven) and the data read that starts a control period (the first data byte of a
+// read of on_data_read's register).
+class SpiProbe : public SpiTarget {
+public:
+    using Absent = std::function<bool(Time)>;
+    SpiProbe(SpiTarget &inner, std::function<void(Time, uint8_t reg)> on_data_read, Absent absent)
+        : inner_(inner), on_data_read_(std::move(on_data_read)), absent_(std::move(absent)) {}
+    void select(Time t) override {
+        frames_ = 0;
+        inner_.select(t);
+    }
+    void deselect(Time t) override { inner_.deselect(t); }
+    uint32_t exchange(Time t, uint32_t mosi, unsigned bits, unsigned mode) override {
+        // The command byte (first on the wire) and, in a 16-bit frame, the first data byte with it.
+        if (frames_++ == 0) {
+            command_ = static_cast<uint8_t>(bits > 8 ? mosi >> (bits - 8) : mosi);
+            if (bits > 8) on_data_read_(t, command_);
+        } else if (frames_ == 2 && bits <= 8) {
+            on_data_read_(t, command_);
+        }
+        if (absent_(t)) return ~0u;
+        return inner_.exchange(t, mosi, bits, mode);
+    }
+
+private:
+    SpiTarget &inner_;
+    std::function<void(Time, uint8_t)> on_data_read_;
+    Absent absent_;
+    unsigned frames_ = 0;
+    uint8_t command_ = 0;
 };
 
 class Session : public EventSink {
@@ -139,18 +176,18 @@ private:
     bool fault_active(const char *type, const std::string &target, Time t) const;
     SensorTruth sensor_input(const char *sensor, Time t);
     void apply_esc_inputs();
+    void wire_sensors();
+    void wire_escs();
+    void wire_link();
+    I2cBus &i2c_bus(const std::string &bus);
+    Stm32f0I2c &i2c_block(const std::string &bus);
+    bool routed(const BoardPin &p) const;
     void deliver_link_byte(Time t);
     void on_uart_tx(Time t, uint8_t byte);
     void finish(Time now, const char *why);
     void fault_begins(Time t, const FaultSpec &f);
     bool bus_error_injected(uint32_t addr, Time now);
     void drive_irq(unsigned line, Time t);
-    struct FaultBlock {
-        const char *name;
-        unsigned irq;
-        uint32_t base;
-    };
-    static const FaultBlock &fault_block(const std::string &target);
     std::string firmware_json() const;
 
     hil_host host_;
@@ -163,7 +200,15 @@ private:
     std::unique_ptr<L3gd20> gyro_;
     std::unique_ptr<Lsm303Accel> accel_;
     std::unique_ptr<Lsm303Mag> mag_;
-    std::unique_ptr<I2cProbe> gyro_probe_, accel_probe_, mag_probe_;
+    std::vector<std::unique_ptr<I2cProbe>> i2c_probes_;
+    std::unique_ptr<SpiProbe> spi_probe_;
+    // The ESC inputs (the board's escs) and the blocks of the board's link and console.
+    struct Esc {
+        const EscWiring *wiring;
+        Stm32f0Tim *timer;
+    };
+    std::vector<Esc> escs_;
+    Stm32f0Usart *link_usart_ = nullptr, *console_usart_ = nullptr;
 
     // Plant in lockstep: fixed steps, a short history for sensors sampling the recent past.
     Time step_ns_ = 1'000'000;

@@ -43,6 +43,39 @@ constexpr KnownBlock kUnmodelled[] = {
 constexpr const char *kLeftOut[] = {"USB", "USB_SRAM", "CAN", "CEC", "TSC"};
 }  // namespace
 
+const std::vector<Stm32f072::IrqBlock> &Stm32f072::irq_blocks() {
+    static const std::vector<IrqBlock> blocks = {
+        {"tim1", 0x40012C00, kIrqTim1BrkUp}, {"tim2", 0x40000000, kIrqTim2},   {"tim3", 0x40000400, kIrqTim3},
+        {"tim14", 0x40002000, kIrqTim14},    {"tim15", 0x40014000, kIrqTim15}, {"tim16", 0x40014400, kIrqTim16},
+        {"tim17", 0x40014800, kIrqTim17},    {"i2c1", 0x40005400, kIrqI2c1},   {"i2c2", 0x40005800, kIrqI2c2},
+        {"spi1", 0x40013000, kIrqSpi1},      {"spi2", 0x40003800, kIrqSpi2},   {"usart1", 0x40013800, kIrqUsart1},
+        {"usart2", 0x40004400, kIrqUsart2},  {"dma1_ch1", 0x40020000, kIrqDma1Ch1}, {"dma1_ch2_3", 0x40020000, kIrqDma1Ch2_3},
+        {"dma1_ch4_7", 0x40020000, kIrqDma1Ch4_7},
+    };
+    return blocks;
+}
+
+const Stm32f072::IrqBlock *Stm32f072::irq_block(const std::string &name) {
+    for (const auto &b : irq_blocks())
+        if (name == b.name) return &b;
+    return nullptr;
+}
+
+Stm32f0Tim *Stm32f072::timer(unsigned n) {
+    switch (n) {
+    case 1: return &tim1;
+    case 2: return &tim2;
+    case 3: return &tim3;
+    case 14: return &tim14;
+    case 15: return &tim15;
+    case 16: return &tim16;
+    case 17: return &tim17;
+    default: return nullptr;
+    }
+}
+
+Stm32f0Usart *Stm32f072::usart(unsigned n) { return n == 1 ? &usart1 : n == 2 ? &usart2 : nullptr; }
+
 EventSink &Stm32f072::sink_at(uint32_t base) {
     sinks_.push_back(std::make_unique<BlockSink>(sink_, base));
     return *sinks_.back();

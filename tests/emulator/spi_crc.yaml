@@ -1,5 +1,5 @@
 # The CRC unit on the catalogue's check values, and the L3GD20 on SPI2 as the
-# STM32F072B-Discovery wires it: WHO_AM_I, a 6-byte burst against the bias set here,
+# STM32F072B-Discovery wires it (board stm32f072b-disco): WHO_AM_I, a 6-byte burst against the bias set here,
 # and the byte time at BR 3 and 7 against TIM3. Image: build/test-images/spi_crc.elf.
 name: spi_crc
 description: CRC check values; the gyro on SPI2 with CS PC0; SPI byte time against TIM3
@@ -7,7 +7,7 @@ labels: [emulator]
 link: false
 mode: off
 arm_at_s: null
-gyro_bus: spi2
+board: stm32f072b-disco
 sensors: {gyro_bias_dps: [10, -20, 5], gyro_noise_density_dps_rtHz: 0}
 duration_s: 0.2
 criteria:

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "hil/board.hpp"
 #include "hil/hinge_rig.hpp"
 #include "hil/linear_model_plant.hpp"
 #include "hil/l3gd20.hpp"
@@ -44,8 +45,8 @@ struct RunConfig {
     double initial_angle_rad = 0.0;
     L3gd20Params gyro;
     Lsm303Params imu;             // LSM303DLHC accelerometer and magnetometer
-    std::string gyro_bus = "i2c1";  // "i2c1": the board's gyro on I2C1; "spi2": on SPI2, CS PC0 (STM32F072B-Discovery)
-    double link_baud = 230400;    // the bench's side of USART1
+    Board board;                  // the wiring: what the session connects where
+    double link_baud = 230400;    // the bench's side of the link USART (the board's link baud)
     std::vector<TimedBytes> link_tx;
     std::vector<TimedValue> reference_rad;   // for the trace: what the harness commanded
     std::vector<TimedValue> disturbance_N_m; // torque about the hinge, piecewise constant

@@ -59,6 +59,15 @@ public:
         uint32_t base;
     };
     BlockAt block_at(uint32_t addr) const;
+    // The blocks with an NVIC line of their own (a DMA channel group is one), by their
+    // lower-case name: what the irq_stuck and bus_error faults act on.
+    struct IrqBlock {
+        const char *name;
+        uint32_t base;
+        unsigned irq;
+    };
+    static const std::vector<IrqBlock> &irq_blocks();
+    static const IrqBlock *irq_block(const std::string &name);
     void system_reset(Time now, Stm32f0Rcc::ResetCause cause);
     // A device on SPI1 or SPI2 as a board wires it: the SPI's SCK, MISO and MOSI on pins routed
     // to their alternate function (STM32F072 datasheet table 14), the chip select on a GPIO pin
@@ -72,6 +81,9 @@ public:
         unsigned cs_port, cs_pin;
     };
     void attach_spi(const SpiWiring &wiring, SpiTarget &target);
+    // TIMn and USARTn by number (a board file names them so); nullptr for a block not modelled.
+    Stm32f0Tim *timer(unsigned n);
+    Stm32f0Usart *usart(unsigned n);
     // Lets DMA serve the requests peripherals raise; call after every event.
     void service_dma(Time now) { dma.service(now); }
 
