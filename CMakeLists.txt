@@ -27,17 +27,44 @@ add_custom_target(qemu ALL
   COMMENT "qemu-system-arm 7.2 + hilbench overlay (cached by overlay hash)"
   VERBATIM USES_TERMINAL)
 
-# The flight firmware, cross-built for the chip: build/firmware/flight.{elf,bin,hex}.
+add_subdirectory(peripherals)
+add_subdirectory(plant)
+add_subdirectory(harness)
+
+# The flight firmware, cross-built for the chip once per board from one source. Its pin map
+# (board_config.hpp) is generated from the board file by `hil board-header`, so an image and
+# the bench's wiring of the same board cannot disagree. The paper rig's image is
+# build/firmware/flight.{elf,bin,hex}; another board's build/firmware-BOARD/flight.*.
 include(ExternalProject)
 find_program(ARM_GCC arm-none-eabi-gcc REQUIRED)
-ExternalProject_Add(firmware
-  SOURCE_DIR ${CMAKE_SOURCE_DIR}/firmware
-  BINARY_DIR ${CMAKE_BINARY_DIR}/firmware
-  CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_SOURCE_DIR}/firmware/toolchain-arm-none-eabi.cmake
-             -DCMAKE_BUILD_TYPE=MinSizeRel
-  BUILD_ALWAYS ON
-  INSTALL_COMMAND ""
-  USES_TERMINAL_BUILD ON)
+set(HIL_FIRMWARE_BOARDS paper-rig stm32f072b-disco relocated)
+foreach(board IN LISTS HIL_FIRMWARE_BOARDS)
+  set(header ${CMAKE_BINARY_DIR}/boards/${board}/board_config.hpp)
+  add_custom_command(OUTPUT ${header}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/boards/${board}
+    COMMAND $<TARGET_FILE:hil> board-header ${CMAKE_SOURCE_DIR}/boards/${board}.yaml --out ${header}
+    DEPENDS hil ${CMAKE_SOURCE_DIR}/boards/${board}.yaml ${CMAKE_SOURCE_DIR}/boards/mcu/stm32f072rb.yaml
+    COMMENT "board_config.hpp of board ${board}"
+    VERBATIM)
+  add_custom_target(board_header_${board} DEPENDS ${header})
+  if(board STREQUAL "paper-rig")
+    set(fw_target firmware)
+    set(fw_dir ${CMAKE_BINARY_DIR}/firmware)
+  else()
+    set(fw_target firmware_${board})
+    set(fw_dir ${CMAKE_BINARY_DIR}/firmware-${board})
+  endif()
+  ExternalProject_Add(${fw_target}
+    SOURCE_DIR ${CMAKE_SOURCE_DIR}/firmware
+    BINARY_DIR ${fw_dir}
+    CMAKE_ARGS -DCMAKE_TOOLCHAIN_FILE=${CMAKE_SOURCE_DIR}/firmware/toolchain-arm-none-eabi.cmake
+               -DCMAKE_BUILD_TYPE=MinSizeRel
+               -DHIL_BOARD_HEADER=${header}
+    DEPENDS board_header_${board}
+    BUILD_ALWAYS ON
+    INSTALL_COMMAND ""
+    USES_TERMINAL_BUILD ON)
+endforeach()
 
 # Register-level test images for the emulator tests: build/test-images/*.elf.
 ExternalProject_Add(test_images
@@ -47,10 +74,6 @@ ExternalProject_Add(test_images
              -DCMAKE_BUILD_TYPE=MinSizeRel
   BUILD_ALWAYS ON
   INSTALL_COMMAND "")
-
-add_subdirectory(peripherals)
-add_subdirectory(plant)
-add_subdirectory(harness)
 
 enable_testing()
 add_subdirectory(tests)

@@ -144,6 +144,27 @@ add_test(NAME determinism.fig7_cnf
           -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
 set_tests_properties(determinism.fig7_cnf PROPERTIES LABELS determinism TIMEOUT 600)
 
+# Boards as data (issue 15): each board's image, built from the one firmware source with the
+# board file's header, passes the paper's cases on that board; an image built for another
+# board fails there (the bench wires what the board file says, not what the image expects);
+# a case naming a board or a fault its board cannot take is a harness error naming the line.
+foreach(board stm32f072b-disco relocated)
+  add_test(NAME board.${board}.paper_cases_pass
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};gate;${CMAKE_BINARY_DIR}/firmware-${board}/flight.elf;--suite;${CMAKE_SOURCE_DIR}/cases/paper;--board;${board};--out;${TEST_OUT}/board_${board};--jobs;1"
+            -DEXPECT_EXIT=0 "-DEXPECT_REGEX=GATE: RELEASABLE: 12 of 12 cases passed" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+endforeach()
+add_test(NAME board.paper_rig_image_fails_on_relocated
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_SOURCE_DIR}/cases/paper/fig7_cnf.yaml;--board;relocated;--out;${TEST_OUT}/board_wrong_image"
+          -DEXPECT_EXIT=1 "-DEXPECT_REGEX=fig7_cnf: FAIL" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+add_test(NAME board.fault_off_board_exits_2
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_SOURCE_DIR}/cases/fault/i2c_sda_stuck_low.yaml;--board;relocated;--out;${TEST_OUT}/board_fault_off"
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=i2c_sda_stuck_low.yaml:[0-9]+: the board wires no i2c1 on board relocated" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+add_test(NAME board.unknown_board_exits_2
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/unknown_board.yaml;--out;${TEST_OUT}/board_unknown"
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=unknown_board.yaml:3: unknown board 'paper-rig2' \\(known: paper-rig, relocated, stm32f072b-disco" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(board.stm32f072b-disco.paper_cases_pass board.relocated.paper_cases_pass board.paper_rig_image_fails_on_relocated
+  board.fault_off_board_exits_2 board.unknown_board_exits_2 PROPERTIES LABELS board)
+
 # The release gate: the flight image passes the firmware suite (exit 0, the report names
 # its SHA-256); a wrong image fails it (exit 1); a broken image is a harness error (exit 2).
 set(FLIGHT ${CMAKE_BINARY_DIR}/firmware/flight.elf)

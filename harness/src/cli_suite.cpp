@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "board_file.hpp"
 #include "case_file.hpp"
 #include "children.hpp"
 #include "cli.hpp"
@@ -156,7 +157,7 @@ int write_suite_files(const std::string &out, const ShardInfo &info, const std::
                       const std::string &shard) {
     nlohmann::json suite = {{"kind", info.kind}, {"dir", info.dir}, {"shard", shard}, {"shard_index", info.index},
                             {"shard_count", info.count}, {"suite_cases", info.suite_cases},
-                            {"suite_digest", info.suite_digest}, {"cases", nlohmann::json::array()}};
+                            {"suite_digest", info.suite_digest}, {"board", info.board}, {"cases", nlohmann::json::array()}};
     if (info.kind == "gate")
         suite.update({{"image", info.image}, {"image_sha256", info.image_sha256}, {"flash_sha256", info.flash_sha256},
                       {"trailer", info.trailer}, {"allow_unsealed", info.allow_unsealed}});
@@ -184,6 +185,7 @@ struct SuiteOptions {
     unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
     unsigned shard_index = 1, shard_count = 1;
     std::string image;  // gate: the image every case runs
+    std::string board;  // --board: the board every case runs on ("": each case's own)
     bool allow_unsealed = false;
 };
 
@@ -203,6 +205,14 @@ int parse_suite_options(const std::vector<std::string> &args, SuiteOptions &o, c
             o.jobs = static_cast<unsigned>(n);
         }
         else if (a == "--suite" && has_value) o.dir = args[++i];
+        else if (a == "--board" && has_value) {
+            o.board = args[++i];
+            if (!is_preset_name(o.board) && !fs::is_regular_file(o.board)) {
+                std::fprintf(stderr, "hil %s: --board takes a board name (boards/NAME.yaml) or a board file, got '%s'\n", cmd, o.board.c_str());
+                return kUsage;
+            }
+            if (!is_preset_name(o.board)) o.board = fs::absolute(o.board).lexically_normal().string();  // each run starts elsewhere
+        }
         else if (a == "--allow-unsealed" && std::string(cmd) == "gate") o.allow_unsealed = true;
         else if (a == "--shard" && has_value) {
             if (!parse_shard(args[++i], o.shard_index, o.shard_count)) {
@@ -238,6 +248,7 @@ bool plan_shard(const char *cmd, const SuiteOptions &o, ShardInfo &info, std::ve
         return false;
     }
     info.dir = o.dir;
+    info.board = o.board;
     info.index = o.shard_index;
     info.count = o.shard_count;
     for (const auto &c : all) info.suite_cases.push_back(c.rel);
@@ -245,25 +256,32 @@ bool plan_shard(const char *cmd, const SuiteOptions &o, ShardInfo &info, std::ve
     return true;
 }
 
+std::vector<std::string> board_args(const SuiteOptions &o) {
+    return o.board.empty() ? std::vector<std::string>{} : std::vector<std::string>{"--board", o.board};
+}
+
 const char *kSuiteHelp =
-    "usage: hil suite DIR [--out DIR] [--jobs N] [--shard i/n]\n"
+    "usage: hil suite DIR [--out DIR] [--jobs N] [--shard i/n] [--board NAME|FILE]\n"
     "  runs every *.yaml case under DIR (not cases/rigs), N at a time (default: all cores),\n"
     "  with a progress line per case; each bundle is OUT/<the case's path under DIR>. Writes\n"
     "  OUT/suite.json and OUT/junit.xml (default OUT: out/suite). --shard i/n runs the i-th of\n"
     "  n interleaved slices of the sorted cases, for a CI matrix; `hil merge` joins the\n"
     "  shards' folders. Exit 0 only if every case passed; a suite (or shard) of no case, a\n"
-    "  *.yml file or a symbolic link among the cases is a harness error (2).\n";
+    "  *.yml file or a symbolic link among the cases is a harness error (2). --board: every\n"
+    "  case on that board (boards/NAME.yaml or a board file), whatever the case names.\n";
 
 // The release gate: every case of a suite on one image; exit 0 only if all pass.
 const char *kGateHelp =
     "usage: hil gate IMAGE --suite DIR [--out DIR] [--jobs N] [--shard i/n] [--allow-unsealed]\n"
+    "                [--board NAME|FILE]\n"
     "  runs every case under DIR on IMAGE (ELF, HEX or bin; it replaces each case's image)\n"
     "  and writes OUT/gate.json and OUT/gate.md (default OUT: out/gate): the image's SHA-256,\n"
     "  its trailer check, each case's verdict, its failed criteria and its timing margins\n"
     "  against the 5 ms period. Exit 0 only if every case passed and the image ends in a\n"
     "  trailer that matches it (the CRC-32 the firmware checks at boot; --allow-unsealed:\n"
     "  an image built without one, reported but not failed). A failed criterion or trailer\n"
-    "  is 1; any harness error (bad image, bad case, emulator died, no case to run) is 2.\n";
+    "  is 1; any harness error (bad image, bad case, emulator died, no case to run) is 2.\n"
+    "  --board: every case on that board (the image built for it), whatever the case names.\n";
 
 // gate.json and gate.md: the image, each case's verdict, failed criteria and margins,
 // read from each case's own bundle.
@@ -272,7 +290,7 @@ void write_gate_report(const std::string &out, const ShardInfo &info, const std:
     nlohmann::json gate = {{"image", info.image}, {"suite", info.dir}, {"sha256", info.image_sha256},
                            {"flash_sha256", info.flash_sha256}, {"format", format}, {"flash_bytes", flash_bytes},
                            {"trailer", {{"ok", info.trailer.empty()}, {"detail", info.trailer}, {"allowed", info.allow_unsealed}}},
-                           {"shard", shard}, {"suite_digest", info.suite_digest}, {"cases", nlohmann::json::array()}};
+                           {"shard", shard}, {"suite_digest", info.suite_digest}, {"board", info.board}, {"cases", nlohmann::json::array()}};
     for (const auto &r : results) {
         nlohmann::json c = {{"case", r.rel}, {"bundle", r.bundle}, {"verdict", verdict_word(r.code)}};
         nlohmann::json verdict = nlohmann::json::object(), metrics = nlohmann::json::object();
@@ -302,6 +320,7 @@ void write_gate_report(const std::string &out, const ShardInfo &info, const std:
        << "- sha256: `" << info.image_sha256 << "`\n"
        << "- image trailer: " << (info.trailer.empty() ? std::string("CRC-32 matches the image")
                                   : (info.allow_unsealed ? "not checked (--allow-unsealed): " : "FAILS: ") + info.trailer) << "\n"
+       << "- board: " << (info.board.empty() ? std::string("each case's own") : "`" + info.board + "`") << "\n"
        << "- suite: `" << info.dir << "` (digest `" << info.suite_digest.substr(0, 16)
        << "`), shard " << shard << ", " << results.size() << " cases\n\n"
        << "| case | verdict | worst latency [us] | margin to 5 ms [us] | missed periods | failed criteria |\n"
@@ -333,7 +352,7 @@ int cmd_suite(const std::vector<std::string> &args) {
     if (!plan_shard("suite", o, info, cases)) return kHarnessError;
     const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, {});
+    const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, board_args(o));
     const int code = write_suite_files(o.out, info, results, shard);
     int passed = 0;
     for (const auto &r : results) passed += r.code == kPass;
@@ -375,7 +394,9 @@ int cmd_gate(const std::vector<std::string> &args) {
     if (!plan_shard("gate", o, info, cases)) return refuse("no case to run under " + o.dir + " (see above)");
     const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
     std::printf("gate: %s (sha256 %s) on %zu cases of %s\n", o.image.c_str(), image.sha256.c_str(), cases.size(), o.dir.c_str());
-    const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, {"--image", o.image});
+    std::vector<std::string> extra = {"--image", o.image};
+    for (const auto &a : board_args(o)) extra.push_back(a);
+    const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, extra);
     const int code = write_suite_files(o.out, info, results, shard);
     write_gate_report(o.out, info, image.format, image.flash.size(), results, shard, code);
     int passed = 0;

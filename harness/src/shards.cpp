@@ -56,6 +56,7 @@ Shard read_shard_json(const std::string &folder) {
     sh.info.index = static_cast<unsigned>(index);
     sh.info.count = static_cast<unsigned>(count);
     sh.info.suite_digest = field("suite_digest", &nlohmann::json::is_string).get<std::string>();
+    sh.info.board = field("board", &nlohmann::json::is_string).get<std::string>();
     for (const auto &c : field("suite_cases", &nlohmann::json::is_array)) {
         if (!c.is_string()) throw InputError(path + ": 'suite_cases' holds a non-string");
         sh.info.suite_cases.push_back(c.get<std::string>());
@@ -115,6 +116,7 @@ std::string check_shards(const std::vector<Shard> &shards) {
         if (i.suite_cases != first.suite_cases || i.suite_digest != first.suite_digest)
             return where + "ran another suite (its case list or case files differ from " + shards.front().folder + "'s)";
         if (i.allow_unsealed != first.allow_unsealed) return where + "gated with another --allow-unsealed";
+        if (i.board != first.board) return where + "ran on board '" + i.board + "', the others on '" + first.board + "'";
         if (i.image_sha256 != first.image_sha256 || i.flash_sha256 != first.flash_sha256)
             return where + "gated another image (sha256 " + i.image_sha256 + ", not " + first.image_sha256 + ")";
         if (i.index < 1 || i.index > i.count) return where + "shard index " + std::to_string(i.index) + " out of 1.." + std::to_string(i.count);

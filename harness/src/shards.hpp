@@ -26,6 +26,7 @@ struct ShardInfo {
     std::string dir;
     std::vector<std::string> suite_cases;  // every case's rel, sorted
     std::string suite_digest;
+    std::string board;  // --board ("": each case's own)
     unsigned index = 1, count = 1;
     std::string image, image_sha256, flash_sha256;  // gate
     std::string trailer;          // gate: "" if the image's trailer matches it, else what is wrong

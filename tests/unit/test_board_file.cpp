@@ -3,6 +3,7 @@
 // table as the datasheet gives it (DS9826 tables 14-15, boards/mcu/stm32f072rb.yaml), and
 // every wiring mistake an error naming the file, the line and what is at fault.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "board_file.hpp"
 #include "input_error.hpp"
@@ -37,7 +38,12 @@ debug_pins: {swdio: PA13, swclk: PA14}
     EXPECT_NE(at, std::string::npos) << from;
     return at == std::string::npos ? t : t.replace(at, from.size(), to);
 }
-Board load(const std::string &text) { return load_board(write_temp("board.yaml", text), kBoards); }
+// Each its own file: ctest runs these tests side by side.
+Board load(const std::string &text) {
+    static int n = 0;
+    const std::string name = "board_" + std::to_string(getpid()) + "_" + std::to_string(++n) + ".yaml";
+    return load_board(write_temp(name, text), kBoards);
+}
 std::string error(const std::string &text) { return error_of([&] { load(text); }); }
 }  // namespace
 
