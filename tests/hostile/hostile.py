@@ -28,6 +28,8 @@ ONLY = sys.argv[sys.argv.index("--only") + 1] if "--only" in sys.argv else None
 TABLE = "--table" in sys.argv
 LIMIT_S = 60  # wall time of one command; an attack that hangs shows as 'timeout'
 
+BOARDS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "boards")
+
 # A short run of the flight firmware: the base of the cases that must run.
 SHORT = "duration_s: 0.4\nmode: off\narm_at_s: null\n"
 
@@ -365,6 +367,46 @@ def _(d):
 def _(d):
     write(os.path.join(d, "big.yaml"), "kp: 0.1\n" + "#" * (2 << 20) + "\n")
     return hil_run(d, SHORT + "params_file: big.yaml\n")
+
+
+# --- board and rig files a case names (issue 15): the same reach as params_file ---------
+
+@attack("board_outside_tree", "board: a board file outside the case's tree", 2, expect=r"lies outside the case's tree")
+def _(d):
+    import shutil, tempfile
+    outside = tempfile.mkdtemp(prefix="hil_board_")  # not in the case's Git work tree
+    shutil.copy(os.path.join(BOARDS, "paper-rig.yaml"), os.path.join(outside, "board.yaml"))
+    try:
+        return hil_run(d, SHORT + f"board: {outside}/board.yaml\n")
+    finally:
+        shutil.rmtree(outside)
+
+
+@attack("board_dev_zero", "board: /dev/zero.yaml-like device with --allow-outside-paths", 2, expect=r"no such file|not a regular file")
+def _(d):
+    return hil_run(d, SHORT + "board: /dev/zero.yaml\n", "--allow-outside-paths")
+
+
+@attack("board_climbs_names", "board: ../x as a name climbs out of boards/", 2, expect=r"a name \(letters, digits|no such file|outside")
+def _(d):
+    return hil_run(d, SHORT + "board: ../../etc/passwd\n")
+
+
+@attack("board_pin_twice", "a board beside the case that uses PA6 for two ESCs", 2, expect=r"board\.yaml:\d+: motor 2's ESC: PA6 is already motor 1's ESC")
+def _(d):
+    with open(os.path.join(BOARDS, "paper-rig.yaml")) as f:
+        text = f.read().replace("channel: 2, pin: PA7", "channel: 2, pin: PA6")
+    write(os.path.join(d, "board.yaml"), text)
+    return hil_run(d, SHORT + "board: board.yaml\n")
+
+
+@attack("board_alias_bomb", "a board file whose aliases expand into millions of nodes", 2, expect=r"aliases expanding|nested deeper")
+def _(d):
+    lines = ["a0: &a0 [x, x, x, x, x, x, x, x]"]
+    for i in range(1, 9):
+        lines.append(f"a{i}: &a{i} [" + ", ".join([f"*a{i-1}"] * 8) + "]")
+    write(os.path.join(d, "bomb.yaml"), "\n".join(lines) + "\n")
+    return hil_run(d, SHORT + "board: bomb.yaml\n")
 
 
 @attack("heartbeat_tiny", "link_heartbeat_s: 0.000001 (in range, aborted on bad_alloc)", 2, expect=r"at least 0\.01")
