@@ -33,15 +33,22 @@ bool switch_sysclk(uint32_t source) {
     return wait_sws(source);
 }
 
-// PLL input 4 MHz (HSE / PREDIV 2, or HSI / 2), x12 = 48 MHz; AHB and APB undivided.
+// The PLL input: HSI / 2 (a fixed divider), or the crystal divided by PREDIV to the same
+// 4 MHz, so either source gives 48 MHz at the same PLLMUL.
+constexpr uint32_t kPllInputHz = board::kHsiHz / 2u;
+constexpr uint32_t kHsePrediv = board::kHasCrystal ? board::kHseHz / kPllInputHz : 1u;
+static_assert(!board::kHasCrystal || (board::kHseHz >= 4'000'000 && board::kHseHz <= 32'000'000 &&
+                                      board::kHseHz % kPllInputHz == 0),
+              "board file: a crystal of 4..32 MHz (datasheet, HSE oscillator) in steps of 4 MHz");
+
+// PLL input 4 MHz (HSE / PREDIV, or HSI / 2), x12 = 48 MHz; AHB and APB undivided.
 // The PLL must be off. Returns false if it does not lock (then it is off again).
 bool start_pll_48mhz(uint32_t pllsrc) {
     auto &r = rcc::regs();
-    constexpr uint32_t kPllFactor = board::kSysclkHz / (board::kHsiHz / 2u);
+    constexpr uint32_t kPllFactor = board::kSysclkHz / kPllInputHz;
     static_assert(kPllFactor == 12, "48 MHz from a 4 MHz PLL input needs PLLMUL x12");
-    static_assert(board::kHseHz / 2u == board::kHsiHz / 2u, "HSE / 2 and HSI / 2 give the same PLL input");
     static_assert(Cfgr::pllmul(kPllFactor) == 0b1010, "RM0091 §6.4.2: PLLMUL 1010 = x12");
-    r.cfgr2.write(rcc::Cfgr2::PREDIV::of(1));  // /2
+    r.cfgr2.write(rcc::Cfgr2::PREDIV::of(kHsePrediv - 1u));  // 0000 = /1, 0001 = /2, ...; HSI / 2 ignores it
     r.cfgr.modify(Cfgr::PLLSRC::mask | Cfgr::PLLXTPRE | Cfgr::PLLMUL::mask | Cfgr::HPRE::mask | Cfgr::PPRE::mask,
                   Cfgr::PLLSRC::of(pllsrc) | Cfgr::PLLMUL::of(Cfgr::pllmul(kPllFactor)) |
                       Cfgr::HPRE::of(Cfgr::kHpreDiv1) | Cfgr::PPRE::of(Cfgr::kPpreDiv1));
@@ -49,6 +56,16 @@ bool start_pll_48mhz(uint32_t pllsrc) {
     if (wait_until([&] { return r.cr.read().any(Cr::PLLRDY); }, kReadyWaitIterations)) return true;
     r.cr.clear(Cr::PLLON);
     return false;
+}
+
+// A board without a crystal (board file: HSE 0 Hz) runs from HSI; that is no failure.
+bool start_crystal() {
+    if constexpr (!board::kHasCrystal) return false;
+    auto &r = rcc::regs();
+    r.cr.set(Cr::HSEON);
+    const bool ready = wait_until([&] { return r.cr.read().any(Cr::HSERDY); }, kHseWaitIterations);
+    if (!ready) r.cr.clear(Cr::HSEON);
+    return ready;
 }
 
 volatile bool g_crystal_lost = false;
@@ -81,9 +98,7 @@ ClockResult configure_sysclk_48mhz() {
         return failed(ClockError::FlashLatency);
 
     // The crystal first (tsu(HSE) 2 ms typical, datasheet table 36); without it, HSI.
-    r.cr.set(Cr::HSEON);
-    const bool hse = wait_until([&] { return r.cr.read().any(Cr::HSERDY); }, kHseWaitIterations);
-    if (!hse) r.cr.clear(Cr::HSEON);
+    const bool hse = start_crystal();
 
     if (!start_pll_48mhz(hse ? Cfgr::kPllSrcHsePrediv : Cfgr::kPllSrcHsiDiv2)) return failed(ClockError::PllNotLocked);
 
@@ -95,8 +110,27 @@ ClockResult configure_sysclk_48mhz() {
     // Watch the crystal from now on (RM0091 §6.2.7): if it stops, the hardware moves SYSCLK
     // to HSI and raises the NMI, whose handler below brings back 48 MHz from HSI.
     if (hse) r.cr.set(Cr::CSSON);
-    return {ClockError::None, board::kSysclkHz, !hse};
+    return {ClockError::None, board::kSysclkHz, board::kHasCrystal && !hse};
 }
+
+namespace {
+
+// The board's blocks on each bus (RM0091 §6.4.6-6.4.8): DMA1 and the GPIO ports in use; the
+// ESC timer (TIM1 on APB2), the sensor I2C bus, the gyro's SPI bus, the link USART; SYSCFG.
+constexpr reg::Bits<rcc::Ahbenr> kAhbEnables = rcc::Ahbenr::DMAEN | rcc::Ahbenr::iopen_ports(board::kPortsInUse);
+constexpr reg::Bits<rcc::Apb1enr> kApb1Enables =
+    (board::kEscTimer == 2   ? rcc::Apb1enr::TIM2EN
+     : board::kEscTimer == 3 ? rcc::Apb1enr::TIM3EN
+                             : reg::Bits<rcc::Apb1enr>()) |
+    (board::kSensorI2c == 1 ? rcc::Apb1enr::I2C1EN : rcc::Apb1enr::I2C2EN) |
+    (board::kGyroOnSpi && board::kGyroSpi == 2 ? rcc::Apb1enr::SPI2EN : reg::Bits<rcc::Apb1enr>()) |
+    (board::kLinkUsart == 2 ? rcc::Apb1enr::USART2EN : reg::Bits<rcc::Apb1enr>());
+constexpr reg::Bits<rcc::Apb2enr> kApb2Enables =
+    (board::kEscTimer == 1 ? rcc::Apb2enr::TIM1EN : reg::Bits<rcc::Apb2enr>()) |
+    (board::kGyroOnSpi && board::kGyroSpi == 1 ? rcc::Apb2enr::SPI1EN : reg::Bits<rcc::Apb2enr>()) |
+    (board::kLinkUsart == 1 ? rcc::Apb2enr::USART1EN : reg::Bits<rcc::Apb2enr>()) | rcc::Apb2enr::SYSCFGCOMPEN;
+
+}  // namespace
 
 bool handle_css_nmi() {
     auto &r = rcc::regs();
@@ -110,9 +144,9 @@ bool handle_css_nmi() {
 
 void enable_peripheral_clocks() {
     auto &r = rcc::regs();
-    r.ahbenr.set(rcc::Ahbenr::DMAEN | rcc::Ahbenr::IOPAEN | rcc::Ahbenr::IOPBEN);
-    r.apb1enr.set(rcc::Apb1enr::TIM3EN | rcc::Apb1enr::I2C1EN);
-    r.apb2enr.set(rcc::Apb2enr::USART1EN | rcc::Apb2enr::SYSCFGCOMPEN);
+    r.ahbenr.set(kAhbEnables);
+    r.apb1enr.set(kApb1Enables);
+    r.apb2enr.set(kApb2Enables);
     // Read back: the enable has reached the RCC before the first peripheral access.
     (void)r.ahbenr.read();
     (void)r.apb1enr.read();

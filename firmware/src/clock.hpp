@@ -22,12 +22,14 @@ struct ClockResult {
     bool hse_failed = false;  // the crystal did not start: the PLL runs from HSI/2
 };
 
-// Sets SYSCLK = HCLK = PCLK = 48 MHz from the 8 MHz crystal (HSE / 2 x 12), or, if the
-// crystal does not start within its bounded wait, from HSI / 2 x 12. On any other
-// failure SYSCLK is left on (or returned to) HSI at 8 MHz and the error says which step.
+// Sets SYSCLK = HCLK = PCLK = 48 MHz from the board's crystal (HSE / PREDIV x 12, PREDIV
+// for a 4 MHz PLL input), or from HSI / 2 x 12 on a board without one (board file: HSE
+// 0 Hz) or if the crystal does not start within its bounded wait (then hse_failed). On any
+// other failure SYSCLK is left on (or returned to) HSI at 8 MHz and the error says which step.
 ClockResult configure_sysclk_48mhz();
 
-// GPIOA, GPIOB, TIM3, I2C1, USART1, SYSCFG/COMP.
+// DMA1, the GPIO ports with pins in use, the ESC timer, the sensor I2C bus, the gyro's SPI
+// bus (if it is on SPI), the link USART, SYSCFG/COMP.
 void enable_peripheral_clocks();
 
 // The clock security system's NMI (RM0091 §6.2.7; CSSON is set once SYSCLK runs from the

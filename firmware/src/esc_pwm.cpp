@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// TIM3 ESC PWM and control-period clock: RM0091 §18.3 (TIM2/TIM3 functional description), §18.4.
+// ESC PWM and control-period clock on TIM1, TIM2 or TIM3: RM0091 §18.3 (TIM2/TIM3
+// functional description), §17.3 (TIM1: the same, plus the main output enable), §18.4, §17.4.
 #include "esc_pwm.hpp"
 
 #include "board.hpp"
@@ -19,6 +20,12 @@ constexpr uint32_t kPrescaler = board::kTimerClockHz / kTickHz - 1u;  // PSC = 4
 constexpr uint32_t kAutoReload = kTickHz / kPwmHz - 1u;              // ARR = 2499
 static_assert(kPrescaler == 47 && kAutoReload == 2499, "bench contract: PSC 47, ARR 2499");
 static_assert(kPulseMax_us <= kAutoReload, "a full ESC pulse fits in one PWM frame");
+static_assert(board::kEscCount == kChannels, "one ESC on each timer channel");
+
+constexpr bool kAdvancedTimer = board::kEscTimer == 1;  // TIM1: BDTR, two more status flags
+constexpr reg::Bits<Sr> kAllFlags = kAdvancedTimer ? Sr::kAllFlagsAdvanced : Sr::kAllFlags;
+
+tim::Registers &timer() { return tim::regs(board::kEscTimer); }
 
 // PWM mode 1 with preload for both channels of one CCMR register.
 constexpr reg::Bits<Ccmr> kPwmPreloadBothChannels = Ccmr::CC1S::of(Ccmr::kCcOutput) |
@@ -42,7 +49,7 @@ uint16_t clamp_pulse(uint16_t us) {
 }  // namespace
 
 void init(uint16_t safe_pulse_us) {
-    auto &t = tim::tim3();
+    auto &t = timer();
     t.psc.write(tim::Psc::PSC::of(kPrescaler));
     t.arr.write(tim::Arr::ARR::of(kAutoReload));
     for (unsigned ch = 0; ch < kChannels; ++ch) t.ccr[ch].write(tim::Ccr::CCR::of(clamp_pulse(safe_pulse_us)));
@@ -52,15 +59,18 @@ void init(uint16_t safe_pulse_us) {
     // UG loads PSC, ARR and CCRx into their shadow registers (RM0091 §18.3.1); the
     // update flag it raises is cleared before the interrupt is enabled.
     t.egr.write(tim::Egr::UG);
-    t.sr.write(Sr::kAllFlags & ~Sr::UIF);
+    t.sr.write(kAllFlags & ~Sr::UIF);
     t.ccer.write(Ccer::CC1E | Ccer::CC2E | Ccer::CC3E | Ccer::CC4E);  // active high
+    // TIM1's outputs also need MOE (RM0091 §17.4.18); OSSR = OSSI = 0, no break, no dead time.
+    if constexpr (kAdvancedTimer) t.bdtr.write(tim::Bdtr::MOE);
     t.dier.write(Dier::UIE);
     t.cr1.write(Cr1::ARPE | Cr1::CEN);
 }
 
 void write_pulses(const uint16_t pulse_us[kChannels]) {
-    auto &t = tim::tim3();
-    for (unsigned ch = 0; ch < kChannels; ++ch) t.ccr[ch].write(tim::Ccr::CCR::of(clamp_pulse(pulse_us[ch])));
+    auto &t = timer();
+    for (unsigned esc = 0; esc < kChannels; ++esc)
+        t.ccr[board::esc_channel_index(esc)].write(tim::Ccr::CCR::of(clamp_pulse(pulse_us[esc])));
 }
 
 void start_periods() { g_started = true; }
@@ -77,7 +87,7 @@ uint16_t overrun_count() { return g_overruns; }
 uint32_t update_count() { return g_updates; }
 
 uint32_t period_elapsed_us() {
-    auto &t = tim::tim3();
+    auto &t = timer();
     cortex::CriticalSection lock;  // the update ISR must not run between the reads
     uint32_t cnt = tim::Cnt::CNT::get(t.cnt.read());
     uint32_t updates = g_updates;
@@ -90,11 +100,11 @@ uint32_t period_elapsed_us() {
 
 }  // namespace esc_pwm
 
-extern "C" void TIM3_IRQHandler() {
+extern "C" void EscTimer_IRQHandler() {
     using namespace esc_pwm;
-    auto &t = tim::tim3();
+    auto &t = timer();
     if (!t.sr.read().any(Sr::UIF)) return;
-    t.sr.write(Sr::kAllFlags & ~Sr::UIF);  // rc_w0: clears UIF only
+    t.sr.write(kAllFlags & ~Sr::UIF);  // rc_w0: clears UIF only
     const uint32_t updates = g_updates + 1u;
     g_updates = updates;
     if (!g_started || updates % kUpdatesPerPeriod != 0u) return;

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
-// I2C1 master transfers: RM0091 §26.4.8 (master transmitter/receiver), §26.4.5 (software reset).
+// I2C master transfers on the sensor bus: RM0091 §26.4.8 (master transmitter/receiver),
+// §26.4.5 (software reset).
 #include "i2c_master.hpp"
 
+#include "board.hpp"
 #include "bounded_wait.hpp"
 #include "cortex_m.hpp"
 #include "regs/dma.hpp"
@@ -27,13 +29,24 @@ constexpr reg::Bits<i2c::Timingr> kTiming400kHzAt8MHz =
     i2c::Timingr::PRESC::of(0x0) | i2c::Timingr::SCLDEL::of(0x3) | i2c::Timingr::SDADEL::of(0x1) |
     i2c::Timingr::SCLH::of(0x03) | i2c::Timingr::SCLL::of(0x09);
 static_assert(kTiming400kHzAt8MHz.raw() == 0x00310309, "TIMINGR for 400 kHz at 8 MHz");
+// The same table for fI2CCLK = 48 MHz, Fm 400 kHz: I2C2 runs from PCLK.
+constexpr reg::Bits<i2c::Timingr> kTiming400kHzAt48MHz =
+    i2c::Timingr::PRESC::of(0x5) | i2c::Timingr::SCLDEL::of(0x3) | i2c::Timingr::SDADEL::of(0x3) |
+    i2c::Timingr::SCLH::of(0x03) | i2c::Timingr::SCLL::of(0x09);
+static_assert(kTiming400kHzAt48MHz.raw() == 0x50330309, "TIMINGR for 400 kHz at 48 MHz");
+
+// I2C1's kernel clock is HSI (RCC_CFGR3.I2C1SW reset value), I2C2's is PCLK (RM0091 §6.2).
+static_assert(board::kPclkHz == 48'000'000, "I2C2's TIMINGR is for a 48 MHz PCLK");
+constexpr reg::Bits<i2c::Timingr> kTiming400kHz = board::kSensorI2c == 1 ? kTiming400kHzAt8MHz : kTiming400kHzAt48MHz;
+
+i2c::Registers &sensor_bus() { return i2c::regs(board::kSensorI2c); }
 
 constexpr reg::Bits<Icr> kClearAll =
     Icr::NACKCF | Icr::STOPCF | Icr::BERRCF | Icr::ARLOCF | Icr::OVRCF | Icr::ADDRCF;
 
 // Waits for any of `flags`; an error flag ends the wait early with its error.
 I2cError wait_flag(reg::Bits<Isr> flags) {
-    auto &bus = i2c::i2c1();
+    auto &bus = sensor_bus();
     I2cError result = I2cError::Timeout;
     wait_until(
         [&] {
@@ -50,14 +63,14 @@ I2cError wait_flag(reg::Bits<Isr> flags) {
 }
 
 I2cError wait_bus_free() {
-    auto &bus = i2c::i2c1();
+    auto &bus = sensor_bus();
     return wait_until([&] { return !bus.isr.read().any(Isr::BUSY); }, kFlagWaitIterations) ? I2cError::None
                                                                                              : I2cError::BusBusy;
 }
 
 I2cError wait_stop_and_clear() {
     const I2cError e = wait_flag(Isr::STOPF);
-    if (e == I2cError::None) i2c::i2c1().icr.write(Icr::STOPCF);
+    if (e == I2cError::None) sensor_bus().icr.write(Icr::STOPCF);
     return e;
 }
 
@@ -68,16 +81,16 @@ reg::Bits<Cr2> transfer(uint8_t address7, unsigned nbytes) {
 }  // namespace
 
 void I2cMaster::init() {
-    auto &bus = i2c::i2c1();
+    auto &bus = sensor_bus();
     // TIMINGR may only change while the peripheral is disabled (RM0091 §26.7.5).
     bus.cr1.clear(Cr1::PE);
     wait_until([&] { return !bus.cr1.read().any(Cr1::PE); }, kResetWaitIterations);
-    bus.timingr.write(kTiming400kHzAt8MHz);
+    bus.timingr.write(kTiming400kHz);
     bus.cr1.set(Cr1::PE);
 }
 
 I2cError I2cMaster::fail(I2cError error) {
-    auto &bus = i2c::i2c1();
+    auto &bus = sensor_bus();
     ++errors_;
     // After a NACK the master sends STOP by itself (RM0091 §26.4.8); let it finish.
     if (error == I2cError::Nack) wait_until([&] { return bus.isr.read().any(Isr::STOPF); }, kFlagWaitIterations);
@@ -91,7 +104,7 @@ I2cError I2cMaster::fail(I2cError error) {
 }
 
 I2cError I2cMaster::write_reg(uint8_t address7, uint8_t reg, uint8_t value) {
-    auto &bus = i2c::i2c1();
+    auto &bus = sensor_bus();
     if (const I2cError e = wait_bus_free(); e != I2cError::None) return fail(e);
 
     bus.cr2.write(transfer(address7, 2) | Cr2::AUTOEND);
@@ -105,7 +118,7 @@ I2cError I2cMaster::write_reg(uint8_t address7, uint8_t reg, uint8_t value) {
 }
 
 I2cError I2cMaster::read(uint8_t address7, uint8_t sub_address, uint8_t *out, unsigned n) {
-    auto &bus = i2c::i2c1();
+    auto &bus = sensor_bus();
     if (n == 0 || n > i2c::Cr2::NBYTES::kMax) return I2cError::BadLength;
     if (const I2cError e = wait_bus_free(); e != I2cError::None) return fail(e);
 
@@ -127,12 +140,12 @@ I2cError I2cMaster::read(uint8_t address7, uint8_t sub_address, uint8_t *out, un
 
 // ---- Interrupt and DMA driven read (RM0091 §26.4.8 master receiver, §26.4.16 DMA) ----
 namespace {
-constexpr unsigned kRxDmaChannel = 3;  // I2C1_RX without remap (RM0091 table 29)
+constexpr unsigned kRxDmaChannel = board::dma_channel::kSensorRx;
 constexpr reg::Bits<Cr1> kAsyncIrqs = Cr1::TXIE | Cr1::NACKIE | Cr1::STOPIE | Cr1::TCIE | Cr1::ERRIE;
 }  // namespace
 
 bool I2cMaster::start_read(uint8_t address7, uint8_t sub_address, uint8_t *out, unsigned n) {
-    auto &bus = i2c::i2c1();
+    auto &bus = sensor_bus();
     if (phase_ == Phase::SubAddress || phase_ == Phase::Receive) return false;
     if (n == 0 || n > i2c::Cr2::NBYTES::kMax) {
         result_ = I2cError::BadLength;
@@ -162,7 +175,7 @@ bool I2cMaster::read_done(I2cError &result) const {
 }
 
 void I2cMaster::finish(I2cError result) {
-    auto &bus = i2c::i2c1();
+    auto &bus = sensor_bus();
     dma::dma1().ch[kRxDmaChannel - 1].ccr.write(reg::Bits<dma::Ccr>());
     bus.cr1.write(Cr1::PE);  // interrupts and DMA requests off until the next transfer
     result_ = result;
@@ -176,7 +189,7 @@ void I2cMaster::abort() {
 }
 
 void I2cMaster::on_irq() {
-    auto &bus = i2c::i2c1();
+    auto &bus = sensor_bus();
     const reg::Bits<Isr> isr = bus.isr.read();
     if (phase_ != Phase::SubAddress && phase_ != Phase::Receive) {
         bus.cr1.write(Cr1::PE);  // nothing expected: silence the source

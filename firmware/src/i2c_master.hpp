@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// I2C1 master, 7-bit addressing: RM0091 §26.4.8 (master mode). Blocking transfers poll
-// with bounded waits (start-up); the per-period sensor read is interrupt and DMA driven
-// (I2C1 event/error interrupt, DMA1 channel 3 = I2C1_RX, RM0091 table 29), so the CPU
-// sleeps while the bytes move.
+// I2C master on the board's sensor bus (I2C1 or I2C2, board file), 7-bit addressing:
+// RM0091 §26.4.8 (master mode). Blocking transfers poll with bounded waits (start-up); the
+// per-period sensor read is interrupt and DMA driven (the bus's event/error interrupt, its
+// RX DMA channel: I2C1_RX channel 3, I2C2_RX channel 5, RM0091 §10.3.7 table 30), so the
+// CPU sleeps while the bytes move.
 #pragma once
 #include <stdint.h>
 
@@ -18,7 +19,7 @@ enum class I2cError : uint8_t {
 
 class I2cMaster {
 public:
-    // PE = 0, TIMINGR = 400 kHz from the 8 MHz HSI kernel clock, PE = 1.
+    // PE = 0, TIMINGR = 400 kHz from the kernel clock (I2C1: HSI 8 MHz, I2C2: PCLK), PE = 1.
     void init();
     // START, address+W, reg, value, AUTOEND STOP.
     I2cError write_reg(uint8_t address7, uint8_t reg, uint8_t value);
@@ -27,13 +28,13 @@ public:
     I2cError read(uint8_t address7, uint8_t sub_address, uint8_t *out, unsigned n);
 
     // Starts START, address+W, sub_address, repeated START, address+R, n bytes into out
-    // by DMA, AUTOEND STOP; the I2C1 interrupt moves it on. False if one is running.
+    // by DMA, AUTOEND STOP; the bus's interrupt moves it on. False if one is running.
     bool start_read(uint8_t address7, uint8_t sub_address, uint8_t *out, unsigned n);
     // True once the transfer started by start_read has ended; `result` tells how.
     bool read_done(I2cError &result) const;
     // Gives up on a transfer that overran its time: DMA off, software reset.
     void abort();
-    // The I2C1 interrupt (event and error).
+    // The bus's interrupt (event and error).
     void on_irq();
 
     uint32_t error_count() const { return errors_; }
@@ -51,4 +52,5 @@ private:
     unsigned n_ = 0;
 };
 
-extern "C" void I2C1_IRQHandler();
+// The sensor bus's interrupt (board::irq::kSensorI2c: I2C1 or I2C2).
+extern "C" void SensorI2c_IRQHandler();

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// L3GD20 gyroscope driver: identity check, configuration, rate read-out (L3GD20 datasheet "Register description").
+// L3GD20 gyroscope driver: identity check, configuration, rate read-out, on I2C or SPI
+// (L3GD20 datasheet "Register description", "I2C serial interface", "SPI bus interface").
 #include "l3gd20.hpp"
 
 #include "sensor_bytes.hpp"
@@ -12,22 +13,29 @@ constexpr float kRadPerSecondPerDigit = kMilliDpsPerDigit * 1.0e-3f * kRadPerDeg
 
 }  // namespace
 
+inline bool Gyro::read_register(Reg reg, uint8_t &value) {
+    if constexpr (board::kGyroOnSpi)
+        return spi_master::read(kSpiRead | static_cast<uint8_t>(reg), &value, 1) == SpiError::None;
+    else return bus_.read(kAddress7, static_cast<uint8_t>(reg), &value, 1) == I2cError::None;
+}
+
+inline bool Gyro::write_register(Reg reg, uint8_t value) {
+    if constexpr (board::kGyroOnSpi)
+        return spi_master::write(static_cast<uint8_t>(reg), value) == SpiError::None;
+    else return bus_.write_reg(kAddress7, static_cast<uint8_t>(reg), value) == I2cError::None;
+}
+
 InitStatus Gyro::init() {
     uint8_t who_am_i = 0;
-    if (bus_.read(kAddress7, static_cast<uint8_t>(Reg::WhoAmI), &who_am_i, 1) != I2cError::None)
-        return InitStatus::BusError;
+    if (!read_register(Reg::WhoAmI, who_am_i)) return InitStatus::BusError;
     if (who_am_i != kWhoAmIValue) return InitStatus::WrongIdentity;
 
-    if (bus_.write_reg(kAddress7, static_cast<uint8_t>(Reg::CtrlReg4), static_cast<uint8_t>(kCtrlReg4.raw())) !=
-            I2cError::None ||
-        bus_.write_reg(kAddress7, static_cast<uint8_t>(Reg::CtrlReg1), static_cast<uint8_t>(kCtrlReg1.raw())) !=
-            I2cError::None)
+    if (!write_register(Reg::CtrlReg4, static_cast<uint8_t>(kCtrlReg4.raw())) ||
+        !write_register(Reg::CtrlReg1, static_cast<uint8_t>(kCtrlReg1.raw())))
         return InitStatus::BusError;
 
     uint8_t ctrl1 = 0, ctrl4 = 0;
-    if (bus_.read(kAddress7, static_cast<uint8_t>(Reg::CtrlReg1), &ctrl1, 1) != I2cError::None ||
-        bus_.read(kAddress7, static_cast<uint8_t>(Reg::CtrlReg4), &ctrl4, 1) != I2cError::None)
-        return InitStatus::BusError;
+    if (!read_register(Reg::CtrlReg1, ctrl1) || !read_register(Reg::CtrlReg4, ctrl4)) return InitStatus::BusError;
     if (ctrl1 != kCtrlReg1.raw() || ctrl4 != kCtrlReg4.raw()) return InitStatus::ConfigMismatch;
     return InitStatus::Ok;
 }

@@ -3,13 +3,14 @@
 // driver (LSM303DLHC datasheet, sections "I2C operation", "Register mapping", "Register description").
 #pragma once
 #include <stdint.h>
+#include "board.hpp"
 #include "i2c_master.hpp"
 #include "regs/reg.hpp"
 
 namespace lsm303dlhc {
 
-constexpr uint8_t kAccelAddress7 = 0x19;  // linear acceleration, SAD 0011001
-constexpr uint8_t kMagAddress7 = 0x1E;    // magnetic field, SAD 0011110
+constexpr uint8_t kAccelAddress7 = board::kAccelAddress7;  // linear acceleration, SAD 0011001
+constexpr uint8_t kMagAddress7 = board::kMagAddress7;      // magnetic field, SAD 0011110
 constexpr uint8_t kAutoIncrement = 0x80;  // accelerometer: MSb of SUB auto-increments
 
 enum class AccelReg : uint8_t {

@@ -20,6 +20,7 @@
 #include "regs/nvic.hpp"
 #include "regs/rcc.hpp"
 #include "regs/systick.hpp"
+#include "spi_master.hpp"
 #include "stack_watermark.hpp"
 #include "uart_link.hpp"
 #include "watchdog.hpp"
@@ -35,7 +36,7 @@ constexpr uint16_t kFirmwareVersion = 2;  // 2: protocol 3, parameter store
 // they were before, so no case's timing moved.
 constexpr uint32_t kSensorBootDelay_us = 26880;
 // After a fault reset that follows another (a fault that outlasts the reboot, such as a
-// bus error on I2C1), the ESCs stay at the safe pulse this many PWM frames (2.5 ms each)
+// bus error on the sensor bus), the ESCs stay at the safe pulse this many PWM frames (2.5 ms each)
 // before the sensors are touched again, doubled for each further one in the row up to
 // kCrashHoldMaxShift doublings (10 ms, 20 ms, ... 1.28 s): a lasting fault costs a few
 // resets, not one every 3 ms.
@@ -45,10 +46,10 @@ constexpr uint32_t kCrashHoldMaxShift = 7;
 // period the read is abandoned and the period runs with the motors safe.
 constexpr uint32_t kSensorDeadline_us = 2000;
 // Wakes while waiting for one transfer: its own 3 interrupts, link RX bytes (23 per ms
-// at most), the TIM3 update. A bound beyond which the wait ends regardless.
+// at most), the ESC timer's update. A bound beyond which the wait ends regardless.
 constexpr unsigned kMaxWakesPerTransfer = 128;
 
-I2cMaster g_i2c;
+I2cMaster g_i2c;  // the sensor bus: the accelerometer, and the gyro unless the board puts it on SPI
 l3gd20::Gyro g_gyro(g_i2c);
 lsm303dlhc::Accelerometer g_accel(g_i2c);
 control::Controller g_controller;
@@ -224,14 +225,14 @@ void stopwatch_wait(uint32_t us) {
     systick::regs().csr.write(reg::Bits<systick::Csr>());
 }
 
-// After a fault reset in a row with others: the ESCs at the safe pulse (TIM3 runs), the
-// core asleep between PWM frames, for kCrashHoldFrames << (streak - 2) frames.
+// After a fault reset in a row with others: the ESCs at the safe pulse (the ESC timer runs),
+// the core asleep between PWM frames, for kCrashHoldFrames << (streak - 2) frames.
 void hold_after_repeated_crash(uint32_t streak) {
     if (streak < 2u) return;
     const uint32_t shift = streak - 2u < kCrashHoldMaxShift ? streak - 2u : kCrashHoldMaxShift;
     const uint32_t frames = kCrashHoldFrames << shift;
     const uint32_t start = esc_pwm::update_count();
-    // Each wake is a TIM3 update or a link byte (23 per frame at most).
+    // Each wake is a timer update or a link byte (23 per frame at most).
     for (uint32_t wake = 0; wake < frames * 32u; ++wake) {
         cortex::irq_disable();
         const bool done = esc_pwm::update_count() - start >= frames;
@@ -262,9 +263,14 @@ I2cError await_transfer() {
 }
 
 // The gyro, then the accelerometer (not read once the gyro has failed: the period's
-// motors are safe anyway).
+// motors are safe anyway). On I2C the core sleeps while interrupts and DMA move the bytes;
+// a gyro on SPI is read by polling.
 bool read_sensors(l3gd20::Rates &rates, lsm303dlhc::Acceleration &accel) {
-    if (!g_gyro.start_read_rates() || await_transfer() != I2cError::None) return false;
+    if constexpr (board::kGyroOnSpi) {
+        if (!g_gyro.read_rates()) return false;
+    } else {
+        if (!g_gyro.start_read_rates() || await_transfer() != I2cError::None) return false;
+    }
     rates = g_gyro.decode_rates();
     if (!g_accel.start_read_acceleration() || await_transfer() != I2cError::None) return false;
     accel = g_accel.decode_acceleration();
@@ -279,6 +285,12 @@ bool read_sensors(l3gd20::Rates &rates, lsm303dlhc::Acceleration &accel) {
 void verify_sensor() {
     const bool gyro = g_check_gyro_next;
     g_check_gyro_next = !gyro;
+    if constexpr (board::kGyroOnSpi) {
+        if (gyro) {  // polled: done when it returns
+            if (g_gyro.read_identity()) g_gyro_verified = g_gyro.identity_read_back();
+            return;
+        }
+    }
     const bool started = gyro ? g_gyro.start_read_identity() : g_accel.start_read_config();
     if (!started || await_transfer() != I2cError::None) return;
     if (gyro) g_gyro_verified = g_gyro.identity_read_back();
@@ -336,6 +348,7 @@ void run_period() {
     send(hlink::MsgType::Telemetry, t);
 
     if (g_hardware_ok) verify_sensor();
+    if constexpr (board::kLedCount > 0) board::set_led(0, g_controller.armed());  // LED 1: armed
     if (t.loop_count + 1u == fault_record::kSteadyPeriods) fault_record::clear_streak();
     esc_pwm::end_period();
 }
@@ -365,7 +378,7 @@ uint16_t init_sensors() {
 
 }  // namespace
 
-extern "C" void I2C1_IRQHandler() { g_i2c.on_irq(); }
+extern "C" void SensorI2c_IRQHandler() { g_i2c.on_irq(); }
 // The sensor deadline: one shot, its only job is to wake the CPU.
 extern "C" void SysTick_Handler() { systick::regs().csr.write(reg::Bits<systick::Csr>()); }
 
@@ -379,8 +392,8 @@ int main() {
     clock::enable_peripheral_clocks();
     board::configure_link_pins();
     uart_link::init(clk.sysclk_hz, board::kLinkBaud);  // BRR follows the clock actually running
-    nvic::enable_irq(board::irq::kUsart1);
-    nvic::enable_irq(board::irq::kDma1Ch2_3);
+    nvic::enable_irq(board::irq::kLink);
+    nvic::enable_irq(board::irq::kLinkTxDma);
     if (clk.error != clock::ClockError::None) {
         cortex::irq_enable();
         send_boot(reset_flags, boot_faults | g_persistent_faults | hlink::FaultClock, param_source);
@@ -391,12 +404,13 @@ int main() {
     if (clk.hse_failed) g_persistent_faults |= hlink::FaultHse;  // reported in Boot and every Telemetry frame
     board::configure_sensor_and_esc_pins();
     esc_pwm::init(control::pulse_from_command(g_controller.params(), 0.0f));  // ESCs see the safe pulse from here on
-    nvic::enable_irq(board::irq::kTim3);
-    nvic::enable_irq(board::irq::kI2c1);
+    nvic::enable_irq(board::irq::kEscTimer);
+    nvic::enable_irq(board::irq::kSensorI2c);
     cortex::irq_enable();
 
     hold_after_repeated_crash(fault_record::streak());
     g_i2c.init();
+    if constexpr (board::kGyroOnSpi) spi_master::init();
     stopwatch_start(kSensorBootDelay_us);
     g_image_ok = image_check::check() == image_check::Result::Ok;
     stopwatch_wait(kSensorBootDelay_us);

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// USART1 link transport: RM0091 §27.5 (USART functional description), §27.8 (registers).
+// Link transport: RM0091 §27.5 (USART functional description), §27.8 (registers).
 #include "uart_link.hpp"
 
+#include "board.hpp"
 #include "cortex_m.hpp"
 #include "regs/dma.hpp"
 #include "regs/usart.hpp"
@@ -14,14 +15,16 @@ using usart::Cr1;
 using usart::Icr;
 using usart::Isr;
 
+usart::Registers &link_usart() { return usart::regs(board::kLinkUsart); }
+
 SpscRing<kTxRingBytes> g_tx;  // main loop produces, the DMA-complete ISR consumes
 SpscRing<kRxRingBytes> g_rx;  // ISR produces, main loop consumes
 volatile uint32_t g_tx_dropped = 0;
 volatile uint32_t g_rx_errors = 0;
 
-// TX by DMA1 channel 2, the USART1_TX request (RM0091 §10.3.7 table 29, no remap):
-// the CPU copies a chunk of the ring into this buffer and sleeps until it is sent.
-constexpr unsigned kTxDmaChannel = 2;
+// TX by DMA1, the USART's TX request (USART1_TX: channel 2, USART2_TX: channel 4, without
+// remap; board.hpp): the CPU copies a chunk of the ring into this buffer and sleeps until it is sent.
+constexpr unsigned kTxDmaChannel = board::dma_channel::kLinkTx;
 constexpr unsigned kTxChunkBytes = 64;
 uint8_t g_tx_chunk[kTxChunkBytes];
 volatile bool g_tx_busy = false;
@@ -35,7 +38,7 @@ void start_tx_dma() {
     if (n == 0) return;
     auto &ch = dma::dma1().ch[kTxDmaChannel - 1];
     ch.ccr.write(reg::Bits<dma::Ccr>());  // EN = 0 before reprogramming (RM0091 §10.6.3)
-    ch.cpar.write(reg::Bits<dma::Cpar>(static_cast<uint32_t>(reinterpret_cast<uintptr_t>(&usart::usart1().tdr))));
+    ch.cpar.write(reg::Bits<dma::Cpar>(static_cast<uint32_t>(reinterpret_cast<uintptr_t>(&link_usart().tdr))));
     ch.cmar.write(reg::Bits<dma::Cmar>(static_cast<uint32_t>(reinterpret_cast<uintptr_t>(g_tx_chunk))));
     ch.cndtr.write(dma::Cndtr::NDT::of(n));
     g_tx_busy = true;
@@ -48,13 +51,13 @@ constexpr reg::Bits<Icr> kRxErrorClears = Icr::PECF | Icr::FECF | Icr::NCF | Icr
 }  // namespace
 
 void init(uint32_t pclk_hz, uint32_t baud) {
-    auto &u = usart::usart1();
+    auto &u = link_usart();
     // BRR and the frame format are written while UE = 0 (RM0091 §27.5.2); 8N1 and
     // oversampling 16 are the CR1/CR2 reset values.
     u.cr1.write(reg::Bits<Cr1>());
     u.brr.write(usart::Brr::BRR::of(brr_for(pclk_hz, baud)));
     u.cr1.write(Cr1::TE | Cr1::RE | Cr1::RXNEIE);
-    u.cr3.write(usart::Cr3::DMAT);  // TXE requests DMA1 channel 2
+    u.cr3.write(usart::Cr3::DMAT);  // TXE requests the TX DMA channel
     u.cr1.write(Cr1::TE | Cr1::RE | Cr1::RXNEIE | Cr1::UE);
 }
 
@@ -76,9 +79,9 @@ uint32_t rx_errors() { return g_rx_errors; }
 
 }  // namespace uart_link
 
-extern "C" void USART1_IRQHandler() {
+extern "C" void Link_IRQHandler() {
     using namespace uart_link;
-    auto &u = usart::usart1();
+    auto &u = link_usart();
     const reg::Bits<Isr> isr = u.isr.read();
 
     // RXNEIE also interrupts on ORE, which must be cleared or the IRQ never ends
@@ -94,8 +97,9 @@ extern "C" void USART1_IRQHandler() {
     }
 }
 
-// DMA1 channel 2 and 3 share IRQ 10 (RM0091 table 37); only channel 2 (link TX) is used.
-extern "C" void DMA1_Channel2_3_IRQHandler() {
+// Channels 2-3 share IRQ 10, channels 4-7 IRQ 11 (RM0091 table 37); of each group only the
+// link TX channel interrupts (the sensor RX channel's transfer ends on the I2C STOPF).
+extern "C" void LinkTxDma_IRQHandler() {
     using namespace uart_link;
     auto &d = dma::dma1();
     if (d.isr.read().any(dma::tcif(kTxDmaChannel) | dma::teif(kTxDmaChannel))) {

@@ -6,8 +6,8 @@
 
 namespace gpio {
 
-constexpr uintptr_t kGpioABase = 0x48000000;  // RM0091 §2.2.2, Table 1 (AHB2)
-constexpr uintptr_t kGpioBBase = 0x48000400;
+constexpr uintptr_t kGpioABase = 0x48000000;  // RM0091 §2.2.2, Table 1 (AHB2): GPIOA
+constexpr uintptr_t kPortStride = 0x400;      // GPIOB at 0x48000400 ... GPIOF at 0x48001400
 constexpr unsigned kPinsPerPort = 16;
 
 // RM0091 §8.4.1 GPIOx_MODER; reset 0x2800_0000 on port A (PA13/PA14 are SWD), 0 elsewhere.
@@ -38,10 +38,16 @@ struct Pupdr {
     static constexpr uint32_t kPullUp = 0b01;
     static constexpr uint32_t kPullDown = 0b10;
 };
-// RM0091 §8.4.9 / §8.4.10 GPIOx_AFRL (pins 0..7) and GPIOx_AFRH (pins 8..15), reset 0.
+// RM0091 §8.4.7 GPIOx_BSRR (write-only): BS sets the pin's ODR bit, BR clears it; BS wins.
+struct Bsrr {
+    static constexpr reg::Bits<Bsrr> bs(unsigned pin) { return reg::Bits<Bsrr>(1u << pin); }
+    static constexpr reg::Bits<Bsrr> br(unsigned pin) { return reg::Bits<Bsrr>(1u << (kPinsPerPort + pin)); }
+};
+// RM0091 §8.4.9 / §8.4.10 GPIOx_AFRL (pins 0..7) and GPIOx_AFRH (pins 8..15), reset 0:
+// AFSEL = n selects AFn (datasheet tables 14-19 list each pin's functions).
 struct Afr {
     using AFSEL = reg::IndexedField<Afr, 4, 8>;
-    static constexpr uint32_t kAf1 = 1;
+    static constexpr uint32_t kAfMax = 7;
 };
 
 struct Registers {
@@ -51,7 +57,7 @@ struct Registers {
     reg::Reg<Pupdr> pupdr;      // 0x0C
     reg::Unused idr;            // 0x10
     reg::Unused odr;            // 0x14
-    reg::Unused bsrr;           // 0x18
+    reg::Reg<Bsrr> bsrr;        // 0x18
     reg::Unused lckr;           // 0x1C
     reg::Reg<Afr> afr[2];       // 0x20 AFRL, 0x24 AFRH
     reg::Unused brr;            // 0x28
@@ -59,10 +65,9 @@ struct Registers {
 static_assert(offsetof(Registers, afr) == 0x20, "RM0091 §8.4.12 register map");
 static_assert(offsetof(Registers, brr) == 0x28, "RM0091 §8.4.12 register map");
 
-enum class Port : uint8_t { A, B };
+// Port n at kGpioABase + n * kPortStride; the STM32F072 has ports A to F (RM0091 §2.2.2).
+constexpr unsigned kPorts = 6;
 
-inline Registers &regs(Port port) {
-    return *reinterpret_cast<Registers *>(port == Port::A ? kGpioABase : kGpioBBase);
-}
+inline Registers &regs(unsigned port) { return *reinterpret_cast<Registers *>(kGpioABase + port * kPortStride); }
 
 }  // namespace gpio

@@ -7,6 +7,7 @@
 namespace i2c {
 
 constexpr uintptr_t kI2c1Base = 0x40005400;  // RM0091 §2.2.2, Table 1 (APB)
+constexpr uintptr_t kI2c2Base = 0x40005800;
 
 // RM0091 §26.7.1 I2C_CR1, reset 0.
 struct Cr1 {
@@ -110,6 +111,7 @@ static_assert(offsetof(Registers, timingr) == 0x10, "RM0091 §26.7.12 register m
 static_assert(offsetof(Registers, isr) == 0x18, "RM0091 §26.7.12 register map");
 static_assert(offsetof(Registers, txdr) == 0x28, "RM0091 §26.7.12 register map");
 
-inline Registers &i2c1() { return *reinterpret_cast<Registers *>(kI2c1Base); }
+// I2Cn, n = 1 or 2.
+inline Registers &regs(unsigned n) { return *reinterpret_cast<Registers *>(n == 1 ? kI2c1Base : kI2c2Base); }
 
 }  // namespace i2c

@@ -69,6 +69,11 @@ struct Ahbenr {
     static constexpr reg::Bits<Ahbenr> IOPEEN = reg::bit<Ahbenr>(21);
     static constexpr reg::Bits<Ahbenr> IOPFEN = reg::bit<Ahbenr>(22);
     static constexpr reg::Bits<Ahbenr> TSCEN = reg::bit<Ahbenr>(24);
+    // IOPAEN .. IOPFEN, one bit per port from bit 17: those of `ports` (bit n: port n, A = 0).
+    static constexpr unsigned kIopenFirstBit = 17;
+    static constexpr reg::Bits<Ahbenr> iopen_ports(uint32_t ports) {
+        return reg::Bits<Ahbenr>((ports & 0x3Fu) << kIopenFirstBit);
+    }
 };
 
 // RM0091 §6.4.7 RCC_APB2ENR, reset 0x0000_0000.
@@ -108,10 +113,12 @@ struct Apb1enr {
 };
 
 // RM0091 §6.4.13 RCC_CFGR3, reset 0x0000_0000. Only named here: the firmware keeps
-// the reset defaults (USART1SW = 00 PCLK, I2C1SW = 0 HSI).
+// the reset defaults (USART1SW = 00 PCLK, USART2SW = 00 PCLK, I2C1SW = 0 HSI). I2C2 has no
+// switch: its kernel clock is PCLK (RM0091 §6.2, the clock tree).
 struct Cfgr3 {
     using USART1SW = reg::Field<Cfgr3, 0, 2>;
     static constexpr reg::Bits<Cfgr3> I2C1SW = reg::bit<Cfgr3>(4);
+    using USART2SW = reg::Field<Cfgr3, 16, 2>;
 };
 
 // RM0091 §6.4.10 RCC_CSR, reset 0x0C00_0000 (power-on: PORRSTF | PINRSTF).

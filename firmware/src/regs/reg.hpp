@@ -70,6 +70,18 @@ struct Reg {
     }
 };
 
+// A data register accessed by bytes (SPI DR with frames of up to 8 bits, RM0091 §28.5.9:
+// a wider access packs two frames): every access is one 8-bit load or store of its low
+// byte, and the slot keeps the 32-bit layout.
+template <typename R>
+struct ByteReg {
+    volatile uint8_t raw;
+    uint8_t upper_bytes_[3];
+
+    uint8_t read() const { return raw; }
+    void write(uint8_t value) { raw = value; }
+};
+
 // A register the firmware never touches but whose slot keeps the layout visible.
 struct Unused {
     volatile uint32_t raw;

@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: MIT
-// General-purpose timer register map (TIM2/TIM3 block; TIM3 is 16-bit): RM0091 §18.4.
+// Timer register map of the four-channel timers: the general-purpose TIM2/TIM3 block
+// (RM0091 §18.4; TIM2 is 32-bit, TIM3 16-bit) and the advanced-control TIM1, which has
+// the same registers at the same offsets plus RCR and BDTR (RM0091 §17.4).
 #pragma once
 #include <stddef.h>
 #include "reg.hpp"
 
 namespace tim {
 
-constexpr uintptr_t kTim3Base = 0x40000400;  // RM0091 §2.2.2, Table 1 (APB)
+constexpr uintptr_t kTim1Base = 0x40012C00;  // RM0091 §2.2.2, Table 1 (APB)
+constexpr uintptr_t kTim2Base = 0x40000000;
+constexpr uintptr_t kTim3Base = 0x40000400;
 constexpr unsigned kChannels = 4;
 
 // RM0091 §18.4.1 TIMx_CR1, reset 0.
@@ -37,14 +41,18 @@ struct Sr {
     static constexpr reg::Bits<Sr> CC2IF = reg::bit<Sr>(2);
     static constexpr reg::Bits<Sr> CC3IF = reg::bit<Sr>(3);
     static constexpr reg::Bits<Sr> CC4IF = reg::bit<Sr>(4);
+    static constexpr reg::Bits<Sr> COMIF = reg::bit<Sr>(5);  // TIM1 only (§17.4.5); reserved on TIM2/TIM3
     static constexpr reg::Bits<Sr> TIF = reg::bit<Sr>(6);
+    static constexpr reg::Bits<Sr> BIF = reg::bit<Sr>(7);  // TIM1 only (§17.4.5); reserved on TIM2/TIM3
     static constexpr reg::Bits<Sr> CC1OF = reg::bit<Sr>(9);
     static constexpr reg::Bits<Sr> CC2OF = reg::bit<Sr>(10);
     static constexpr reg::Bits<Sr> CC3OF = reg::bit<Sr>(11);
     static constexpr reg::Bits<Sr> CC4OF = reg::bit<Sr>(12);
-    // Every defined flag: write this with one flag removed to clear only that flag.
+    // Every flag TIM2/TIM3 define: write this with one flag removed to clear only that flag.
     static constexpr reg::Bits<Sr> kAllFlags =
         UIF | CC1IF | CC2IF | CC3IF | CC4IF | TIF | CC1OF | CC2OF | CC3OF | CC4OF;
+    // TIM1 defines two more; writing 1 to the reserved bits of TIM2/TIM3 is not allowed.
+    static constexpr reg::Bits<Sr> kAllFlagsAdvanced = kAllFlags | COMIF | BIF;
 };
 // RM0091 §18.4.6 TIMx_EGR, reset 0 (write-only).
 struct Egr {
@@ -81,19 +89,33 @@ struct Ccer {
     static constexpr reg::Bits<Ccer> CC4P = reg::bit<Ccer>(13);
     static constexpr reg::Bits<Ccer> CC4NP = reg::bit<Ccer>(15);
 };
-// RM0091 §18.4.11 TIMx_PSC, §18.4.12 TIMx_ARR, §18.4.13-16 TIMx_CCRy (16 bits on TIM3).
+// RM0091 §18.4.11 TIMx_PSC, §18.4.12 TIMx_ARR, §18.4.13-16 TIMx_CCRy: 16 bits on TIM1 and
+// TIM3, 32 on TIM2 (ARR and CCRy); the fields name the 16 bits all three have.
 struct Psc {
     using PSC = reg::Field<Psc, 0, 16>;
 };
 struct Arr {
     using ARR = reg::Field<Arr, 0, 16>;
 };
-// RM0091 §18.4.10 TIMx_CNT (TIM3: 16 bits).
+// RM0091 §18.4.10 TIMx_CNT (TIM1, TIM3: 16 bits; TIM2: 32, the bits above 15 read 0 while
+// ARR < 2^16).
 struct Cnt {
     using CNT = reg::Field<Cnt, 0, 16>;
 };
 struct Ccr {
     using CCR = reg::Field<Ccr, 0, 16>;
+};
+// RM0091 §17.4.18 TIM1_BDTR, reset 0: MOE enables the outputs whose CCxE (or CCxNE) is set;
+// while it is 0 they are off or idle whatever the channel is set to.
+struct Bdtr {
+    using DTG = reg::Field<Bdtr, 0, 8>;
+    using LOCK = reg::Field<Bdtr, 8, 2>;
+    static constexpr reg::Bits<Bdtr> OSSI = reg::bit<Bdtr>(10);
+    static constexpr reg::Bits<Bdtr> OSSR = reg::bit<Bdtr>(11);
+    static constexpr reg::Bits<Bdtr> BKE = reg::bit<Bdtr>(12);
+    static constexpr reg::Bits<Bdtr> BKP = reg::bit<Bdtr>(13);
+    static constexpr reg::Bits<Bdtr> AOE = reg::bit<Bdtr>(14);
+    static constexpr reg::Bits<Bdtr> MOE = reg::bit<Bdtr>(15);
 };
 
 struct Registers {
@@ -109,9 +131,9 @@ struct Registers {
     reg::Reg<Cnt> cnt;         // 0x24
     reg::Reg<Psc> psc;         // 0x28
     reg::Reg<Arr> arr;         // 0x2C
-    reg::Unused reserved_30;   // 0x30
+    reg::Unused rcr;           // 0x30 TIM1_RCR (repetition counter); reserved on TIM2/TIM3
     reg::Reg<Ccr> ccr[kChannels];  // 0x34..0x40 CCR1..CCR4
-    reg::Unused reserved_44;   // 0x44
+    reg::Reg<Bdtr> bdtr;       // 0x44 TIM1_BDTR; reserved on TIM2/TIM3
     reg::Unused dcr;           // 0x48
     reg::Unused dmar;          // 0x4C
 };
@@ -119,7 +141,11 @@ static_assert(offsetof(Registers, ccer) == 0x20, "RM0091 §18.4.19 register map"
 static_assert(offsetof(Registers, psc) == 0x28, "RM0091 §18.4.19 register map");
 static_assert(offsetof(Registers, ccr) == 0x34, "RM0091 §18.4.19 register map");
 static_assert(offsetof(Registers, dmar) == 0x4C, "RM0091 §18.4.19 register map");
+static_assert(offsetof(Registers, bdtr) == 0x44, "RM0091 §17.4.21 register map");
 
-inline Registers &tim3() { return *reinterpret_cast<Registers *>(kTim3Base); }
+// TIMn, n = 1, 2 or 3.
+inline Registers &regs(unsigned n) {
+    return *reinterpret_cast<Registers *>(n == 1 ? kTim1Base : n == 2 ? kTim2Base : kTim3Base);
+}
 
 }  // namespace tim

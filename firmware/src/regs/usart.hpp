@@ -7,6 +7,7 @@
 namespace usart {
 
 constexpr uintptr_t kUsart1Base = 0x40013800;  // RM0091 §2.2.2, Table 1 (APB)
+constexpr uintptr_t kUsart2Base = 0x40004400;
 
 // RM0091 §27.8.1 USART_CR1, reset 0.
 struct Cr1 {
@@ -109,6 +110,7 @@ static_assert(offsetof(Registers, brr) == 0x0C, "RM0091 §27.8.12 register map")
 static_assert(offsetof(Registers, isr) == 0x1C, "RM0091 §27.8.12 register map");
 static_assert(offsetof(Registers, tdr) == 0x28, "RM0091 §27.8.12 register map");
 
-inline Registers &usart1() { return *reinterpret_cast<Registers *>(kUsart1Base); }
+// USARTn, n = 1 or 2.
+inline Registers &regs(unsigned n) { return *reinterpret_cast<Registers *>(n == 1 ? kUsart1Base : kUsart2Base); }
 
 }  // namespace usart
