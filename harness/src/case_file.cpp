@@ -216,7 +216,7 @@ const std::vector<CaseKeySpec> &case_key_specs() {
         {"seed", "integer", "[0, 2^32 - 1]", "1", "sensor noise and gusts"},
         {"wall_timeout_s", "number", "s, [1, 36000]", "60 + 10 duration_s", "the emulator is killed after this much wall time"},
         {"instruction_ns", "32 | 64 | 128 | 256", "ns", "32", "cost of one guest instruction (icount)"},
-        {"link", "boolean", "", "true", "the bench talks to the firmware over USART1"},
+        {"link", "boolean", "", "true", "the bench talks to the firmware over the board's link USART"},
         {"link_heartbeat_s", "number", "s, 0 or [0.01, 60]", "0.1", "the reference is re-sent this often (0: never)"},
         {"mode", "off | pd | cnf | identify", "", "cnf", "the controller mode sent at setup_at_s"},
         {"observer", "boolean", "", "false", "the disturbance observer on top of the mode"},
@@ -302,7 +302,7 @@ std::string case_schema_markdown() {
     row({"---", "---", "---", "---"});
     for (const auto &p : rig_param_specs()) row({p.name, p.unit, "[" + num(p.min) + ", " + num(p.max) + "]", p.description});
     o << "\n## Criteria\n\n`metric: {min: X, max: Y}` on any of these (metrics.json), `firmware.param.NAME` for a "
-         "parameter read back, `console: {match: RE, never: RE, from_s: S, to_s: S}` on USART1, and `events: {...}` "
+         "parameter read back, `console: {match: RE, never: RE, from_s: S, to_s: S}` on the console USART (the link's unless the board names one), and `events: {...}` "
          "the same on the event log, one line `kind detail` an event (events.tsv without its times):\n\n";
     for (const auto &m : criterion_metrics()) o << "- `" << m << "`\n";
     return o.str();

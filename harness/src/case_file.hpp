@@ -27,7 +27,7 @@ struct TorqueStep {
 struct Criterion {
     std::string metric;               // a key of metrics.json (dots for nested: deadline.missed_periods)
     std::optional<double> min, max;   // the limit(s)
-    // console / events: a regex that must / must not appear on USART1, or in the event log
+    // console / events: a regex that must / must not appear on the console USART, or in the event log
     // (a line "kind detail" an event)
     std::optional<std::string> match, never;
     double from_s = 0, to_s = 1e300;          // console / events: only what happened in this window
@@ -55,7 +55,7 @@ struct Case {
     double wall_timeout_s = 120;
     unsigned instruction_ns = 32;     // CPU cost of one instruction (icount): 32 (48 MHz, CPI 1.5), 64, 128, 256
     unsigned gdb_port = 0;            // hil run --gdb: QEMU waits for gdb on 127.0.0.1:PORT (0: no gdb)
-    bool link = true;                 // the bench talks to the firmware over USART1
+    bool link = true;                 // the bench talks to the firmware over the board's link USART
     double link_heartbeat_s = 0.1;    // the bench re-sends the reference this often (0: never)
     std::string mode = "cnf";         // off | pd | cnf | identify
     bool observer = false;            // the disturbance observer of Fig. 2 on top of the mode

@@ -161,7 +161,7 @@ std::vector<Event> read_events(const std::string &path, const std::vector<std::s
 
 namespace {
 
-// What the firmware printed on USART1, as text (non-printable bytes as '.').
+// What the firmware printed on the link USART, as text (non-printable bytes as '.').
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json response_metrics(const Trace &tr, const Case &c) {
@@ -552,7 +552,8 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const std::ve
                     (cr.never ? "never /" + *cr.never + "/" : "") +
                     (cr.from_s > 0 || cr.to_s < 1e300 ? " between " + fmt(cr.from_s) + " s and " + fmt(std::min(cr.to_s, c.duration_s)) + " s" : "");
             row["measured"] = nullptr;
-            row["message"] = std::string(on_events ? "event log " : "console (USART1) ") + (pass ? "" : "does not satisfy: ") + limit;
+            const std::string console_usart = "console (USART" + std::to_string(c.board.console.usart ? c.board.console.usart : 1) + ") ";
+            row["message"] = (on_events ? std::string("event log ") : console_usart) + (pass ? "" : "does not satisfy: ") + limit;
         } else if (!p || !p->is_number()) {
             pass = false;
             row["measured"] = nullptr;

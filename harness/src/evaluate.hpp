@@ -14,7 +14,7 @@ namespace hil {
 
 constexpr double kLoopPeriodS = 0.005;  // the controller's period T (controller.md)
 
-// Every byte the firmware sent on USART1 (uart1_tx.tsv), with the end of its stop bit.
+// Every byte the firmware sent on the link USART (uartN_tx.tsv), with the end of its stop bit.
 struct UartByte {
     int64_t end_ns;
     uint8_t value;
@@ -46,7 +46,7 @@ struct Event {
     int64_t t_ns;
     std::string kind, detail;
 };
-// Each criterion against the metrics, USART1's text (console) and the event log (events).
+// Each criterion against the metrics, the console USART's text (console) and the event log (events).
 Verdict judge(const nlohmann::json &metrics, const std::vector<UartByte> &console, const std::vector<Event> &events,
               const Case &c);
 // Sorted by time; empty if missing. With `kinds`, only events of those kinds (the timing

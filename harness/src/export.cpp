@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Bundle export (export.hpp). The VCD holds what a logic analyser on the board would
 // capture: the four ESC PWM pins (edges from the timer's period and pulse, rising at each
-// update event that loaded them), USART1_TX at bit level (start, 8 data bits LSB first,
+// update event that loaded them), the link USART's TX at bit level (start, 8 data bits LSB first,
 // stop), every NVIC input line the models drove, and
-// I2C1's SCL and SDA at wire level (from the bus analyser's segments). The trace-event
+// each sensor I2C bus's SCL and SDA at wire level (from the bus analyser's segments). The trace-event
 // JSON has a track per activity.
 #include "export.hpp"
 
@@ -132,7 +132,7 @@ ExportCounts export_bundle(const std::string &dir) {
             }
         }
     }
-    // USART1_TX: the recorded time is the end of the stop bit.
+    // The link's TX: the recorded time is the end of the stop bit.
     const double bit = uart_bit_ns(tx);
     for (const auto &b : tx) {
         const double start = static_cast<double>(b.end_ns) - 10 * bit;
@@ -150,7 +150,7 @@ ExportCounts export_bundle(const std::string &dir) {
         const int line = std::atoi(e.detail.c_str() + 5);
         vcd.change(e.t_ns, irq_id[line], e.detail.back() == '1' ? 1 : 0);
     }
-    // I2C1 at wire level from the bus analyser's segments: START, address + R/W, ACK, each
+    // Each I2C bus at wire level from the bus analyser's segments: START, address + R/W, ACK, each
     // byte MSB first with its ACK bit, clock stretching between bytes, repeated START or STOP.
     // A byte's nine clocks end at its recorded time; SDA changes while SCL is low.
     for (const auto &e : ev) {

@@ -391,7 +391,7 @@ int cmd_gamma_plot(const std::vector<std::string> &args) {
 // The pins as a VCD and the timing as a Perfetto trace, from a recorded bundle.
 int cmd_export(const std::vector<std::string> &args) {
     if (args.size() != 1 || args[0] == "--help") {
-        std::fputs("usage: hil export BUNDLE_DIR\n  writes BUNDLE_DIR/pins.vcd (ESC PWM pins, USART1_TX, NVIC lines; GTKWave,\n"
+        std::fputs("usage: hil export BUNDLE_DIR\n  writes BUNDLE_DIR/pins.vcd (ESC PWM pins, the link's TX, sensor I2C lines, NVIC lines; GTKWave,\n"
                    "  sigrok) and BUNDLE_DIR/timing.perfetto.json (control periods, I2C, link, IRQs, faults;\n"
                    "  ui.perfetto.dev or chrome://tracing)\n", args.size() == 1 ? stdout : stderr);
         return args.size() == 1 ? kPass : kUsage;

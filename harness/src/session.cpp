@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The in-emulator bench: routes the bridge's bus accesses to the chip models,
 // runs scheduled events in virtual-time order, steps the rig when a sensor is
-// sampled or an actuator changes, talks to the firmware over USART1, and
+// sampled or an actuator changes, talks to the firmware over the board's link USART, and
 // records the trace, the event log and the UART bytes into the bundle.
 #include "session.hpp"
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The bench inside the emulator: the STM32F072 models, the sensor chips on
-// I2C1, the rig at the pins, the link partner on USART1 and the recorder, all
+// The bench inside the emulator: the STM32F072 models, the sensor chips on the
+// board's buses, the rig at the pins, the link partner on the board's USART and the recorder, all
 // in lockstep with QEMU's virtual clock.
 #pragma once
 #include <cstdio>
@@ -237,7 +237,7 @@ private:
 
     RecordBudget budget_{0};
     CappedFile trace_, events_, uart_;
-    CappedFile console_;  // console.txt: USART1's bytes as text, written as they are sent
+    CappedFile console_;  // console.txt: the console USART's bytes as text, written as they are sent
     uint64_t accesses_ = 0, resets_ = 0, timer_calls_ = 0, watchdog_resets_ = 0;
     // The bench's gaps and the firmware's mistakes, counted per key (status.json "findings").
     FindingCounter findings_;
