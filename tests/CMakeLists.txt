@@ -157,8 +157,8 @@ add_test(NAME board.paper_rig_image_fails_on_relocated
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_SOURCE_DIR}/cases/paper/fig7_cnf.yaml;--board;relocated;--out;${TEST_OUT}/board_wrong_image"
           -DEXPECT_EXIT=1 "-DEXPECT_REGEX=fig7_cnf: FAIL" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 add_test(NAME board.fault_off_board_exits_2
-  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_SOURCE_DIR}/cases/fault/i2c_sda_stuck_low.yaml;--board;relocated;--out;${TEST_OUT}/board_fault_off"
-          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=i2c_sda_stuck_low.yaml:[0-9]+: the board wires no i2c1 on board relocated" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_SOURCE_DIR}/cases/fault/crystal_failure.yaml;--board;stm32f072b-disco;--out;${TEST_OUT}/board_fault_off"
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=crystal_failure.yaml:[0-9]+: there is no crystal on board stm32f072b-disco" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 add_test(NAME board.unknown_board_exits_2
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/unknown_board.yaml;--out;${TEST_OUT}/board_unknown"
           -DEXPECT_EXIT=2 "-DEXPECT_REGEX=unknown_board.yaml:3: unknown board 'paper-rig2' \\(known: paper-rig, relocated, stm32f072b-disco" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)

@@ -1,4 +1,4 @@
-# MCU fault: for 6 ms at 5 s every I2C1 access answers with a bus error, so the
+# MCU fault: for 6 ms at 5 s every access to the sensors' I2C block (I2C1 on the paper rig) answers with a bus error, so the
 # firmware takes a HardFault in the middle of a sensor read. Its fault handler must
 # record the fault and reset the chip; the firmware must boot again, report the
 # crash (FaultCrashReset in Boot, a FaultReport frame) and keep the motors safe.
@@ -15,7 +15,7 @@ arm_at_s: 1.5
 reference:
   - {type: step, at_s: 2.0, value_rad: 0.5}
 faults:
-  - {type: bus_error, target: i2c1, start_s: 5.0, end_s: 5.006}   # covers one period's reads
+  - {type: bus_error, target: accel_bus, start_s: 5.0, end_s: 5.006}   # covers one period's reads
 criteria:
   resets: {min: 1, max: 3}        # a reboot inside the window faults again at I2C init
   watchdog_resets: {max: 0}

@@ -10,11 +10,11 @@ arm_at_s: 1.5
 reference:
   - {type: step, at_s: 2.0, value_rad: 0.5}
 faults:
-  - {type: i2c_arbitration_lost, target: i2c1, start_s: 7.0, end_s: 7.005}
+  - {type: i2c_arbitration_lost, target: accel_bus, start_s: 7.0, end_s: 7.005}
 criteria:
   failsafe_latency_ms: {max: 7}   # the read in flight at 7 s, or the next one
   recovery_ms: {max: 12}
   deadline.missed_periods: {max: 0}
   guest_errors: {max: 0}
   unmodelled_accesses: {max: 0}   # and nothing the bench does not model
-  events: {match: "i2c I2C1 arbitration lost \\(ARLO\\)", from_s: 7.0, to_s: 7.005}
+  events: {match: "i2c I2C[12] arbitration lost \\(ARLO\\)", from_s: 7.0, to_s: 7.005}

@@ -11,7 +11,7 @@ arm_at_s: 1.5
 reference:
   - {type: step, at_s: 2.0, value_rad: 0.5}
 faults:
-  - {type: i2c_bus_error, target: i2c1, start_s: 7.0, end_s: 7.5}
+  - {type: i2c_bus_error, target: accel_bus, start_s: 7.0, end_s: 7.5}
 criteria:
   failsafe_latency_ms: {max: 7}
   recovery_ms: {max: 12}

@@ -173,6 +173,17 @@ std::vector<Segment> load_shapes(const Reader &r, const YAML::Node &list, const 
     return out;
 }
 
+// A fault target named by its role on the board, as the block or bus it is there: esc_timer
+// (the first ESC's timer), link_usart, gyro_bus / accel_bus / mag_bus (the sensor's bus);
+// "" if the board has none; any other target as it is.
+std::string board_target(const std::string &t, const Board &b) {
+    if (t == "esc_timer") return b.escs.empty() ? "" : "tim" + std::to_string(b.escs.front().timer);
+    if (t == "link_usart") return b.link.usart ? "usart" + std::to_string(b.link.usart) : "";
+    for (const char *role : {"gyro", "accel", "mag"})
+        if (t == std::string(role) + "_bus") return b.sensor(role) ? b.sensor(role)->bus : "";
+    return t;
+}
+
 // Why a fault cannot act on this board ("" if it can): its target must be something the
 // board has, and a fault of the I2C lines needs its sensor on I2C.
 std::string fault_off_board(const FaultSpec &f, const Board &b) {
@@ -321,12 +332,12 @@ const std::vector<FaultTypeSpec> &fault_type_specs() {
         {"device_absent", "gyro, accel or mag", sensor, nullptr, 0, 0,
          "off its bus: on I2C its address is not acknowledged; on SPI it ignores its chip select (MISO undriven)"},
         {"clock_stretch", "gyro, accel or mag (on I2C)", sensor, nullptr, 0, 0, "holds SCL low until end_s (a hung bus)"},
-        {"sda_low", "an I2C bus (i2c1, i2c2)", i2c_bus, nullptr, 0, 0,
+        {"sda_low", "an I2C bus (i2c1, i2c2, or a sensor's: accel_bus ...)", i2c_bus, nullptr, 0, 0,
          "SDA held low until end_s: no START can be made, the bus stays busy"},
-        {"i2c_arbitration_lost", "an I2C bus (i2c1, i2c2)", i2c_bus, nullptr, 0, 0,
+        {"i2c_arbitration_lost", "an I2C bus (i2c1, i2c2, or a sensor's: accel_bus ...)", i2c_bus, nullptr, 0, 0,
          "another driver pulls SDA low while the MCU sends a 1 (EMI, a second master): each address or byte on "
          "the lines in the window ends in ARLO, the bus released with no STOP (RM0091 26.4.15)"},
-        {"i2c_bus_error", "an I2C bus (i2c1, i2c2)", i2c_bus, nullptr, 0, 0,
+        {"i2c_bus_error", "an I2C bus (i2c1, i2c2, or a sensor's: accel_bus ...)", i2c_bus, nullptr, 0, 0,
          "a START or STOP out of place (a glitch while SCL is high): each address or byte in the window ends in "
          "BERR and the bus is released"},
         {"i2c_data_nack", "gyro, accel or mag (on I2C)", sensor, nullptr, 0, 0, "NACKs the data bytes written to it"},
@@ -352,9 +363,10 @@ const std::vector<FaultTypeSpec> &fault_type_specs() {
          "a reset at start_s"},
         {"flash_corrupt", "params (the parameter page)", [](T t) { return t == "params"; }, nullptr, 0, 0,
          "one bit of the parameter page flipped at start_s"},
-        {"irq_stuck", "a block with an NVIC line: tim1-3, tim14-17, i2c1-2, spi1-2, usart1-2, dma1_ch1, dma1_ch2_3, dma1_ch4_7",
+        {"irq_stuck", "a block with an NVIC line: tim1-3, tim14-17, i2c1-2, spi1-2, usart1-2, dma1_ch1, dma1_ch2_3, dma1_ch4_7; "
+                      "or by its role on the board: esc_timer, link_usart, gyro_bus, accel_bus, mag_bus",
          irq_block, nullptr, 0, 0, "the NVIC line held active (an interrupt storm)"},
-        {"bus_error", "a timer, I2C, SPI or USART block (tim3, i2c2, usart1 ...)", bus_block, nullptr, 0, 0,
+        {"bus_error", "a timer, I2C, SPI or USART block (tim3, i2c2, usart1 ...), or by its role: esc_timer, link_usart, gyro_bus ...", bus_block, nullptr, 0, 0,
          "every access to the block is a bus error (HardFault)"},
     };
     return specs;
@@ -535,8 +547,12 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
                 for (const auto &t : fault_type_specs()) list += (list.empty() ? "" : ", ") + std::string(t.type);
                 r.fail(f["type"], "unknown fault type '" + spec.type + "' (" + list + ")");
             }
+            const std::string alias = spec.target;
+            spec.target = board_target(spec.target, c.board);
+            const std::string as = alias == spec.target ? "" : " (" + alias + " on board " + c.board.name + ")";
+            if (spec.target.empty()) r.fail(f["target"], "board " + c.board.name + " has no " + alias);
             if (!ft->target_ok(spec.target))
-                r.fail(f["target"], "'" + spec.type + "' targets " + ft->targets + ", not '" + spec.target + "'");
+                r.fail(f["target"], "'" + spec.type + "' targets " + ft->targets + ", not '" + spec.target + "'" + as);
             if (const std::string why = fault_off_board(spec, c.board); !why.empty()) r.fail(f["target"], why);
             if (ft->value_unit && !f["value"])
                 r.fail(f, "'" + spec.type + "' needs 'value' [" + ft->value_unit + "]");

@@ -110,6 +110,7 @@ public:
     }
     void deselect(Time t) override { inner_.deselect(t); }
     uint32_t exchange(Time t, uint32_t mosi, unsigned bits, unsigned mode) override {
+        if (absent_(t)) return ~0u;  // not selected in effect: nothing read, MISO undriven
         // The command byte (first on the wire) and, in a 16-bit frame, the first data byte with it.
         if (frames_++ == 0) {
             command_ = static_cast<uint8_t>(bits > 8 ? mosi >> (bits - 8) : mosi);
@@ -117,7 +118,6 @@ public:
         } else if (frames_ == 2 && bits <= 8) {
             on_data_read_(t, command_);
         }
-        if (absent_(t)) return ~0u;
         return inner_.exchange(t, mosi, bits, mode);
     }
 
