@@ -143,6 +143,11 @@ add_test(NAME determinism.fig7_cnf
   COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_SOURCE_DIR}/cases/paper/fig7_cnf.yaml -DOUT=${TEST_OUT}/determinism
           -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
 set_tests_properties(determinism.fig7_cnf PROPERTIES LABELS determinism TIMEOUT 600)
+add_test(NAME determinism.fig7_cnf_relocated  # another board: other timer, bus and USART models in the loop
+  COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_SOURCE_DIR}/cases/paper/fig7_cnf.yaml -DOUT=${TEST_OUT}/determinism_relocated
+          "-DEXTRA=--board;relocated;--image;${CMAKE_BINARY_DIR}/firmware-relocated/flight.elf" -DUART=uart2_tx.tsv
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
+set_tests_properties(determinism.fig7_cnf_relocated PROPERTIES LABELS "determinism;board" TIMEOUT 600)
 
 # Boards as data (issue 15): each board's image, built from the one firmware source with the
 # board file's header, passes the paper's cases on that board; an image built for another
