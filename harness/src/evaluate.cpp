@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+// Evaluation, pure (evaluate.hpp): it reads the bundle and writes nothing.
 // Response metrics (rise 10-90 %, overshoot, 2 % and 5 % settling, steady-state
 // error, IAE, peak command) from the trace; deadline metrics from what the
 // bench saw at the pins (gyro sample read on I2C -> CCR written -> update
@@ -19,18 +20,12 @@
 
 #include "link_protocol.hpp"
 #include "pattern.hpp"
-#include "plot.hpp"
 
 namespace hil {
 using nlohmann::json;
 
 namespace {
 
-void write_file(const std::string &path, const std::string &text) {
-    std::ofstream out(path);
-    if (!out) throw InputError("cannot write " + path);
-    out << text;
-}
 
 // Calls each(line) for every line of the file at `path`, without its newline, the header
 // first, and a last line without a newline too (the emulator may have died mid-write).
@@ -333,41 +328,11 @@ json deadline_metrics(const PinTiming &pt, double duration_s) {
 
 
 
-void write_junit(const std::string &dir, const Case &c, const json &criteria, const std::string &error) {
-    std::ostringstream x;
-    size_t failures = 0;
-    for (const auto &cr : criteria) failures += cr["pass"].get<bool>() ? 0 : 1;
-    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n";
-    x << " <testsuite name=\"" << xml_escape(c.name) << "\" tests=\"" << (error.empty() ? criteria.size() : 1)
-      << "\" failures=\"" << failures << "\" errors=\"" << (error.empty() ? 0 : 1) << "\">\n";
-    if (!error.empty()) {
-        x << "  <testcase classname=\"" << xml_escape(c.name) << "\" name=\"run\">\n   <error message=\""
-          << xml_escape(error) << "\"/>\n  </testcase>\n";
-    }
-    for (const auto &cr : criteria) {
-        x << "  <testcase classname=\"" << xml_escape(c.name) << "\" name=\"" << xml_escape(cr["name"]) << "\">";
-        if (!cr["pass"].get<bool>())
-            x << "\n   <failure message=\"" << xml_escape(cr["message"].get<std::string>()) << "\"/>\n  ";
-        x << "</testcase>\n";
-    }
-    x << " </testsuite>\n</testsuites>\n";
-    write_file(dir + "/junit.xml", x.str());
-}
+json model_fit(const Trace &tr, const Case &c) { return number_or_null(model_fit_series(tr, c).fit_pct); }
 
-std::string fmt(double v) {
-    std::ostringstream os;
-    os.precision(6);
-    os << v;
-    return os.str();
-}
+}  // namespace
 
-// Open loop (mode identify): how well the observer's rate model, driven by the
-// excitation alone (u applied + dhat, i.e. before the observer's correction), predicts
-// the measured rate, per control period: 100 (1 - |y - ysim| / |y - mean y|).
-struct ModelFit {
-    std::vector<double> t, y, ysim, u;  // per period: time, measured rate, predicted rate, excitation
-    double fit_pct = NAN;
-};
+
 
 ModelFit model_fit_series(const Trace &tr, const Case &c) {
     ModelFit f;
@@ -402,52 +367,12 @@ ModelFit model_fit_series(const Trace &tr, const Case &c) {
     return f;
 }
 
-json model_fit(const Trace &tr, const Case &c) { return number_or_null(model_fit_series(tr, c).fit_pct); }
-
-void write_plots(const std::string &dir, const Case &c, const Trace &tr, const PinTiming &pt) {
-    if (tr.rows == 0) return;
-    // Every k-th row, k as svg_line_panels would thin 10 kHz of trace to the picture's width:
-    // the same points drawn, without copying whole columns into the panels.
-    const size_t stride = std::max<size_t>(1, tr.rows / 1800);
-    const auto col = [&](const char *n) {
-        const auto &v = tr.col.at(n);
-        std::vector<double> thin;
-        thin.reserve(v.size() / stride + 1);
-        for (size_t k = 0; k < v.size(); k += stride) thin.push_back(v[k]);
-        return thin;
-    };
-    const std::vector<double> t = col("t_s");
-    std::vector<Panel> panels = {
-        {"Angle about the hinge", "rad",
-         {{"reference", "#222222", t, col("reference_rad"), true},
-          {"true angle (rig)", "#4477aa", t, col("angle_rad")},
-          {"firmware estimate y", "#ee7733", t, col("fw_angle_rad")}}},
-        {"Command", "u (normalised)", {{"firmware u", "#228833", t, col("fw_command")}}},
-        {"ESC pulses at the pins", "us",
-         {{"ESC1", "#4477aa", t, col("esc1_us")}, {"ESC3", "#cc3311", t, col("esc3_us")}}},
-    };
-    if (!c.disturbance.empty())
-        panels.push_back({"Disturbance torque", "N m", {{"disturbance", "#aa3377", t, col("disturbance_N_m")}}});
-    write_file(dir + "/response.svg", svg_line_panels(c.name + ": response", "time [s]", panels));
-    // Open loop (Fig. 1, 3, 4): the measured rate against the observer model's prediction.
-    const ModelFit f = model_fit_series(tr, c);
-    if (!f.y.empty()) {
-        char title[96];
-        std::snprintf(title, sizeof title, "Rate: measured and predicted by the rate model (fit %.1f %%)", f.fit_pct);
-        write_file(dir + "/model_fit.svg",
-                   svg_line_panels(c.name + ": open loop against the model", "time [s]",
-                                   {{title, "rad/s", {{"measured (gyro, bias removed)", "#4477aa", f.t, f.y},
-                                                      {"model prediction", "#ee7733", f.t, f.ysim, true}}},
-                                    {"Excitation (u before the observer)", "normalised", {{"u", "#228833", f.t, f.u}}}}));
-    }
-    write_file(dir + "/latency.svg", svg_histogram(c.name + ": sample-to-actuation latency per period",
-                                                   "latency [us] (gyro read on I2C -> CCR loaded on the ESC pins)",
-                                                   pt.latencies_us, 50, kLoopPeriodS * 1e6));
+std::string number_text(double v) {
+    std::ostringstream os;
+    os.precision(6);
+    os << v;
+    return os.str();
 }
-
-}  // namespace
-
-
 
 const json *lookup_metric(const json &m, const std::string &key) {
     const json *p = &m;
@@ -483,8 +408,8 @@ std::string unjudgeable_bundle(const std::string &dir, const Case &c) {
     return "";
 }
 
-json compute_metrics(const std::string &dir, const Case &c) {
-    const Trace tr = read_trace(dir + "/trace.csv");
+namespace {
+json metrics_of(const std::string &dir, const Case &c, const Trace &tr, const PinTiming &pt) {
     json status = json::object();
     {
         std::ifstream in(dir + "/status.json");
@@ -502,9 +427,7 @@ json compute_metrics(const std::string &dir, const Case &c) {
         }
     m["max_esc_us"] = max_esc_us;
     m["min_esc_us"] = number_or_null(min_esc_us);
-    const PinTiming pt = pin_timing(read_events(dir + "/events.tsv", timing_event_kinds()));
     m["deadline"] = deadline_metrics(pt, c.duration_s);
-    write_plots(dir, c, tr, pt);
     // The firmware's mistakes and the bench's gaps, apart (status.json "findings" has them per
     // block, register and PC); a debugger's accesses are neither.
     m["guest_errors"] = status.value("guest_errors", 0);
@@ -517,6 +440,31 @@ json compute_metrics(const std::string &dir, const Case &c) {
     m["capped"] = status.value("capped", json::array());
     m["case"] = c.name;
     return m;
+}
+}  // namespace
+
+json compute_metrics(const std::string &dir, const Case &c) {
+    const Trace tr = read_trace(dir + "/trace.csv");
+    return metrics_of(dir, c, tr, pin_timing(read_events(dir + "/events.tsv", timing_event_kinds())));
+}
+
+Evaluation evaluate(const std::string &dir, const Case &c) {
+    Evaluation e;
+    e.trace = read_trace(dir + "/trace.csv");
+    const PinTiming pt = pin_timing(read_events(dir + "/events.tsv", timing_event_kinds()));
+    e.latencies_us = pt.latencies_us;
+    e.metrics = metrics_of(dir, c, e.trace, pt);
+    e.fit = model_fit_series(e.trace, c);
+    // The console is read back as timed bytes only for a console criterion (it may have a
+    // window), or to make console.txt for a bundle that lacks it.
+    const auto wants = [&c](const char *metric) {
+        return std::any_of(c.criteria.begin(), c.criteria.end(), [metric](const Criterion &cr) { return cr.metric == metric; });
+    };
+    e.has_console_text = std::ifstream(dir + "/console.txt").good();
+    if (wants("console") || !e.has_console_text) e.console = read_uart(dir + "/" + link_tx_file(c.board));
+    const std::vector<Event> events = wants("events") ? read_events(dir + "/events.tsv") : std::vector<Event>{};
+    e.verdict = judge(e.metrics, e.console, events, c);
+    return e;
 }
 
 // The event log as the events criterion matches it: a line "kind detail" an event in the window.
@@ -537,9 +485,9 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const std::ve
         const json *p = lookup_metric(m, cr.metric);
         json row = {{"name", cr.metric}, {"min", cr.min ? json(*cr.min) : json(nullptr)},
                     {"max", cr.max ? json(*cr.max) : json(nullptr)}};
-        std::string limit = cr.min && cr.max ? "in [" + fmt(*cr.min) + ", " + fmt(*cr.max) + "]"
-                            : cr.min         ? ">= " + fmt(*cr.min)
-                            : cr.max         ? "<= " + fmt(*cr.max)
+        std::string limit = cr.min && cr.max ? "in [" + number_text(*cr.min) + ", " + number_text(*cr.max) + "]"
+                            : cr.min         ? ">= " + number_text(*cr.min)
+                            : cr.max         ? "<= " + number_text(*cr.max)
                                              : "";
         bool pass;
         if (cr.match || cr.never) {
@@ -550,7 +498,7 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const std::ve
             pass = seen_match && !seen_never;
             limit = std::string(cr.match ? "matches /" + *cr.match + "/" : "") + (cr.match && cr.never ? " and " : "") +
                     (cr.never ? "never /" + *cr.never + "/" : "") +
-                    (cr.from_s > 0 || cr.to_s < 1e300 ? " between " + fmt(cr.from_s) + " s and " + fmt(std::min(cr.to_s, c.duration_s)) + " s" : "");
+                    (cr.from_s > 0 || cr.to_s < 1e300 ? " between " + number_text(cr.from_s) + " s and " + number_text(std::min(cr.to_s, c.duration_s)) + " s" : "");
             row["measured"] = nullptr;
             const std::string console_usart = "console (USART" + std::to_string(c.board.console.usart ? c.board.console.usart : 1) + ") ";
             row["message"] = (on_events ? std::string("event log ") : console_usart) + (pass ? "" : "does not satisfy: ") + limit;
@@ -562,7 +510,7 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const std::ve
             const double x = p->get<double>();
             pass = (!cr.min || x >= *cr.min) && (!cr.max || x <= *cr.max);
             row["measured"] = x;
-            row["message"] = cr.metric + " = " + fmt(x) + ", limit " + limit;
+            row["message"] = cr.metric + " = " + number_text(x) + ", limit " + limit;
         }
         row["limit"] = limit;
         row["pass"] = pass;
@@ -582,67 +530,5 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const std::ve
     return v;
 }
 
-namespace {
-// One self-contained page: verdict, criteria, metrics, and the plots inline.
-void write_report(const std::string &dir, const Case &c, const json &m, const Verdict &v) {
-    const auto slurp = [&](const std::string &f) {
-        std::ifstream in(dir + "/" + f);
-        std::stringstream ss;
-        ss << in.rdbuf();
-        return ss.str();
-    };
-    std::ostringstream h;
-    h << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>" << xml_escape(c.name) << "</title>\n"
-      << "<style>body{font-family:sans-serif;margin:2em;max-width:960px}table{border-collapse:collapse}"
-      << "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}.pass{color:#228833}.fail{color:#cc3311}</style>"
-      << "</head><body>\n<h1>" << xml_escape(c.name) << ": <span class='" << (v.pass ? "pass'>PASS" : "fail'>FAIL")
-      << "</span></h1>\n<p>" << xml_escape(c.description) << "</p>\n<h2>Criteria</h2>\n<table><tr><th>criterion</th>"
-      << "<th>measured</th><th>limit</th><th>verdict</th></tr>\n";
-    for (const auto &cr : v.json["criteria"]) {
-        const bool ok = cr["pass"].get<bool>();
-        h << "<tr><td>" << xml_escape(cr["name"]) << "</td><td>"
-          << (cr["measured"].is_null() ? "-" : fmt(cr["measured"].get<double>())) << "</td><td>"
-          << xml_escape(cr["limit"]) << "</td><td class='" << (ok ? "pass'>PASS" : "fail'>FAIL") << "</td></tr>\n";
-    }
-    h << "</table>\n<h2>Metrics</h2>\n<table>\n";
-    for (const auto &[k, val] : m.items()) {
-        if (val.is_object()) {
-            for (const auto &[k2, v2] : val.items())
-                h << "<tr><td>" << xml_escape(k + "." + k2) << "</td><td>" << xml_escape(v2.dump()) << "</td></tr>\n";
-        } else {
-            h << "<tr><td>" << xml_escape(k) << "</td><td>" << xml_escape(val.dump()) << "</td></tr>\n";
-        }
-    }
-    h << "</table>\n<h2>Response</h2>\n" << slurp("response.svg") << "\n<h2>Timing at the pins</h2>\n"
-      << slurp("latency.svg") << "\n<p>Bundle: " << xml_escape(dir) << "</p>\n</body></html>\n";
-    write_file(dir + "/report.html", h.str());
-}
-}  // namespace
-
-Verdict evaluate_bundle(const std::string &dir, const Case &c) {
-    const json m = compute_metrics(dir, c);
-    write_file(dir + "/metrics.json", m.dump(2) + "\n");
-    // The run writes console.txt as the bytes go out; a bundle without one gets it here.
-    // The timed bytes are read back only for a console criterion (it may have a window).
-    const auto wants = [&c](const char *metric) {
-        return std::any_of(c.criteria.begin(), c.criteria.end(), [metric](const Criterion &cr) { return cr.metric == metric; });
-    };
-    const bool has_text = std::ifstream(dir + "/console.txt").good();
-    const std::vector<UartByte> console =
-        wants("console") || !has_text ? read_uart(dir + "/" + link_tx_file(c.board)) : std::vector<UartByte>{};
-    if (!has_text) write_file(dir + "/console.txt", console_text(console));
-    const std::vector<Event> events = wants("events") ? read_events(dir + "/events.tsv") : std::vector<Event>{};
-    Verdict v = judge(m, console, events, c);
-    write_file(dir + "/verdict.json", v.json.dump(2) + "\n");
-    write_junit(dir, c, v.json["criteria"], "");
-    write_report(dir, c, m, v);
-    return v;
-}
-
-void write_error_verdict(const std::string &dir, const Case &c, const std::string &error) {
-    const json v = {{"case", c.name}, {"pass", false}, {"criteria", json::array()}, {"harness_error", error}};
-    write_file(dir + "/verdict.json", v.dump(2) + "\n");
-    write_junit(dir, c, json::array(), error);
-}
 
 }  // namespace hil

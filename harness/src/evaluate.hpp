@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Evaluation: a pure function of the bundle (trace.csv, events.tsv,
-// status.json) and the case's criteria -> metrics.json, verdict.json, junit.xml.
+// Evaluation: a pure function of the bundle (trace.csv, events.tsv, status.json, the link's
+// bytes) and the case's criteria -> metrics and verdict. It writes nothing: the files made
+// from them (metrics.json, verdict.json, junit.xml, the plots, report.html) are
+// bundle_report.hpp's.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -19,6 +22,8 @@ struct UartByte {
     int64_t end_ns;
     uint8_t value;
 };
+// A measured number as verdicts and pages print it: 6 significant digits.
+std::string number_text(double v);
 // A metric by its dotted name (deadline.missed_periods, firmware.param.kp), or nullptr.
 const nlohmann::json *lookup_metric(const nlohmann::json &metrics, const std::string &dotted);
 // Response and timing metrics of a finished run.
@@ -27,14 +32,10 @@ struct Verdict {
     bool pass = false;
     nlohmann::json json;
 };
-// Writes metrics.json, verdict.json and junit.xml; returns the verdict.
-Verdict evaluate_bundle(const std::string &bundle_dir, const Case &c);
 // Why a bundle cannot be judged: its run did not complete (no status.json: the emulator
 // died or was killed at the wall-time limit; or it ended before the case's duration), or
 // a recording is not a regular file within the case's cap. Empty if it can be.
 std::string unjudgeable_bundle(const std::string &bundle_dir, const Case &c);
-// A harness error still leaves a verdict and a JUnit file naming the cause.
-void write_error_verdict(const std::string &bundle_dir, const Case &c, const std::string &error);
 
 // The recordings of a bundle, as the evaluation reads them.
 struct Trace {
@@ -46,6 +47,27 @@ struct Event {
     int64_t t_ns;
     std::string kind, detail;
 };
+// Open loop (mode identify): how well the observer's rate model, driven by the
+// excitation alone (u applied + dhat, i.e. before the observer's correction), predicts
+// the measured rate, per control period: 100 (1 - |y - ysim| / |y - mean y|).
+struct ModelFit {
+    std::vector<double> t, y, ysim, u;  // per period: time, measured rate, predicted rate, excitation
+    double fit_pct = NAN;
+};
+ModelFit model_fit_series(const Trace &tr, const Case &c);
+
+// Everything the bundle's judgement rests on, and what the plots draw.
+struct Evaluation {
+    nlohmann::json metrics;
+    Verdict verdict;
+    Trace trace;
+    std::vector<double> latencies_us;  // sample to actuation, per period
+    ModelFit fit;
+    std::vector<UartByte> console;     // the link's bytes, when a criterion or console.txt needs them
+    bool has_console_text = false;     // the bundle has console.txt (the run writes it)
+};
+Evaluation evaluate(const std::string &bundle_dir, const Case &c);
+
 // Each criterion against the metrics, the console USART's text (console) and the event log (events).
 Verdict judge(const nlohmann::json &metrics, const std::vector<UartByte> &console, const std::vector<Event> &events,
               const Case &c);

@@ -25,7 +25,7 @@
 #include "children.hpp"
 #include "cli.hpp"
 #include "link_protocol.hpp"
-#include "evaluate.hpp"
+#include "bundle_report.hpp"
 #include "export.hpp"
 #include "report.hpp"
 #include "identify.hpp"
