@@ -3,13 +3,15 @@
 // complementary filter (14), PD and CNF laws (9)-(10), mixer (2); shared/spec/controller.md.
 #pragma once
 #include <stdint.h>
+
+#include "control_period.hpp"
 #include "link_protocol.hpp"
 #include "observer.hpp"
 
 namespace control {
 
 constexpr float kPi = 3.14159265358979f;
-constexpr float kPeriod_s = 0.005f;       // T, one control period
+constexpr float kPeriod_s = control_period::kPeriodS;  // T, one control period
 constexpr uint16_t kBiasPeriods = 200;    // 1 s of gyro samples for the rate bias
 constexpr unsigned kMotors = 4;
 // A live gyro never repeats its reading exactly for long: its noise (about 20 LSB rms

@@ -5,12 +5,15 @@
 #pragma once
 #include <stdint.h>
 
+#include "control_period.hpp"
+
 namespace esc_pwm {
 
 constexpr unsigned kChannels = 4;
 constexpr uint32_t kTickHz = 1'000'000;        // 1 count = 1 us
 constexpr uint32_t kPwmHz = 400;               // ESC frame 2.5 ms
-constexpr unsigned kUpdatesPerPeriod = 2;      // control period 5 ms
+constexpr unsigned kUpdatesPerPeriod = control_period::kPeriodUs * kPwmHz / kTickHz;  // 2 frames a 5 ms period
+static_assert(kUpdatesPerPeriod * kTickHz == control_period::kPeriodUs * kPwmHz, "the period is whole PWM frames");
 // Hard limits of any pulse written; the ESC range in use is a parameter within them.
 constexpr uint16_t kPulseMin_us = 900;
 constexpr uint16_t kPulseMax_us = 2100;

@@ -12,10 +12,11 @@
 #include <vector>
 
 #include "case_file.hpp"
+#include "control_period.hpp"
 
 namespace hil {
 
-constexpr double kLoopPeriodS = 0.005;  // the controller's period T (controller.md)
+constexpr double kLoopPeriodS = control_period::kPeriodSeconds;  // the controller's period T (controller.md)
 
 // Every byte the firmware sent on the link USART (uartN_tx.tsv), with the end of its stop bit.
 struct UartByte {

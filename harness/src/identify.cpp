@@ -3,6 +3,8 @@
 // sigma^2 (Phi^T Phi)^-1, and the simulated fit of Fig. 1.
 #include "identify.hpp"
 
+#include "control_period.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -15,7 +17,7 @@
 namespace hil {
 
 namespace {
-constexpr double kPeriod = 0.005;       // T, the firmware's control period
+constexpr double kPeriod = control_period::kPeriodSeconds;  // T, the firmware's control period
 constexpr double kPrefilterHz = 10.0;   // the paper's zero-phase pre-filter
 
 struct PeriodSample {
