@@ -5,7 +5,7 @@ target_include_directories(hil_runconfig PUBLIC include)
 target_link_libraries(hil_runconfig PUBLIC hil_plant nlohmann_json::nlohmann_json)
 
 # The library QEMU's hil-bridge loads: chip models + sensors + rig + recorder.
-add_library(hilrig SHARED src/session.cpp src/capped_file.cpp src/bridge_entry.cpp)
+add_library(hilrig SHARED src/session.cpp src/capped_file.cpp src/bridge_entry.cpp src/runtime/board_sensors.cpp src/runtime/board_wiring.cpp src/runtime/fault_injector.cpp src/runtime/fault_types.cpp src/runtime/finding_report.cpp src/runtime/firmware_reports.cpp src/runtime/link_partner.cpp src/runtime/plant_stepper.cpp src/runtime/recorder.cpp src/runtime/run_status.cpp)
 target_link_libraries(hilrig PRIVATE hil_runconfig)
 set_target_properties(hilrig PROPERTIES CXX_VISIBILITY_PRESET hidden)
 
@@ -16,6 +16,7 @@ target_include_directories(hil_core PUBLIC src ${CMAKE_SOURCE_DIR}/firmware/link
 pkg_check_modules(RE2 REQUIRED IMPORTED_TARGET re2)
 target_link_libraries(hil_core PUBLIC hil_runconfig yaml-cpp Eigen3::Eigen PRIVATE PkgConfig::RE2)
 target_compile_definitions(hil_core PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_executable(hil src/hil_main.cpp src/cli_suite.cpp)
-target_link_libraries(hil PRIVATE hil_core)
+find_package(CLI11 2.1 CONFIG REQUIRED)  # the command line's parser (header-only, Debian's libcli11-dev)
+add_executable(hil src/hil_main.cpp src/cli_suite.cpp src/cli_options.cpp)
+target_link_libraries(hil PRIVATE hil_core CLI11::CLI11)
 add_dependencies(hil hilrig qemu)  # the images are built by `all` (top-level CMakeLists.txt)

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -21,6 +22,7 @@
 #include "case_file.hpp"
 #include "children.hpp"
 #include "cli.hpp"
+#include "cli_options.hpp"
 #include "evaluate.hpp"
 #include "image.hpp"
 #include "image_trailer.hpp"
@@ -75,9 +77,6 @@ std::string suite_digest(const std::vector<SuiteCase> &cases) {
     return sha256_hex(all);
 }
 
-
-
-constexpr unsigned kMaxJobs = 64;
 
 // Runs `cases`, `jobs` at a time, each as its own `hil run` (plus `extra` arguments) into
 // OUT/<its path under the suite>, with a progress line per finished case.
@@ -136,19 +135,9 @@ std::vector<CaseResult> run_cases(const std::vector<SuiteCase> &cases, const std
     return results;
 }
 
-// One shard of a sorted case list: "--shard i/n" keeps cases i-1, i-1+n, ... (1 <= i <= n).
-bool parse_shard(const std::string &text, unsigned &index, unsigned &count) {
-    unsigned i = 0, n = 0;
-    char tail = 0;
-    if (std::sscanf(text.c_str(), "%u/%u%c", &i, &n, &tail) != 2 || n == 0 || i == 0 || i > n || n > 10000) return false;
-    index = i;
-    count = n;
-    return true;
-}
-
-std::vector<SuiteCase> shard_of(const std::vector<SuiteCase> &cases, unsigned index, unsigned count) {
+std::vector<SuiteCase> shard_of(const std::vector<SuiteCase> &cases, const ShardSlice &slice) {
     std::vector<SuiteCase> mine;
-    for (size_t k = index - 1; k < cases.size(); k += count) mine.push_back(cases[k]);
+    for (size_t k = slice.index - 1; k < cases.size(); k += slice.count) mine.push_back(cases[k]);
     return mine;
 }
 
@@ -183,51 +172,31 @@ int write_suite_files(const std::string &out, const ShardInfo &info, const std::
 struct SuiteOptions {
     std::string dir, out;
     unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
-    unsigned shard_index = 1, shard_count = 1;
+    ShardSlice shard;
     std::string image;  // gate: the image every case runs
     std::string board;  // --board: the board every case runs on ("": each case's own)
     bool allow_unsealed = false;
 };
 
-// Parses the options suite and gate share; returns kPass to go on, or an exit code.
-int parse_suite_options(const std::vector<std::string> &args, SuiteOptions &o, const char *cmd, const char *help) {
-    for (size_t i = 0; i < args.size(); ++i) {
-        const std::string &a = args[i];
-        const bool has_value = i + 1 < args.size();
-        if (a == "--help") { std::fputs(help, stdout); return kPass + 100; }
-        else if (a == "--out" && has_value) o.out = args[++i];
-        else if (a == "--jobs" && has_value) {
-            const int n = std::atoi(args[++i].c_str());
-            if (n < 1 || n > static_cast<int>(kMaxJobs)) {
-                std::fprintf(stderr, "hil %s: --jobs takes 1..%u, got '%s'\n", cmd, kMaxJobs, args[i].c_str());
-                return kUsage;
-            }
-            o.jobs = static_cast<unsigned>(n);
-        }
-        else if (a == "--suite" && has_value) o.dir = args[++i];
-        else if (a == "--board" && has_value) {
-            o.board = args[++i];
-            if (!is_preset_name(o.board) && !fs::is_regular_file(o.board)) {
-                std::fprintf(stderr, "hil %s: --board takes a board name (boards/NAME.yaml) or a board file, got '%s'\n", cmd, o.board.c_str());
-                return kUsage;
-            }
-            if (!is_preset_name(o.board)) o.board = fs::absolute(o.board).lexically_normal().string();  // each run starts elsewhere
-        }
-        else if (a == "--allow-unsealed" && std::string(cmd) == "gate") o.allow_unsealed = true;
-        else if (a == "--shard" && has_value) {
-            if (!parse_shard(args[++i], o.shard_index, o.shard_count)) {
-                std::fprintf(stderr, "hil %s: --shard takes i/n with 1 <= i <= n <= 10000, got '%s'\n", cmd, args[i].c_str());
-                return kUsage;
-            }
-        } else if (std::string(cmd) == "gate" && o.image.empty() && a[0] != '-') o.image = a;
-        else if (std::string(cmd) == "suite" && o.dir.empty() && a[0] != '-') o.dir = a;
-        else { std::fprintf(stderr, "hil %s: unexpected argument %s\n%s", cmd, a.c_str(), help); return kUsage; }
-    }
-    if (o.dir.empty() || !fs::is_directory(o.dir)) {
-        std::fprintf(stderr, "hil %s: %s is not a folder of cases\n%s", cmd, o.dir.empty() ? "(none)" : o.dir.c_str(), help);
-        return kUsage;
-    }
-    return -1;
+// The options suite and gate share. A board file becomes an absolute path: each run starts elsewhere.
+void add_suite_options(CLI::App &cmd, SuiteOptions &o, const char *default_out) {
+    add_out(cmd, o.out, "DIR", std::string("the bundles' folder, and the results' (default ") + default_out + ")");
+    o.out = default_out;
+    add_jobs(cmd, o.jobs);
+    add_shard(cmd, o.shard);
+    add_board(cmd, o.board, "every case on this board (boards/NAME.yaml or a board file), whatever the case names")
+        ->transform(CLI::Validator(
+            [](std::string &ref) {
+                if (!is_preset_name(ref)) ref = fs::absolute(ref).lexically_normal().string();
+                return std::string();
+            },
+            "", "absolute"));
+}
+
+// The folder of cases, as suite's DIR and gate's --suite.
+CLI::Validator folder_of_cases() {
+    return CLI::Validator([](std::string &dir) { return fs::is_directory(dir) ? std::string() : dir + " is not a folder of cases"; },
+                          "", "folder_of_cases");
 }
 
 // The suite's cases and this shard's slice; false (and the reason printed) if there is
@@ -241,16 +210,16 @@ bool plan_shard(const char *cmd, const SuiteOptions &o, ShardInfo &info, std::ve
         return false;
     }
     if (all.empty()) { std::fprintf(stderr, "hil %s: no cases (*.yaml) under %s\n", cmd, o.dir.c_str()); return false; }
-    mine = shard_of(all, o.shard_index, o.shard_count);
+    mine = shard_of(all, o.shard);
     if (mine.empty()) {
-        std::fprintf(stderr, "hil %s: shard %u/%u of %zu cases holds none (use at most %zu shards)\n", cmd, o.shard_index,
-                     o.shard_count, all.size(), all.size());
+        std::fprintf(stderr, "hil %s: shard %u/%u of %zu cases holds none (use at most %zu shards)\n", cmd, o.shard.index,
+                     o.shard.count, all.size(), all.size());
         return false;
     }
     info.dir = o.dir;
     info.board = o.board;
-    info.index = o.shard_index;
-    info.count = o.shard_count;
+    info.index = o.shard.index;
+    info.count = o.shard.count;
     for (const auto &c : all) info.suite_cases.push_back(c.rel);
     info.suite_digest = suite_digest(all);
     return true;
@@ -260,28 +229,24 @@ std::vector<std::string> board_args(const SuiteOptions &o) {
     return o.board.empty() ? std::vector<std::string>{} : std::vector<std::string>{"--board", o.board};
 }
 
-const char *kSuiteHelp =
-    "usage: hil suite DIR [--out DIR] [--jobs N] [--shard i/n] [--board NAME|FILE]\n"
-    "  runs every *.yaml case under DIR (not cases/rigs), N at a time (default: all cores),\n"
-    "  with a progress line per case; each bundle is OUT/<the case's path under DIR>. Writes\n"
-    "  OUT/suite.json and OUT/junit.xml (default OUT: out/suite). --shard i/n runs the i-th of\n"
-    "  n interleaved slices of the sorted cases, for a CI matrix; `hil merge` joins the\n"
-    "  shards' folders. Exit 0 only if every case passed; a suite (or shard) of no case, a\n"
-    "  *.yml file or a symbolic link among the cases is a harness error (2). --board: every\n"
-    "  case on that board (boards/NAME.yaml or a board file), whatever the case names.\n";
+const char *kSuiteDetails =
+    "Runs every *.yaml case under DIR (not cases/rigs), N at a time, with a progress line\n"
+    "per case; each bundle is OUT/<the case's path under DIR>. Writes OUT/suite.json and\n"
+    "OUT/junit.xml. --shard i/n runs the i-th of n interleaved slices of the sorted cases,\n"
+    "for a CI matrix; `hil merge` joins the shards' folders. Exit 0 only if every case\n"
+    "passed; a suite (or shard) of no case, a *.yml file or a symbolic link among the cases\n"
+    "is a harness error (2).";
 
 // The release gate: every case of a suite on one image; exit 0 only if all pass.
-const char *kGateHelp =
-    "usage: hil gate IMAGE --suite DIR [--out DIR] [--jobs N] [--shard i/n] [--allow-unsealed]\n"
-    "                [--board NAME|FILE]\n"
-    "  runs every case under DIR on IMAGE (ELF, HEX or bin; it replaces each case's image)\n"
-    "  and writes OUT/gate.json and OUT/gate.md (default OUT: out/gate): the image's SHA-256,\n"
-    "  its trailer check, each case's verdict, its failed criteria and its timing margins\n"
-    "  against the 5 ms period. Exit 0 only if every case passed and the image ends in a\n"
-    "  trailer that matches it (the CRC-32 the firmware checks at boot; --allow-unsealed:\n"
-    "  an image built without one, reported but not failed). A failed criterion or trailer\n"
-    "  is 1; any harness error (bad image, bad case, emulator died, no case to run) is 2.\n"
-    "  --board: every case on that board (the image built for it), whatever the case names.\n";
+const char *kGateDetails =
+    "Runs every case under DIR on IMAGE (ELF, HEX or bin; it replaces each case's image)\n"
+    "and writes OUT/gate.json and OUT/gate.md: the image's SHA-256, its trailer check,\n"
+    "each case's verdict, its failed criteria and its timing margins against the 5 ms\n"
+    "period. Exit 0 only if every case passed and the image ends in a trailer that matches\n"
+    "it (the CRC-32 the firmware checks at boot; --allow-unsealed: an image built without\n"
+    "one, reported but not failed). A failed criterion or trailer is 1; any harness error\n"
+    "(bad image, bad case, emulator died, no case to run) is 2. With --board, the image is\n"
+    "the one built for that board.";
 
 // gate.json and gate.md: the image, each case's verdict, failed criteria and margins,
 // read from each case's own bundle.
@@ -341,16 +306,11 @@ void write_gate_report(const std::string &out, const ShardInfo &info, const std:
     }
 }
 
-}  // namespace
-
-int cmd_suite(const std::vector<std::string> &args) {
-    SuiteOptions o;
-    o.out = "out/suite";
-    if (const int rc = parse_suite_options(args, o, "suite", kSuiteHelp); rc >= 0) return rc == kPass + 100 ? kPass : rc;
+int cmd_suite(const SuiteOptions &o) {
     ShardInfo info;
     std::vector<SuiteCase> cases;
     if (!plan_shard("suite", o, info, cases)) return kHarnessError;
-    const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+    const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, board_args(o));
     const int code = write_suite_files(o.out, info, results, shard);
@@ -363,11 +323,7 @@ int cmd_suite(const std::vector<std::string> &args) {
     return code;
 }
 
-int cmd_gate(const std::vector<std::string> &args) {
-    SuiteOptions o;
-    o.out = "out/gate";
-    if (const int rc = parse_suite_options(args, o, "gate", kGateHelp); rc >= 0) return rc == kPass + 100 ? kPass : rc;
-    if (o.image.empty()) { std::fprintf(stderr, "hil gate: no IMAGE given\n%s", kGateHelp); return kUsage; }
+int cmd_gate(const SuiteOptions &o) {
     fs::create_directories(o.out);
     const auto refuse = [&](const std::string &why) {
         const nlohmann::json gate = {{"image", o.image}, {"suite", o.dir}, {"verdict", "error"}, {"error", why}};
@@ -392,7 +348,7 @@ int cmd_gate(const std::vector<std::string> &args) {
     std::printf("gate: image trailer: %s\n", info.trailer.empty() ? "CRC-32 matches the image" : info.trailer.c_str());
     std::vector<SuiteCase> cases;
     if (!plan_shard("gate", o, info, cases)) return refuse("no case to run under " + o.dir + " (see above)");
-    const std::string shard = std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count);
+    const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
     std::printf("gate: %s (sha256 %s) on %zu cases of %s\n", o.image.c_str(), image.sha256.c_str(), cases.size(), o.dir.c_str());
     std::vector<std::string> extra = {"--image", o.image};
     for (const auto &a : board_args(o)) extra.push_back(a);
@@ -408,22 +364,7 @@ int cmd_gate(const std::vector<std::string> &args) {
 
 // Joins the folders of the shards of one suite or gate into one result, fail-closed:
 // every slice exactly once, one suite, one image, every verdict from its own bundle.
-int cmd_merge(const std::vector<std::string> &args) {
-    const char *usage =
-        "usage: hil merge --out DIR SHARD_DIR...\n"
-        "  joins the shards of one `hil suite` or `hil gate` run (--shard i/n) into DIR (suite.json,\n"
-        "  junit.xml, and for a gate gate.json and gate.md). Exit 0 only if every case of every\n"
-        "  shard passed. A harness error (2): a shard missing or given twice, shards of another\n"
-        "  suite or image, a case missing from its slice, a verdict that its bundle does not back.\n";
-    std::string out;
-    std::vector<std::string> dirs;
-    for (size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--help") { std::fputs(usage, stdout); return kPass; }
-        if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
-        else if (!args[i].empty() && args[i][0] == '-') { std::fprintf(stderr, "hil merge: unknown option %s\n%s", args[i].c_str(), usage); return kUsage; }
-        else dirs.push_back(args[i]);
-    }
-    if (out.empty() || dirs.empty()) { std::fputs(usage, stderr); return kUsage; }
+int cmd_merge(const std::string &out, const std::vector<std::string> &dirs) {
     std::vector<Shard> shards;
     try {
         for (const auto &d : dirs) shards.push_back(read_shard(d));
@@ -472,25 +413,11 @@ int cmd_merge(const std::vector<std::string> &args) {
 
 // Timing under a slower chip: the case at every instruction cost, and the slowest at
 // which the 5 ms deadline still holds (no missed period, worst latency within 5 ms).
-int cmd_sweep(const std::vector<std::string> &args) {
-    std::string case_path, out = "out/sweep";
-    for (size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--help") {
-            std::puts("usage: hil sweep CASE.yaml [--out DIR]\n  runs the case with a guest instruction costing 32 ns (the\n"
-                      "  nominal 48 MHz Cortex-M0), 64, 128 and 256 ns, and reports the slowest setting at which the\n"
-                      "  deadline holds (no missed period, worst sample-to-actuation latency <= 5 ms); exit 0 if the\n"
-                      "  nominal setting holds it");
-            return kPass;
-        }
-        if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
-        else if (case_path.empty()) case_path = args[i];
-        else { std::fprintf(stderr, "hil sweep: unexpected argument %s\n", args[i].c_str()); return kUsage; }
-    }
-    if (case_path.empty()) { std::fputs("usage: hil sweep CASE.yaml [--out DIR]\n", stderr); return kUsage; }
+int cmd_sweep(const std::string &case_path, const std::string &out) {
     unsigned slowest = 0;
     bool nominal_holds = false;
     std::vector<std::string> rows;
-    for (unsigned ns : {32u, 64u, 128u, 256u}) {
+    for (const unsigned ns : kInstructionNs) {
         const std::string dir = out + "/ns" + std::to_string(ns);
         const std::vector<CaseResult> r = run_cases({{case_path, fs::path(case_path).stem().string()}}, dir, 1, {"--instruction-ns", std::to_string(ns), "--quiet"});
         nlohmann::json m = nlohmann::json::object();
@@ -501,7 +428,7 @@ int cmd_sweep(const std::vector<std::string> &args) {
         const double work = m.is_object() && m.contains("firmware") ? m["firmware"].value("max_work_us", -1.0) : -1.0;
         const bool holds = r[0].code != kHarnessError && missed == 0 && worst.is_number() && worst.get<double>() <= 5000.0;
         if (holds) slowest = ns;
-        if (ns == 32) nominal_holds = holds;
+        if (ns == kInstructionNs.front()) nominal_holds = holds;
         char line[160];
         std::snprintf(line, sizeof line, "  %4u ns (%5.1f MHz equivalent)  %-5s  missed %4.0f  worst latency %8s us  max work %6.0f us  %s",
                       ns, 48.0 * 32 / ns, verdict_word(r[0].code), missed,
@@ -519,58 +446,111 @@ int cmd_sweep(const std::vector<std::string> &args) {
 
 // Bisection on one firmware parameter until a metric meets a target (the metric must be
 // monotone in the parameter over the range), e.g. the PD kd with the CNF's overshoot (Fig. 8).
-int cmd_search(const std::vector<std::string> &args) {
+struct SearchOptions {
     std::string case_path, param, metric, out = "out/search";
     double target = NAN, lo = NAN, hi = NAN;
     int iterations = 10;
-    const char *usage =
-        "usage: hil search CASE.yaml --param NAME --metric KEY --target V --range LO HI [--iterations N] [--out DIR]\n"
-        "  bisects the firmware parameter NAME in [LO, HI] until the metric KEY (metrics.json, dots for nested)\n"
-        "  meets V; the metric must be monotone in NAME over the range. Prints every run and the value found.\n";
-    for (size_t i = 0; i < args.size(); ++i) {
-        const auto more = [&](size_t k) { return i + k < args.size(); };
-        if (args[i] == "--help") { std::fputs(usage, stdout); return kPass; }
-        else if (args[i] == "--param" && more(1)) param = args[++i];
-        else if (args[i] == "--metric" && more(1)) metric = args[++i];
-        else if (args[i] == "--target" && more(1)) target = std::atof(args[++i].c_str());
-        else if (args[i] == "--range" && more(2)) { lo = std::atof(args[i + 1].c_str()); hi = std::atof(args[i + 2].c_str()); i += 2; }
-        else if (args[i] == "--iterations" && more(1)) iterations = std::max(1, std::min(30, std::atoi(args[++i].c_str())));
-        else if (args[i] == "--out" && more(1)) out = args[++i];
-        else if (case_path.empty() && args[i][0] != '-') case_path = args[i];
-        else { std::fprintf(stderr, "hil search: unexpected argument %s\n%s", args[i].c_str(), usage); return kUsage; }
-    }
-    if (case_path.empty() || param.empty() || metric.empty() || !std::isfinite(target) || !(hi > lo)) {
-        std::fputs(usage, stderr);
-        return kUsage;
-    }
+};
+
+int cmd_search(const SearchOptions &o) {
     const auto measure = [&](double v, int k) {
         char value[32];
         std::snprintf(value, sizeof value, "%.6g", v);
-        const std::string dir = out + "/run" + std::to_string(k);
-        const auto r = run_cases({{case_path, fs::path(case_path).stem().string()}}, dir, 1, {"--param", param + "=" + value, "--quiet"});
+        const std::string dir = o.out + "/run" + std::to_string(k);
+        const auto r = run_cases({{o.case_path, fs::path(o.case_path).stem().string()}}, dir, 1, {"--param", o.param + "=" + value, "--quiet"});
         nlohmann::json m = nlohmann::json::object();
         if (std::ifstream in(r[0].bundle + "/metrics.json"); in) m = nlohmann::json::parse(in, nullptr, false);
-        const nlohmann::json *x = lookup_metric(m, metric);
+        const nlohmann::json *x = lookup_metric(m, o.metric);
         const double got = x && x->is_number() ? x->get<double>() : NAN;
-        std::printf("  %s = %-10s %s = %g\n", param.c_str(), value, metric.c_str(), got);
+        std::printf("  %s = %-10s %s = %g\n", o.param.c_str(), value, o.metric.c_str(), got);
         return got;
     };
-    std::printf("search %s: %s in [%g, %g] for %s = %g\n", case_path.c_str(), param.c_str(), lo, hi, metric.c_str(), target);
-    double f_lo = measure(lo, 0), f_hi = measure(hi, 1);
-    if (!std::isfinite(f_lo) || !std::isfinite(f_hi) || (f_lo - target) * (f_hi - target) > 0) {
+    std::printf("search %s: %s in [%g, %g] for %s = %g\n", o.case_path.c_str(), o.param.c_str(), o.lo, o.hi, o.metric.c_str(), o.target);
+    double f_lo = measure(o.lo, 0), f_hi = measure(o.hi, 1);
+    if (!std::isfinite(f_lo) || !std::isfinite(f_hi) || (f_lo - o.target) * (f_hi - o.target) > 0) {
         std::printf("the target is not bracketed by the range (or the metric is not measured at its ends)\n");
         return kFail;
     }
-    double a = lo, b = hi, fa = f_lo;
-    for (int k = 0; k < iterations; ++k) {
+    double a = o.lo, b = o.hi, fa = f_lo;
+    for (int k = 0; k < o.iterations; ++k) {
         const double mid = 0.5 * (a + b);
         const double fm = measure(mid, k + 2);
-        if (!std::isfinite(fm)) { std::printf("the metric is not measured at %s = %g\n", param.c_str(), mid); return kFail; }
-        if ((fa - target) * (fm - target) <= 0) b = mid;
+        if (!std::isfinite(fm)) { std::printf("the metric is not measured at %s = %g\n", o.param.c_str(), mid); return kFail; }
+        if ((fa - o.target) * (fm - o.target) <= 0) b = mid;
         else { a = mid; fa = fm; }
     }
-    std::printf("found: %s = %.6g (bracket [%.6g, %.6g]); bundles in %s\n", param.c_str(), 0.5 * (a + b), a, b, out.c_str());
+    std::printf("found: %s = %.6g (bracket [%.6g, %.6g]); bundles in %s\n", o.param.c_str(), 0.5 * (a + b), a, b, o.out.c_str());
     return kPass;
+}
+
+}  // namespace
+
+void add_suite_commands(CLI::App &hil, Action &chosen) {
+    auto suite = std::make_shared<SuiteOptions>();
+    CLI::App *cmd = add_command(hil, "suite", "every case under DIR in parallel, with progress: OUT/suite.json, OUT/junit.xml",
+                                kSuiteDetails);
+    cmd->add_option("DIR", suite->dir, "the folder of cases")->check(folder_of_cases());
+    cmd->add_option("--suite", suite->dir, "DIR, as gate takes it")->type_name("DIR")->check(folder_of_cases());
+    add_suite_options(*cmd, *suite, "out/suite");
+    cmd->callback([&chosen, suite] {
+        if (suite->dir.empty()) throw CLI::RequiredError("DIR");
+        chosen = [suite] { return cmd_suite(*suite); };
+    });
+
+    auto gate = std::make_shared<SuiteOptions>();
+    cmd = add_command(hil, "gate", "the release gate: every case on IMAGE; OUT/gate.md: its SHA-256, each verdict, the margins",
+                      kGateDetails);
+    cmd->add_option("IMAGE", gate->image, "the firmware image (ELF, Intel HEX or raw binary)")->required();
+    cmd->add_option("--suite", gate->dir, "the folder of cases")->type_name("DIR")->required()->check(folder_of_cases());
+    add_suite_options(*cmd, *gate, "out/gate");
+    cmd->add_flag("--allow-unsealed", gate->allow_unsealed, "an image without a trailer is reported, not failed");
+    when_chosen(cmd, chosen, [gate] { return cmd_gate(*gate); });
+
+    auto merge = std::make_shared<std::pair<std::string, std::vector<std::string>>>();
+    cmd = add_command(hil, "merge", "join the results of suite or gate shards",
+                      "Joins the shards of one `hil suite` or `hil gate` run (--shard i/n) into DIR (suite.json,\n"
+                      "junit.xml, and for a gate gate.json and gate.md). Exit 0 only if every case of every\n"
+                      "shard passed. A harness error (2): a shard missing or given twice, shards of another\n"
+                      "suite or image, a case missing from its slice, a verdict that its bundle does not back.");
+    cmd->add_option("SHARD_DIR", merge->second, "the shards' --out folders")->required();
+    add_out(*cmd, merge->first, "DIR", "the merged results' folder")->required();
+    when_chosen(cmd, chosen, [merge] { return cmd_merge(merge->first, merge->second); });
+
+    auto sweep = std::make_shared<std::pair<std::string, std::string>>("", "out/sweep");
+    cmd = add_command(hil, "sweep", "the case at 32, 64, 128 and 256 ns per instruction: the slowest that holds the deadline",
+                      "Runs the case with a guest instruction costing 32 ns (the nominal 48 MHz Cortex-M0), 64,\n"
+                      "128 and 256 ns, and reports the slowest setting at which the deadline holds (no missed\n"
+                      "period, worst sample-to-actuation latency <= 5 ms); exit 0 if the nominal setting holds it.");
+    cmd->add_option("CASE.yaml", sweep->first, "the case file")->required();
+    add_out(*cmd, sweep->second, "DIR", "a bundle per setting, OUT/ns<N> (default out/sweep)");
+    when_chosen(cmd, chosen, [sweep] { return cmd_sweep(sweep->first, sweep->second); });
+
+    auto search = std::make_shared<SearchOptions>();
+    cmd = add_command(hil, "search", "bisect a firmware parameter until a metric meets a target (Fig. 8's equal-overshoot PD)",
+                      "Bisects the firmware parameter NAME in [LO, HI] until the metric KEY (metrics.json, dots\n"
+                      "for nested) meets V; the metric must be monotone in NAME over the range. Prints every run\n"
+                      "and the value found.");
+    cmd->add_option("CASE.yaml", search->case_path, "the case file")->required();
+    cmd->add_option("--param", search->param, "the firmware parameter to vary")->type_name("NAME")->required();
+    cmd->add_option("--metric", search->metric, "the metric to meet the target")->type_name("KEY")->required();
+    cmd->add_option("--target", search->target, "the metric's target value")->type_name("V")->required()->check(finite_number());
+    cmd->add_option_function<std::pair<double, double>>(
+           "--range",
+           [search](const std::pair<double, double> &range) {
+               if (!(range.second > range.first)) {
+                   char text[64];
+                   std::snprintf(text, sizeof text, "%g %g: LO must be below HI", range.first, range.second);
+                   throw CLI::ValidationError("--range", text);
+               }
+               std::tie(search->lo, search->hi) = range;
+           },
+           "the parameter's bracket")
+        ->type_name("LO HI")
+        ->required()
+        ->check(finite_number());
+    cmd->add_option("--iterations", search->iterations, "bisection steps, 1..30 (default 10)")->type_name("N")->check(integer_in(1, 30));
+    add_out(*cmd, search->out, "DIR", "a bundle per run, OUT/run<k> (default out/search)");
+    when_chosen(cmd, chosen, [search] { return cmd_search(*search); });
 }
 
 }  // namespace hil

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // hil: the bench's command line. `hil run CASE` runs one case on the emulated
 // rig and judges it; `hil evaluate BUNDLE` re-judges a stored bundle. The commands
-// over many runs (suite, gate, merge, sweep, search) are in cli_suite.cpp.
+// over many runs (suite, gate, merge, sweep, search) are in cli_suite.cpp; the options
+// they share, the help layout and usage errors in cli_options.cpp.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,6 +26,7 @@
 #include "case_file.hpp"
 #include "children.hpp"
 #include "cli.hpp"
+#include "cli_options.hpp"
 #include "link_protocol.hpp"
 #include "bundle_report.hpp"
 #include "export.hpp"
@@ -38,70 +41,19 @@ using namespace hil;
 
 namespace {
 
-const char *kUsageText =
-    "usage: hil <command> [options]\n"
-    "\n"
-    "commands:\n"
-    "  run CASE.yaml [--out DIR] [--image FILE] [--quiet]\n"
-    "        run one case on the emulated rig, write the bundle to DIR\n"
-    "        (default out/<case name>) and judge it\n"
-    "  suite DIR [--out DIR] [--jobs N] [--shard i/n]\n"
-    "        run every case under DIR (rig presets excluded) in parallel, with progress;\n"
-    "        writes OUT/suite.json and OUT/junit.xml; exit 0 only if every case passed\n"
-    "  gate IMAGE --suite DIR [--out DIR] [--jobs N] [--shard i/n] [--allow-unsealed]\n"
-    "        the release gate: every case on IMAGE; OUT/gate.md names the image's SHA-256,\n"
-    "        each verdict and the timing margins; exit 0 only if every case passed\n"
-    "  merge --out DIR SHARD_DIR...\n"
-    "        join the results of suite/gate shards\n"
-    "  sweep CASE.yaml [--out DIR]\n"
-    "        the case at 32, 64, 128 and 256 ns per instruction: the slowest that holds the deadline\n"
-    "  search CASE.yaml --param NAME --metric KEY --target V --range LO HI\n"
-    "        bisect a firmware parameter until a metric meets a target (Fig. 8's equal-overshoot PD)\n"
-    "  report BUNDLE_DIR... [--out FILE.html] [--title TEXT]\n"
-    "        one page over several runs: responses overlaid, fault windows, latency, metrics\n"
-    "  export BUNDLE_DIR\n"
-    "        the pins as a VCD (GTKWave, sigrok), the timing as a Perfetto trace\n"
-    "  schema [--boards]\n"
-    "        the case file schema as Markdown (docs/CASES.md is its output; --boards: docs/BOARDS.md)\n"
-    "  boards\n"
-    "        list the boards (boards/*.yaml): what each wires where\n"
-    "  board-header BOARD [--out FILE]\n"
-    "        the flight firmware's board_config.hpp for a board (a name or a board file)\n"
-    "  faults\n"
-    "        list the fault types a case can insert, their targets and values\n"
-    "  identify BUNDLE_DIR\n"
-    "        fit the rate model of (7) to a run in mode identify (least squares)\n"
-    "  gamma-plot OUT.svg\n"
-    "        Fig. 5/6: the CNF switching function Gamma(e) for several gamma and beta\n"
-    "  evaluate BUNDLE_DIR\n"
-    "        re-judge a stored bundle against the case copy inside it (no emulator)\n"
-    "  help [COMMAND]\n"
-    "\n"
+const char *kSummary = "hilbench: firmware cases on the emulated rig, suites over them, the release gate, reports";
+const char *kVersion = "hil 0.1 (hilbench)";
+const char *kExitStatus =
     "exit status: 0 every criterion passed, 1 a criterion failed,\n"
-    "             2 harness error (bad case, bad image, emulator died or hung), 64 usage error\n";
+    "             2 harness error (bad case, bad image, emulator died or hung), 64 usage error\n"
+    "`hil COMMAND --help` or `hil help COMMAND`: a command's arguments and options";
 
-const char *kRunHelp =
-    "usage: hil run CASE.yaml [--out DIR] [--image FILE] [--quiet]\n"
-    "\n"
+const char *kRunDetails =
     "Runs the firmware image on qemu-system-arm -M stm32f072-rig with the case's rig,\n"
     "references, disturbances and link commands, then evaluates the case's criteria.\n"
     "\n"
-    "  --out DIR     bundle folder (created; existing files are replaced)\n"
-    "  --image FILE  ELF, Intel HEX or raw binary to run instead of the case's image\n"
-    "  --quiet       print only the verdict line\n"
-    "  --null-plant  benchmark baseline: no rig dynamics (sensors at rest)\n"
-    "  --no-record   benchmark baseline: write no trace or event log (no verdict)\n"
-    "  --instruction-ns N  cost of one guest instruction: 32 (nominal 48 MHz), 64, 128, 256\n"
-    "  --param NAME=VALUE  set a firmware parameter (overrides the case's params)\n"
-    "  --gdb PORT    QEMU waits for gdb-multiarch on 127.0.0.1:PORT before the first\n"
-    "                instruction (target remote 127.0.0.1:PORT); no wall-time limit\n"
-    "  --board NAME|FILE  run on this board (boards/NAME.yaml or a board file) whatever the\n"
-    "                case names; its copy goes into the bundle as board.yaml\n"
-    "  --allow-outside-paths  let the case name files (image, params_file) outside its own\n"
-    "                tree (the Git work tree holding it); for a case you trust\n"
-    "\n"
     "The bundle holds: case.yaml (copy), run.json (resolved run), image.bin, trace.csv,\n"
-    "events.tsv, uart1_tx.tsv, qemu.log, status.json, metrics.json, verdict.json, junit.xml.\n";
+    "events.tsv, uart1_tx.tsv, qemu.log, status.json, metrics.json, verdict.json, junit.xml.";
 
 void print_summary(const nlohmann::json &m, const Verdict &v, const std::string &dir, double wall_s, bool quiet) {
     if (!quiet) {
@@ -144,44 +96,33 @@ void print_summary(const nlohmann::json &m, const Verdict &v, const std::string 
     std::printf("%s: %s\n", v.json["case"].get<std::string>().c_str(), v.pass ? "PASS" : "FAIL");
 }
 
-int cmd_run(const std::vector<std::string> &args) {
+// --param NAME=VALUE: a firmware parameter and its value; "" or why the text is not one.
+std::string parse_param(const std::string &text, std::string &name, double &value) {
+    const size_t eq = text.find('=');
+    if (eq == std::string::npos) return text + " is not NAME=VALUE";
+    name = text.substr(0, eq);
+    const std::string number = text.substr(eq + 1);
+    const hlink::ParamSpec *spec = hlink::param_spec(name.c_str());
+    if (!spec) return text + ": unknown firmware parameter";
+    char *end = nullptr;
+    value = std::strtod(number.c_str(), &end);
+    if (number.empty() || *end || !hlink::param_in_range(*spec, static_cast<float>(value)))
+        return text + ": value out of its range (see firmware/LINK.md)";
+    return "";
+}
+
+struct RunOptions {
     std::string case_path, out, image_override;
     bool quiet = false, null_plant = false, no_record = false;
     CaseOptions case_options;
     unsigned gdb_port = 0, instruction_ns = 0;
-    std::vector<std::pair<std::string, std::string>> param_overrides;
-    for (size_t i = 0; i < args.size(); ++i) {
-        const std::string &a = args[i];
-        if (a == "--help" || a == "-h") { std::fputs(kRunHelp, stdout); return kPass; }
-        else if (a == "--out" && i + 1 < args.size()) out = args[++i];
-        else if (a == "--image" && i + 1 < args.size()) image_override = args[++i];
-        else if (a == "--quiet") quiet = true;
-        else if (a == "--null-plant") null_plant = true;
-        else if (a == "--no-record") no_record = true;
-        else if (a == "--allow-outside-paths") case_options.allow_outside_paths = true;
-        else if (a == "--board" && i + 1 < args.size()) case_options.board_override = args[++i];
-        else if (a == "--param" && i + 1 < args.size()) {
-            const std::string kv = args[++i];
-            const size_t eq = kv.find('=');
-            if (eq == std::string::npos) { std::fprintf(stderr, "hil run: --param takes NAME=VALUE, got %s\n", kv.c_str()); return kUsage; }
-            param_overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-        }
-        else if (a == "--gdb" && i + 1 < args.size()) {
-            const int port = std::atoi(args[++i].c_str());
-            if (port < 1024 || port > 65535) { std::fprintf(stderr, "hil run: --gdb takes a port in 1024..65535\n"); return kUsage; }
-            gdb_port = static_cast<unsigned>(port);
-        } else if (a == "--instruction-ns" && i + 1 < args.size()) {
-            instruction_ns = static_cast<unsigned>(std::atoi(args[++i].c_str()));
-            if (instruction_ns != 32 && instruction_ns != 64 && instruction_ns != 128 && instruction_ns != 256) {
-                std::fprintf(stderr, "hil run: --instruction-ns takes 32, 64, 128 or 256\n");
-                return kUsage;
-            }
-        }
-        else if (!a.empty() && a[0] == '-') { std::fprintf(stderr, "hil run: unknown option %s\n%s", a.c_str(), kRunHelp); return kUsage; }
-        else if (case_path.empty()) case_path = a;
-        else { std::fprintf(stderr, "hil run: one case at a time (got %s and %s)\n", case_path.c_str(), a.c_str()); return kUsage; }
-    }
-    if (case_path.empty()) { std::fputs(kRunHelp, stderr); return kUsage; }
+    std::vector<std::string> params;  // NAME=VALUE, each checked by parse_param
+};
+
+int cmd_run(const RunOptions &o) {
+    std::string out = o.out;
+    const std::string &case_path = o.case_path;
+    const CaseOptions &case_options = o.case_options;
     const Installation inst = Installation::locate();
     Case c;
     try {
@@ -191,21 +132,16 @@ int cmd_run(const std::vector<std::string> &args) {
         return kHarnessError;
     }
     stop_children_on_signals(SIGKILL);  // Ctrl-C or a CI cancel takes QEMU down with the run
-    c.null_plant = null_plant;
-    c.record = !no_record;
-    c.gdb_port = gdb_port;
-    for (const auto &[name, text] : param_overrides) {
-        const hlink::ParamSpec *spec = hlink::param_spec(name.c_str());
-        char *end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (!spec || end == text.c_str() || *end || !hlink::param_in_range(*spec, static_cast<float>(v))) {
-            std::fprintf(stderr, "hil run: --param %s=%s: %s\n", name.c_str(), text.c_str(),
-                         spec ? "value out of its range (see firmware/LINK.md)" : "unknown firmware parameter");
-            return kUsage;
-        }
-        c.params[name] = v;
+    c.null_plant = o.null_plant;
+    c.record = !o.no_record;
+    c.gdb_port = o.gdb_port;
+    for (const std::string &text : o.params) {
+        std::string name;
+        double value = 0;
+        parse_param(text, name, value);
+        c.params[name] = value;
     }
-    if (instruction_ns) c.instruction_ns = instruction_ns;
+    if (o.instruction_ns) c.instruction_ns = o.instruction_ns;
     if (out.empty()) out = "out/" + c.name;  // a checked name: no '/', no leading '.'
 
     std::error_code ec;
@@ -221,7 +157,7 @@ int cmd_run(const std::vector<std::string> &args) {
         else fs::copy_file(file, out + "/" + copy, fs::copy_options::overwrite_existing, ec);
     }
     for (const char *f : {"metrics.json", "verdict.json", "junit.xml", "status.json"}) fs::remove(out + "/" + f, ec);
-    const std::string image_path = !image_override.empty() ? image_override : (!c.image.empty() ? c.image : inst.firmware);
+    const std::string image_path = !o.image_override.empty() ? o.image_override : (!c.image.empty() ? c.image : inst.firmware);
     FlashImage image;
     try {
         image = load_image(image_path);
@@ -230,7 +166,7 @@ int cmd_run(const std::vector<std::string> &args) {
         write_error_verdict(out, c, std::string("bad image: ") + e.what());
         return kHarnessError;
     }
-    if (!quiet) std::printf("case %s: image %s (%s, %zu bytes, sha256 %.16s...)\n", c.name.c_str(), image_path.c_str(),
+    if (!o.quiet) std::printf("case %s: image %s (%s, %zu bytes, sha256 %.16s...)\n", c.name.c_str(), image_path.c_str(),
                             image.format.c_str(), image.flash.size(), image.sha256.c_str());
     c.image = image_path;  // what ran (and what gdb should load for --gdb)
     RunOutcome run = run_emulator(inst, c, image, out);
@@ -251,7 +187,7 @@ int cmd_run(const std::vector<std::string> &args) {
         const Verdict v = evaluate_bundle(out, c);
         nlohmann::json m;
         std::ifstream(out + "/metrics.json") >> m;
-        print_summary(m, v, out, run.wall_s, quiet);
+        print_summary(m, v, out, run.wall_s, o.quiet);
         return v.pass ? kPass : kFail;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "hil: evaluation failed: %s\n", e.what());
@@ -260,14 +196,7 @@ int cmd_run(const std::vector<std::string> &args) {
     }
 }
 
-int cmd_evaluate(const std::vector<std::string> &args) {
-    if (args.size() != 1 || args[0] == "--help") {
-        std::fputs("usage: hil evaluate BUNDLE_DIR\n  re-judge a stored bundle (uses BUNDLE_DIR/case.yaml); a bundle whose run did not\n"
-                   "  complete (a harness error, the wall-time limit, a killed run) is refused with exit 2\n",
-                   args.size() == 1 ? stdout : stderr);
-        return args.size() == 1 ? kPass : kUsage;
-    }
-    const std::string dir = args[0];
+int cmd_evaluate(const std::string &dir) {
     try {
         const Case c = load_bundle_case(dir, Installation::locate().rigs_dir);
         if (const std::string why = unjudgeable_bundle(dir, c); !why.empty()) {
@@ -286,27 +215,7 @@ int cmd_evaluate(const std::vector<std::string> &args) {
 }
 
 // Fits the rate model to an identification run and compares it with the rig and (7).
-int cmd_identify(const std::vector<std::string> &args) {
-    bool against_rig = false, usage_error = args.empty();
-    std::string dir, validate;
-    for (size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--against-rig") against_rig = true;
-        else if (args[i] == "--validate" && i + 1 < args.size()) validate = args[++i];
-        else if (args[i] != "--help" && dir.empty() && args[i][0] != '-') dir = args[i];
-        else usage_error = true;
-    }
-    if (usage_error || dir.empty()) {
-        const bool help = !args.empty() && args[0] == "--help";
-        std::fputs("usage: hil identify BUNDLE_DIR [--validate OTHER_BUNDLE] [--against-rig]\n"
-                   "  least-squares fit of yd(k) = -a1 yd(k-1) - a0 yd(k-2) + b0 u(k-2), after the paper's\n"
-                   "  10 Hz zero-phase pre-filter, from a run in mode identify; writes BUNDLE_DIR/identified.json\n"
-                   "  and BUNDLE_DIR/identified_params.yaml (a params file a case loads with params_file:,\n"
-                   "  which the bench sends to the firmware over the link)\n"
-                   "  --validate B: the identified model's simulated fit on another identify run B\n"
-                   "  --against-rig: exit 1 unless b0 is within 10 % and a1, a0 within 0.005 of the model\n"
-                   "                the case's rig parameters imply\n", help ? stdout : stderr);
-        return help ? kPass : kUsage;
-    }
+int cmd_identify(const std::string &dir, const std::string &validate, bool against_rig) {
     try {
         const Case c = load_bundle_case(dir, Installation::locate().rigs_dir);
         const Identified id = identify_bundle(dir);
@@ -353,12 +262,7 @@ int cmd_identify(const std::vector<std::string> &args) {
 }
 
 // Fig. 5/6: Gamma(e) = 1 - 1/(1 + exp(beta (gamma - |e|))) for several gamma and beta.
-int cmd_gamma_plot(const std::vector<std::string> &args) {
-    if (args.size() != 1 || args[0] == "--help") {
-        std::fputs("usage: hil gamma-plot OUT.svg\n  Fig. 5/6: the CNF switching function Gamma(e) of (10) for several gamma and beta\n",
-                   args.size() == 1 ? stdout : stderr);
-        return args.size() == 1 ? kPass : kUsage;
-    }
+int cmd_gamma_plot(const std::string &svg) {
     const auto curve = [](double gamma, double beta, const char *color, const std::string &name) {
         Series s{name, color, {}, {}};
         for (int i = 0; i <= 400; ++i) {
@@ -377,29 +281,23 @@ int cmd_gamma_plot(const std::vector<std::string> &args) {
          {curve(pi / 4, 5, "#4477aa", "beta 5"), curve(pi / 4, 15, "#ee7733", "beta 15"),
           curve(pi / 4, 35, "#228833", "beta 35 (printed)")}},
     };
-    if (const fs::path parent = fs::path(args[0]).parent_path(); !parent.empty()) {
+    if (const fs::path parent = fs::path(svg).parent_path(); !parent.empty()) {
         std::error_code ec;
         fs::create_directories(parent, ec);
     }
-    std::ofstream out(args[0]);
+    std::ofstream out(svg);
     out << svg_line_panels("CNF switching function (10)", "e = r - y [rad]", panels);
-    if (!out) { std::fprintf(stderr, "hil gamma-plot: cannot write %s\n", args[0].c_str()); return kHarnessError; }
-    std::printf("wrote %s\n", args[0].c_str());
+    if (!out) { std::fprintf(stderr, "hil gamma-plot: cannot write %s\n", svg.c_str()); return kHarnessError; }
+    std::printf("wrote %s\n", svg.c_str());
     return kPass;
 }
 
 // The pins as a VCD and the timing as a Perfetto trace, from a recorded bundle.
-int cmd_export(const std::vector<std::string> &args) {
-    if (args.size() != 1 || args[0] == "--help") {
-        std::fputs("usage: hil export BUNDLE_DIR\n  writes BUNDLE_DIR/pins.vcd (ESC PWM pins, the link's TX, sensor I2C lines, NVIC lines; GTKWave,\n"
-                   "  sigrok) and BUNDLE_DIR/timing.perfetto.json (control periods, I2C, link, IRQs, faults;\n"
-                   "  ui.perfetto.dev or chrome://tracing)\n", args.size() == 1 ? stdout : stderr);
-        return args.size() == 1 ? kPass : kUsage;
-    }
+int cmd_export(const std::string &dir) {
     try {
-        const ExportCounts n = export_bundle(args[0]);
-        std::printf("wrote %s/pins.vcd (%zu value changes) and %s/timing.perfetto.json (%zu events)\n", args[0].c_str(),
-                    n.vcd_changes, args[0].c_str(), n.trace_events);
+        const ExportCounts n = export_bundle(dir);
+        std::printf("wrote %s/pins.vcd (%zu value changes) and %s/timing.perfetto.json (%zu events)\n", dir.c_str(),
+                    n.vcd_changes, dir.c_str(), n.trace_events);
         return kPass;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "hil export: %s\n", e.what());
@@ -408,27 +306,17 @@ int cmd_export(const std::vector<std::string> &args) {
 }
 
 // One HTML page over several bundles.
-int cmd_report(const std::vector<std::string> &args) {
+struct ReportOptions {
     std::string out = "out/report.html", title = "hilbench report";
     std::vector<std::string> bundles, attachments;
-    for (size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--help") {
-            std::puts("usage: hil report BUNDLE_DIR... [--out FILE.html] [--title TEXT] [--attach FILE]...\n  one self-contained"
-                      " page: the runs' responses overlaid (angle against the reference, command, ESC pulse, disturbance;"
-                      " fault windows shaded), a latency histogram per run, their metrics side by side, then each"
-                      " attachment (.svg inline, other files as text)");
-            return kPass;
-        }
-        if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
-        else if (args[i] == "--title" && i + 1 < args.size()) title = args[++i];
-        else if (args[i] == "--attach" && i + 1 < args.size()) attachments.push_back(args[++i]);
-        else bundles.push_back(args[i]);
-    }
-    if (bundles.empty()) { std::fputs("usage: hil report BUNDLE_DIR... [--out FILE.html] [--title TEXT]\n", stderr); return kUsage; }
+};
+
+int cmd_report(const ReportOptions &o) {
+    const std::string &out = o.out;
     try {
         if (const fs::path parent = fs::path(out).parent_path(); !parent.empty()) fs::create_directories(parent);
-        write_multi_report(bundles, title, out, attachments);
-        std::printf("wrote %s (%zu runs)\n", out.c_str(), bundles.size());
+        write_multi_report(o.bundles, o.title, out, o.attachments);
+        std::printf("wrote %s (%zu runs)\n", out.c_str(), o.bundles.size());
         return kPass;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "hil report: %s\n", e.what());
@@ -437,8 +325,7 @@ int cmd_report(const std::vector<std::string> &args) {
 }
 
 // The fault types a case may insert, from the case loader's own table.
-int cmd_faults(const std::vector<std::string> &args) {
-    if (!args.empty() && args[0] != "--help") { std::fputs("usage: hil faults\n", stderr); return kUsage; }
+int cmd_faults() {
     std::printf("fault types (case key faults: [{type, target, start_s, end_s, value}]):\n");
     for (const auto &f : fault_type_specs()) {
         std::printf("  %-17s %s\n  %-17s   target: %s", f.type, f.meaning, "", f.targets);
@@ -448,12 +335,7 @@ int cmd_faults(const std::vector<std::string> &args) {
     return kPass;
 }
 
-int cmd_boards(const std::vector<std::string> &args) {
-    if (!args.empty()) {
-        std::fputs("usage: hil boards\n  lists the boards in boards/ ($HIL_BOARDS_DIR): what each wires where\n",
-                   args[0] == "--help" ? stdout : stderr);
-        return args[0] == "--help" ? kPass : kUsage;
-    }
+int cmd_boards() {
     try {
         for (const Board &b : list_boards(default_boards_dir())) {
             std::printf("%s  (%s)\n  %s\n  crystal: %s\n", b.name.c_str(), b.file.c_str(), b.description.c_str(),
@@ -487,17 +369,7 @@ int cmd_boards(const std::vector<std::string> &args) {
     return kPass;
 }
 
-int cmd_board_header(const std::vector<std::string> &args) {
-    const char *usage = "usage: hil board-header BOARD [--out FILE]\n  writes the flight firmware's board_config.hpp for BOARD\n"
-                        "  (a name in boards/ or a board file); --out writes FILE only if its text changes\n";
-    std::string board, out;
-    for (size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--help") { std::fputs(usage, stdout); return kPass; }
-        if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
-        else if (board.empty() && !args[i].empty() && args[i][0] != '-') board = args[i];
-        else { std::fputs(usage, stderr); return kUsage; }
-    }
-    if (board.empty()) { std::fputs(usage, stderr); return kUsage; }
+int cmd_board_header(const std::string &board, const std::string &out) {
     try {
         const std::string dir = default_boards_dir();
         const std::string file = is_preset_name(board) ? dir + "/" + board + ".yaml" : board;
@@ -518,43 +390,118 @@ int cmd_board_header(const std::vector<std::string> &args) {
     return kPass;
 }
 
+// run, the commands over one bundle, and those that print what the bench knows.
+void add_commands(CLI::App &hil, Action &chosen) {
+    auto run = std::make_shared<RunOptions>();
+    CLI::App *cmd = add_command(hil, "run", "run one case on the emulated rig, write its bundle and judge it", kRunDetails);
+    cmd->add_option("CASE.yaml", run->case_path, "the case file")->required();
+    add_out(*cmd, run->out, "DIR", "bundle folder (default out/<case name>; created; existing files are replaced)");
+    cmd->add_option("--image", run->image_override, "ELF, Intel HEX or raw binary to run instead of the case's image")->type_name("FILE");
+    cmd->add_flag("--quiet", run->quiet, "print only the verdict line");
+    cmd->add_flag("--null-plant", run->null_plant, "benchmark baseline: no rig dynamics (sensors at rest)");
+    cmd->add_flag("--no-record", run->no_record, "benchmark baseline: write no trace or event log (no verdict)");
+    cmd->add_option("--instruction-ns", run->instruction_ns, "cost of one guest instruction: 32 (nominal 48 MHz), 64, 128, 256")
+        ->type_name("N")
+        ->check(integer_one_of({kInstructionNs.begin(), kInstructionNs.end()}));
+    const CLI::Validator firmware_param(
+        [](std::string &text) {
+            std::string name;
+            double value = 0;
+            return parse_param(text, name, value);
+        },
+        "", "firmware_param");
+    cmd->add_option("--param", run->params, "set a firmware parameter (overrides the case's params); repeatable")
+        ->type_name("NAME=VALUE")
+        ->allow_extra_args(false)
+        ->check(firmware_param);
+    cmd->add_option("--gdb", run->gdb_port,
+                    "QEMU waits for gdb-multiarch on 127.0.0.1:PORT before the first\n"
+                    "instruction (target remote 127.0.0.1:PORT); no wall-time limit")
+        ->type_name("PORT")
+        ->check(integer_in(1024, 65535));
+    add_board(*cmd, run->case_options.board_override,
+              "run on this board (boards/NAME.yaml or a board file) whatever the\ncase names; its copy goes into the bundle as board.yaml");
+    cmd->add_flag("--allow-outside-paths", run->case_options.allow_outside_paths,
+                  "let the case name files (image, params_file) outside its own\n"
+                  "tree (the Git work tree holding it); for a case you trust");
+    when_chosen(cmd, chosen, [run] { return cmd_run(*run); });
+
+    add_suite_commands(hil, chosen);
+
+    auto report = std::make_shared<ReportOptions>();
+    cmd = add_command(hil, "report", "one page over several runs: responses overlaid, fault windows, latency, metrics",
+                      "One self-contained page: the runs' responses overlaid (angle against the reference,\n"
+                      "command, ESC pulse, disturbance; fault windows shaded), a latency histogram per run,\n"
+                      "their metrics side by side, then each attachment (.svg inline, other files as text).");
+    cmd->add_option("BUNDLE_DIR", report->bundles, "the runs' bundle folders")->required();
+    add_out(*cmd, report->out, "FILE.html", "the page (default out/report.html)");
+    cmd->add_option("--title", report->title, "the page's title (default: hilbench report)")->type_name("TEXT");
+    cmd->add_option("--attach", report->attachments, "append FILE to the page; repeatable")->type_name("FILE")->allow_extra_args(false);
+    when_chosen(cmd, chosen, [report] { return cmd_report(*report); });
+
+    // One bundle folder: export, identify, evaluate.
+    auto bundle = std::make_shared<std::string>();
+    const auto add_bundle_command = [&](const char *name, const char *summary, const char *details) {
+        CLI::App *c = add_command(hil, name, summary, details);
+        c->add_option("BUNDLE_DIR", *bundle, "a run's bundle folder")->required();
+        return c;
+    };
+    cmd = add_bundle_command("export", "the pins as a VCD (GTKWave, sigrok), the timing as a Perfetto trace",
+                             "Writes BUNDLE_DIR/pins.vcd (ESC PWM pins, the link's TX, sensor I2C lines, NVIC lines;\n"
+                             "GTKWave, sigrok) and BUNDLE_DIR/timing.perfetto.json (control periods, I2C, link, IRQs,\n"
+                             "faults; ui.perfetto.dev or chrome://tracing).");
+    when_chosen(cmd, chosen, [bundle] { return cmd_export(*bundle); });
+
+    auto schema_boards = std::make_shared<bool>(false);
+    cmd = add_command(hil, "schema", "the case file schema as Markdown (docs/CASES.md is its output)");
+    cmd->add_flag("--boards", *schema_boards, "the board file schema instead (docs/BOARDS.md)");
+    when_chosen(cmd, chosen, [schema_boards] {
+        std::fputs(*schema_boards ? board_schema_markdown().c_str() : case_schema_markdown().c_str(), stdout);
+        return kPass;
+    });
+
+    cmd = add_command(hil, "boards", "list the boards (boards/*.yaml, or $HIL_BOARDS_DIR): what each wires where");
+    when_chosen(cmd, chosen, cmd_boards);
+
+    auto header = std::make_shared<std::pair<std::string, std::string>>();
+    cmd = add_command(hil, "board-header", "the flight firmware's board_config.hpp for a board (a name or a board file)");
+    cmd->add_option("BOARD", header->first, "a name in boards/ or a board file")->required();
+    add_out(*cmd, header->second, "FILE", "write FILE, only if its text changes (default: standard output)");
+    when_chosen(cmd, chosen, [header] { return cmd_board_header(header->first, header->second); });
+
+    cmd = add_command(hil, "faults", "list the fault types a case can insert, their targets and values");
+    when_chosen(cmd, chosen, cmd_faults);
+
+    auto validate = std::make_shared<std::string>();
+    auto against_rig = std::make_shared<bool>(false);
+    cmd = add_bundle_command("identify", "fit the rate model of (7) to a run in mode identify (least squares)",
+                             "Least-squares fit of yd(k) = -a1 yd(k-1) - a0 yd(k-2) + b0 u(k-2), after the paper's\n"
+                             "10 Hz zero-phase pre-filter, from a run in mode identify; writes BUNDLE_DIR/identified.json\n"
+                             "and BUNDLE_DIR/identified_params.yaml (a params file a case loads with params_file:,\n"
+                             "which the bench sends to the firmware over the link).");
+    cmd->add_option("--validate", *validate, "the identified model's simulated fit on another identify run")->type_name("OTHER_BUNDLE");
+    cmd->add_flag("--against-rig", *against_rig,
+                  "exit 1 unless b0 is within 10 % and a1, a0 within 0.005 of the model\nthe case's rig parameters imply");
+    when_chosen(cmd, chosen, [bundle, validate, against_rig] { return cmd_identify(*bundle, *validate, *against_rig); });
+
+    auto svg = std::make_shared<std::string>();
+    cmd = add_command(hil, "gamma-plot", "Fig. 5/6: the CNF switching function Gamma(e) of (10) for several gamma and beta");
+    cmd->add_option("OUT.svg", *svg, "the plot to write")->required();
+    when_chosen(cmd, chosen, [svg] { return cmd_gamma_plot(*svg); });
+
+    cmd = add_bundle_command("evaluate", "re-judge a stored bundle against the case copy inside it (no emulator)",
+                             "Re-judges a stored bundle (uses BUNDLE_DIR/case.yaml); a bundle whose run did not\n"
+                             "complete (a harness error, the wall-time limit, a killed run) is refused with exit 2.");
+    when_chosen(cmd, chosen, [bundle] { return cmd_evaluate(*bundle); });
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
-    std::vector<std::string> args(argv + 1, argv + argc);
-    if (args.empty() || args[0] == "--help" || args[0] == "-h" || (args[0] == "help" && args.size() == 1)) {
-        std::fputs(kUsageText, args.empty() ? stderr : stdout);
-        return args.empty() ? kUsage : kPass;
-    }
-    if (args[0] == "--version") { std::puts("hil 0.1 (hilbench)"); return kPass; }
-    const std::string cmd = args[0];
-    std::vector<std::string> rest(args.begin() + 1, args.end());
-    if (cmd == "help") rest = {"--help"}, args[0] = args[1];
-    if (args[0] == "run") return cmd_run(rest);
-    if (args[0] == "evaluate") return cmd_evaluate(rest);
-    if (args[0] == "suite") return cmd_suite(rest);
-    if (args[0] == "gate") return cmd_gate(rest);
-    if (args[0] == "merge") return cmd_merge(rest);
-    if (args[0] == "faults") return cmd_faults(rest);
-    if (args[0] == "schema") {
-        const bool boards = rest.size() == 1 && rest[0] == "--boards";
-        if (!rest.empty() && !boards) {
-            std::fputs("usage: hil schema [--boards]\n  prints the case file schema as Markdown (docs/CASES.md is its output);\n"
-                       "  --boards: the board file schema (docs/BOARDS.md)\n",
-                       rest[0] == "--help" ? stdout : stderr);
-            return rest[0] == "--help" ? kPass : kUsage;
-        }
-        std::fputs(boards ? board_schema_markdown().c_str() : case_schema_markdown().c_str(), stdout);
-        return kPass;
-    }
-    if (args[0] == "boards") return cmd_boards(rest);
-    if (args[0] == "board-header") return cmd_board_header(rest);
-    if (args[0] == "sweep") return cmd_sweep(rest);
-    if (args[0] == "export") return cmd_export(rest);
-    if (args[0] == "report") return cmd_report(rest);
-    if (args[0] == "search") return cmd_search(rest);
-    if (args[0] == "identify") return cmd_identify(rest);
-    if (args[0] == "gamma-plot") return cmd_gamma_plot(rest);
-    std::fprintf(stderr, "hil: unknown command '%s'\n%s", cmd.c_str(), kUsageText);
-    return kUsage;
+    CLI::App hil{kSummary, "hil"};
+    set_up_hil(hil, kVersion, kExitStatus);
+    Action chosen;
+    add_commands(hil, chosen);
+    add_help_command(hil, chosen);
+    return run_command_line(hil, chosen, argc, argv);
 }
