@@ -132,6 +132,10 @@ void when_chosen(CLI::App *cmd, Action &chosen, Action run) {
     cmd->callback([&chosen, run = std::move(run)] { chosen = run; });
 }
 
+CLI::Option *add_case(CLI::App &cmd, std::string &case_path) {
+    return cmd.add_option("CASE.yaml", case_path, "the case file")->required();
+}
+
 CLI::Option *add_out(CLI::App &cmd, std::string &out, const char *kind, const std::string &what) {
     return cmd.add_option("--out", out, what)->type_name(kind);
 }

@@ -34,7 +34,8 @@ CLI::App *add_command(CLI::App &hil, const char *name, const char *summary, cons
 // `run` is what the command line asks for when it names `cmd` and every check passed.
 void when_chosen(CLI::App *cmd, Action &chosen, Action run);
 
-// The shared options; `what` is the help line (a command's own default, say).
+// The shared arguments and options; `what` is the help line (a command's own default, say).
+CLI::Option *add_case(CLI::App &cmd, std::string &case_path);
 CLI::Option *add_out(CLI::App &cmd, std::string &out, const char *kind, const std::string &what);
 CLI::Option *add_jobs(CLI::App &cmd, unsigned &jobs);
 CLI::Option *add_shard(CLI::App &cmd, ShardSlice &slice);

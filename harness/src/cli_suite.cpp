@@ -521,7 +521,7 @@ void add_suite_commands(CLI::App &hil, Action &chosen) {
                       "Runs the case with a guest instruction costing 32 ns (the nominal 48 MHz Cortex-M0), 64,\n"
                       "128 and 256 ns, and reports the slowest setting at which the deadline holds (no missed\n"
                       "period, worst sample-to-actuation latency <= 5 ms); exit 0 if the nominal setting holds it.");
-    cmd->add_option("CASE.yaml", sweep->first, "the case file")->required();
+    add_case(*cmd, sweep->first);
     add_out(*cmd, sweep->second, "DIR", "a bundle per setting, OUT/ns<N> (default out/sweep)");
     when_chosen(cmd, chosen, [sweep] { return cmd_sweep(sweep->first, sweep->second); });
 
@@ -530,7 +530,7 @@ void add_suite_commands(CLI::App &hil, Action &chosen) {
                       "Bisects the firmware parameter NAME in [LO, HI] until the metric KEY (metrics.json, dots\n"
                       "for nested) meets V; the metric must be monotone in NAME over the range. Prints every run\n"
                       "and the value found.");
-    cmd->add_option("CASE.yaml", search->case_path, "the case file")->required();
+    add_case(*cmd, search->case_path);
     cmd->add_option("--param", search->param, "the firmware parameter to vary")->type_name("NAME")->required();
     cmd->add_option("--metric", search->metric, "the metric to meet the target")->type_name("KEY")->required();
     cmd->add_option("--target", search->target, "the metric's target value")->type_name("V")->required()->check(finite_number());

@@ -394,7 +394,7 @@ int cmd_board_header(const std::string &board, const std::string &out) {
 void add_commands(CLI::App &hil, Action &chosen) {
     auto run = std::make_shared<RunOptions>();
     CLI::App *cmd = add_command(hil, "run", "run one case on the emulated rig, write its bundle and judge it", kRunDetails);
-    cmd->add_option("CASE.yaml", run->case_path, "the case file")->required();
+    add_case(*cmd, run->case_path);
     add_out(*cmd, run->out, "DIR", "bundle folder (default out/<case name>; created; existing files are replaced)");
     cmd->add_option("--image", run->image_override, "ELF, Intel HEX or raw binary to run instead of the case's image")->type_name("FILE");
     cmd->add_flag("--quiet", run->quiet, "print only the verdict line");
