@@ -116,6 +116,44 @@ add_test(NAME emulator.unmodelled_access_names_pc
           -DEXPECT_EXIT=0 "-DEXPECT_REGEX=guest error: addr 0x40000428 pc 0x080[0-9A-F]+: TIM3 written with its RCC clock disabled. ignored \\(write 0x00000007, size 4\\).*PASS unmodelled_accesses = 1,.*PASS guest_errors = 1,.*PASS event log matches /unmodelled addr 0x40007000 pc"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(emulator.unmodelled_access_names_pc PROPERTIES LABELS emulator)
+# The command line: `hil ARGS...` exits EXIT with output matching REGEX; no emulator runs.
+function(hil_cli_test name exit regex)
+  set(command_line ${HIL} ${ARGN})
+  add_test(NAME harness.cli_${name}
+    COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${command_line}" -DEXPECT_EXIT=${exit} "-DEXPECT_REGEX=${regex}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+  set_tests_properties(harness.cli_${name} PROPERTIES LABELS harness)
+endfunction()
+# Each command's help exits 0; an unknown option exits 64 and is named; `hil --help` lists
+# every command, one line each, and the exit status.
+set(hil_commands run suite gate merge sweep search report export schema boards board-header faults identify gamma-plot
+    evaluate help)
+set(listing "commands:")
+foreach(cmd ${hil_commands})
+  hil_cli_test(${cmd}_help 0 "^usage: hil ${cmd} " ${cmd} --help)
+  hil_cli_test(${cmd}_unknown_option 64 "^hil ${cmd}: unknown option --no-such-option\n" ${cmd} --no-such-option)
+  string(APPEND listing "\n  ${cmd}  +[^\n]+")
+endforeach()
+hil_cli_test(lists_every_command 0 "${listing}\n\nexit status: 0 every criterion passed" --help)
+hil_cli_test(help_shows_a_command 0 "^usage: hil gate .*--allow-unsealed.*Runs every case under DIR on IMAGE" help gate)
+hil_cli_test(no_command_exits_64 64 "^usage: hil .*commands:")
+hil_cli_test(unknown_command_exits_64 64 "^hil: unknown command 'bogus'" bogus)
+hil_cli_test(version 0 "^hil 0.1 \\(hilbench\\)" --version)
+# Every check the options make is a usage error that names the option.
+set(no_case ${CMAKE_CURRENT_SOURCE_DIR}/cases/short_step.yaml)
+hil_cli_test(instruction_ns_is_checked 64 "^hil run: --instruction-ns: 48 not in {32, 64, 128, 256}" run ${no_case} --instruction-ns 48)
+hil_cli_test(gdb_port_is_checked 64 "^hil run: --gdb: 80 not in 1024..65535" run ${no_case} --gdb 80)
+hil_cli_test(param_is_name_value 64 "^hil run: --param: kd is not NAME=VALUE" run ${no_case} --param kd)
+hil_cli_test(param_is_in_range 64 "^hil run: --param: kd=1e9: value out of its range" run ${no_case} --param kd=1e9)
+hil_cli_test(board_is_a_name_or_file 64 "^hil run: --board: no/such.yaml is neither a board name" run ${no_case} --board no/such.yaml)
+hil_cli_test(jobs_is_checked 64 "^hil suite: --jobs: 65 not in 1..64" suite ${CMAKE_SOURCE_DIR}/cases --jobs 65)
+hil_cli_test(shard_is_checked 64 "^hil gate: --shard: 3/2 is not i/n with 1 <= i <= n <= 10000"
+             gate image.elf --suite ${CMAKE_SOURCE_DIR}/cases --shard 3/2)
+hil_cli_test(suite_is_a_folder 64 "^hil suite: DIR: no/such is not a folder of cases" suite no/such)
+hil_cli_test(gate_needs_an_image 64 "^hil gate: IMAGE is required" gate --suite ${CMAKE_SOURCE_DIR}/cases)
+hil_cli_test(range_is_ordered 64 "^hil search: --range: 0.2 0.02: LO must be below HI"
+             search ${no_case} --param kd --metric overshoot_pct --target 5 --range 0.2 0.02)
+
 
 # 5 s of polling an unmodelled register (18.7 million accesses): events.tsv and qemu.log stay
 # a few lines long, nothing is capped (issue 14 item 3).
