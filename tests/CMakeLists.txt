@@ -110,12 +110,6 @@ add_test(NAME harness.fault_without_value_exits_2
 set_tests_properties(harness.failing_criterion_exits_1 harness.unknown_key_exits_2 harness.out_of_range_exits_2 harness.fault_without_value_exits_2
   harness.truncated_elf_exits_2 PROPERTIES LABELS harness)
 
-# An unmodelled access names its address and the guest PC of the instruction.
-add_test(NAME emulator.unmodelled_access_names_pc
-  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/unmodelled_access.yaml;--image;${IMAGES}/unmodelled_access.elf;--out;${TEST_OUT}/unmodelled_pc"
-          -DEXPECT_EXIT=0 "-DEXPECT_REGEX=guest error: addr 0x40000428 pc 0x080[0-9A-F]+: TIM3 written with its RCC clock disabled. ignored \\(write 0x00000007, size 4\\).*PASS unmodelled_accesses = 1,.*PASS guest_errors = 1,.*PASS event log matches /unmodelled addr 0x40007000 pc"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
-set_tests_properties(emulator.unmodelled_access_names_pc PROPERTIES LABELS emulator)
 # The command line: `hil ARGS...` exits EXIT with output matching REGEX; no emulator runs.
 function(hil_cli_test name exit regex)
   set(command_line ${HIL} ${ARGN})
@@ -154,6 +148,12 @@ hil_cli_test(gate_needs_an_image 64 "^hil gate: IMAGE is required" gate --suite 
 hil_cli_test(range_is_ordered 64 "^hil search: --range: 0.2 0.02: LO must be below HI"
              search ${no_case} --param kd --metric overshoot_pct --target 5 --range 0.2 0.02)
 
+# An unmodelled access names its address and the guest PC of the instruction.
+add_test(NAME emulator.unmodelled_access_names_pc
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/unmodelled_access.yaml;--image;${IMAGES}/unmodelled_access.elf;--out;${TEST_OUT}/unmodelled_pc"
+          -DEXPECT_EXIT=0 "-DEXPECT_REGEX=guest error: addr 0x40000428 pc 0x080[0-9A-F]+: TIM3 written with its RCC clock disabled. ignored \\(write 0x00000007, size 4\\).*PASS unmodelled_accesses = 1,.*PASS guest_errors = 1,.*PASS event log matches /unmodelled addr 0x40007000 pc"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(emulator.unmodelled_access_names_pc PROPERTIES LABELS emulator)
 
 # 5 s of polling an unmodelled register (18.7 million accesses): events.tsv and qemu.log stay
 # a few lines long, nothing is capped (issue 14 item 3).
