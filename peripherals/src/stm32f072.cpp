@@ -14,12 +14,49 @@
 namespace hil {
 
 namespace {
-// AHBENR / APB1ENR / APB2ENR bits (RM0091 6.4.6-6.4.8).
-enum : unsigned {
-    kDmaEn = 0, kCrcEn = 6, kIopaEn = 17,                                                                        // AHBENR
-    kTim2En = 0, kTim3En = 1, kTim14En = 8, kWwdgEn = 11, kUsart2En = 17, kSpi2En = 14, kI2c1En = 21, kI2c2En = 22,  // APB1ENR
-    kSyscfgEn = 0, kTim1En = 11, kSpi1En = 12, kUsart1En = 14, kTim15En = 16, kTim16En = 17, kTim17En = 18,         // APB2ENR
+// Every modelled block once: its base (RM0091 2.2.2 table 1), its own NVIC line (table 37;
+// kNoLine: none, or shared as the DMA's), and its RCC enable bit (6.4.6-6.4.8). The reset
+// bit of a block is its enable bit in the same bus's RSTR (6.4.4, 6.4.5, 6.4.10); `resets`
+// says whether there is one (the AHB has reset bits for the GPIO ports only).
+enum class Bus { none, ahb, apb1, apb2 };
+constexpr unsigned kNoLine = ~0u;
+struct BlockInfo {
+    const char *name;
+    uint32_t base;
+    unsigned irq;
+    Bus bus;
+    unsigned enable_bit;
+    bool resets;
 };
+constexpr BlockInfo kBlocks[] = {
+    {"TIM2", 0x40000000, kIrqTim2, Bus::apb1, 0, true},       {"TIM3", 0x40000400, kIrqTim3, Bus::apb1, 1, true},
+    {"TIM14", 0x40002000, kIrqTim14, Bus::apb1, 8, true},     {"WWDG", 0x40002C00, kIrqWwdg, Bus::apb1, 11, true},
+    {"IWDG", 0x40003000, kNoLine, Bus::none, 0, false},        {"SPI2", 0x40003800, kIrqSpi2, Bus::apb1, 14, true},
+    {"USART2", 0x40004400, kIrqUsart2, Bus::apb1, 17, true},  {"I2C1", 0x40005400, kIrqI2c1, Bus::apb1, 21, true},
+    {"I2C2", 0x40005800, kIrqI2c2, Bus::apb1, 22, true},      {"SYSCFG", 0x40010000, kNoLine, Bus::apb2, 0, true},
+    {"EXTI", 0x40010400, kNoLine, Bus::none, 0, false},        {"TIM1", 0x40012C00, kIrqTim1BrkUp, Bus::apb2, 11, true},
+    {"SPI1", 0x40013000, kIrqSpi1, Bus::apb2, 12, true},      {"USART1", 0x40013800, kIrqUsart1, Bus::apb2, 14, true},
+    {"TIM15", 0x40014000, kIrqTim15, Bus::apb2, 16, true},    {"TIM16", 0x40014400, kIrqTim16, Bus::apb2, 17, true},
+    {"TIM17", 0x40014800, kIrqTim17, Bus::apb2, 18, true},    {"DMA1", 0x40020000, kNoLine, Bus::ahb, 0, false},
+    {"RCC", 0x40021000, kIrqRccCrs, Bus::none, 0, false},      {"FLASH", 0x40022000, kIrqFlash, Bus::none, 0, false},
+    {"CRC", crc::kBase, kNoLine, Bus::ahb, 6, false},          {"GPIOA", 0x48000000, kNoLine, Bus::ahb, 17, true},
+    {"GPIOB", 0x48000400, kNoLine, Bus::ahb, 18, true},       {"GPIOC", 0x48000800, kNoLine, Bus::ahb, 19, true},
+    {"GPIOD", 0x48000C00, kNoLine, Bus::ahb, 20, true},       {"GPIOE", 0x48001000, kNoLine, Bus::ahb, 21, true},
+    {"GPIOF", 0x48001400, kNoLine, Bus::ahb, 22, true},
+};
+constexpr const BlockInfo &info(const char *name) {
+    for (const BlockInfo &b : kBlocks) {
+        const char *a = b.name, *c = name;
+        while (*a && *a == *c) ++a, ++c;
+        if (*a == *c) return b;
+    }
+    throw std::logic_error(std::string("no block ") + name);  // a misspelt name fails at start-up, in every test
+}
+constexpr uint32_t base(const char *name) { return info(name).base; }
+constexpr unsigned irq(const char *name) { return info(name).irq; }
+// The DMA channel groups' lines (table 37): channel 1, channels 2-3, channels 4-7.
+constexpr unsigned kDmaLines[] = {kIrqDma1Ch1, kIrqDma1Ch2_3, kIrqDma1Ch4_7};
+
 constexpr uint32_t kDbgmcuBase = 0x40015800u;
 constexpr uint32_t kUidBase = 0x1FFFF7ACu;
 constexpr uint32_t kFlashSizeAddr = 0x1FFFF7CCu;
@@ -44,14 +81,27 @@ constexpr const char *kLeftOut[] = {"USB", "USB_SRAM", "CAN", "CEC", "TSC"};
 }  // namespace
 
 const std::vector<Stm32f072::IrqBlock> &Stm32f072::irq_blocks() {
-    static const std::vector<IrqBlock> blocks = {
-        {"tim1", 0x40012C00, kIrqTim1BrkUp}, {"tim2", 0x40000000, kIrqTim2},   {"tim3", 0x40000400, kIrqTim3},
-        {"tim14", 0x40002000, kIrqTim14},    {"tim15", 0x40014000, kIrqTim15}, {"tim16", 0x40014400, kIrqTim16},
-        {"tim17", 0x40014800, kIrqTim17},    {"i2c1", 0x40005400, kIrqI2c1},   {"i2c2", 0x40005800, kIrqI2c2},
-        {"spi1", 0x40013000, kIrqSpi1},      {"spi2", 0x40003800, kIrqSpi2},   {"usart1", 0x40013800, kIrqUsart1},
-        {"usart2", 0x40004400, kIrqUsart2},  {"dma1_ch1", 0x40020000, kIrqDma1Ch1}, {"dma1_ch2_3", 0x40020000, kIrqDma1Ch2_3},
-        {"dma1_ch4_7", 0x40020000, kIrqDma1Ch4_7},
-    };
+    static const std::vector<IrqBlock> blocks = [] {
+        static std::vector<std::string> names;  // the lower-case names, kept for the table's lifetime
+        std::vector<std::pair<std::string, IrqBlock>> rows;
+        for (const BlockInfo &b : kBlocks) {
+            if (b.irq == kNoLine || b.irq == kIrqRccCrs || b.irq == kIrqFlash || b.irq == kIrqWwdg) continue;
+            std::string n = b.name;
+            for (char &ch : n) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+            rows.push_back({n, {nullptr, b.base, b.irq}});
+        }
+        for (const auto &[n, line] : {std::pair{"dma1_ch1", kDmaLines[0]}, std::pair{"dma1_ch2_3", kDmaLines[1]},
+                                      std::pair{"dma1_ch4_7", kDmaLines[2]}})
+            rows.push_back({n, {nullptr, base("DMA1"), line}});
+        names.reserve(rows.size());
+        std::vector<IrqBlock> out;
+        for (auto &[n, b] : rows) {
+            names.push_back(n);
+            b.name = names.back().c_str();
+            out.push_back(b);
+        }
+        return out;
+    }();
     return blocks;
 }
 
@@ -85,62 +135,62 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
                      FlashTiming flash_timing)
     : sink_(sink),
       host_(std::move(host)),
-      rcc(sink_at(0x40021000), sched,
+      rcc(sink_at(base("RCC")), sched,
           [this](Time now) {
               for (auto *t : timers_) t->clock_changed(now);
               wwdg.clock_changed(now);
               host_.set_cpu_clock_hz(rcc.hclk_hz());
           },
           rcc_timing),
-      flash(sink_at(0x40022000), sched, [this](bool l) { host_.set_irq(kIrqFlash, l); },
+      flash(sink_at(base("FLASH")), sched, [this](bool l) { host_.set_irq(irq("FLASH"), l); },
             FlashArray{[this](uint32_t off, void *buf, unsigned n) { return host_.mem_read(flash::kBase + off, buf, n); },
                        [this](uint32_t off, const void *buf, unsigned n) { return host_.flash_store(off, buf, n); }},
             flash_timing),
-      i2c1("I2C1", sink_at(0x40005400), sched, i2c1_bus, [this](bool l) { host_.set_irq(kIrqI2c1, l); },
+      i2c1("I2C1", sink_at(base("I2C1")), sched, i2c1_bus, [this](bool l) { host_.set_irq(irq("I2C1"), l); },
            [this] { return rcc.i2c1_clk_hz(); }),
-      i2c2("I2C2", sink_at(0x40005800), sched, i2c2_bus, [this](bool l) { host_.set_irq(kIrqI2c2, l); },
+      i2c2("I2C2", sink_at(base("I2C2")), sched, i2c2_bus, [this](bool l) { host_.set_irq(irq("I2C2"), l); },
            [this] { return rcc.pclk_hz(); }),  // I2C2 is clocked by PCLK (RM0091 6.2)
-      tim1("TIM1", sink_at(0x40012C00), sched, [this](bool l) { host_.set_irq(kIrqTim1BrkUp, l); },
+      tim1("TIM1", sink_at(base("TIM1")), sched, [this](bool l) { host_.set_irq(irq("TIM1"), l); },
            [this] { return rcc.timclk_hz(); }, tim::kTim1Shape),
-      tim2("TIM2", sink_at(0x40000000), sched, [this](bool l) { host_.set_irq(kIrqTim2, l); },
+      tim2("TIM2", sink_at(base("TIM2")), sched, [this](bool l) { host_.set_irq(irq("TIM2"), l); },
            [this] { return rcc.timclk_hz(); }, tim::kTim2Shape),
-      tim3("TIM3", sink_at(0x40000400), sched, [this](bool l) { host_.set_irq(kIrqTim3, l); },
+      tim3("TIM3", sink_at(base("TIM3")), sched, [this](bool l) { host_.set_irq(irq("TIM3"), l); },
            [this] { return rcc.timclk_hz(); }, tim::kTim3Shape),
-      tim14("TIM14", sink_at(0x40002000), sched, [this](bool l) { host_.set_irq(kIrqTim14, l); },
+      tim14("TIM14", sink_at(base("TIM14")), sched, [this](bool l) { host_.set_irq(irq("TIM14"), l); },
             [this] { return rcc.timclk_hz(); }, tim::kTim14Shape),
-      tim15("TIM15", sink_at(0x40014000), sched, [this](bool l) { host_.set_irq(kIrqTim15, l); },
+      tim15("TIM15", sink_at(base("TIM15")), sched, [this](bool l) { host_.set_irq(irq("TIM15"), l); },
             [this] { return rcc.timclk_hz(); }, tim::kTim15Shape),
-      tim16("TIM16", sink_at(0x40014400), sched, [this](bool l) { host_.set_irq(kIrqTim16, l); },
+      tim16("TIM16", sink_at(base("TIM16")), sched, [this](bool l) { host_.set_irq(irq("TIM16"), l); },
             [this] { return rcc.timclk_hz(); }, tim::kTim16Shape),
-      tim17("TIM17", sink_at(0x40014800), sched, [this](bool l) { host_.set_irq(kIrqTim17, l); },
+      tim17("TIM17", sink_at(base("TIM17")), sched, [this](bool l) { host_.set_irq(irq("TIM17"), l); },
             [this] { return rcc.timclk_hz(); }, tim::kTim17Shape),
-      usart1("USART1", sink_at(0x40013800), sched, [this](bool l) { host_.set_irq(kIrqUsart1, l); },
+      usart1("USART1", sink_at(base("USART1")), sched, [this](bool l) { host_.set_irq(irq("USART1"), l); },
              [this] { return rcc.usart1_clk_hz(); }),
-      usart2("USART2", sink_at(0x40004400), sched, [this](bool l) { host_.set_irq(kIrqUsart2, l); },
+      usart2("USART2", sink_at(base("USART2")), sched, [this](bool l) { host_.set_irq(irq("USART2"), l); },
              [this] { return rcc.usart2_clk_hz(); }),
-      iwdg(sink_at(0x40003000), sched,
+      iwdg(sink_at(base("IWDG")), sched,
            [this](Time t, const char *why) { host_.request_reset(t, Stm32f0Rcc::ResetCause::Iwdg, why); }),
-      wwdg(sink_at(0x40002C00), sched, [this](bool l) { host_.set_irq(kIrqWwdg, l); }, [this] { return rcc.pclk_hz(); },
+      wwdg(sink_at(base("WWDG")), sched, [this](bool l) { host_.set_irq(irq("WWDG"), l); }, [this] { return rcc.pclk_hz(); },
            [this](Time t, const char *why) { host_.request_reset(t, Stm32f0Rcc::ResetCause::Wwdg, why); }),
-      dma(sink_at(0x40020000),
+      dma(sink_at(base("DMA1")),
           DmaBus{[this](uint32_t a, unsigned n, Time t, uint32_t &v) { return dma_read(a, n, t, v); },
                  [this](uint32_t a, unsigned n, uint32_t v, Time t) { return dma_write(a, n, v, t); }},
           [this](unsigned ch, bool level) {
               // RM0091 table 37: channel 1 alone, 2-3 and 4-7 share a line.
               dma_level_[ch] = level;
-              const unsigned line = ch == 0 ? kIrqDma1Ch1 : ch <= 2 ? kIrqDma1Ch2_3 : kIrqDma1Ch4_7;
+              const unsigned line = kDmaLines[ch == 0 ? 0 : ch <= 2 ? 1 : 2];
               const unsigned lo = ch == 0 ? 0 : ch <= 2 ? 1 : 3, hi = ch == 0 ? 0 : ch <= 2 ? 2 : 6;
               bool any = false;
               for (unsigned c = lo; c <= hi; ++c) any = any || dma_level_[c];
               host_.set_irq(line, any);
           }),
-      crc(sink_at(crc::kBase)),
-      spi1("SPI1", sink_at(0x40013000), sched, [this](bool l) { host_.set_irq(kIrqSpi1, l); }, [this] { return rcc.pclk_hz(); }),
-      spi2("SPI2", sink_at(0x40003800), sched, [this](bool l) { host_.set_irq(kIrqSpi2, l); }, [this] { return rcc.pclk_hz(); }),
-      syscfg(sink_at(0x40010000)),
-      exti(sink_at(0x40010400), [this](unsigned line, bool level) { host_.set_irq(line, level); }) {
+      crc(sink_at(base("CRC"))),
+      spi1("SPI1", sink_at(base("SPI1")), sched, [this](bool l) { host_.set_irq(irq("SPI1"), l); }, [this] { return rcc.pclk_hz(); }),
+      spi2("SPI2", sink_at(base("SPI2")), sched, [this](bool l) { host_.set_irq(irq("SPI2"), l); }, [this] { return rcc.pclk_hz(); }),
+      syscfg(sink_at(base("SYSCFG"))),
+      exti(sink_at(base("EXTI")), [this](unsigned line, bool level) { host_.set_irq(line, level); }) {
     tim1.split_cc_irq([this](bool l) { host_.set_irq(kIrqTim1Cc, l); });
-    rcc.irq = [this](bool l) { host_.set_irq(kIrqRccCrs, l); };
+    rcc.irq = [this](bool l) { host_.set_irq(irq("RCC"), l); };
     rcc.nmi = [this](bool l) { host_.set_irq(kNmi, l); };  // RM0091 6.2.7: CSSI is linked to the NMI
     iwdg.on_start = [this](Time t) { rcc.force_lsi_on(t); };  // RM0091 6.2: a started IWDG forces the LSI on
     // DMA requests of the STM32F07x (RM0091 table 30) with SYSCFG_CFGR1's remap bits (9.1.1).
@@ -225,48 +275,42 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
                 if ((*request)()) return true;
             return false;
         };
-    map_.push_back({0x40020000, 0x400, &dma, "DMA1", [this] { return rcc.enabled_ahb(kDmaEn); }});
-    map_.push_back({crc::kBase, 0x400, &crc, "CRC", [this] { return rcc.enabled_ahb(kCrcEn); }});
     for (int p = 0; p < 6; ++p) {
-        const uint32_t base = 0x48000000u + 0x400u * static_cast<uint32_t>(p);
-        gpio[p] = std::make_unique<Stm32f0Gpio>(sink_at(base), static_cast<char>('A' + p));
-        const unsigned bit = kIopaEn + static_cast<unsigned>(p);
-        map_.push_back({base, 0x400, gpio[p].get(), gpio[p]->name(), [this, bit] { return rcc.enabled_ahb(bit); }});
+        const char name[] = {'G', 'P', 'I', 'O', static_cast<char>('A' + p), 0};
+        gpio[p] = std::make_unique<Stm32f0Gpio>(sink_at(info(name).base), static_cast<char>('A' + p));
         gpio[p]->on_input_change = [this](Time t, uint32_t) {
             route_exti(t);
             update_chip_selects(t);
         };
     }
     syscfg.on_exti_mux = [this](Time t) { route_exti(t); };
-    map_.push_back({0x40010000, 0x400, &syscfg, "SYSCFG", [this] { return rcc.enabled_apb2(kSyscfgEn); }});
-    map_.push_back({0x40010400, 0x400, &exti, "EXTI", nullptr});  // no clock enable of its own (RM0091 6.4.7)
-    map_.push_back({0x40021000, 0x400, &rcc, "RCC", nullptr});
-    map_.push_back({0x40022000, 0x400, &flash, "FLASH", nullptr});
-    const struct { Stm32f0Tim *tim; uint32_t base; bool apb2; unsigned bit; } timers[] = {
-        {&tim1, 0x40012C00, true, kTim1En}, {&tim2, 0x40000000, false, kTim2En}, {&tim3, 0x40000400, false, kTim3En},
-        {&tim14, 0x40002000, false, kTim14En}, {&tim15, 0x40014000, true, kTim15En},
-        {&tim16, 0x40014400, true, kTim16En}, {&tim17, 0x40014800, true, kTim17En},
-    };
-    for (const auto &t : timers) {
-        const bool apb2 = t.apb2;
-        const unsigned bit = t.bit;
-        map_.push_back({t.base, 0x400, t.tim, t.tim->name(),
-                        [this, apb2, bit] { return apb2 ? rcc.enabled_apb2(bit) : rcc.enabled_apb1(bit); }});
-        timers_.push_back(t.tim);
-        timer_resets_.push_back({apb2 ? rcc::APB2RSTR : rcc::APB1RSTR, bit, t.tim});
-    }
-    map_.push_back({0x40005400, 0x400, &i2c1, "I2C1", [this] { return rcc.enabled_apb1(kI2c1En); }});
-    map_.push_back({0x40005800, 0x400, &i2c2, "I2C2", [this] { return rcc.enabled_apb1(kI2c2En); }});
-    map_.push_back({0x40004400, 0x400, &usart2, "USART2", [this] { return rcc.enabled_apb1(kUsart2En); }});
-    map_.push_back({0x40013000, 0x400, &spi1, "SPI1", [this] { return rcc.enabled_apb2(kSpi1En); }});
-    map_.push_back({0x40003800, 0x400, &spi2, "SPI2", [this] { return rcc.enabled_apb1(kSpi2En); }});
     for (unsigned n : {1u, 2u}) {
         Stm32f0Spi &spi = n == 1 ? spi1 : spi2;
         spi.nss_input_low = [this, n] { return spi_nss_low(n); };
     }
-    map_.push_back({0x40013800, 0x400, &usart1, "USART1", [this] { return rcc.enabled_apb2(kUsart1En); }});
-    map_.push_back({0x40003000, 0x400, &iwdg, "IWDG", nullptr});  // clocked by LSI, not gated by RCC
-    map_.push_back({0x40002C00, 0x400, &wwdg, "WWDG", [this] { return rcc.enabled_apb1(kWwdgEn); }});
+    // The bus map, from the block table: each block's model by its name.
+    const std::pair<const char *, BusBlock *> models[] = {
+        {"DMA1", &dma},    {"CRC", &crc},       {"GPIOA", gpio[0].get()}, {"GPIOB", gpio[1].get()}, {"GPIOC", gpio[2].get()},
+        {"GPIOD", gpio[3].get()}, {"GPIOE", gpio[4].get()}, {"GPIOF", gpio[5].get()}, {"SYSCFG", &syscfg}, {"EXTI", &exti},
+        {"RCC", &rcc},     {"FLASH", &flash},   {"TIM1", &tim1},  {"TIM2", &tim2},   {"TIM3", &tim3},   {"TIM14", &tim14},
+        {"TIM15", &tim15}, {"TIM16", &tim16},   {"TIM17", &tim17}, {"I2C1", &i2c1},  {"I2C2", &i2c2},   {"USART2", &usart2},
+        {"SPI1", &spi1},   {"SPI2", &spi2},     {"USART1", &usart1}, {"IWDG", &iwdg}, {"WWDG", &wwdg},
+    };
+    for (const auto &[name, model] : models) {
+        const BlockInfo &b = [&]() -> const BlockInfo & {
+            for (const BlockInfo &x : kBlocks)
+                if (std::strcmp(x.name, name) == 0) return x;
+            throw std::logic_error(std::string("bus map: no block ") + name);
+        }();
+        std::function<bool()> clocked;  // IWDG, EXTI, RCC, FLASH: no enable bit of their own
+        const unsigned bit = b.enable_bit;
+        if (b.bus == Bus::ahb) clocked = [this, bit] { return rcc.enabled_ahb(bit); };
+        else if (b.bus == Bus::apb1) clocked = [this, bit] { return rcc.enabled_apb1(bit); };
+        else if (b.bus == Bus::apb2) clocked = [this, bit] { return rcc.enabled_apb2(bit); };
+        map_.push_back({b.base, 0x400, model, model->name(), clocked});
+        if (b.resets) resets_.push_back({b.bus == Bus::ahb ? rcc::AHBRSTR : b.bus == Bus::apb1 ? rcc::APB1RSTR : rcc::APB2RSTR, bit, model});
+        if (std::strncmp(name, "TIM", 3) == 0) timers_.push_back(static_cast<Stm32f0Tim *>(model));
+    }
     for (const auto &k : kUnmodelled) {
         const bool left_out = std::any_of(std::begin(kLeftOut), std::end(kLeftOut),
                                           [&](const char *n) { return std::strcmp(n, k.name) == 0; });
@@ -283,17 +327,9 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
         slot = static_cast<int16_t>(i);
     }
     rcc.on_peripheral_reset = [this](uint32_t reg, unsigned bit, Time now) {
-        for (const auto &r : timer_resets_)
-            if (r.reg == reg && r.bit == bit) r.tim->reset(now);
-        if (reg == rcc::APB1RSTR && bit == kI2c1En) i2c1.reset(now);
-        else if (reg == rcc::APB1RSTR && bit == kI2c2En) i2c2.reset(now);
-        else if (reg == rcc::APB1RSTR && bit == kUsart2En) usart2.reset(now);
-        else if (reg == rcc::APB2RSTR && bit == kUsart1En) usart1.reset(now);
-        else if (reg == rcc::APB2RSTR && bit == kSpi1En) spi1.reset(now);
-        else if (reg == rcc::APB1RSTR && bit == kSpi2En) spi2.reset(now);
-        else if (reg == rcc::APB2RSTR && bit == kSyscfgEn) { syscfg.reset(now); route_exti(now); }
-        else if (reg == rcc::APB1RSTR && bit == kWwdgEn) wwdg.reset(now);
-        else if (reg == rcc::AHBRSTR && bit >= kIopaEn && bit < kIopaEn + 6) gpio[bit - kIopaEn]->reset(now);
+        for (const auto &r : resets_)
+            if (r.reg == reg && r.bit == bit) r.block->reset(now);
+        if (reg == rcc::APB2RSTR && bit == info("SYSCFG").enable_bit) route_exti(now);  // the multiplexers back to port A
     };
 }
 

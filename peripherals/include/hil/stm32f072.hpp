@@ -172,12 +172,12 @@ private:
     std::array<int16_t, kApbPages> apb_pages_;
     std::array<int16_t, kAhb2Pages> ahb2_pages_;
     std::vector<Stm32f0Tim *> timers_;
-    struct TimerReset {
-        uint32_t reg;  // RCC APB1RSTR or APB2RSTR
+    struct PeripheralReset {
+        uint32_t reg;  // RCC AHBRSTR, APB1RSTR or APB2RSTR
         unsigned bit;
-        Stm32f0Tim *tim;
+        BusBlock *block;
     };
-    std::vector<TimerReset> timer_resets_;
+    std::vector<PeripheralReset> resets_;
     std::array<bool, dma::kChannels> dma_level_{};
 };
 
