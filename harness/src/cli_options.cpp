@@ -48,7 +48,7 @@ class HelpLayout : public CLI::Formatter {
     }
 };
 
-const char *kOptionsGroup = "options";
+constexpr const char *kOptionsGroup = "options";
 
 // The message of a usage error: the arguments nothing took (an unknown option, an unknown
 // command, one argument too many) if there are any, since a missing option or value is often
