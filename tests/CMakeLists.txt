@@ -9,11 +9,17 @@ add_executable(unit_tests
   unit/test_image_trailer.cpp unit/test_board_file.cpp
   unit/test_findings.cpp
   unit/test_stm32f0_crc.cpp unit/test_stm32f0_spi.cpp
+  unit/test_fault_types.cpp unit/test_run_records.cpp unit/test_link_partner.cpp unit/test_board_runtime.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp
-  # the session's capped recordings (the session itself runs inside QEMU)
-  ${CMAKE_SOURCE_DIR}/harness/src/capped_file.cpp)
+  # the session's parts and its capped recordings (the session itself runs inside QEMU)
+  ${CMAKE_SOURCE_DIR}/harness/src/capped_file.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/board_sensors.cpp
+  ${CMAKE_SOURCE_DIR}/harness/src/runtime/board_wiring.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/fault_injector.cpp
+  ${CMAKE_SOURCE_DIR}/harness/src/runtime/fault_types.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/finding_report.cpp
+  ${CMAKE_SOURCE_DIR}/harness/src/runtime/firmware_reports.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/link_partner.cpp
+  ${CMAKE_SOURCE_DIR}/harness/src/runtime/plant_stepper.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/recorder.cpp
+  ${CMAKE_SOURCE_DIR}/harness/src/runtime/run_status.cpp)
 target_include_directories(unit_tests PRIVATE unit ${CMAKE_SOURCE_DIR}/harness/src ${CMAKE_SOURCE_DIR}/firmware/link
   ${CMAKE_SOURCE_DIR}/firmware/src)
 target_link_libraries(unit_tests PRIVATE hil_core GTest::gtest_main)

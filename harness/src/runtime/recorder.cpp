@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: MIT
+// What a run records into its bundle (recorder.hpp).
+#include "recorder.hpp"
+
+#include <cstring>
+
+#include "record_line.hpp"
+
+namespace hil {
+
+namespace {
+constexpr uint8_t kFirstPrintable = 0x20, kPastPrintable = 0x7F;  // ASCII space .. tilde
+constexpr char kUnprintable = '.';
+bool printable(uint8_t b) { return b >= kFirstPrintable && b < kPastPrintable; }
+
+void header(CappedFile &f, const char *text) { f.write(text, std::strlen(text)); }
+}  // namespace
+
+Recorder::Recorder(const RunConfig &cfg) {
+    if (!cfg.record) return;
+    budget_.left = cfg.max_bundle_bytes;
+    trace_.open(cfg.bundle_dir + "/trace.csv", cfg.max_file_bytes, budget_);
+    events_.open(cfg.bundle_dir + "/events.tsv", cfg.max_file_bytes, budget_);
+    uart_.open(cfg.bundle_dir + "/" + link_tx_file(cfg.board), cfg.max_file_bytes, budget_);
+    console_.open(cfg.bundle_dir + "/console.txt", cfg.max_file_bytes, budget_);
+    header(trace_, "t_s,reference_rad,angle_rad,rate_rad_s,disturbance_N_m,esc1_us,esc2_us,esc3_us,esc4_us,"
+                   "fw_reference_rad,fw_angle_rad,fw_rate_rad_s,fw_command,fw_disturbance,fw_mode,fw_status,"
+                   "fw_faults,fw_loop,fw_work_us,fw_stack_free\n");
+    header(events_, "t_ns\tkind\tdetail\n");
+    header(uart_, "t_ns\tbyte\tchar\n");
+}
+
+void Recorder::event(Time t, const char *kind, const std::string &text) {
+    if (!events_) return;
+    RecordLine().i(t).ch('\t').str(kind, std::strlen(kind)).ch('\t').str(text.data(), text.size()).write(events_);
+}
+
+void Recorder::trace_row(Time t, double reference_rad, const RigState &s, const hlink::Telemetry &fw) {
+    if (!trace_) return;
+    RecordLine row;
+    row.fixed(to_seconds(t), 6).ch(',').num(reference_rad, 6).ch(',');
+    row.num(s.angle_rad, 9).ch(',').num(s.rate_rad_s, 9).ch(',').num(s.disturbance_N_m, 6);
+    for (double pulse : s.pulse_s) row.ch(',').fixed(pulse * 1e6, 3);
+    for (float v : {fw.reference_rad, fw.angle_rad, fw.rate_rad_s, fw.command, fw.disturbance})
+        row.ch(',').num(static_cast<double>(v), 6);
+    for (uint64_t v : {uint64_t{fw.mode}, uint64_t{fw.status}, uint64_t{fw.faults}, uint64_t{fw.loop_count},
+                       uint64_t{fw.work_us}, uint64_t{fw.stack_free}})
+        row.ch(',').u(v);
+    row.write(trace_);
+}
+
+void Recorder::link_byte(Time t, uint8_t byte) {
+    if (uart_) RecordLine().i(t).ch('\t').hex2(byte).ch('\t').ch(printable(byte) ? static_cast<char>(byte) : kUnprintable).write(uart_);
+}
+
+void Recorder::console_byte(uint8_t byte) {
+    if (console_) console_.put(printable(byte) || byte == '\n' ? static_cast<char>(byte) : kUnprintable);
+}
+
+std::vector<std::string> Recorder::capped() const {
+    std::vector<std::string> names;
+    for (const CappedFile *f : {&trace_, &events_, &uart_, &console_})
+        if (f->capped()) names.push_back(f->name());
+    return names;
+}
+
+void Recorder::close() {
+    for (CappedFile *f : {&trace_, &events_, &uart_, &console_}) f->close();
+}
+
+}  // namespace hil
