@@ -27,6 +27,7 @@ add_custom_target(qemu ALL
   COMMENT "qemu-system-arm 7.2 + hilbench overlay (cached by overlay hash)"
   VERBATIM USES_TERMINAL)
 
+add_subdirectory(signals)
 add_subdirectory(peripherals)
 add_subdirectory(plant)
 add_subdirectory(harness)

@@ -18,3 +18,4 @@ add_library(hil_peripherals STATIC
   src/l3gd20.cpp
   src/lsm303dlhc.cpp)
 target_include_directories(hil_peripherals PUBLIC include)
+target_link_libraries(hil_peripherals PUBLIC hil_signals)

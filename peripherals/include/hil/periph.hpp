@@ -7,13 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "hil/sensor_signals.hpp"  // Time, kNever, to_seconds
+
 namespace hil {
-
-using Time = int64_t;  // QEMU_CLOCK_VIRTUAL nanoseconds
-constexpr Time kNsPerS = 1'000'000'000;
-constexpr Time kNever = INT64_MAX;
-
-inline double to_seconds(Time t) { return static_cast<double>(t) * 1e-9; }
 // Time of `cycles` periods of a clock of `hz`, rounded down to whole ns.
 inline Time cycles_to_ns(uint64_t cycles, uint64_t hz) {
     return hz ? static_cast<Time>((static_cast<unsigned __int128>(cycles) * kNsPerS) / hz) : kNever;

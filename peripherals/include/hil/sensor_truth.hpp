@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// What a sensor chip physically experiences, in SI units, and its error model.
+// A sensor chip's error model, applied to what it physically experiences (SensorTruth,
+// hil/sensor_signals.hpp).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -8,15 +9,6 @@
 #include "hil/periph.hpp"
 
 namespace hil {
-
-// Physical quantities at the sensor, in the chip's own axes.
-struct SensorTruth {
-    double rate_rad_s[3] = {0, 0, 0};          // angular rate
-    double specific_force_m_s2[3] = {0, 0, 9.80665};  // acceleration minus gravity (what an accelerometer reads)
-    double field_gauss[3] = {0.2, 0, -0.4};    // magnetic flux density
-    double temperature_c = 25;
-};
-using TruthFn = std::function<SensorTruth(Time)>;
 
 // Per-axis error model, applied in physical units before quantisation.
 struct AxisErrorModel {

@@ -6,7 +6,7 @@
 #include <array>
 #include <vector>
 
-#include "hil/sensor_truth.hpp"
+#include "hil/sensor_signals.hpp"
 
 namespace hil {
 
