@@ -273,7 +273,7 @@ void write_gate_report(const std::string &out, const ShardInfo &info, const std:
         const nlohmann::json d = metrics.is_object() ? metrics.value("deadline", nlohmann::json::object()) : nlohmann::json::object();
         const nlohmann::json worst = d.is_object() ? d.value("worst_latency_us", nlohmann::json()) : nlohmann::json();
         c["worst_latency_us"] = worst;
-        c["deadline_margin_us"] = worst.is_number() ? nlohmann::json(5000.0 - worst.get<double>()) : nlohmann::json();
+        c["deadline_margin_us"] = worst.is_number() ? nlohmann::json(kLoopPeriodS * 1e6 - worst.get<double>()) : nlohmann::json();
         c["missed_periods"] = d.is_object() ? d.value("missed_periods", nlohmann::json()) : nlohmann::json();
         gate["cases"].push_back(c);
     }
@@ -426,7 +426,7 @@ int cmd_sweep(const std::string &case_path, const std::string &out) {
         const double missed = d.value("missed_periods", -1.0);
         const nlohmann::json worst = d.value("worst_latency_us", nlohmann::json());
         const double work = m.is_object() && m.contains("firmware") ? m["firmware"].value("max_work_us", -1.0) : -1.0;
-        const bool holds = r[0].code != kHarnessError && missed == 0 && worst.is_number() && worst.get<double>() <= 5000.0;
+        const bool holds = r[0].code != kHarnessError && missed == 0 && worst.is_number() && worst.get<double>() <= kLoopPeriodS * 1e6;
         if (holds) slowest = ns;
         if (ns == kInstructionNs.front()) nominal_holds = holds;
         char line[160];

@@ -52,8 +52,10 @@ const char *kRunDetails =
     "Runs the firmware image on qemu-system-arm -M stm32f072-rig with the case's rig,\n"
     "references, disturbances and link commands, then evaluates the case's criteria.\n"
     "\n"
-    "The bundle holds: case.yaml (copy), run.json (resolved run), image.bin, trace.csv,\n"
-    "events.tsv, uart1_tx.tsv, qemu.log, status.json, metrics.json, verdict.json, junit.xml.";
+    "The bundle holds: case.yaml (copy), board.yaml (if given by path or --board), run.json\n"
+    "(resolved run), image.bin, trace.csv, events.tsv, uartN_tx.tsv (the link USART's bytes:\n"
+    "uart1_tx.tsv on USART1), console.txt, qemu.log, status.json, metrics.json, verdict.json,\n"
+    "junit.xml, the plots and report.html.";
 
 void print_summary(const nlohmann::json &m, const Verdict &v, const std::string &dir, double wall_s, bool quiet) {
     if (!quiet) {
@@ -219,7 +221,7 @@ int cmd_identify(const std::string &dir, const std::string &validate, bool again
     try {
         const Case c = load_bundle_case(dir, Installation::locate().rigs_dir);
         const Identified id = identify_bundle(dir);
-        const LinearModelParams rig = model_from_rig(c.rig, 0.005);
+        const LinearModelParams rig = model_from_rig(c.rig, kLoopPeriodS);
         const LinearModelParams paper;
         std::printf("identified from %zu periods of %s:\n", id.samples, dir.c_str());
         std::printf("  %-10s %12s %12s %14s %12s\n", "", "identified", "std error", "rig (E2 map)", "paper (7)");
