@@ -10,7 +10,7 @@ target_link_libraries(hilrig PRIVATE hil_runconfig)
 set_target_properties(hilrig PROPERTIES CXX_VISIBILITY_PRESET hidden)
 
 # The harness: cases, images, emulator runs, evaluation; and its CLI.
-add_library(hil_core STATIC src/yaml_reader.cpp src/board_file.cpp src/case_file.cpp src/image.cpp src/evaluate.cpp src/bundle_report.cpp src/export.cpp src/report.cpp src/identify.cpp src/plot.cpp src/runner.cpp src/pattern.cpp src/children.cpp src/shards.cpp)
+add_library(hil_core STATIC src/yaml_reader.cpp src/board_file.cpp src/board_header.cpp src/case_file.cpp src/image.cpp src/evaluate.cpp src/bundle_report.cpp src/export.cpp src/report.cpp src/identify.cpp src/plot.cpp src/runner.cpp src/pattern.cpp src/children.cpp src/shards.cpp)
 target_sources(hil_core PRIVATE src/image_trailer.cpp)  # the gate's image trailer check
 target_include_directories(hil_core PUBLIC src ${CMAKE_SOURCE_DIR}/firmware/link)
 pkg_check_modules(RE2 REQUIRED IMPORTED_TARGET re2)

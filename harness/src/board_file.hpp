@@ -2,7 +2,7 @@
 // Board files (boards/*.yaml): YAML -> Board, every key checked (file:line: key), every pin
 // against the MCU's alternate-function table (boards/mcu/NAME.yaml, DS9826 tables 13-15):
 // a pin used twice, an AF the pin lacks, a chip on a bus the MCU or the board lacks, an
-// address clash are errors. Also the flight firmware's board header, made from the board.
+// address clash are errors. The flight firmware's header made from a board: board_header.hpp.
 #pragma once
 #include <string>
 #include <vector>
@@ -25,11 +25,6 @@ bool is_preset_name(const std::string &value);
 
 // The boards shipped in boards_dir (sorted by name), for `hil boards`.
 std::vector<Board> list_boards(const std::string &boards_dir);
-
-// firmware/src's board_config.hpp for this board; InputError if the flight firmware cannot
-// run on it (it needs four ESCs on one 4-channel timer of TIM1-TIM3, the three sensors
-// with the accelerometer and magnetometer on I2C, a link USART).
-std::string board_header(const Board &b);
 
 // The board file's keys, from the loader's own tables, as Markdown (docs/BOARDS.md).
 std::string board_schema_markdown();

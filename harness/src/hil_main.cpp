@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "board_file.hpp"
+#include "board_header.hpp"
 #include "case_file.hpp"
 #include "children.hpp"
 #include "cli.hpp"

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "board_file.hpp"
+#include "board_header.hpp"
 #include "input_error.hpp"
 #include "temp_file.hpp"
 
