@@ -8,6 +8,12 @@
 
 namespace hlink {
 
+// Where SaveParams stores them: the last 2 KiB page of the STM32F072RB's 128 KiB flash
+// (the linker script keeps it out of the image), and where the stored values start in it
+// (firmware/src/param_store.hpp's layout: magic, count, save sequence, then the values).
+constexpr uint32_t kParamPageAddress = 0x0801F800u;
+constexpr uint32_t kParamValuesOffset = 12;
+
 // Settable over the link (SetParam / GetParam), stored by SaveParams. SI units.
 enum class ParamId : uint8_t {
     Kp = 0,               // [1/rad] proportional gain on e = r - y

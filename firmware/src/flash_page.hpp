@@ -4,11 +4,13 @@
 #pragma once
 #include <stdint.h>
 
+#include "params.hpp"
+
 namespace flash_page {
 
 constexpr uint32_t kPageBytes = 2048;  // RM0091 §3.2.1: 64 pages of 2 KiB
 // The parameter page: the last page of the STM32F072RB's 128 KiB (the linker keeps it free).
-constexpr uintptr_t kParamPage = 0x0801F800u;
+constexpr uintptr_t kParamPage = hlink::kParamPageAddress;
 
 enum class Result : uint8_t { Ok, EraseFailed, ProgramFailed, VerifyFailed };
 

@@ -16,7 +16,7 @@ namespace param_store {
 
 constexpr uint32_t kMagic = 0x31535048u;  // "HPS1" in memory order
 constexpr uint16_t kLayoutVersion = 1;     // bump when a parameter is added, removed or reordered
-constexpr unsigned kHeaderBytes = 12;
+constexpr unsigned kHeaderBytes = hlink::kParamValuesOffset;
 constexpr unsigned kImageBytes = kHeaderBytes + 4 * hlink::kParamCount + 2;
 static_assert(kImageBytes % 2 == 0, "flash programs half-words");
 

@@ -4,6 +4,7 @@
 
 #include "hil/stm32f072.hpp"
 #include "virtual_time.hpp"
+#include "../../../firmware/link/params.hpp"
 
 namespace hil {
 
@@ -15,10 +16,9 @@ constexpr uint64_t kNoiseSeedMix = 0xFA17u;     // the noise's draws: a stream o
 constexpr double kSecondsPerMicrosecond = 1e-6;
 constexpr uint8_t kI2cCorruptBits = 0x01;   // i2c_corrupt: bit 0 of every byte the device sends
 constexpr uint8_t kLinkCorruptBits = 0x10;  // link_corrupt: bit 4 of every byte the bench sends
-// The parameter page (firmware/src/flash_page.hpp) and the byte a flash_corrupt fault flips:
-// the first stored value (param_store.hpp layout).
-constexpr uint32_t kParamPageOffset = 0x1F800;
-constexpr uint32_t kCorruptByte = 12;
+// The byte a flash_corrupt fault flips: the parameter page's first stored value.
+constexpr uint32_t kParamPageOffset = hlink::kParamPageAddress - flash::kBase;
+constexpr uint32_t kCorruptByte = hlink::kParamValuesOffset;
 constexpr uint8_t kCorruptBits = 0x01;
 
 // A sensor's input.
