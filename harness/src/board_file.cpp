@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "hil/plant.hpp"
 #include "yaml_reader.hpp"
 
 namespace hil {
@@ -382,7 +383,7 @@ Board load_board(const std::string &path, const std::string &boards_dir) {
             for (const char *k : {"motor", "timer", "channel", "pin"})
                 if (!n[k]) r.fail(n, std::string("an ESC needs '") + k + "'");
             EscWiring e;
-            e.motor = static_cast<unsigned>(r.number(n["motor"], "motor", 1, 4));
+            e.motor = static_cast<unsigned>(r.number(n["motor"], "motor", 1, kRigMotors));
             if (!motors.insert(e.motor).second) r.fail(n["motor"], "motor " + std::to_string(e.motor) + " has two ESC inputs");
             e.timer = block_number(r, n["timer"], mcu, "timer", "tim");
             const std::string tim = "tim" + std::to_string(e.timer);

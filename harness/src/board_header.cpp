@@ -8,6 +8,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "hil/plant.hpp"
 #include "yaml_reader.hpp"
 
 namespace hil {
@@ -17,7 +18,7 @@ std::string board_header(const Board &b) {
     const auto fail = [&](const std::string &why) {
         throw InputError(b.file + ": the flight firmware cannot run on board " + b.name + ": " + why);
     };
-    if (b.escs.size() != 4) fail("it drives four ESCs, the board wires " + std::to_string(b.escs.size()));
+    if (b.escs.size() != kRigMotors) fail("it drives the rig's " + std::to_string(kRigMotors) + " ESCs, the board wires " + std::to_string(b.escs.size()));
     const unsigned timer = b.escs[0].timer;
     for (const auto &e : b.escs)
         if (e.timer != timer) fail("its four ESCs are on one timer (TIM" + std::to_string(timer) + " and TIM" + std::to_string(e.timer) + " given)");
@@ -47,7 +48,7 @@ std::string board_header(const Board &b) {
       << "constexpr char kName[] = \"" << b.name << "\";\n"
       << "constexpr uint32_t kHseHz = " << b.crystal_hz << ";  // the crystal on OSC_IN/OSC_OUT; 0: none\n\n"
       << "// ESC outputs in the order of the rig motors they drive (motor 1 first), all on one timer.\n"
-      << "constexpr unsigned kEscCount = 4;\nconstexpr unsigned kEscTimer = " << timer << ";  // TIMn: 1, 2, 3 (a 4-channel timer)\n"
+      << "constexpr unsigned kEscCount = " << escs.size() << ";\nconstexpr unsigned kEscTimer = " << timer << ";  // TIMn: 1, 2, 3 (a 4-channel timer)\n"
       << "constexpr uint8_t kEscChannel[kEscCount] = {";
     for (size_t i = 0; i < escs.size(); ++i) o << (i ? ", " : "") << escs[i].channel;
     o << "};\nconstexpr PinAf kEscPin[kEscCount] = {";

@@ -195,7 +195,7 @@ std::string fault_off_board(const FaultSpec &f, const Board &b) {
         if (i2c_only && s->bus.rfind("i2c", 0) != 0) return "'" + f.type + "' acts on I2C, and the " + f.target + " is on " + s->bus + on;
     } else if (f.target == "i2c1" || f.target == "i2c2") {
         if (f.type != "irq_stuck" && f.type != "bus_error" && !b.bus(f.target)) return "the board wires no " + f.target + on;
-    } else if (f.target.size() == 1 && f.target[0] >= '1' && f.target[0] <= '4') {
+    } else if (f.target.size() == 1 && f.target[0] >= '1' && f.target[0] < char('1' + kRigMotors)) {
         const bool wired = std::any_of(b.escs.begin(), b.escs.end(), [&](const EscWiring &e) { return e.motor == unsigned(f.target[0] - '0'); });
         if (!wired) return "motor " + f.target + " has no ESC" + on;
     } else if (f.target == "rx") {
@@ -323,7 +323,7 @@ const std::vector<FaultTypeSpec> &fault_type_specs() {
     using T = const std::string &;
     const auto sensor = [](T t) { return t == "gyro" || t == "accel" || t == "mag"; };
     const auto imu = [](T t) { return t == "gyro" || t == "accel"; };
-    const auto motor = [](T t) { return t.size() == 1 && t[0] >= '1' && t[0] <= '4'; };
+    const auto motor = [](T t) { return t.size() == 1 && t[0] >= '1' && t[0] < char('1' + kRigMotors); };
     const auto rx = [](T t) { return t == "rx"; };
     const auto i2c_bus = [](T t) { return t == "i2c1" || t == "i2c2"; };
     const auto irq_block = [](T t) { return Stm32f072::irq_block(t) != nullptr; };

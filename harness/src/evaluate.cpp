@@ -266,10 +266,11 @@ void fault_metrics(const Trace &tr, const Case &c, json &m) {
     const FaultSpec &f = c.faults.front();
     const auto &t = tr.col.at("t_s");
     const double safe_us = c.rig.esc_min_pulse_s * 1e6 + 0.5;
-    const char *esc[4] = {"esc1_us", "esc2_us", "esc3_us", "esc4_us"};
+    std::vector<const std::vector<double> *> esc;
+    for (unsigned k = 0; k < kRigMotors; ++k) esc.push_back(&tr.col.at(esc_column(k)));
     const auto all_safe = [&](size_t i) {
-        for (const char *e : esc)
-            if (tr.col.at(e)[i] > safe_us) return false;
+        for (const auto *e : esc)
+            if ((*e)[i] > safe_us) return false;
         return true;
     };
     for (size_t i = 0; i < tr.rows; ++i) {
@@ -420,8 +421,8 @@ json metrics_of(const std::string &dir, const Case &c, const Trace &tr, const Pi
     m["model_fit_pct"] = model_fit(tr, c);
     // The widest pulse any ESC saw: the ESC range and "motors safe" checks.
     double max_esc_us = 0, min_esc_us = INFINITY;  // min over the pulses present (0 = no signal)
-    for (const char *e : {"esc1_us", "esc2_us", "esc3_us", "esc4_us"})
-        for (double v : tr.col.at(e)) {
+    for (unsigned k = 0; k < kRigMotors; ++k)
+        for (double v : tr.col.at(esc_column(k))) {
             max_esc_us = std::max(max_esc_us, v);
             if (v > 0) min_esc_us = std::min(min_esc_us, v);
         }

@@ -83,8 +83,8 @@ ExportCounts export_bundle(const std::string &dir) {
 
     // --- pins.vcd ---
     Vcd vcd;
-    char esc[4];
-    for (int m = 0; m < 4; ++m) esc[m] = vcd.add("esc" + std::to_string(m + 1) + "_pwm");
+    char esc[kRigMotors];
+    for (unsigned m = 0; m < kRigMotors; ++m) esc[m] = vcd.add("esc" + std::to_string(m + 1) + "_pwm");
     const std::string link_name = "usart" + std::to_string(board.link.usart ? board.link.usart : 1);
     const char utx = vcd.add(link_name + "_tx");
     std::map<int, char> irq_id;
@@ -108,7 +108,7 @@ ExportCounts export_bundle(const std::string &dir) {
     for (const EscWiring &e : board.escs) motor_of.emplace(e.channel, static_cast<int>(e.motor) - 1);
     // PWM: each wave holds until the next wave of its channel.
     struct Wave { int64_t t; double high_ns, period_ns; };
-    std::vector<Wave> waves[4];
+    std::vector<Wave> waves[kRigMotors];
     for (const auto &e : ev) {
         unsigned ch = 0;
         double high = 0, period = 0;
@@ -116,7 +116,7 @@ ExportCounts export_bundle(const std::string &dir) {
             motor_of.count(ch))
             waves[motor_of.at(ch)].push_back({e.t_ns, high * 1e3, period * 1e3});
     }
-    for (int m = 0; m < 4; ++m) {
+    for (unsigned m = 0; m < kRigMotors; ++m) {
         for (size_t i = 0; i < waves[m].size(); ++i) {
             const Wave &w = waves[m][i];
             const int64_t until = i + 1 < waves[m].size() ? waves[m][i + 1].t : end_ns;

@@ -65,7 +65,7 @@ void write_multi_report(const std::vector<std::string> &bundles, const std::stri
             angle.series.push_back({"reference (" + r.name + ")", "#222222", t, r.tr.col.at("reference_rad"), true});
         angle.series.push_back({r.name, color, t, r.tr.col.at("angle_rad")});
         command.series.push_back({r.name, color, t, r.tr.col.at("fw_command")});
-        pulse.series.push_back({r.name, color, t, r.tr.col.at("esc1_us")});
+        pulse.series.push_back({r.name, color, t, r.tr.col.at(esc_column(0))});
         torque.series.push_back({r.name, color, t, r.tr.col.at("disturbance_N_m")});
         any_torque = any_torque || !r.c.disturbance.empty();
         for (const auto &f : r.c.faults)

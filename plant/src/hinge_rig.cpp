@@ -16,7 +16,7 @@ namespace {
 constexpr double kGravity = 9.80665;
 // Rotor positions in the body frame: 1 and 3 on the +Y/-Y arm (they turn the
 // frame about X: theta'' ~ v1 - v3), 2 and 4 on the -X/+X arm.
-const btVector3 kRotorDir[4] = {{0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {1, 0, 0}};
+const btVector3 kRotorDir[kRigMotors] = {{0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {1, 0, 0}};
 
 // One body on one hinge, nothing to collide with: the collision pools stay tiny (the
 // defaults, 4096 manifolds and algorithms, cost a few MB of memset at every start).

@@ -23,9 +23,11 @@ Recorder::Recorder(const RunConfig &cfg) {
     events_.open(cfg.bundle_dir + "/events.tsv", cfg.max_file_bytes, budget_);
     uart_.open(cfg.bundle_dir + "/" + link_tx_file(cfg.board), cfg.max_file_bytes, budget_);
     console_.open(cfg.bundle_dir + "/console.txt", cfg.max_file_bytes, budget_);
-    header(trace_, "t_s,reference_rad,angle_rad,rate_rad_s,disturbance_N_m,esc1_us,esc2_us,esc3_us,esc4_us,"
-                   "fw_reference_rad,fw_angle_rad,fw_rate_rad_s,fw_command,fw_disturbance,fw_mode,fw_status,"
-                   "fw_faults,fw_loop,fw_work_us,fw_stack_free\n");
+    std::string columns = "t_s,reference_rad,angle_rad,rate_rad_s,disturbance_N_m,";
+    for (unsigned m = 0; m < kRigMotors; ++m) columns += esc_column(m) + ",";
+    columns += "fw_reference_rad,fw_angle_rad,fw_rate_rad_s,fw_command,fw_disturbance,fw_mode,fw_status,"
+               "fw_faults,fw_loop,fw_work_us,fw_stack_free\n";
+    header(trace_, columns.c_str());
     header(events_, "t_ns\tkind\tdetail\n");
     header(uart_, "t_ns\tbyte\tchar\n");
 }

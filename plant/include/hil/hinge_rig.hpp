@@ -33,7 +33,7 @@ private:
     struct World;
     std::unique_ptr<World> w_;
     btRigidBody *body_ = nullptr;
-    std::array<double, 4> command_{};  // ESC command 0..1
+    std::array<double, kRigMotors> command_{};  // ESC command 0..1
     double disturbance_ = 0;
     RigState state_;
     double prev_omega_[3] = {0, 0, 0};

@@ -31,7 +31,7 @@ private:
     Eigen::Matrix3d ad_;    // exact discretisation at the plant step
     Eigen::Vector3d bd_;
     Eigen::Vector3d x_;     // angle [rad], rate [rad/s], rate derivative [rad/s^2]
-    double command_[4] = {0, 0, 0, 0};
+    double command_[kRigMotors] = {};
     double disturbance_ = 0;
     RigState state_;
 };

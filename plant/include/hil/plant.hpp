@@ -4,6 +4,7 @@
 // The rig parameters and their schema are shared by every plant.
 #pragma once
 #include <array>
+#include <string>
 #include <vector>
 
 #include "hil/sensor_signals.hpp"
@@ -42,13 +43,19 @@ struct RigParamSpec {
 };
 const std::vector<RigParamSpec> &rig_param_specs();
 
+// The rig's ESC-driven rotors (motor m + 1 is index m): the trace's esc columns, the
+// motor fault targets and the board's ESC inputs all count from this.
+constexpr unsigned kRigMotors = 4;
+// The trace column of motor index m's ESC pulse: esc1_us ... esc4_us.
+inline std::string esc_column(unsigned m) { return "esc" + std::to_string(m + 1) + "_us"; }
+
 struct RigState {
     double t_s = 0;
     double angle_rad = 0;        // rotation about the hinge (body X), right-handed
     double rate_rad_s = 0;
     double disturbance_N_m = 0;
-    std::array<double, 4> pulse_s{};   // ESC input pulse width seen at each motor (0: no signal)
-    std::array<double, 4> thrust_N{};
+    std::array<double, kRigMotors> pulse_s{};   // ESC input pulse width seen at each motor (0: no signal)
+    std::array<double, kRigMotors> thrust_N{};
     SensorTruth imu;             // at the IMU, in body axes
 };
 
