@@ -1,5 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* Minimal register access and reporting for test images (RM0091 register map). */
+/* Minimal register access and reporting for test images (RM0091 register map). Kept apart
+   from the models' and the flight firmware's maps on purpose: written from RM0091 a third
+   time, as plain C a HAL user would write, so a test image checks the models independently. */
 #ifndef TESTLIB_H
 #define TESTLIB_H
 #include <stdint.h>

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Typed memory-mapped register access: bits are tagged with their register, so a
 // bit of one register cannot be written into another (the modm habit, style.md).
+// Kept apart from the chip models' maps (peripherals/) on purpose: each is written from
+// RM0091 on its own, so a misread in one shows as a failing run against the other.
 #pragma once
 #include <stdint.h>
 

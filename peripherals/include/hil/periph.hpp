@@ -25,7 +25,9 @@ constexpr uint32_t reverse_bits(uint32_t v, unsigned bits) {
     return r;
 }
 
-// A register field: bit position and width, so code names fields, not masks.
+// A register field: bit position and width, so code names fields, not masks. The models'
+// maps are kept apart from the firmware's (firmware/src/regs) and the test images'
+// (tests/firmware/testlib.h) on purpose: three readings of RM0091 check one another.
 struct Field {
     unsigned shift;
     unsigned width = 1;
