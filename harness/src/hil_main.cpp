@@ -341,8 +341,9 @@ int cmd_faults() {
 int cmd_boards() {
     try {
         for (const Board &b : list_boards(default_boards_dir())) {
-            std::printf("%s  (%s)\n  %s\n  crystal: %s\n", b.name.c_str(), b.file.c_str(), b.description.c_str(),
-                        b.crystal_hz ? (std::to_string(b.crystal_hz / 1000000.0).substr(0, 4) + " MHz").c_str() : "none");
+            std::printf("%s  (%s)\n  %s\n", b.name.c_str(), b.file.c_str(), b.description.c_str());
+            if (b.crystal_hz) std::printf("  crystal: %g MHz\n", static_cast<double>(b.crystal_hz) * 1e-6);
+            else std::printf("  crystal: none\n");
             for (const EscWiring &e : b.escs)
                 std::printf("  motor %u ESC: TIM%u CH%u on %s (AF%u), %s\n", e.motor, e.timer, e.channel, e.pin.name().c_str(), e.pin.af,
                             e.protocol.c_str());
