@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -64,23 +65,22 @@ std::string preset_file(const Reader &r, const YAML::Node &n, const std::string 
     return file_ref(r, n, key, case_path, 1u << 20, options.allow_outside_paths);
 }
 
+// The keys a table names, as Reader::only takes them.
+template <class Spec>
+std::vector<std::string> keys_of(const std::vector<Spec> &specs) {
+    std::vector<std::string> keys;
+    for (const auto &s : specs) keys.push_back(s.key);
+    return keys;
+}
+
 void load_sensors(const Reader &r, const YAML::Node &n, Case &c) {
-    r.only(n, "sensors", {"gyro_bias_dps", "gyro_noise_density_dps_rtHz", "gyro_scale_error", "gyro_cross_axis",
-                          "accel_bias_g", "accel_noise_density_g_rtHz", "accel_cross_axis"});
-    const auto triple = [&](const char *key, auto set) {
-        const YAML::Node v = n[key];
-        if (!v) return;
-        if (!v.IsSequence() || v.size() != 3) r.fail(v, std::string("'") + key + "' must be a list of 3 numbers [x, y, z]");
-        for (int a = 0; a < 3; ++a) set(a, r.number(v[a], key, -100.0, 100.0));
-    };
-    triple("gyro_bias_dps", [&](int a, double v) { c.gyro.axis[a].bias = v; });
-    triple("accel_bias_g", [&](int a, double v) { c.imu.accel[a].bias = v; });
-    for (int a = 0; a < 3; ++a) {
-        c.gyro.axis[a].noise_density = r.number(n, "gyro_noise_density_dps_rtHz", 0.0, 10.0, c.gyro.axis[a].noise_density);
-        c.gyro.axis[a].scale_error = r.number(n, "gyro_scale_error", -0.5, 0.5, c.gyro.axis[a].scale_error);
-        c.imu.accel[a].noise_density = r.number(n, "accel_noise_density_g_rtHz", 0.0, 1.0, c.imu.accel[a].noise_density);
-        c.gyro.axis[a].cross_axis = r.number(n, "gyro_cross_axis", -0.2, 0.2, c.gyro.axis[a].cross_axis);
-        c.imu.accel[a].cross_axis = r.number(n, "accel_cross_axis", -0.2, 0.2, c.imu.accel[a].cross_axis);
+    r.only(n, "sensors", keys_of(sensor_error_specs()));
+    for (const auto &s : sensor_error_specs()) {
+        const YAML::Node v = n[s.key];
+        if (!v) continue;
+        if (s.per_axis && (!v.IsSequence() || v.size() != 3))
+            r.fail(v, std::string("'") + s.key + "' must be a list of 3 numbers [x, y, z]");
+        for (int a = 0; a < 3; ++a) s.axis(c, a).*(s.field) = r.number(s.per_axis ? v[a] : v, s.key, s.min, s.max);
     }
 }
 
@@ -208,45 +208,287 @@ std::string fault_off_board(const FaultSpec &f, const Board &b) {
 
 }  // namespace
 
+namespace {
+
+constexpr size_t kWordMaxLen = 16;  // the longest word a choice key reads (mode, plant)
+
+template <class... F>
+struct Overload : F... {
+    using F::operator()...;
+};
+template <class... F>
+Overload(F...) -> Overload<F...>;
+
+// A key with structure: its own code reads it, its row documents it.
+CaseKeySpec own_code(const char *key, const char *type, const char *unit_range, const char *shown_default, const char *meaning) {
+    CaseKeySpec k(key, std::monostate{}, meaning);
+    k.documented = {type, unit_range, shown_default};
+    return k;
+}
+
+// A number (double, optional or integer member) in [min, max], dflt when not given (none: no value).
+template <class Field>
+CaseKeySpec number(const char *key, Field field, const char *unit, KeyValue min, KeyValue max, std::optional<KeyValue> dflt,
+                   const char *meaning) {
+    CaseKeySpec k(key, field, meaning);
+    k.unit = unit;
+    k.min = min;
+    k.max = max;
+    k.default_number = dflt;
+    return k;
+}
+
+// One of a few words (a string member) or numbers (an unsigned one, in [first, last]).
+template <class Field>
+CaseKeySpec choice(const char *key, Field field, const char *unit, std::vector<std::string> values, const char *dflt,
+                   const char *meaning) {
+    CaseKeySpec k(key, field, meaning);
+    k.unit = unit;
+    if constexpr (std::is_same_v<Field, unsigned Case::*>) {
+        k.min = std::stod(values.front());
+        k.max = std::stod(values.back());
+    }
+    k.choices = std::move(values);
+    k.max_len = kWordMaxLen;
+    k.default_text = dflt;
+    return k;
+}
+
+CaseKeySpec boolean(const char *key, bool Case::*field, bool dflt, const char *meaning) {
+    CaseKeySpec k(key, field, meaning);
+    k.default_text = dflt ? "true" : "false";
+    return k;
+}
+
+CaseKeySpec text(const char *key, std::string Case::*field, size_t max_len, const char *meaning) {
+    CaseKeySpec k(key, field, meaning);
+    k.max_len = max_len;
+    return k;
+}
+
+enum class KeyKind { Own, Number, Choice, Boolean, Text };
+
+KeyKind kind_of(const CaseKeySpec &k) {
+    if (!k.choices.empty()) return KeyKind::Choice;
+    if (std::holds_alternative<std::monostate>(k.field)) return KeyKind::Own;
+    if (std::holds_alternative<bool Case::*>(k.field)) return KeyKind::Boolean;
+    if (std::holds_alternative<std::string Case::*>(k.field)) return KeyKind::Text;
+    return KeyKind::Number;
+}
+
+std::string joined(const std::vector<std::string> &words, const char *between) {
+    std::string out;
+    for (const auto &w : words) out += (out.empty() ? "" : between) + w;
+    return out;
+}
+
+// A number as the schema shows it: the tables' doubles to 10 digits, a float parameter to its 6.
+std::string shown(double v) {
+    std::ostringstream o;
+    o << std::setprecision(10) << v;
+    return o.str();
+}
+std::string shown(float v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+}
+std::string shown(const KeyValue &v) {
+    if (!v.key) return shown(v.plus);
+    return (v.plus != 0 ? shown(v.plus) + " + " : "") + (v.times != 1 ? shown(v.times) + " " : "") + v.key;
+}
+
+template <class T>
+std::string interval(const T &min, const T &max) {
+    return "[" + shown(min) + ", " + shown(max) + "]";
+}
+
+void set_default(const CaseKeySpec &k, Case &c) {
+    std::visit(Overload{
+                   [](std::monostate) {},
+                   [&](double Case::*f) { c.*f = key_value(*k.default_number, c); },
+                   [&](std::optional<double> Case::*f) {
+                       c.*f = k.default_number ? std::optional<double>(key_value(*k.default_number, c)) : std::nullopt;
+                   },
+                   [&](uint64_t Case::*f) { c.*f = static_cast<uint64_t>(key_value(*k.default_number, c)) * k.scale; },
+                   [&](unsigned Case::*f) { c.*f = static_cast<unsigned>(std::stoul(k.default_text)); },
+                   [&](bool Case::*f) { c.*f = k.default_text == "true"; },
+                   [&](std::string Case::*f) { c.*f = k.default_text; },
+               },
+               k.field);
+}
+
+// A number key's value: in [min, max] as this case bounds it, or 0 where 0 means something.
+double read_number(const Reader &r, const YAML::Node &n, const CaseKeySpec &k, const Case &c) {
+    const double min = key_value(k.min, c);
+    const double v = r.number(n, k.key, k.zero_means ? 0.0 : min, key_value(k.max, c));
+    if (k.zero_means && v != 0 && v < min) {
+        std::ostringstream os;
+        os << "'" << k.key << "' is 0 (" << k.zero_means << ") or at least " << min << " " << k.unit << " (" << k.zero_why << ")";
+        r.fail(n, os.str());
+    }
+    return v;
+}
+
+// A scalar key as the file gives it (n), or its default if it does not: into the member its row names.
+void read_key(const Reader &r, const YAML::Node &n, const CaseKeySpec &k, Case &c) {
+    if (!n) return set_default(k, c);
+    const auto not_a_choice = [&] {
+        r.fail(n, "'" + std::string(k.key) + "' must be one of " + joined(k.choices, ", ") + (*k.unit ? std::string(" ") + k.unit : ""));
+    };
+    std::visit(Overload{
+                   [](std::monostate) {},
+                   [&](double Case::*f) { c.*f = read_number(r, n, k, c); },
+                   [&](std::optional<double> Case::*f) {
+                       if (n.IsNull() && k.null_means) (c.*f).reset();
+                       else c.*f = read_number(r, n, k, c);
+                   },
+                   [&](uint64_t Case::*f) { c.*f = static_cast<uint64_t>(read_number(r, n, k, c)) * k.scale; },
+                   [&](unsigned Case::*f) {
+                       const double v = read_number(r, n, k, c);
+                       if (std::none_of(k.choices.begin(), k.choices.end(), [&](const std::string &w) { return std::stod(w) == v; }))
+                           not_a_choice();
+                       c.*f = static_cast<unsigned>(v);
+                   },
+                   [&](bool Case::*f) { c.*f = r.boolean(n, k.key); },
+                   [&](std::string Case::*f) {
+                       c.*f = r.text(n, k.key, k.max_len);
+                       if (!k.choices.empty() && std::find(k.choices.begin(), k.choices.end(), c.*f) == k.choices.end()) not_a_choice();
+                   },
+               },
+               k.field);
+}
+
+// The cells of a key's row in docs/CASES.md: type, unit and range, default, meaning.
+std::vector<std::string> shown_row(const CaseKeySpec &k) {
+    const std::string unit = k.unit;
+    const auto with_unit = [&](const std::string &range) { return unit.empty() ? range : range.empty() ? unit : unit + ", " + range; };
+    std::string meaning = k.meaning;
+    if (k.zero_means) meaning += std::string(" (0: ") + k.zero_means + ")";
+    if (k.null_means) meaning += std::string(" (null: ") + k.null_means + ")";
+    switch (kind_of(k)) {
+    case KeyKind::Own: return {k.key, k.documented.type, k.documented.unit_range, k.documented.default_value, meaning};
+    case KeyKind::Choice: return {k.key, joined(k.choices, " | "), with_unit(""), k.default_text, meaning};
+    case KeyKind::Boolean: return {k.key, "boolean", "", k.default_text, meaning};
+    case KeyKind::Text: return {k.key, "text", "at most " + std::to_string(k.max_len) + " characters", k.default_text, meaning};
+    case KeyKind::Number: break;
+    }
+    const bool integer = std::holds_alternative<uint64_t Case::*>(k.field);
+    const std::string range = (k.zero_means ? "0 or " : "") + interval(k.min, k.max);
+    return {k.key, integer ? "integer" : k.null_means ? "number or null" : "number", with_unit(range),
+            k.default_number ? shown(*k.default_number) : "", meaning};
+}
+
+}  // namespace
+
+CaseKeySpec CaseKeySpec::or_zero(const char *means, const char *why) const {
+    CaseKeySpec k = *this;
+    k.zero_means = means;
+    k.zero_why = why;
+    return k;
+}
+
+CaseKeySpec CaseKeySpec::or_null(const char *means) const {
+    CaseKeySpec k = *this;
+    k.null_means = means;
+    return k;
+}
+
+CaseKeySpec CaseKeySpec::scaled(uint64_t by) const {
+    CaseKeySpec k = *this;
+    k.scale = by;
+    return k;
+}
+
 const std::vector<CaseKeySpec> &case_key_specs() {
+    const KeyValue duration = KeyValue::of("duration_s");
     static const std::vector<CaseKeySpec> keys = {
-        {"name", "text", "", "the file name", "the case's name in reports and bundle folders"},
-        {"description", "text", "", "", "one line for reports"},
-        {"labels", "list of words", "", "[]", "ctest labels (ctest -L NAME)"},
-        {"image", "path", "", "build/firmware/flight.elf", "ELF, Intel HEX or bin to run, relative to the case file"},
-        {"rig", "preset name or path", "cases/rigs/NAME.yaml, or a .yaml path relative to the case", "paper-450", "the rig's physical parameters"},
-        {"rig_overrides", "mapping", "rig parameters below", "{}", "changes to the preset"},
-        {"plant", "rig | linear", "", "rig", "the Bullet hinge rig, or the linear rate model"},
-        {"linear_model", "{b0, a1, a0, period_s}", "rad/s, -, -, s", "paper (7), 0.005 s", "the model plant: linear runs"},
-        {"board", "board name or path", "boards/NAME.yaml, or a .yaml path relative to the case", "paper-rig",
-         "the board's wiring: which pins, timers, buses and USARTs connect the chip to the ESCs, sensors and link (docs/BOARDS.md)"},
-        {"sensors", "mapping", "gyro_bias_dps [x,y,z], gyro_noise_density_dps_rtHz, gyro_scale_error, gyro_cross_axis, accel_bias_g [x,y,z], "
-                              "accel_noise_density_g_rtHz, accel_cross_axis", "datasheet values", "sensor error parameters"},
-        {"initial_angle_rad", "number", "rad, [-1.5, 1.5]", "0", "hinge angle at power-on"},
-        {"duration_s", "number", "s, [0.01, 3600]", "10", "virtual time of the run"},
-        {"seed", "integer", "[0, 2^32 - 1]", "1", "sensor noise and gusts"},
-        {"wall_timeout_s", "number", "s, [1, 36000]", "60 + 10 duration_s", "the emulator is killed after this much wall time"},
-        {"instruction_ns", "32 | 64 | 128 | 256", "ns", "32", "cost of one guest instruction (icount)"},
-        {"link", "boolean", "", "true", "the bench talks to the firmware over the board's link USART"},
-        {"link_heartbeat_s", "number", "s, 0 or [0.01, 60]", "0.1", "the reference is re-sent this often (0: never)"},
-        {"mode", "off | pd | cnf | identify", "", "cnf", "the controller mode sent at setup_at_s"},
-        {"observer", "boolean", "", "false", "the disturbance observer on top of the mode"},
-        {"params", "mapping", "firmware parameters below", "{}", "sent at setup_at_s (SetParam)"},
-        {"params_file", "path", "", "", "a YAML mapping of more firmware parameters (hil identify writes one)"},
-        {"setup_at_s", "number", "s, [0, duration_s]", "0.05", "when mode and parameters are sent"},
-        {"arm_at_s", "number or null", "s, [0, duration_s]", "1.5", "when Arm is sent (null: never)"},
-        {"save_params_at_s", "number", "s, [0, duration_s]", "", "SaveParams (the firmware stores its parameters in flash)"},
-        {"read_params_at_s", "number", "s, [0, duration_s]", "", "GetParam for every parameter (criteria firmware.param.NAME)"},
-        {"reference", "list of shapes", "reference shapes below", "[]", "set-points, in time order"},
-        {"reference_update_s", "number", "s, [0.005, 1]", "0.01", "continuous references are sent this often"},
-        {"disturbance", "list of shapes", "disturbance shapes below", "[]", "torque about the hinge, in time order"},
-        {"faults", "list of {type, target, start_s, end_s, value}", "fault types below", "[]",
-         "faults inserted between the board and the rig"},
-        {"max_file_mb", "number", "MiB, [1, 65536]", "256", "cap on each recorded bundle file; past it the file ends with a line saying what was dropped, and what needs the whole file fails"},
-        {"max_bundle_mb", "number", "MiB, [1, 262144]", "1024", "cap on all the recorded files together, likewise"},
-        {"criteria", "mapping metric: {min, max}", "criteria below", "{}", "what the run must show; console / events: {match, never, from_s, to_s}"},
+        own_code("name", "text", "1-100 of A-Z a-z 0-9 . _ -, not starting with . or -", "the file name",
+            "the case's name in reports and bundle folders"),
+        text("description", &Case::description, 4096, "one line for reports"),
+        own_code("labels", "list of words", "", "[]", "ctest labels (ctest -L NAME)"),
+        own_code("image", "path", "", "build/firmware/flight.elf", "ELF, Intel HEX or bin to run, relative to the case file"),
+        own_code("rig", "preset name or path", "cases/rigs/NAME.yaml, or a .yaml path relative to the case", "paper-450", "the rig's physical parameters"),
+        own_code("rig_overrides", "mapping", "rig parameters below", "{}", "changes to the preset"),
+        choice("plant", &Case::plant, "", {"rig", "linear"}, "rig", "the Bullet hinge rig, or the linear rate model"),
+        own_code("linear_model", "{b0, a1, a0, period_s}", "linear model keys below", "paper (7)", "the model plant: linear runs"),
+        own_code("board", "board name or path", "boards/NAME.yaml, or a .yaml path relative to the case", "paper-rig",
+            "the board's wiring: which pins, timers, buses and USARTs connect the chip to the ESCs, sensors and link (docs/BOARDS.md)"),
+        own_code("sensors", "mapping", "sensor error keys below", "datasheet values", "sensor error parameters"),
+        number("initial_angle_rad", &Case::initial_angle_rad, "rad", -1.5, 1.5, 0.0, "hinge angle at power-on"),
+        number("duration_s", &Case::duration_s, "s", 0.01, 3600.0, 10.0, "virtual time of the run"),
+        number("seed", &Case::seed, "", 0.0, 4294967295.0, 1.0, "sensor noise and gusts"),
+        number("wall_timeout_s", &Case::wall_timeout_s, "s", 1.0, 36000.0, KeyValue::of("duration_s", 10, 60),
+               "the emulator is killed after this much wall time"),
+        choice("instruction_ns", &Case::instruction_ns, "ns", {"32", "64", "128", "256"}, "32", "cost of one guest instruction (icount)"),
+        boolean("link", &Case::link, true, "the bench talks to the firmware over the board's link USART"),
+        number("link_heartbeat_s", &Case::link_heartbeat_s, "s", kMinHeartbeat_s, 60.0, 0.1, "the reference is re-sent this often")
+            .or_zero("never", "a frame takes 0.4 ms on the 230400 baud link"),
+        choice("mode", &Case::mode, "", {"off", "pd", "cnf", "identify"}, "cnf", "the controller mode sent at setup_at_s"),
+        boolean("observer", &Case::observer, false, "the disturbance observer on top of the mode"),
+        own_code("params", "mapping", "firmware parameters below", "{}", "sent at setup_at_s (SetParam)"),
+        own_code("params_file", "path", "", "", "a YAML mapping of more firmware parameters (hil identify writes one)"),
+        number("setup_at_s", &Case::setup_at_s, "s", 0.0, duration, 0.05, "when mode and parameters are sent"),
+        number("arm_at_s", &Case::arm_at_s, "s", 0.0, duration, 1.5, "when Arm is sent").or_null("never"),
+        number("save_params_at_s", &Case::save_params_at_s, "s", 0.0, duration, std::nullopt,
+               "SaveParams (the firmware stores its parameters in flash)"),
+        number("read_params_at_s", &Case::read_params_at_s, "s", 0.0, duration, std::nullopt,
+               "GetParam for every parameter (criteria firmware.param.NAME)"),
+        own_code("reference", "list of shapes", "reference shapes below", "[]", "set-points, in time order"),
+        number("reference_update_s", &Case::reference_update_s, "s", 0.005, 1.0, 0.01, "continuous references are sent this often"),
+        own_code("disturbance", "list of shapes", "disturbance shapes below", "[]", "torque about the hinge, in time order"),
+        own_code("faults", "list of {type, target, start_s, end_s, value}", "fault types below", "[]", "faults inserted between the board and the rig"),
+        number("max_file_mb", &Case::max_file_bytes, "MiB", 1.0, 65536.0, 256.0,
+               "cap on each recorded bundle file; past it the file ends with a line saying what was dropped, and what needs the whole file fails")
+            .scaled(1u << 20),
+        number("max_bundle_mb", &Case::max_bundle_bytes, "MiB", 1.0, 262144.0, 1024.0, "cap on all the recorded files together, likewise")
+            .scaled(1u << 20),
+        own_code("criteria", "mapping metric: {min, max}", "criteria below", "{}",
+            "what the run must show; console / events: {match, never, from_s, to_s}"),
     };
     return keys;
+}
+
+double key_value(const KeyValue &v, const Case &c) {
+    if (!v.key) return v.plus;
+    for (const auto &k : case_key_specs())
+        if (v.key == std::string(k.key)) return v.plus + v.times * c.*std::get<double Case::*>(k.field);
+    throw std::logic_error(std::string("case_key_specs() has no number key '") + v.key + "'");
+}
+
+Case::Case() {
+    for (const auto &k : case_key_specs()) set_default(k, *this);
+    // A realistic zero-rate offset that the firmware must estimate.
+    gyro.axis[0].bias = 0.5;
+    gyro.axis[1].bias = -0.3;
+    gyro.axis[2].bias = 0.2;
+}
+
+const std::vector<SensorErrorSpec> &sensor_error_specs() {
+    using E = AxisErrorModel;
+    const auto gyro = [](Case &c, int a) -> E & { return c.gyro.axis[a]; };
+    const auto accel = [](Case &c, int a) -> E & { return c.imu.accel[a]; };
+    static const std::vector<SensorErrorSpec> specs = {
+        {"gyro_bias_dps", "dps", true, gyro, &E::bias, -100, 100, "zero-rate offset of each axis"},
+        {"gyro_noise_density_dps_rtHz", "dps/sqrt(Hz)", false, gyro, &E::noise_density, 0, 10, "rate noise density, every axis"},
+        {"gyro_scale_error", "fraction", false, gyro, &E::scale_error, -0.5, 0.5, "scale error, every axis: output x (1 + value)"},
+        {"gyro_cross_axis", "fraction", false, gyro, &E::cross_axis, -0.2, 0.2, "each axis also reads this much of each other axis's input"},
+        {"accel_bias_g", "g", true, accel, &E::bias, -100, 100, "zero-g offset of each axis"},
+        {"accel_noise_density_g_rtHz", "g/sqrt(Hz)", false, accel, &E::noise_density, 0, 1, "acceleration noise density, every axis"},
+        {"accel_cross_axis", "fraction", false, accel, &E::cross_axis, -0.2, 0.2, "each axis also reads this much of each other axis's input"},
+    };
+    return specs;
+}
+
+const std::vector<LinearModelKeySpec> &linear_model_key_specs() {
+    using L = LinearModelParams;
+    static const std::vector<LinearModelKeySpec> specs = {
+        {"b0", "rad/s", &L::b0, 1e-9, 100, "the numerator: the command's gain"},
+        {"a1", "-", &L::a1, -2, 2, "the denominator's coefficient of z"},
+        {"a0", "-", &L::a0, -1, 1, "the denominator's constant"},
+        {"period_s", "s", &L::period_s, 1e-4, 0.1, "the sample period T the model was identified at"},
+    };
+    return specs;
 }
 
 const std::vector<std::string> &criterion_metrics() {
@@ -266,7 +508,7 @@ const std::vector<std::string> &criterion_metrics() {
 
 std::string case_schema_markdown() {
     std::ostringstream o;
-    const auto row = [&](std::initializer_list<std::string> cells) {
+    const auto row = [&](const std::vector<std::string> &cells) {
         o << "|";
         for (const auto &c : cells) {
             std::string cell;
@@ -275,43 +517,49 @@ std::string case_schema_markdown() {
         }
         o << "\n";
     };
-    const auto num = [](double v) {
-        std::ostringstream n;
-        n << v;
-        return n.str();
+    const auto head = [&](const std::vector<std::string> &cells) {
+        row(cells);
+        row(std::vector<std::string>(cells.size(), "---"));
     };
     o << "<!-- Generated by `hil schema` from the case loader's own tables; ctest checks it. -->\n"
       << "# Case file schema\n\nA case is one YAML mapping. An unknown key, a wrong type or a value out of range is an "
          "error naming the file, the line and the key.\n\n## Top-level keys\n\n";
-    row({"key", "type", "unit, range", "default", "meaning"});
-    row({"---", "---", "---", "---", "---"});
-    for (const auto &k : case_key_specs()) row({k.key, k.type, k.unit_range, k.default_value, k.meaning});
+    head({"key", "type", "unit, range", "default", "meaning"});
+    for (const auto &k : case_key_specs()) row(shown_row(k));
+    o << "\n## Sensor errors (sensors)\n\nA bias is a list [x, y, z]; the others apply to every axis.\n\n";
+    head({"key", "unit", "range", "default", "meaning"});
+    Case defaults;
+    for (const auto &s : sensor_error_specs()) {
+        std::vector<std::string> axes;
+        for (int a = 0; a < (s.per_axis ? 3 : 1); ++a) axes.push_back(shown(s.axis(defaults, a).*(s.field)));
+        row({s.key, s.unit, interval(s.min, s.max), s.per_axis ? "[" + joined(axes, ", ") + "]" : axes[0], s.meaning});
+    }
+    o << "\n## Linear model (linear_model)\n\nThe rate model Ghat(z) = b0 / (z^2 + a1 z + a0) of the paper's (7), or an identified one.\n\n";
+    head({"key", "unit", "range", "default", "meaning"});
+    for (const auto &k : linear_model_key_specs())
+        row({k.key, k.unit, interval(k.min, k.max), shown(LinearModelParams{}.*(k.field)), k.meaning});
     for (const auto &[title, shapes] : {std::pair{"Reference shapes", &reference_shapes()}, std::pair{"Disturbance shapes", &disturbance_shapes()}}) {
         o << "\n## " << title << "\n\nEach `{type, at_s, ...}`; each starts after the previous one ended.\n\n";
-        row({"type", "keys (range)"});
-        row({"---", "---"});
+        head({"type", "keys (range)"});
         for (const auto &sh : *shapes) {
             std::string keys = "at_s";
-            for (const auto &k : sh.keys) keys += std::string(", ") + k.key + " [" + num(k.min) + ", " + num(k.max) + "]";
+            for (const auto &k : sh.keys) keys += std::string(", ") + k.key + " " + interval(k.min, k.max);
             if (std::string(sh.type) == "prbs") keys += ", length [1, 127] (default 127)";
             row({sh.type, keys});
         }
     }
     o << "\n## Fault types\n\n";
-    row({"type", "target", "value", "what it does"});
-    row({"---", "---", "---", "---"});
+    head({"type", "target", "value", "what it does"});
     for (const auto &f : fault_type_specs())
-        row({f.type, f.targets, f.value_unit ? std::string(f.value_unit) + " [" + num(f.value_min) + ", " + num(f.value_max) + "]" : "-", f.meaning});
+        row({f.type, f.targets, f.value_unit ? std::string(f.value_unit) + " " + interval(f.value_min, f.value_max) : "-", f.meaning});
     o << "\n## Firmware parameters (params)\n\n";
-    row({"name", "unit", "default", "range", "meaning"});
-    row({"---", "---", "---", "---", "---"});
+    head({"name", "unit", "default", "range", "meaning"});
     for (const auto &p : hlink::kParamSpecs)
-        row({p.name, p.unit, num(p.default_value), (p.exclusive ? "(" : "[") + num(p.min) + ", " + num(p.max) + (p.exclusive ? ")" : "]"),
+        row({p.name, p.unit, shown(p.default_value), (p.exclusive ? "(" : "[") + shown(p.min) + ", " + shown(p.max) + (p.exclusive ? ")" : "]"),
              p.description});
     o << "\n## Rig parameters (rig_overrides, cases/rigs/*.yaml)\n\n";
-    row({"name", "unit", "range", "meaning"});
-    row({"---", "---", "---", "---"});
-    for (const auto &p : rig_param_specs()) row({p.name, p.unit, "[" + num(p.min) + ", " + num(p.max) + "]", p.description});
+    head({"name", "unit", "range", "meaning"});
+    for (const auto &p : rig_param_specs()) row({p.name, p.unit, interval(p.min, p.max), p.description});
     o << "\n## Criteria\n\n`metric: {min: X, max: Y}` on any of these (metrics.json), `firmware.param.NAME` for a "
          "parameter read back, `console: {match: RE, never: RE, from_s: S, to_s: S}` on the console USART (the link's unless the board names one), and `events: {...}` "
          "the same on the event log, one line `kind detail` an event (events.tsv without its times):\n\n";
@@ -395,44 +643,18 @@ Case load_bundle_case(const std::string &bundle_dir, const std::string &presets_
     return load_case(bundle_dir + "/case.yaml", presets_dir, options);
 }
 
-Case parse_case(const std::string &text, const std::string &path, const std::string &presets_dir, const CaseOptions &given) {
-    CaseOptions options = given;
-    if (options.boards_dir.empty()) options.boards_dir = default_boards_dir();
-    const Reader r(path);
-    const YAML::Node root = load_yaml(r, text);
-    if (!root.IsMap()) r.fail(root, "a case is a mapping of keys (name, duration_s, reference, criteria, ...)");
-    {
-        std::vector<std::string> keys;
-        for (const auto &k : case_key_specs()) keys.push_back(k.key);
-        r.only(root, "the case", keys);
-    }
-    Case c;
-    c.path = path;
-    c.name = root["name"] ? r.text(root["name"], "name", 200) : fs::path(path).stem().string();
-    if (std::string why; !valid_case_name(c.name, why))
-        r.fail(root["name"] ? root["name"] : root,
-               std::string("the case's name") + (root["name"] ? "" : " (its file name)") + " " + why +
-                   ": it names the bundle folder and the reports" + (root["name"] ? "" : "; rename the file or set 'name:'"));
-    if (root["description"]) c.description = r.text(root["description"], "description");
-    if (const YAML::Node l = root["labels"]) {
-        if (!l.IsSequence()) r.fail(l, "'labels' must be a list of words");
-        for (const auto &x : l) {
-            c.labels.push_back(r.text(x, "labels", 64));
-            if (c.labels.back().empty() || c.labels.back().find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
-                r.fail(x, "a label is a word of letters, digits, '_' and '-'");
-        }
-    }
-    if (const YAML::Node img = root["image"])
-        c.image = options.open_files ? file_ref(r, img, "image", path, 64u << 20, options.allow_outside_paths) : r.text(img, "image");
-    // Rig: preset first, then the case's overrides.
+namespace {
+
+// The rig preset (the case's rig_overrides apply on top of it), and the board as the case, the
+// bundle or the command line names it.
+void load_rig_and_board(const Reader &r, const YAML::Node &root, const std::string &path, const std::string &presets_dir,
+                        const CaseOptions &options, Case &c) {
     c.rig_preset = root["rig"] ? r.text(root["rig"], "rig", 1000) : "paper-450";
-    {
-        const std::string preset_path = c.rig_file = preset_file(r, root["rig"], "rig", c.rig_preset, presets_dir, path, options);
-        const Reader pr(preset_path);
-        const YAML::Node preset = load_yaml(pr, read_small_file(preset_path));
-        pr.only(preset, "the rig preset", {"name", "description", "params"});
-        if (preset["params"]) apply_rig(pr, preset["params"], "params", c.rig);
-    }
+    c.rig_file = preset_file(r, root["rig"], "rig", c.rig_preset, presets_dir, path, options);
+    const Reader pr(c.rig_file);
+    const YAML::Node preset = load_yaml(pr, read_small_file(c.rig_file));
+    pr.only(preset, "the rig preset", {"name", "description", "params"});
+    if (preset["params"]) apply_rig(pr, preset["params"], "params", c.rig);
     c.board_ref = root["board"] ? r.text(root["board"], "board", 1000) : kDefaultBoard;
     if (!options.bundle_dir.empty() && fs::is_regular_file(options.bundle_dir + "/board.yaml")) {
         c.board = load_board(options.bundle_dir + "/board.yaml", options.boards_dir);  // the board the bundle ran on
@@ -444,49 +666,10 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     } else {
         c.board = load_board(preset_file(r, root["board"], "board", c.board_ref, options.boards_dir, path, options), options.boards_dir);
     }
-    if (root["rig_overrides"]) apply_rig(r, root["rig_overrides"], "rig_overrides", c.rig);
-    if (root["plant"]) {
-        c.plant = r.text(root["plant"], "plant", 16);
-        if (c.plant != "rig" && c.plant != "linear") r.fail(root["plant"], "'plant' must be rig (Bullet) or linear (rate model)");
-    }
-    if (const YAML::Node lm = root["linear_model"]) {
-        r.only(lm, "linear_model", {"b0", "a1", "a0", "period_s"});
-        c.linear.b0 = r.number(lm, "b0", 1e-9, 100.0, c.linear.b0);
-        c.linear.a1 = r.number(lm, "a1", -2.0, 2.0, c.linear.a1);
-        c.linear.a0 = r.number(lm, "a0", -1.0, 1.0, c.linear.a0);
-        c.linear.period_s = r.number(lm, "period_s", 1e-4, 0.1, c.linear.period_s);
-    }
-    // Default sensor errors: a realistic zero-rate offset that the firmware must estimate.
-    c.gyro.axis[0].bias = 0.5;
-    c.gyro.axis[1].bias = -0.3;
-    c.gyro.axis[2].bias = 0.2;
-    if (root["sensors"]) load_sensors(r, root["sensors"], c);
+}
 
-    c.initial_angle_rad = r.number(root, "initial_angle_rad", -1.5, 1.5, 0.0);
-    c.duration_s = r.number(root, "duration_s", 0.01, 3600.0, 10.0);
-    c.seed = static_cast<uint64_t>(r.number(root, "seed", 0.0, 4294967295.0, 1.0));
-    c.gyro.seed = c.seed * 2 + 1;
-    c.imu.seed = c.seed * 2 + 2;
-    c.wall_timeout_s = r.number(root, "wall_timeout_s", 1.0, 36000.0, 60.0 + c.duration_s * 10.0);
-    if (const YAML::Node n = root["instruction_ns"]) {
-        const double v = r.number(n, "instruction_ns", 32, 256);
-        if (v != 32 && v != 64 && v != 128 && v != 256)
-            r.fail(n, "'instruction_ns' must be 32, 64, 128 or 256 (QEMU icount shift 5..8)");
-        c.instruction_ns = static_cast<unsigned>(v);
-    }
-    if (root["link"]) c.link = r.boolean(root["link"], "link");
-    c.link_heartbeat_s = r.number(root, "link_heartbeat_s", 0.0, 60.0, c.link_heartbeat_s);
-    if (c.link_heartbeat_s > 0 && c.link_heartbeat_s < kMinHeartbeat_s)
-        r.fail(root["link_heartbeat_s"], "'link_heartbeat_s' is 0 (never) or at least " + std::to_string(kMinHeartbeat_s) +
-                                             " s (a frame takes 0.4 ms on the 230400 baud link)");
-    c.max_file_bytes = static_cast<uint64_t>(r.number(root, "max_file_mb", 1, 65536, static_cast<double>(c.max_file_bytes >> 20))) << 20;
-    c.max_bundle_bytes = static_cast<uint64_t>(r.number(root, "max_bundle_mb", 1, 262144, static_cast<double>(c.max_bundle_bytes >> 20))) << 20;
-    if (root["observer"]) c.observer = r.boolean(root["observer"], "observer");
-    if (root["mode"]) {
-        c.mode = r.text(root["mode"], "mode", 16);
-        if (c.mode != "off" && c.mode != "pd" && c.mode != "cnf" && c.mode != "identify")
-            r.fail(root["mode"], "'mode' must be one of off, pd, cnf, identify");
-    }
+// Firmware parameters: a params_file's, then the case's own.
+void load_params(const Reader &r, const YAML::Node &root, const std::string &path, const CaseOptions &options, Case &c) {
     if (const YAML::Node pf = root["params_file"]; pf && !options.open_files) {
         r.text(pf, "params_file");
     } else if (pf) {  // e.g. hil identify's identified_params.yaml
@@ -514,14 +697,114 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
             c.params[k] = v;
         }
     }
-    c.setup_at_s = r.number(root, "setup_at_s", 0.0, c.duration_s, c.setup_at_s);
-    if (const YAML::Node a = root["arm_at_s"]) {
-        if (a.IsNull()) c.arm_at_s.reset();
-        else c.arm_at_s = r.number(a, "arm_at_s", 0.0, c.duration_s);
+}
+
+void load_faults(const Reader &r, const YAML::Node &fl, Case &c) {
+    if (!fl.IsSequence()) r.fail(fl, "'faults' must be a list");
+    for (const auto &f : fl) {
+        r.only(f, "a fault", {"type", "target", "start_s", "end_s", "value"});
+        if (!f["type"] || !f["target"] || !f["start_s"]) r.fail(f, "a fault needs 'type', 'target' and 'start_s'");
+        FaultSpec spec{r.text(f["type"], "type", 32), r.text(f["target"], "target", 16),
+                       r.number(f["start_s"], "start_s", 0.0, c.duration_s), c.duration_s};
+        if (f["end_s"]) spec.end_s = r.number(f["end_s"], "end_s", spec.start_s, c.duration_s);
+        const FaultTypeSpec *ft = nullptr;
+        for (const auto &t : fault_type_specs())
+            if (spec.type == t.type) ft = &t;
+        if (!ft) {
+            std::string list;
+            for (const auto &t : fault_type_specs()) list += (list.empty() ? "" : ", ") + std::string(t.type);
+            r.fail(f["type"], "unknown fault type '" + spec.type + "' (" + list + ")");
+        }
+        const std::string alias = spec.target;
+        spec.target = board_target(spec.target, c.board);
+        const std::string as = alias == spec.target ? "" : " (" + alias + " on board " + c.board.name + ")";
+        if (spec.target.empty()) r.fail(f["target"], "board " + c.board.name + " has no " + alias);
+        if (!ft->target_ok(spec.target))
+            r.fail(f["target"], "'" + spec.type + "' targets " + ft->targets + ", not '" + spec.target + "'" + as);
+        if (const std::string why = fault_off_board(spec, c.board); !why.empty()) r.fail(f["target"], why);
+        if (ft->value_unit && !f["value"])
+            r.fail(f, "'" + spec.type + "' needs 'value' [" + ft->value_unit + "]");
+        if (!ft->value_unit && f["value"]) r.fail(f["value"], "'" + spec.type + "' takes no 'value'");
+        if (ft->value_unit) spec.value = r.number(f["value"], "value", ft->value_min, ft->value_max);
+        if (spec.type == "sensor_spike") spec.end_s = std::min(c.duration_s, spec.start_s + kSpikeLength_s);
+        c.faults.push_back(spec);
     }
-    for (const auto &[key, slot] : {std::pair{"save_params_at_s", &c.save_params_at_s}, std::pair{"read_params_at_s", &c.read_params_at_s}})
-        if (root[key]) *slot = r.number(root[key], key, 0.0, c.duration_s);
-    c.reference_update_s = r.number(root, "reference_update_s", 0.005, 1.0, c.reference_update_s);
+}
+
+void load_criteria(const Reader &r, const YAML::Node &cr, Case &c) {
+    if (!cr.IsMap()) r.fail(cr, "'criteria' must be a mapping of metric: {min: X, max: Y}");
+    const std::set<std::string> known(criterion_metrics().begin(), criterion_metrics().end());
+    for (const auto &kv : cr) {
+        const std::string k = kv.first.Scalar();
+        if (k == "console" || k == "events") {
+            r.only(kv.second, "criterion " + k, {"match", "never", "from_s", "to_s"});
+            Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, 0, 1e300, kv.first.Mark().line + 1};
+            c1.from_s = r.number(kv.second, "from_s", 0.0, c.duration_s, 0.0);
+            c1.to_s = r.number(kv.second, "to_s", c1.from_s, c.duration_s, c.duration_s);
+            for (const char *which : {"match", "never"}) {
+                if (!kv.second[which]) continue;
+                const std::string re = r.text(kv.second[which], k + "." + which, 1000);
+                if (std::string why; !valid_pattern(re, why))
+                    r.fail(kv.second[which], k + "." + which + ": bad regular expression (RE2 syntax): " + why);
+                (std::string(which) == "match" ? c1.match : c1.never) = re;
+            }
+            if (!c1.match && !c1.never) r.fail(kv.second, "criterion " + k + " needs 'match' or 'never'");
+            c.criteria.push_back(c1);
+            continue;
+        }
+        const bool firmware_fact = k.rfind("firmware.param.", 0) == 0 && hlink::param_spec(k.substr(15).c_str());
+        if (!known.count(k) && !firmware_fact) {
+            std::string list;
+            for (const auto &a : known) list += (list.empty() ? "" : ", ") + a;
+            r.fail(kv.first, "unknown criterion '" + k + "' (known: " + list + ", firmware.param.NAME)");
+        }
+        r.only(kv.second, "criterion " + k, {"min", "max"});
+        Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, 0, 1e300, kv.first.Mark().line + 1};
+        if (kv.second["min"]) c1.min = r.number(kv.second["min"], k + ".min", -1e12, 1e12);
+        if (kv.second["max"]) c1.max = r.number(kv.second["max"], k + ".max", -1e12, 1e12);
+        if (!c1.min && !c1.max) r.fail(kv.second, "criterion " + k + " needs 'min' or 'max'");
+        c.criteria.push_back(c1);
+    }
+}
+
+}  // namespace
+
+Case parse_case(const std::string &text, const std::string &path, const std::string &presets_dir, const CaseOptions &given) {
+    CaseOptions options = given;
+    if (options.boards_dir.empty()) options.boards_dir = default_boards_dir();
+    const Reader r(path);
+    const YAML::Node root = load_yaml(r, text);
+    if (!root.IsMap()) r.fail(root, "a case is a mapping of keys (name, duration_s, reference, criteria, ...)");
+    r.only(root, "the case", keys_of(case_key_specs()));
+    Case c;
+    c.path = path;
+    c.name = root["name"] ? r.text(root["name"], "name", 200) : fs::path(path).stem().string();
+    if (std::string why; !valid_case_name(c.name, why))
+        r.fail(root["name"] ? root["name"] : root,
+               std::string("the case's name") + (root["name"] ? "" : " (its file name)") + " " + why +
+                   ": it names the bundle folder and the reports" + (root["name"] ? "" : "; rename the file or set 'name:'"));
+    // The scalar keys, each through its row, in the table's order (a bound's key before the bounded).
+    for (const auto &k : case_key_specs()) read_key(r, root[k.key], k, c);
+    c.gyro.seed = c.seed * 2 + 1;
+    c.imu.seed = c.seed * 2 + 2;
+    if (const YAML::Node l = root["labels"]) {
+        if (!l.IsSequence()) r.fail(l, "'labels' must be a list of words");
+        for (const auto &x : l) {
+            c.labels.push_back(r.text(x, "labels", 64));
+            if (c.labels.back().empty() || c.labels.back().find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos)
+                r.fail(x, "a label is a word of letters, digits, '_' and '-'");
+        }
+    }
+    if (const YAML::Node img = root["image"])
+        c.image = options.open_files ? file_ref(r, img, "image", path, 64u << 20, options.allow_outside_paths) : r.text(img, "image");
+    load_rig_and_board(r, root, path, presets_dir, options, c);
+    if (root["rig_overrides"]) apply_rig(r, root["rig_overrides"], "rig_overrides", c.rig);
+    if (const YAML::Node lm = root["linear_model"]) {
+        r.only(lm, "linear_model", keys_of(linear_model_key_specs()));
+        for (const auto &k : linear_model_key_specs()) c.linear.*(k.field) = r.number(lm, k.key, k.min, k.max, c.linear.*(k.field));
+    }
+    if (root["sensors"]) load_sensors(r, root["sensors"], c);
+    load_params(r, root, path, options, c);
     c.reference_shape = load_shapes(r, root["reference"], "reference", reference_shapes(), c.duration_s);
     c.disturbance_shape = load_shapes(r, root["disturbance"], "disturbance", disturbance_shapes(), c.duration_s);
     for (const auto &p : expand_segments(c.reference_shape, c.reference_update_s, c.seed)) {
@@ -531,72 +814,8 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     }
     for (const auto &p : expand_segments(c.disturbance_shape, 1e-3, c.seed)) c.disturbance.push_back({p.t_s, p.value});
     c.first_reference_is_step = !c.reference_shape.empty() && c.reference_shape.front().type == "step";
-    if (const YAML::Node fl = root["faults"]) {
-        if (!fl.IsSequence()) r.fail(fl, "'faults' must be a list");
-        for (const auto &f : fl) {
-            r.only(f, "a fault", {"type", "target", "start_s", "end_s", "value"});
-            if (!f["type"] || !f["target"] || !f["start_s"]) r.fail(f, "a fault needs 'type', 'target' and 'start_s'");
-            FaultSpec spec{r.text(f["type"], "type", 32), r.text(f["target"], "target", 16),
-                           r.number(f["start_s"], "start_s", 0.0, c.duration_s), c.duration_s};
-            if (f["end_s"]) spec.end_s = r.number(f["end_s"], "end_s", spec.start_s, c.duration_s);
-            const FaultTypeSpec *ft = nullptr;
-            for (const auto &t : fault_type_specs())
-                if (spec.type == t.type) ft = &t;
-            if (!ft) {
-                std::string list;
-                for (const auto &t : fault_type_specs()) list += (list.empty() ? "" : ", ") + std::string(t.type);
-                r.fail(f["type"], "unknown fault type '" + spec.type + "' (" + list + ")");
-            }
-            const std::string alias = spec.target;
-            spec.target = board_target(spec.target, c.board);
-            const std::string as = alias == spec.target ? "" : " (" + alias + " on board " + c.board.name + ")";
-            if (spec.target.empty()) r.fail(f["target"], "board " + c.board.name + " has no " + alias);
-            if (!ft->target_ok(spec.target))
-                r.fail(f["target"], "'" + spec.type + "' targets " + ft->targets + ", not '" + spec.target + "'" + as);
-            if (const std::string why = fault_off_board(spec, c.board); !why.empty()) r.fail(f["target"], why);
-            if (ft->value_unit && !f["value"])
-                r.fail(f, "'" + spec.type + "' needs 'value' [" + ft->value_unit + "]");
-            if (!ft->value_unit && f["value"]) r.fail(f["value"], "'" + spec.type + "' takes no 'value'");
-            if (ft->value_unit) spec.value = r.number(f["value"], "value", ft->value_min, ft->value_max);
-            if (spec.type == "sensor_spike") spec.end_s = std::min(c.duration_s, spec.start_s + kSpikeLength_s);
-            c.faults.push_back(spec);
-        }
-    }
-    if (const YAML::Node cr = root["criteria"]) {
-        if (!cr.IsMap()) r.fail(cr, "'criteria' must be a mapping of metric: {min: X, max: Y}");
-        const std::set<std::string> known(criterion_metrics().begin(), criterion_metrics().end());
-        for (const auto &kv : cr) {
-            const std::string k = kv.first.Scalar();
-            if (k == "console" || k == "events") {
-                r.only(kv.second, "criterion " + k, {"match", "never", "from_s", "to_s"});
-                Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, 0, 1e300, kv.first.Mark().line + 1};
-                c1.from_s = r.number(kv.second, "from_s", 0.0, c.duration_s, 0.0);
-                c1.to_s = r.number(kv.second, "to_s", c1.from_s, c.duration_s, c.duration_s);
-                for (const char *which : {"match", "never"}) {
-                    if (!kv.second[which]) continue;
-                    const std::string re = r.text(kv.second[which], k + "." + which, 1000);
-                    if (std::string why; !valid_pattern(re, why))
-                        r.fail(kv.second[which], k + "." + which + ": bad regular expression (RE2 syntax): " + why);
-                    (std::string(which) == "match" ? c1.match : c1.never) = re;
-                }
-                if (!c1.match && !c1.never) r.fail(kv.second, "criterion " + k + " needs 'match' or 'never'");
-                c.criteria.push_back(c1);
-                continue;
-            }
-            const bool firmware_fact = k.rfind("firmware.param.", 0) == 0 && hlink::param_spec(k.substr(15).c_str());
-            if (!known.count(k) && !firmware_fact) {
-                std::string list;
-                for (const auto &a : known) list += (list.empty() ? "" : ", ") + a;
-                r.fail(kv.first, "unknown criterion '" + k + "' (known: " + list + ", firmware.param.NAME)");
-            }
-            r.only(kv.second, "criterion " + k, {"min", "max"});
-            Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, 0, 1e300, kv.first.Mark().line + 1};
-            if (kv.second["min"]) c1.min = r.number(kv.second["min"], k + ".min", -1e12, 1e12);
-            if (kv.second["max"]) c1.max = r.number(kv.second["max"], k + ".max", -1e12, 1e12);
-            if (!c1.min && !c1.max) r.fail(kv.second, "criterion " + k + " needs 'min' or 'max'");
-            c.criteria.push_back(c1);
-        }
-    }
+    if (const YAML::Node fl = root["faults"]) load_faults(r, fl, c);
+    if (const YAML::Node cr = root["criteria"]) load_criteria(r, cr, c);
     return c;
 }
 

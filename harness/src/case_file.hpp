@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "hil/run_config.hpp"
@@ -34,7 +35,10 @@ struct Criterion {
     int line = 0;
 };
 
+// A case as loaded. The members a scalar top-level key sets (duration_s, mode, ...) take their
+// value and their default from that key's row of case_key_specs(); Case() holds every default.
 struct Case {
+    Case();
     std::string path;                 // the case file
     std::string name;
     std::string description;
@@ -45,28 +49,28 @@ struct Case {
     std::string board_ref;            // likewise the board (board.file: the file it resolved to)
     Board board;
     RigParams rig;
-    std::string plant = "rig";        // rig (Bullet) | linear (the rate model `linear`)
+    std::string plant;                // rig (Bullet) | linear (the rate model `linear`)
     LinearModelParams linear;         // paper (7) unless the case gives another
     L3gd20Params gyro;
     Lsm303Params imu;
-    double initial_angle_rad = 0;
-    double duration_s = 10;
-    uint64_t seed = 1;
-    double wall_timeout_s = 120;
-    unsigned instruction_ns = 32;     // CPU cost of one instruction (icount): 32 (48 MHz, CPI 1.5), 64, 128, 256
+    double initial_angle_rad;
+    double duration_s;
+    uint64_t seed;
+    double wall_timeout_s;
+    unsigned instruction_ns;          // CPU cost of one instruction (icount): 32 (48 MHz, CPI 1.5), 64, 128, 256
     unsigned gdb_port = 0;            // hil run --gdb: QEMU waits for gdb on 127.0.0.1:PORT (0: no gdb)
-    bool link = true;                 // the bench talks to the firmware over the board's link USART
-    double link_heartbeat_s = 0.1;    // the bench re-sends the reference this often (0: never)
-    std::string mode = "cnf";         // off | pd | cnf | identify
-    bool observer = false;            // the disturbance observer of Fig. 2 on top of the mode
+    bool link;                        // the bench talks to the firmware over the board's link USART
+    double link_heartbeat_s;          // the bench re-sends the reference this often (0: never)
+    std::string mode;                 // off | pd | cnf | identify
+    bool observer;                    // the disturbance observer of Fig. 2 on top of the mode
     std::map<std::string, double> params;  // firmware parameters (link ParamId names)
-    double setup_at_s = 0.05;         // when mode and parameters are sent
-    std::optional<double> arm_at_s = 1.5;
+    double setup_at_s;                // when mode and parameters are sent
+    std::optional<double> arm_at_s;
     std::optional<double> save_params_at_s;   // SaveParams (the firmware stores its parameters in flash)
     std::optional<double> read_params_at_s;   // GetParam for every parameter (firmware.param.NAME)
     std::vector<Segment> reference_shape;     // as written: steps, ramps, doublets, sweeps ...
     std::vector<Segment> disturbance_shape;
-    double reference_update_s = 0.01;         // continuous references are sent this often
+    double reference_update_s;                // continuous references are sent this often
     // Expanded: every set-point change the bench sends / every torque change.
     std::vector<ReferenceStep> reference;
     std::vector<TorqueStep> disturbance;
@@ -74,8 +78,8 @@ struct Case {
     std::vector<FaultSpec> faults;
     std::vector<Criterion> criteria;
     // Caps on what the run records: each bundle file, and the bundle as a whole (bytes).
-    uint64_t max_file_bytes = 256ull << 20;
-    uint64_t max_bundle_bytes = 1024ull << 20;
+    uint64_t max_file_bytes;
+    uint64_t max_bundle_bytes;
     // Benchmark baselines, set from the command line only.
     bool record = true;
     bool null_plant = false;
@@ -118,16 +122,79 @@ struct FaultTypeSpec {
 };
 const std::vector<FaultTypeSpec> &fault_type_specs();
 
-// The top-level keys of a case: the loader accepts these and no other.
+// A bound or the default of a number key: a constant, or plus + times x the value of another
+// number key (setup_at_s <= duration_s; wall_timeout_s defaults to 60 + 10 duration_s). That
+// key comes earlier in case_key_specs(), which is the order the loader reads them in.
+struct KeyValue {
+    double plus = 0, times = 0;
+    const char *key = nullptr;
+    KeyValue(double constant) : plus(constant) {}
+    static KeyValue of(const char *key, double times = 1, double plus = 0) {
+        KeyValue v(plus);
+        v.times = times;
+        v.key = key;
+        return v;
+    }
+};
+
+// The Case member a scalar key sets; its type is how the key is read: a number (double, or
+// optional: no value unless given), an integer (uint64_t), one of a few numbers (unsigned),
+// a boolean, a text or one of a few words (std::string). None: the key has its own code.
+using CaseField = std::variant<std::monostate, double Case::*, std::optional<double> Case::*, uint64_t Case::*,
+                               unsigned Case::*, bool Case::*, std::string Case::*>;
+
+// The top-level keys of a case: the loader accepts these and no other. A scalar key is read
+// through its row, and docs/CASES.md shows the same row: its range and default are these.
 struct CaseKeySpec {
-    const char *key, *type, *unit_range, *default_value, *meaning;
+    CaseKeySpec(const char *key_, CaseField field_, const char *meaning_) : key(key_), field(field_), meaning(meaning_) {}
+    const char *key;
+    CaseField field;
+    const char *unit = "";                   // of the value as written (an integer: before scale)
+    KeyValue min = 0.0, max = 0.0;           // a number's range; one of a few: the first and last choice
+    std::optional<KeyValue> default_number;  // a number's; none: the member has no value unless given
+    uint64_t scale = 1;                      // an integer's member holds the value x scale (MiB -> bytes)
+    const char *zero_means = nullptr;        // 0 is allowed too, below min, and means this ("never")
+    const char *zero_why = "";               // why nothing between 0 and min is
+    const char *null_means = nullptr;        // null is allowed and means this (the member has no value)
+    std::vector<std::string> choices;        // one of a few: the values, as written
+    size_t max_len = 0;                      // a text's or a word's longest
+    std::string default_text;                // a text's, a choice's or a boolean's default, as written
+    const char *meaning;
+    // A key with its own code: its type, unit and range, and default as docs/CASES.md shows them.
+    struct Documented {
+        const char *type = "", *unit_range = "", *default_value = "";
+    } documented;
+
+    CaseKeySpec or_zero(const char *means, const char *why) const;
+    CaseKeySpec or_null(const char *means) const;
+    CaseKeySpec scaled(uint64_t by) const;
 };
 const std::vector<CaseKeySpec> &case_key_specs();
+// A bound's or default's value in this case (its key's value as loaded so far).
+double key_value(const KeyValue &v, const Case &c);
+
+// The keys of `sensors`: each sets one field of the error model of all three axes of one sensor.
+struct SensorErrorSpec {
+    const char *key, *unit;
+    bool per_axis;  // a list [x, y, z]; else one value for the three axes
+    AxisErrorModel &(*axis)(Case &c, int a);
+    double AxisErrorModel::*field;
+    double min, max;
+    const char *meaning;
+};
+const std::vector<SensorErrorSpec> &sensor_error_specs();
+
+// The keys of `linear_model`: each a field of LinearModelParams (its default there).
+struct LinearModelKeySpec {
+    const char *key, *unit;
+    double LinearModelParams::*field;
+    double min, max;
+    const char *meaning;
+};
+const std::vector<LinearModelKeySpec> &linear_model_key_specs();
+
 const std::vector<std::string> &criterion_metrics();
 // The whole schema (keys, shapes, faults, parameters, criteria) as Markdown.
 std::string case_schema_markdown();
-
-// The firmware parameters a case may set, with their link ids, units and ranges.
-
 
 }  // namespace hil
