@@ -63,6 +63,7 @@ public:
         }
         if (!std::isfinite(v) || v < min || v > max) {
             std::ostringstream os;
+            os.precision(12);  // whole bounds as written (4294967295, not 4.29497e+09)
             os << "'" << key << "' = " << (echo_ ? n.Scalar() : std::string("(value not shown)")) << " is out of range ["
                << min << ", " << max << "]";
             fail(n, os.str());

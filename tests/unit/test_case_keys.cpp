@@ -35,6 +35,7 @@ double step(double v) { return v == 0 ? 1e-9 : std::fabs(v) * 1e-9; }
 // The range as Reader::number prints it in its error.
 std::string range_text(double min, double max) {
     std::ostringstream o;
+    o.precision(12);  // as errors print a range: whole bounds as written
     o << "[" << min << ", " << max << "]";
     return o.str();
 }
