@@ -431,6 +431,12 @@ Board load_board(const std::string &path, const std::string &boards_dir) {
     return b;
 }
 
+Board load_named_board(const std::string &name_or_file, const std::string &boards_dir) {
+    const std::string file = is_preset_name(name_or_file) ? boards_dir + "/" + name_or_file + ".yaml" : name_or_file;
+    if (!fs::is_regular_file(file)) throw InputError(name_or_file + ": no board file " + file);
+    return load_board(file, boards_dir);
+}
+
 std::vector<Board> list_boards(const std::string &boards_dir) {
     std::vector<Board> out;
     std::error_code ec;

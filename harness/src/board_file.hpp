@@ -23,6 +23,11 @@ Board load_board(const std::string &path, const std::string &boards_dir);
 // digits, '-', '_') rather than a path to a file beside the case.
 bool is_preset_name(const std::string &value);
 
+// A board the user names on the command line (--board, hil board-header): NAME in
+// boards_dir, or a board file anywhere (the user's own word: no tree limit). InputError if
+// there is no such file.
+Board load_named_board(const std::string &name_or_file, const std::string &boards_dir);
+
 // The boards shipped in boards_dir (sorted by name), for `hil boards`.
 std::vector<Board> list_boards(const std::string &boards_dir);
 

@@ -660,9 +660,7 @@ void load_rig_and_board(const Reader &r, const YAML::Node &root, const std::stri
         c.board = load_board(options.bundle_dir + "/board.yaml", options.boards_dir);  // the board the bundle ran on
     } else if (!options.board_override.empty()) {  // hil run --board: the user's word, from the command line
         c.board_ref = options.board_override;
-        const std::string file = is_preset_name(c.board_ref) ? options.boards_dir + "/" + c.board_ref + ".yaml" : c.board_ref;
-        if (!fs::is_regular_file(file)) throw InputError("--board " + c.board_ref + ": no board file " + file);
-        c.board = load_board(file, options.boards_dir);
+        c.board = load_named_board(c.board_ref, options.boards_dir);
     } else {
         c.board = load_board(preset_file(r, root["board"], "board", c.board_ref, options.boards_dir, path, options), options.boards_dir);
     }

@@ -376,9 +376,7 @@ int cmd_boards() {
 int cmd_board_header(const std::string &board, const std::string &out) {
     try {
         const std::string dir = default_boards_dir();
-        const std::string file = is_preset_name(board) ? dir + "/" + board + ".yaml" : board;
-        if (!fs::is_regular_file(file)) throw InputError(board + ": no board file " + file);
-        const std::string text = board_header(load_board(file, dir));
+        const std::string text = board_header(load_named_board(board, dir));
         if (out.empty()) { std::fputs(text.c_str(), stdout); return kPass; }
         std::ifstream old(out);
         std::stringstream was;
