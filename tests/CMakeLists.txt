@@ -8,7 +8,7 @@ add_executable(unit_tests
   unit/test_stm32f072.cpp unit/test_sensor_pins.cpp unit/test_sensor_fifo.cpp unit/test_recordings.cpp unit/test_fail_closed.cpp
   unit/test_image_trailer.cpp unit/test_board_file.cpp unit/test_case_keys.cpp
   unit/test_findings.cpp
-  unit/test_stm32f0_crc.cpp unit/test_stm32f0_spi.cpp
+  unit/test_stm32f0_crc.cpp unit/test_stm32f0_spi.cpp unit/test_stm32f0_adc.cpp
   unit/test_fault_types.cpp unit/test_run_records.cpp unit/test_link_partner.cpp unit/test_board_runtime.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
@@ -79,6 +79,8 @@ foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma hal_poll
               i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi poll_unmodelled spi_crc)
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
+# The ADC (RM0091 13) with the temperature sensor, VREFINT and a pin the board drives.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/adc.yaml IMAGE ${IMAGES}/adc.elf NAME emulator.adc)
 
 # Time after every clock change (issue 14): SysTick, TIM2, USART1 and a HAL-style tick on
 # each clock of the walk, checked against the virtual time of the bundle's USART1 bytes.

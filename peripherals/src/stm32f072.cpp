@@ -38,6 +38,7 @@ constexpr BlockInfo kBlocks[] = {
     {"SPI1", 0x40013000, kIrqSpi1, Bus::apb2, 12, true},      {"USART1", 0x40013800, kIrqUsart1, Bus::apb2, 14, true},
     {"TIM15", 0x40014000, kIrqTim15, Bus::apb2, 16, true},    {"TIM16", 0x40014400, kIrqTim16, Bus::apb2, 17, true},
     {"TIM17", 0x40014800, kIrqTim17, Bus::apb2, 18, true},    {"DMA1", 0x40020000, kNoLine, Bus::ahb, 0, false},
+    {"ADC", adc::kBase, kIrqAdcComp, Bus::apb2, 9, true},
     {"RCC", 0x40021000, kIrqRccCrs, Bus::none, 0, false},      {"FLASH", 0x40022000, kIrqFlash, Bus::none, 0, false},
     {"CRC", crc::kBase, kNoLine, Bus::ahb, 6, false},          {"GPIOA", 0x48000000, kNoLine, Bus::ahb, 17, true},
     {"GPIOB", 0x48000400, kNoLine, Bus::ahb, 18, true},       {"GPIOC", 0x48000800, kNoLine, Bus::ahb, 19, true},
@@ -71,7 +72,7 @@ constexpr KnownBlock kUnmodelled[] = {
     {0x40002800, "RTC"},
     {0x40004800, "USART3"}, {0x40004C00, "USART4"},
     {0x40005C00, "USB"}, {0x40006000, "USB_SRAM"}, {0x40006400, "CAN"}, {0x40006C00, "CRS"},
-    {0x40007000, "PWR"}, {0x40007400, "DAC"}, {0x40007800, "CEC"}, {0x40012400, "ADC"},
+    {0x40007000, "PWR"}, {0x40007400, "DAC"}, {0x40007800, "CEC"},
     {0x40024000, "TSC"},
 };
 
@@ -185,10 +186,20 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
               host_.set_irq(line, any);
           }),
       crc(sink_at(base("CRC"))),
+      adc(sink_at(base("ADC")), sched,
+          [this](bool l) {
+              adc_level_ = l;
+              host_.set_irq(kIrqAdcComp, adc_level_ || exti_adc_comp_level_);
+          },
+          [this](uint32_t ckmode) { return rcc.adc_clk_hz(ckmode); },
+          AdcInputs{.pin_v = [this](unsigned ch, Time t) { return adc_pin_v(ch, t); }}),
       spi1("SPI1", sink_at(base("SPI1")), sched, [this](bool l) { host_.set_irq(irq("SPI1"), l); }, [this] { return rcc.pclk_hz(); }),
       spi2("SPI2", sink_at(base("SPI2")), sched, [this](bool l) { host_.set_irq(irq("SPI2"), l); }, [this] { return rcc.pclk_hz(); }),
       syscfg(sink_at(base("SYSCFG"))),
-      exti(sink_at(base("EXTI")), [this](unsigned line, bool level) { host_.set_irq(line, level); }) {
+      exti(sink_at(base("EXTI")), [this](unsigned line, bool level) {
+          if (line == kIrqAdcComp) exti_adc_comp_level_ = level;  // COMP1/COMP2 (lines 21, 22) share it with the ADC
+          host_.set_irq(line, line == kIrqAdcComp ? adc_level_ || level : level);
+      }) {
     tim1.split_cc_irq([this](bool l) { host_.set_irq(kIrqTim1Cc, l); });
     rcc.irq = [this](bool l) { host_.set_irq(irq("RCC"), l); };
     rcc.nmi = [this](bool l) { host_.set_irq(kNmi, l); };  // RM0091 6.2.7: CSSI is linked to the NMI
@@ -214,6 +225,11 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
             const bool r2 = syscfg.remapped(rmp2), r1 = syscfg.remapped(rmp);
             return which == 2 ? r2 : !r2 && (which == 1) == r1;
         };
+    };
+    route(1, when(ADC_DMA_RMP, false), [this] { return adc.dma_request(); });
+    route(2, when(ADC_DMA_RMP, true), [this] { return adc.dma_request(); });
+    dma.on_end_of_transfer = [this](unsigned ch) {
+        if (ch == (syscfg.remapped(ADC_DMA_RMP) ? 1u : 0u)) adc.dma_end_of_transfer();
     };
     route(2, when(USART1_TX_DMA_RMP, false), [this] { return usart1.dma_tx_request(); });
     route(4, when(USART1_TX_DMA_RMP, true), [this] { return usart1.dma_tx_request(); });
@@ -295,6 +311,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
         {"RCC", &rcc},     {"FLASH", &flash},   {"TIM1", &tim1},  {"TIM2", &tim2},   {"TIM3", &tim3},   {"TIM14", &tim14},
         {"TIM15", &tim15}, {"TIM16", &tim16},   {"TIM17", &tim17}, {"I2C1", &i2c1},  {"I2C2", &i2c2},   {"USART2", &usart2},
         {"SPI1", &spi1},   {"SPI2", &spi2},     {"USART1", &usart1}, {"IWDG", &iwdg}, {"WWDG", &wwdg},
+        {"ADC", &adc},
     };
     for (const auto &[name, model] : models) {
         const BlockInfo &b = [&]() -> const BlockInfo & {
@@ -412,6 +429,7 @@ void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
     wwdg.reset(now);
     dma.reset(now);
     crc.reset(now);
+    adc.reset(now);
     syscfg.reset(now);
     exti.reset(now);
     route_exti(now);
@@ -427,13 +445,28 @@ bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &va
     else if (word >= flash::kOptionBytesBase && word < flash::kOptionBytesBase + 4 * flash::kOptionWords)
         w = flash.option_word((word - flash::kOptionBytesBase) / 4);
     else if (word == kFlashSizeAddr) w = 0xFFFF0000u | Stm32f0Identity::kFlashKiB;
+    else if (word == adc::kTsCal1Addr) w = adc.ts_cal1() | uint32_t{adc.vrefint_cal()} << 16;  // 0x1FFFF7BA: VREFINT_CAL
+    else if (word == (adc::kTsCal2Addr & ~3u)) w = 0x0000FFFFu | uint32_t{adc.ts_cal2()} << 16;
     else {
-        sink_.unmodelled(now, addr, "system memory read outside UID, flash size and option bytes (bootloader ROM not modelled)");
+        sink_.unmodelled(now, addr, "system memory read outside UID, flash size, ADC calibration and option bytes (bootloader ROM not modelled)");
         value = 0;
         return true;
     }
     value = size == 4 ? w : (w >> shift) & (size == 2 ? 0xFFFFu : 0xFFu);
     return true;
+}
+
+// ADC_INx is PA0-PA7, PB0-PB1, PC0-PC5 (DS9826 table 13). The pin's voltage: an output drives it
+// to VDDA or 0, else an analog source outside the chip, else its pull (a floating pin reads 0 V).
+double Stm32f072::adc_pin_v(unsigned ch, Time t) const {
+    const unsigned port = ch < 8 ? 0 : ch < 10 ? 1 : 2, pin = ch < 8 ? ch : ch < 10 ? ch - 8 : ch - 10;
+    const Stm32f0Gpio &g = *gpio[port];
+    const double vdda = adc.vdda_v();
+    if (g.mode(pin) != gpio::kOutput && analog_in) {
+        const double v = analog_in(port, pin, t);
+        if (v == v) return v < 0 ? 0.0 : v;
+    }
+    return g.pin_level(pin) == 1 ? vdda : 0.0;
 }
 
 // The DMA's side of the bus: peripheral registers through the models, memory through the host.

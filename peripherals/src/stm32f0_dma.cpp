@@ -65,6 +65,7 @@ bool Stm32f0Dma::transfer(unsigned c, Time now) {
     if (k.cndtr == k.reload / 2) isr_ |= (kHtif | kGif) << (4 * c);
     if (k.cndtr == 0) {
         isr_ |= (kTcif | kGif) << (4 * c);
+        if (on_end_of_transfer) on_end_of_transfer(c);
         if (CIRC.on(k.ccr)) {  // reload count and addresses
             k.cndtr = k.reload;
             k.pcur = k.cpar;

@@ -49,6 +49,14 @@ uint32_t Stm32f0Gpio::input_levels() const {
     return v;
 }
 
+int Stm32f0Gpio::pin_level(unsigned pin) const {
+    if (mode(pin) == kOutput) return static_cast<int>((odr_ >> pin) & 1u);
+    if (external_[pin] >= 0) return external_[pin];
+    if (mode(pin) == kAnalog) return -1;  // 8.3.12: the pulls are disconnected in analog mode
+    const uint32_t pull = (pupdr_ >> (2 * pin)) & 3u;
+    return pull == kPullUp ? 1 : pull == kPullDown ? 0 : -1;
+}
+
 uint32_t Stm32f0Gpio::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
     case MODER: return moder_;

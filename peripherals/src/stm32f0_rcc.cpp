@@ -47,6 +47,7 @@ void Stm32f0Rcc::reset(Time now) {
     hsi_on_ = now - timing_.hsi_startup;  // HSI runs out of reset
     hse_on_ = pll_on_ = hsi48_on_ = hsi14_on_ = kNever;
     cr_bits_ = HSITRIM.put(0, kHsiTrimReset);
+    cr2_bits_ = HSI14TRIM.put(0, kHsi14TrimReset);
     cfgr_ = cfgr2_ = cfgr3_ = cir_ = 0;
     ahbenr_ = kAhbEnrReset;
     apb1enr_ = apb2enr_ = ahbrstr_ = apb1rstr_ = apb2rstr_ = 0;
@@ -118,6 +119,16 @@ uint64_t Stm32f0Rcc::usart2_clk_hz() const {
     case 1: return sysclk_hz();
     case 2: return 32'768;  // LSE
     default: return kHsiHz;
+    }
+}
+
+uint64_t Stm32f0Rcc::adc_clk_hz(uint32_t ckmode) const {
+    constexpr uint64_t kHsi14Hz = 14'000'000;
+    switch (ckmode) {
+    case 0: return hsi14_on_ != kNever || !HSI14DIS.on(cr2_bits_) ? kHsi14Hz : 0;
+    case 1: return pclk_hz() / 2;
+    case 2: return pclk_hz() / 4;
+    default: return 0;  // reserved
     }
 }
 
@@ -265,7 +276,7 @@ uint32_t Stm32f0Rcc::read(uint32_t offset, unsigned, Time now) {
     case CFGR2: return cfgr2_;
     case CFGR3: return cfgr3_;
     case CR2: {
-        uint32_t v = 0;
+        uint32_t v = cr2_bits_;
         if (hsi14_on_ != kNever) v |= HSI14ON.bit();
         if (hsi14_on_ != kNever && now >= hsi14_on_ + timing_.hsi14_startup) v |= HSI14RDY.bit();
         if (hsi48_on_ != kNever) v |= HSI48ON.bit();
@@ -358,6 +369,7 @@ void Stm32f0Rcc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case CR2: {
         if (HSI14ON.on(v) && hsi14_on_ == kNever) hsi14_on_ = now;
         if (!HSI14ON.on(v)) hsi14_on_ = kNever;
+        cr2_bits_ = v & (HSI14DIS.mask() | HSI14TRIM.mask());
         switch_osc(hsi48_on_, HSI48ON.on(v), sws_ == kHsi48 || (pll_on_ != kNever && PLLSRC.get(cfgr_) == 3), "HSI48");
         try_switch(now);
         check_ready(now);

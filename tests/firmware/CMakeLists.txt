@@ -13,6 +13,10 @@ foreach(image systick_wfi unmodelled_access lockup spin_irq_off iwdg_reset dma h
   target_compile_options(${image} PRIVATE ${common_flags})
   target_link_options(${image} PRIVATE ${link_flags})
 endforeach()
+# The ADC on its calibration values, timed by TIM3.
+add_executable(adc adc.c testlib.c)
+target_compile_options(adc PRIVATE ${common_flags})
+target_link_options(adc PRIVATE ${link_flags})
 # The clock walks switch SYSCLK through the shared walk (clocks.c).
 foreach(image clock_walk clock_walk2)
   target_sources(${image} PRIVATE clocks.c)

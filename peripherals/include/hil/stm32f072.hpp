@@ -8,6 +8,7 @@
 
 #include "hil/i2c_bus.hpp"
 #include "hil/periph.hpp"
+#include "hil/stm32f0_adc.hpp"
 #include "hil/stm32f0_crc.hpp"
 #include "hil/stm32f0_dma.hpp"
 #include "hil/stm32f0_exti.hpp"
@@ -27,7 +28,7 @@ namespace hil {
 
 // NVIC lines of the blocks modelled here (RM0091 table 37).
 enum Stm32f072Irq : unsigned {
-    kIrqWwdg = 0, kIrqRccCrs = 4, kIrqFlash = 3, kIrqDma1Ch1 = 9, kIrqDma1Ch2_3 = 10, kIrqDma1Ch4_7 = 11, kIrqTim1BrkUp = 13,
+    kIrqWwdg = 0, kIrqRccCrs = 4, kIrqFlash = 3, kIrqAdcComp = 12, kIrqDma1Ch1 = 9, kIrqDma1Ch2_3 = 10, kIrqDma1Ch4_7 = 11, kIrqTim1BrkUp = 13,
     kIrqTim1Cc = 14, kIrqTim2 = 15, kIrqTim3 = 16, kIrqTim14 = 19, kIrqTim15 = 20, kIrqTim16 = 21, kIrqTim17 = 22,
     kIrqI2c1 = 23, kIrqI2c2 = 24, kIrqSpi1 = 25, kIrqSpi2 = 26, kIrqUsart1 = 27, kIrqUsart2 = 28,
     kNmi = 32,  // the core's NMI input (HIL_BRIDGE_IRQ_NMI): the clock security system
@@ -84,6 +85,9 @@ public:
     // TIMn and USARTn by number (a board file names them so); nullptr for a block not modelled.
     Stm32f0Tim *timer(unsigned n);
     Stm32f0Usart *usart(unsigned n);
+    // The voltage an analog source outside the chip puts on a pin (port from 0 = A), NaN
+    // where none does; the ADC's pin channels read it (DS9826 table 13: ADC_IN0-15).
+    std::function<double(unsigned port, unsigned pin, Time)> analog_in;
     // Lets DMA serve the requests peripherals raise; call after every event.
     void service_dma(Time now) { dma.service(now); }
 
@@ -146,6 +150,7 @@ public:
     Stm32f0Wwdg wwdg;
     Stm32f0Dma dma;
     Stm32f0Crc crc;
+    Stm32f0Adc adc;
     Stm32f0Spi spi1, spi2;
     Stm32f0Syscfg syscfg;
     Stm32f0Exti exti;
@@ -179,6 +184,8 @@ private:
     };
     std::vector<PeripheralReset> resets_;
     std::array<bool, dma::kChannels> dma_level_{};
+    bool adc_level_ = false, exti_adc_comp_level_ = false;  // the two halves of NVIC line 12 (ADC_COMP)
+    double adc_pin_v(unsigned channel, Time t) const;
 };
 
 }  // namespace hil

@@ -38,6 +38,8 @@ public:
     // Serves every enabled channel whose request is active (a transfer takes no time here:
     // a few AHB cycles, well below the peripherals' byte times).
     void service(Time now);
+    // A channel (0-based) made the last transfer of its count (DMA_EOT, as a peripheral sees it).
+    std::function<void(unsigned ch)> on_end_of_transfer;
 
 private:
     struct Channel {

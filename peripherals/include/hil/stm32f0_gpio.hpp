@@ -37,6 +37,10 @@ public:
     void drive(unsigned pin, int level, Time now);
     // What IDR reads: the input buffer of every pin (RM0091 8.3.12: 0 in analog mode).
     uint32_t input_levels() const;
+    // The digital level on the pin whatever its mode (what an analog input of it sees when
+    // no analog source drives it): the output in output mode, else the external drive, else
+    // the pull (none in analog mode); -1 for a floating pin.
+    int pin_level(unsigned pin) const;
     // Some pin's input level changed (the EXTI multiplexers listen).
     std::function<void(Time, uint32_t levels)> on_input_change;
 

@@ -27,7 +27,8 @@ constexpr Field PREDIV{0, 4};
 // RCC_CFGR3 (6.4.13)
 constexpr Field USART1SW{0, 2}, I2C1SW{4}, CECSW{6}, USBSW{7}, ADCSW{8}, USART2SW{16, 2};
 // RCC_CR2 (6.4.14)
-constexpr Field HSI14ON{0}, HSI14RDY{1}, HSI48ON{16}, HSI48RDY{17};
+constexpr Field HSI14ON{0}, HSI14RDY{1}, HSI14DIS{2}, HSI14TRIM{3, 5}, HSI48ON{16}, HSI48RDY{17};
+constexpr uint32_t kHsi14TrimReset = 16;  // 6.4.14: CR2 resets to 0xXX00 XX80
 // RCC_CSR (6.4.10)
 constexpr Field LSION{0}, LSIRDY{1}, RMVF{24}, OBLRSTF{25}, PINRSTF{26}, PORRSTF{27}, SFTRSTF{28},
     IWDGRSTF{29}, WWDGRSTF{30}, LPWRRSTF{31};
@@ -66,6 +67,10 @@ public:
     uint64_t i2c1_clk_hz() const;
     uint64_t usart1_clk_hz() const;
     uint64_t usart2_clk_hz() const;  // CFGR3.USART2SW (STM32F07x)
+    // The ADC clock ADC_CFGR2.CKMODE selects (RM0091 13.3.5, 6.2.4): 0 the dedicated 14 MHz
+    // HSI14, running while HSI14ON is set or, unless HSI14DIS is set, when the ADC asks for
+    // it (its start-up falls within the ADC's power-up); 1 PCLK/2; 2 PCLK/4.
+    uint64_t adc_clk_hz(uint32_t ckmode) const;
     bool enabled_ahb(unsigned bit) const { return (ahbenr_ >> bit) & 1u; }
     bool enabled_apb1(unsigned bit) const { return (apb1enr_ >> bit) & 1u; }
     bool enabled_apb2(unsigned bit) const { return (apb2enr_ >> bit) & 1u; }
@@ -105,6 +110,7 @@ private:
     Time hsi_on_ = 0, hse_on_ = kNever, pll_on_ = kNever, hsi48_on_ = kNever, hsi14_on_ = kNever, lsi_on_ = kNever;
     uint32_t cr_bits_ = 0;   // stored writable bits of CR (trim)
     uint32_t cfgr_ = 0, cfgr2_ = 0, cfgr3_ = 0, cir_ = 0;
+    uint32_t cr2_bits_ = 0;  // stored writable bits of CR2 besides the enables (HSI14DIS, HSI14TRIM)
     uint32_t ahbenr_ = 0, apb1enr_ = 0, apb2enr_ = 0, ahbrstr_ = 0, apb1rstr_ = 0, apb2rstr_ = 0, bdcr_ = 0;
     uint32_t csr_flags_ = 0;
     uint32_t sws_ = rcc::kHsi;
