@@ -10,6 +10,7 @@ add_executable(unit_tests
   unit/test_findings.cpp
   unit/test_stm32f0_crc.cpp unit/test_stm32f0_spi.cpp unit/test_stm32f0_adc.cpp
   unit/test_fault_types.cpp unit/test_run_records.cpp unit/test_link_partner.cpp unit/test_board_runtime.cpp
+  unit/test_case_inputs.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp
@@ -18,6 +19,7 @@ add_executable(unit_tests
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/board_wiring.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/fault_injector.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/fault_types.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/finding_report.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/firmware_reports.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/link_partner.cpp
+  ${CMAKE_SOURCE_DIR}/harness/src/runtime/input_driver.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/plant_stepper.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/recorder.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/run_status.cpp)
 target_include_directories(unit_tests PRIVATE unit ${CMAKE_SOURCE_DIR}/harness/src ${CMAKE_SOURCE_DIR}/firmware/link
@@ -76,7 +78,7 @@ set_tests_properties(firmware.crash_record_names_the_faulting_function PROPERTIE
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)
 foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma hal_poll gyro_drdy
-              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi poll_unmodelled spi_crc)
+              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi poll_unmodelled spi_crc gpio_inputs)
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
 # The ADC (RM0091 13) with the temperature sensor, VREFINT and a pin the board drives.

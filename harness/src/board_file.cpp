@@ -431,6 +431,28 @@ Board load_board(const std::string &path, const std::string &boards_dir) {
     return b;
 }
 
+bool mcu_pin(const Board &b, const std::string &boards_dir, const std::string &name, const std::string &signal, BoardPin &pin,
+             std::string &why) {
+    const Mcu mcu = load_mcu(Reader(b.file), YAML::Node(), b.mcu, boards_dir);
+    const auto it = mcu.af.find(name);
+    if (it == mcu.af.end()) {
+        why = "'" + name.substr(0, 16) + "' is not a pin of the " + mcu.name + " (PA0-PA15, PB0-PB15, PC0-PC15, PD2, PF0, PF1)";
+        return false;
+    }
+    pin = BoardPin{};
+    pin.port = name[1] - 'A';
+    pin.pin = static_cast<unsigned>(std::stoi(name.substr(2)));
+    if (signal.empty()) return true;
+    for (const auto &[n_af, signals] : it->second)
+        for (const auto &sig : signals)
+            if (sig == signal) {
+                pin.af = n_af;
+                return true;
+            }
+    why = name + " has no " + signal + " (DS9826 AF tables)";
+    return false;
+}
+
 Board load_named_board(const std::string &name_or_file, const std::string &boards_dir) {
     const std::string file = is_preset_name(name_or_file) ? boards_dir + "/" + name_or_file + ".yaml" : name_or_file;
     if (!fs::is_regular_file(file)) throw InputError(name_or_file + ": no board file " + file);

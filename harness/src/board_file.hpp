@@ -28,6 +28,12 @@ bool is_preset_name(const std::string &value);
 // there is no such file.
 Board load_named_board(const std::string &name_or_file, const std::string &boards_dir);
 
+// A pin of the board's MCU by name (PA0 ...), as a case names it: its port and number, and
+// with a signal (USART2_RX) the alternate function that carries it there. False, and why,
+// if the MCU has no such pin or the pin no such signal.
+bool mcu_pin(const Board &b, const std::string &boards_dir, const std::string &name, const std::string &signal, BoardPin &pin,
+             std::string &why);
+
 // The boards shipped in boards_dir (sorted by name), for `hil boards`.
 std::vector<Board> list_boards(const std::string &boards_dir);
 

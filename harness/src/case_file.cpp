@@ -15,6 +15,7 @@
 
 #include "link_protocol.hpp"
 #include "board_file.hpp"
+#include "case_inputs.hpp"
 #include "hil/stm32f072.hpp"
 #include "pattern.hpp"
 #include "yaml_reader.hpp"
@@ -438,6 +439,10 @@ const std::vector<CaseKeySpec> &case_key_specs() {
         number("reference_update_s", &Case::reference_update_s, "s", 0.005, 1.0, 0.01, "continuous references are sent this often"),
         own_code("disturbance", "list of shapes", "disturbance shapes below", "[]", "torque about the hinge, in time order"),
         own_code("faults", "list of {type, target, start_s, end_s, value}", "fault types below", "[]", "faults inserted between the board and the rig"),
+        own_code("inputs", "list of actions", "inputs below", "[]",
+            "what the bench applies to the board, in virtual time: pin levels, button presses, signals, bytes into a USART"),
+        own_code("serial_ports", "mapping usartN: {rx, tx, baud}", "inputs below", "the board's link",
+            "a USART's pins and baud for the inputs, where the board does not give them"),
         number("max_file_mb", &Case::max_file_bytes, "MiB", 1.0, 65536.0, 256.0,
                "cap on each recorded bundle file; past it the file ends with a line saying what was dropped, and what needs the whole file fails")
             .scaled(1u << 20),
@@ -548,6 +553,7 @@ std::string case_schema_markdown() {
             row({sh.type, keys});
         }
     }
+    o << inputs_schema_markdown();
     o << "\n## Fault types\n\n";
     head({"type", "target", "value", "what it does"});
     for (const auto &f : fault_type_specs())
@@ -813,6 +819,7 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     for (const auto &p : expand_segments(c.disturbance_shape, 1e-3, c.seed)) c.disturbance.push_back({p.t_s, p.value});
     c.first_reference_is_step = !c.reference_shape.empty() && c.reference_shape.front().type == "step";
     if (const YAML::Node fl = root["faults"]) load_faults(r, fl, c);
+    load_inputs(r, root, options.boards_dir, c);
     if (const YAML::Node cr = root["criteria"]) load_criteria(r, cr, c);
     return c;
 }

@@ -76,6 +76,7 @@ struct Case {
     std::vector<TorqueStep> disturbance;
     bool first_reference_is_step = false;     // step-response metrics apply to reference[0]
     std::vector<FaultSpec> faults;
+    RunInputs inputs;                         // levels, presses, signals, serial bytes (case_inputs.hpp)
     std::vector<Criterion> criteria;
     // Caps on what the run records: each bundle file, and the bundle as a whole (bytes).
     uint64_t max_file_bytes;

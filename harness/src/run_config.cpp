@@ -3,6 +3,8 @@
 #include "hil/run_config.hpp"
 
 #include <nlohmann/json.hpp>
+#include <algorithm>
+#include <iterator>
 #include <stdexcept>
 
 namespace hil {
@@ -44,6 +46,53 @@ std::vector<NamedPin> named_from(const json &j) {
     std::vector<NamedPin> v;
     for (const auto &n : j) v.push_back({n.at("name").get<std::string>(), pin_from(n.at("pin")), n.at("active_high").get<bool>()});
     return v;
+}
+
+const char *const kPinKinds[] = {"level", "press", "square", "pwm", "pulses", "sweep"};
+
+json inputs_json(const RunInputs &in) {
+    json pins = json::array(), ports = json::array(), sends = json::array(), expects = json::array();
+    for (const auto &p : in.pins)
+        pins.push_back({{"kind", kPinKinds[static_cast<int>(p.kind)]}, {"pin", pin_json(p.pin)}, {"label", p.label},
+                        {"start_ns", p.start_ns}, {"stop_ns", p.stop_ns}, {"level", p.level}, {"freq_hz", p.freq_hz},
+                        {"to_hz", p.to_hz}, {"duty", p.duty}, {"count", p.count}, {"width_ns", p.width_ns}, {"period_ns", p.period_ns}});
+    for (const auto &p : in.ports) ports.push_back({{"usart", p.usart}, {"rx", pin_json(p.rx)}, {"tx", pin_json(p.tx)}, {"baud", p.baud}});
+    for (const auto &s : in.sends) sends.push_back({{"usart", s.usart}, {"at_ns", s.at_ns}, {"bytes", s.bytes}, {"what", s.what}});
+    for (const auto &e : in.expects)
+        expects.push_back({{"usart", e.usart}, {"expect", e.expect}, {"send", e.send}, {"delay_ns", e.delay_ns}, {"what", e.what}});
+    return {{"pins", pins}, {"ports", ports}, {"sends", sends}, {"expects", expects}};
+}
+
+RunInputs inputs_from(const json &j) {
+    RunInputs in;
+    for (const auto &p : j.at("pins")) {
+        PinInput x;
+        const std::string kind = p.at("kind").get<std::string>();
+        const auto it = std::find(std::begin(kPinKinds), std::end(kPinKinds), kind);
+        if (it == std::end(kPinKinds)) throw std::runtime_error("run.json: unknown pin input kind " + kind);
+        x.kind = static_cast<PinInput::Kind>(it - std::begin(kPinKinds));
+        x.pin = pin_from(p.at("pin"));
+        x.label = p.at("label").get<std::string>();
+        x.start_ns = p.at("start_ns").get<int64_t>();
+        x.stop_ns = p.at("stop_ns").get<int64_t>();
+        x.level = p.at("level").get<int>();
+        x.freq_hz = p.at("freq_hz").get<double>();
+        x.to_hz = p.at("to_hz").get<double>();
+        x.duty = p.at("duty").get<double>();
+        x.count = p.at("count").get<uint64_t>();
+        x.width_ns = p.at("width_ns").get<int64_t>();
+        x.period_ns = p.at("period_ns").get<int64_t>();
+        in.pins.push_back(x);
+    }
+    for (const auto &p : j.at("ports"))
+        in.ports.push_back({p.at("usart").get<unsigned>(), pin_from(p.at("rx")), pin_from(p.at("tx")), p.at("baud").get<double>()});
+    for (const auto &s : j.at("sends"))
+        in.sends.push_back({s.at("usart").get<unsigned>(), s.at("at_ns").get<int64_t>(), s.at("bytes").get<std::vector<uint8_t>>(),
+                            s.at("what").get<std::string>()});
+    for (const auto &e : j.at("expects"))
+        in.expects.push_back({e.at("usart").get<unsigned>(), e.at("expect").get<std::string>(), e.at("send").get<std::vector<uint8_t>>(),
+                              e.at("delay_ns").get<int64_t>(), e.at("what").get<std::string>()});
+    return in;
 }
 
 json board_json(const Board &b) {
@@ -138,6 +187,7 @@ std::string to_json(const RunConfig &c) {
         {"wall_timeout_s", c.wall_timeout_s},
         {"parent_pid", c.parent_pid},
     };
+    if (!c.inputs.empty()) j["inputs"] = inputs_json(c.inputs);  // absent otherwise: run.json as before inputs existed
     return j.dump(1);
 }
 
@@ -170,6 +220,7 @@ RunConfig run_config_from_json(const std::string &text) {
         for (const auto &f : j.at("faults"))
             c.faults.push_back({f.at("type").get<std::string>(), f.at("target").get<std::string>(),
                                 f.at("start_s").get<double>(), f.at("end_s").get<double>(), f.at("value").get<double>()});
+        if (j.contains("inputs")) c.inputs = inputs_from(j.at("inputs"));
         c.record = j.at("record").get<bool>();
         c.null_plant = j.at("null_plant").get<bool>();
         c.max_file_bytes = j.at("max_file_bytes").get<uint64_t>();

@@ -74,6 +74,7 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     for (const auto &s : c.reference) r.reference_rad.push_back({s.at_s, s.value_rad});
     for (const auto &d : c.disturbance) r.disturbance_N_m.push_back({d.at_s, d.torque_N_m});
     r.faults = c.faults;
+    r.inputs = c.inputs;
     if (!c.link) return r;
     for (const auto &[name, value] : c.params) {
         uint8_t p[5];

@@ -60,6 +60,10 @@ Session::Session(const hil_host &host, const std::string &config_path)
         }
     });
     sched_.at(end_event_, ns_from_seconds(cfg_.duration_s));
+    if (!cfg_.inputs.empty()) {
+        inputs_.emplace(cfg_.inputs, *chip_, *this);
+        inputs_->start(sched_);
+    }
 }
 
 Stm32f072::Host Session::chip_host() {
@@ -209,6 +213,7 @@ void Session::on_reset(Time now) {
         if (pending_reset_ == Stm32f0Rcc::ResetCause::Iwdg || pending_reset_ == Stm32f0Rcc::ResetCause::Wwdg) ++watchdog_resets_;
         event(now, "reset", why);
         chip_->system_reset(now, pending_reset_);
+        if (inputs_) inputs_->after_reset(now);
         pending_reset_ = Stm32f0Rcc::ResetCause::Software;
         // QEMU's NVIC forgets its input levels when it resets (after this device): a line
         // still held must pend again once the reset is over.
@@ -217,6 +222,7 @@ void Session::on_reset(Time now) {
         powered_ = true;
         event(now, "reset", "power-on");
         chip_->system_reset(now, Stm32f0Rcc::ResetCause::PowerOn);
+        if (inputs_) inputs_->after_reset(now);
         host_.set_cpu_clock_hz(host_.ctx, chip_->rcc.hclk_hz());
     }
     after_activity();
@@ -278,6 +284,7 @@ void Session::finish(Time now, const char *why) {
     recorder_.close();
     sched_.cancel(end_event_);
     link_->stop(sched_);
+    if (inputs_) inputs_->stop(sched_);
     host_.request_shutdown(host_.ctx);
 }
 

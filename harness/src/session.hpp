@@ -18,6 +18,7 @@
 #include "runtime/fault_injector.hpp"
 #include "runtime/finding_report.hpp"
 #include "runtime/firmware_reports.hpp"
+#include "runtime/input_driver.hpp"
 #include "runtime/link_partner.hpp"
 #include "runtime/plant_stepper.hpp"
 #include "runtime/recorder.hpp"
@@ -69,6 +70,7 @@ private:
     std::unique_ptr<Stm32f072> chip_;
     std::optional<BoardWiring> wiring_;
     std::optional<LinkPartner> link_;
+    std::optional<InputDriver> inputs_;  // only for a case with inputs (its scheduler slots come last)
     Scheduler::Id end_event_ = 0, irq_refresh_event_ = 0;
 
     Time access_t_ = 0;  // virtual time of the bridge call being served (access, timer, reset)

@@ -35,6 +35,57 @@ struct FaultSpec {
     bool active(double t_s) const { return t_s >= start_s && t_s < end_s; }
 };
 
+// What the bench drives onto one pin (a case's `inputs:` by pin or button name), in virtual
+// time: a level, a button press, or a signal. Its edges: input_schedule.hpp.
+struct PinInput {
+    enum class Kind { level, press, square, pwm, pulses, sweep };
+    Kind kind = Kind::level;
+    BoardPin pin;
+    std::string label;      // as the event log names the action ("user (PA0) press 50 ms")
+    int64_t start_ns = 0;   // the level set, the press, the first edge
+    int64_t stop_ns = 0;    // press: its release; square, pwm, sweep: the pin goes low; pulses: after the last
+    int level = 1;          // level: 1 high, 0 low, -1 released (the pin follows its pull); press: the active level
+    double freq_hz = 0;     // square, pwm; sweep: the frequency at start_ns
+    double to_hz = 0;       // sweep: the frequency reached at stop_ns (linear in time)
+    double duty = 0.5;      // pwm: the high fraction of each period (square: 0.5)
+    uint64_t count = 0;     // pulses: how many
+    int64_t width_ns = 0, period_ns = 0;  // pulses: each one's high time, and rising edge to rising edge
+};
+
+// A USART the bench talks to as a serial terminal: its RX pin (what the bench sends arrives
+// there), its TX pin (what it watches for the expect list) and the bench's baud.
+struct SerialPort {
+    unsigned usart = 0;
+    BoardPin rx, tx;
+    double baud = 115200;
+};
+
+// Bytes into a serial port at a time (the first byte's start bit), one frame after another.
+struct SerialSend {
+    unsigned usart = 0;
+    int64_t at_ns = 0;
+    std::vector<uint8_t> bytes;
+    std::string what;  // the event log's text
+};
+
+// An expect/send step: when `expect` has appeared in the USART's TX (after the previous
+// step's match), `send` goes to its RX delay_ns later. Each USART's steps run in order.
+struct SerialExpect {
+    unsigned usart = 0;
+    std::string expect;
+    std::vector<uint8_t> send;
+    int64_t delay_ns = 0;
+    std::string what;
+};
+
+struct RunInputs {
+    std::vector<PinInput> pins;
+    std::vector<SerialPort> ports;
+    std::vector<SerialSend> sends;
+    std::vector<SerialExpect> expects;
+    bool empty() const { return pins.empty() && sends.empty() && expects.empty(); }
+};
+
 struct RunConfig {
     std::string bundle_dir;
     double duration_s = 10.0;
@@ -51,6 +102,7 @@ struct RunConfig {
     std::vector<TimedValue> reference_rad;   // for the trace: what the harness commanded
     std::vector<TimedValue> disturbance_N_m; // torque about the hinge, piecewise constant
     std::vector<FaultSpec> faults;
+    RunInputs inputs;             // the case's inputs: pins and serial ports
     bool record = true;           // write trace.csv, events.tsv, uart1_tx.tsv
     bool null_plant = false;      // benchmark baseline: no rig dynamics, sensors at rest
     // Caps on the recorded files: each one, and all together (bytes).

@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: MIT
+// The bench as signal generator and serial terminal (input_driver.hpp).
+#include "input_driver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hil/input_schedule.hpp"
+
+namespace hil {
+
+namespace {
+constexpr double kBitsPerFrame = 10;  // 8N1: start bit, 8 data bits, stop bit
+}
+
+InputDriver::InputDriver(const RunInputs &inputs, Stm32f072 &chip, EventSink &log) : inputs_(inputs), chip_(chip), log_(log) {
+    for (auto &port : held_) port.fill(-1);
+    // A pin whose first action is a press rests at the inactive level from power-on.
+    for (const PinInput &in : inputs_.pins) {
+        const BoardPin &p = in.pin;
+        const bool first = std::none_of(inputs_.pins.begin(), inputs_.pins.end(), [&](const PinInput &o) {
+            return o.pin.port == p.port && o.pin.pin == p.pin && o.start_ns < in.start_ns;
+        });
+        if (first && in.kind == PinInput::Kind::press) held_[p.port][p.pin] = 1 - in.level;
+    }
+    for (const SerialPort &p : inputs_.ports) {
+        Line line;
+        line.port = &p;
+        line.frame_ns = static_cast<Time>(std::llround(kBitsPerFrame * 1e9 / p.baud));
+        for (const SerialExpect &e : inputs_.expects)
+            if (e.usart == p.usart) line.steps.push_back(&e);
+        lines_.push_back(std::move(line));
+    }
+}
+
+void InputDriver::start(Scheduler &sched) {
+    sched_ = &sched;
+    for (const PinInput &in : inputs_.pins) {
+        log_.event(in.start_ns, "input", in.label);
+        pins_.push_back({&in, 0, edge_count(in), 0});
+    }
+    for (PinRun &run : pins_) {
+        run.id = sched.add([this, &run](Time t) { edge(run, t); });
+        if (run.edges) sched.at(run.id, pin_edge(*run.in, 0).t_ns);
+    }
+    for (Line &line : lines_) {
+        line.id = sched.add([this, &line](Time t) { deliver(line, t); });
+        std::vector<const SerialSend *> sends;
+        for (const SerialSend &s : inputs_.sends)
+            if (s.usart == line.port->usart) sends.push_back(&s);
+        std::stable_sort(sends.begin(), sends.end(), [](const SerialSend *a, const SerialSend *b) { return a->at_ns < b->at_ns; });
+        for (const SerialSend *s : sends) {
+            const Time from = std::max<Time>(s->at_ns, line.free);
+            log_.event(from, "input", s->what);
+            queue_bytes(line, from, s->bytes);
+        }
+        if (!line.queue.empty()) sched.at(line.id, line.queue.front().first);
+        if (line.steps.empty()) continue;
+        Stm32f0Usart *u = chip_.usart(line.port->usart);
+        auto board_hook = u->on_transmit;
+        const BoardPin tx = line.port->tx;
+        u->on_transmit = [this, board_hook, tx, &line](Time t, uint8_t b) {
+            if (board_hook) board_hook(t, b);
+            if (chip_.gpio[tx.port]->routed(tx.pin, tx.af)) tx_byte(line, t, b);
+        };
+    }
+}
+
+void InputDriver::stop(Scheduler &sched) {
+    for (const PinRun &run : pins_) sched.cancel(run.id);
+    for (const Line &line : lines_) sched.cancel(line.id);
+}
+
+void InputDriver::after_reset(Time t) {
+    for (unsigned port = 0; port < held_.size(); ++port)
+        for (unsigned pin = 0; pin < 16; ++pin)
+            if (held_[port][pin] >= 0) chip_.gpio[port]->drive(pin, held_[port][pin], t);
+}
+
+void InputDriver::drive(const BoardPin &p, int level, Time t) {
+    held_[p.port][p.pin] = level;
+    chip_.gpio[p.port]->drive(p.pin, level, t);
+}
+
+void InputDriver::edge(PinRun &run, Time) {
+    // The edge at its own time (a callback served late does not move it).
+    const PinEdge e = pin_edge(*run.in, run.next++);
+    drive(run.in->pin, e.level, e.t_ns);
+    if (run.next < run.edges) sched_->at(run.id, pin_edge(*run.in, run.next).t_ns);
+}
+
+void InputDriver::queue_bytes(Line &line, Time t, const std::vector<uint8_t> &bytes) {
+    Time at = std::max(t, line.free);
+    for (uint8_t b : bytes) line.queue.emplace_back(at += line.frame_ns, b);
+    line.free = at;
+}
+
+void InputDriver::deliver(Line &line, Time t) {
+    const SerialPort &p = *line.port;
+    while (!line.queue.empty() && line.queue.front().first <= t) {
+        const auto [when, value] = line.queue.front();
+        line.queue.pop_front();
+        if (chip_.gpio[p.rx.port]->routed(p.rx.pin, p.rx.af)) chip_.usart(p.usart)->receive(when, value, p.baud);
+        else log_.event(when, "uart_rx_lost", p.rx.name() + " not routed to USART" + std::to_string(p.usart) + "_RX");
+    }
+    if (!line.queue.empty()) sched_->at(line.id, line.queue.front().first);
+}
+
+void InputDriver::tx_byte(Line &line, Time t, uint8_t b) {
+    if (line.step >= line.steps.size()) return;
+    const SerialExpect &step = *line.steps[line.step];
+    line.seen += static_cast<char>(b);
+    if (line.seen.size() > step.expect.size()) line.seen.erase(0, line.seen.size() - step.expect.size());
+    if (line.seen != step.expect) return;
+    line.seen.clear();
+    ++line.step;
+    const Time from = std::max(t + step.delay_ns, line.free);
+    log_.event(from, "input", step.what);
+    const bool idle = line.queue.empty();
+    queue_bytes(line, from, step.send);
+    if (idle) sched_->at(line.id, line.queue.front().first);
+}
+
+}  // namespace hil
