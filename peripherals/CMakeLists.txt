@@ -6,6 +6,7 @@ add_library(hil_peripherals STATIC
   src/stm32f0_gpio.cpp
   src/stm32f0_i2c.cpp
   src/stm32f0_tim.cpp
+  src/stm32f0_tim_input.cpp
   src/stm32f0_usart.cpp
   src/stm32f0_iwdg.cpp
   src/stm32f0_wwdg.cpp

@@ -2,7 +2,7 @@
 # Unit tests per part, emulator tests with register-level test images, and
 # every case under cases/ as a ctest test with its labels.
 add_executable(unit_tests
-  unit/test_stm32f0_rcc.cpp unit/test_stm32f0_i2c.cpp unit/test_stm32f0_tim.cpp
+  unit/test_stm32f0_rcc.cpp unit/test_stm32f0_i2c.cpp unit/test_stm32f0_tim.cpp unit/test_stm32f0_tim_input.cpp
   unit/test_stm32f0_usart.cpp unit/test_link_protocol.cpp unit/test_inputs.cpp unit/test_hinge_rig.cpp
   unit/test_control.cpp unit/test_param_store.cpp unit/test_stm32f0_misc.cpp unit/test_stm32f0_dma.cpp
   unit/test_stm32f072.cpp unit/test_sensor_pins.cpp unit/test_sensor_fifo.cpp unit/test_recordings.cpp unit/test_fail_closed.cpp
@@ -78,7 +78,7 @@ set_tests_properties(firmware.crash_record_names_the_faulting_function PROPERTIE
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)
 foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma hal_poll gyro_drdy
-              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi poll_unmodelled spi_crc gpio_inputs)
+              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi poll_unmodelled spi_crc gpio_inputs tim_capture)
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
 # The ADC (RM0091 13) with the temperature sensor, VREFINT and a pin the board drives.

@@ -79,7 +79,87 @@ constexpr KnownBlock kUnmodelled[] = {
 // Blocks the bench leaves out (issue 14: USB, CAN, CEC, TSC may stay unmodelled): each is
 // reported once for the whole block, not once per access.
 constexpr const char *kLeftOut[] = {"USB", "USB_SRAM", "CAN", "CEC", "TSC"};
+
+// The timer inputs' pins of the STM32F072RB (LQFP64), DS9826 table 14 (port A) and 15 (port B),
+// ports C and D from the same tables: {port, pin, AF, timer, signal}. TIM2_CH1_ETR is one pin
+// function, CH1 and ETR at once.
+constexpr unsigned kA = 0, kB = 1, kC = 2, kD = 3;
+const Stm32f072::TimerPin kTimerPins[] = {
+    {kA, 0, 2, 2, "CH1"},   {kA, 0, 2, 2, "ETR"},   {kA, 1, 2, 2, "CH2"},   {kA, 2, 0, 15, "CH1"},
+    {kA, 2, 2, 2, "CH3"},   {kA, 3, 0, 15, "CH2"},  {kA, 3, 2, 2, "CH4"},   {kA, 4, 4, 14, "CH1"},
+    {kA, 5, 2, 2, "CH1"},   {kA, 5, 2, 2, "ETR"},   {kA, 6, 1, 3, "CH1"},   {kA, 6, 2, 1, "BKIN"},
+    {kA, 6, 5, 16, "CH1"},  {kA, 7, 1, 3, "CH2"},   {kA, 7, 4, 14, "CH1"},  {kA, 7, 5, 17, "CH1"},
+    {kA, 8, 2, 1, "CH1"},   {kA, 9, 0, 15, "BKIN"}, {kA, 9, 2, 1, "CH2"},   {kA, 10, 0, 17, "BKIN"},
+    {kA, 10, 2, 1, "CH3"},  {kA, 11, 2, 1, "CH4"},  {kA, 12, 2, 1, "ETR"},  {kA, 15, 2, 2, "CH1"},
+    {kA, 15, 2, 2, "ETR"},  {kB, 0, 1, 3, "CH3"},   {kB, 1, 0, 14, "CH1"},  {kB, 1, 1, 3, "CH4"},
+    {kB, 3, 2, 2, "CH2"},   {kB, 4, 1, 3, "CH1"},   {kB, 4, 5, 17, "BKIN"}, {kB, 5, 1, 3, "CH2"},
+    {kB, 5, 2, 16, "BKIN"}, {kB, 8, 2, 16, "CH1"},  {kB, 9, 2, 17, "CH1"},  {kB, 10, 2, 2, "CH3"},
+    {kB, 11, 2, 2, "CH4"},  {kB, 12, 2, 1, "BKIN"}, {kB, 12, 5, 15, "BKIN"}, {kB, 14, 1, 15, "CH1"},
+    {kB, 15, 1, 15, "CH2"}, {kC, 6, 0, 3, "CH1"},   {kC, 7, 0, 3, "CH2"},   {kC, 8, 0, 3, "CH3"},
+    {kC, 9, 0, 3, "CH4"},   {kD, 2, 0, 3, "ETR"},
+};
+
+// ITR0..ITR3 of each slave-capable timer: RM0091 17.4.3 (TIM1_SMCR, "TIMx internal trigger
+// connection"), 18.4.3 (TIM2/TIM3) and 20.4.3 (TIM15).
+struct ItrRow {
+    unsigned slave, itr[4];
+};
+constexpr ItrRow kItrTable[] = {
+    {1, {15, 2, 3, 17}},
+    {2, {1, 15, 3, 14}},
+    {3, {1, 2, 15, 14}},
+    {15, {2, 3, 16, 17}},
+};
 }  // namespace
+
+const std::vector<Stm32f072::TimerPin> &Stm32f072::timer_pins() {
+    static const std::vector<TimerPin> pins(std::begin(kTimerPins), std::end(kTimerPins));
+    return pins;
+}
+
+// Each pin of `port` in a timer's alternate function drives that timer's input.
+void Stm32f072::route_timer_inputs(unsigned port, Time now) {
+    const uint32_t levels = gpio[port]->input_levels();
+    for (const TimerPin &p : kTimerPins) {
+        if (p.port != port || !gpio[port]->routed(p.pin, p.af)) continue;
+        Stm32f0Tim &t = *timer(p.tim);
+        const bool level = (levels >> p.pin) & 1u;
+        if (p.signal[0] == 'C') t.channel_input(static_cast<unsigned>(p.signal[2] - '1'), level, now);
+        else if (p.signal[0] == 'E') t.etr_input(level, now);
+        else t.break_input(level, now);
+    }
+}
+
+// MCO (RM0091 6.4.2 CFGR MCO, MCOPRE, PLLNODIV): the clock it puts out, 0 if none or not modelled.
+uint64_t Stm32f072::mco_hz(Time now) {
+    const uint32_t cfgr = rcc.peek(rcc::CFGR, now), cr = rcc.peek(rcc::CR, now), cr2 = rcc.peek(rcc::CR2, now);
+    const uint32_t csr = rcc.peek(rcc::CSR, now);
+    uint64_t hz = 0;
+    switch (rcc::MCO.get(cfgr)) {
+    case 1: hz = rcc::HSI14RDY.on(cr2) ? 14'000'000 : 0; break;
+    case 2: hz = rcc::LSIRDY.on(csr) ? 40'000 : 0; break;  // DS9826: LSI 40 kHz typical
+    case 3: sink_.unmodelled(now, base("RCC") + rcc::CFGR, "MCO = LSE: the LSE is not modelled; TIM14 TI1 has no edges"); break;
+    case 4: hz = rcc.sysclk_hz(); break;
+    case 5: hz = rcc::HSIRDY.on(cr) ? 8'000'000 : 0; break;
+    case 6: hz = rcc::HSERDY.on(cr) ? hse_hz_ : 0; break;
+    case 7:
+        if (rcc::SWS.get(cfgr) == rcc::kPll) hz = rcc::PLLNODIV.on(cfgr) ? rcc.sysclk_hz() : rcc.sysclk_hz() / 2;
+        else sink_.unmodelled(now, base("RCC") + rcc::CFGR, "MCO = PLL while the PLL is not SYSCLK: its rate is not modelled here");
+        break;
+    case 8: hz = rcc::HSI48RDY.on(cr2) ? 48'000'000 : 0; break;
+    default: break;
+    }
+    return hz >> rcc::MCOPRE.get(cfgr);
+}
+
+// TIM14_OR TI1_RMP (RM0091 19.4.11): RTCCLK (the RTC is not modelled), HSE/32, MCO.
+uint64_t Stm32f072::tim14_ti1_hz(tim::Ti1Remap source, Time now) {
+    switch (source) {
+    case tim::kTi1HseDiv32: return rcc::HSERDY.on(rcc.peek(rcc::CR, now)) ? hse_hz_ / 32 : 0;
+    case tim::kTi1Mco: return mco_hz(now);
+    default: return 0;
+    }
+}
 
 const std::vector<Stm32f072::IrqBlock> &Stm32f072::irq_blocks() {
     static const std::vector<IrqBlock> blocks = [] {
@@ -201,6 +281,10 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
           host_.set_irq(line, line == kIrqAdcComp ? adc_level_ || level : level);
       }) {
     tim1.split_cc_irq([this](bool l) { host_.set_irq(kIrqTim1Cc, l); });
+    hse_hz_ = rcc_timing.hse_hz;
+    for (const ItrRow &r : kItrTable)
+        for (unsigned n = 0; n < 4; ++n) timer(r.slave)->connect_itr(n, *timer(r.itr[n]));
+    tim14.remap_source_hz = [this](tim::Ti1Remap source, Time now) { return tim14_ti1_hz(source, now); };
     rcc.irq = [this](bool l) { host_.set_irq(irq("RCC"), l); };
     rcc.nmi = [this](bool l) { host_.set_irq(kNmi, l); };  // RM0091 6.2.7: CSSI is linked to the NMI
     iwdg.on_start = [this](Time t) { rcc.force_lsi_on(t); };  // RM0091 6.2: a started IWDG forces the LSI on
@@ -294,9 +378,10 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     for (int p = 0; p < 6; ++p) {
         const char name[] = {'G', 'P', 'I', 'O', static_cast<char>('A' + p), 0};
         gpio[p] = std::make_unique<Stm32f0Gpio>(sink_at(info(name).base), static_cast<char>('A' + p));
-        gpio[p]->on_input_change = [this](Time t, uint32_t) {
+        gpio[p]->on_input_change = [this, p](Time t, uint32_t) {
             route_exti(t);
             update_chip_selects(t);
+            route_timer_inputs(static_cast<unsigned>(p), t);
         };
     }
     syscfg.on_exti_mux = [this](Time t) { route_exti(t); };

@@ -4,11 +4,12 @@
 // event (overflow, underflow or UG); CCR preload; compare matches (CCxIF, their
 // interrupts and DMA requests, CMS flag selection); output compare modes frozen,
 // active/inactive on match, toggle, forced and PWM 1/2 with polarity and enable;
-// complementary outputs with dead time; MOE/AOE; EGR event generation.
+// complementary outputs with dead time; MOE/AOE; the break input and LOCK; EGR event
+// generation. Input capture, slave modes, TRGO and ITR chaining: stm32f0_tim_input.cpp.
 // The counter is computed from virtual time, never ticked: the model wakes only for
-// events software can observe. Input capture, slave and master modes, the external
-// clock, COM preload (CCPC), the break input, LOCK and DMA bursts are reported as
-// unmodelled. RM0091 sections 17 (TIM1), 18 (TIM2/3), 19 (TIM14), 20 (TIM15/16/17).
+// events software can observe. COM preload (CCPC), OCREF clear, the ETR filter and DMA
+// bursts are reported as unmodelled. RM0091 sections 17 (TIM1), 18 (TIM2/3), 19 (TIM14),
+// 20 (TIM15/16/17).
 #include "hil/stm32f0_tim.hpp"
 
 #include <algorithm>
@@ -67,6 +68,13 @@ void Stm32f0Tim::reset(Time now) {
     ref_.fill(false);
     compare_written_ = false;
     dma_pending_ = 0;
+    ti_due_.fill(kNever);
+    ic_events_.fill(0);
+    etr_events_ = ext_prescale_ = 0;
+    periodic_hz_ = periodic_next_ = periodic_step_ = 0;
+    trgo_ = lock_written_ = false;
+    trgi_ = false;
+    for (unsigned i = 0; i < 4; ++i) ti_f_[i] = ti_raw_[i];  // the pins keep their levels; no edge from the reset
     epoch_ = now;
     epoch_cycle_ = 0;
     hz_ = kernel_hz_();
@@ -141,14 +149,14 @@ uint32_t Stm32f0Tim::counter(Time now) const {
 void Stm32f0Tim::rebase(Time now, uint32_t cnt, bool down, uint64_t prescaler_count) {
     epoch_ = now;
     epoch_cycle_ = prescaler_count;
-    hz_ = kernel_hz_();
+    hz_ = count_hz();
     restart_segment(0, cnt, down);
 }
 
 // PSC_CNT (RM0091 17.3.1, 18.3.1: the prescaler is a counter of CK_PSC periods): the kernel
 // clock periods counted toward the next CNT tick; 0 while the counter is stopped or blocked.
 uint64_t Stm32f0Tim::prescaler_count(Time now) const {
-    if (!CEN.on(cr1_) || !hz_ || segment_ticks() == 0) return 0;
+    if (!CEN.on(cr1_) || segment_ticks() == 0) return 0;  // hz_ = 0 (gate closed): the count held
     const uint64_t c = cycles_at(now);
     return c > base_cycle_ ? (c - base_cycle_) % (uint64_t{psc_active_} + 1) : 0;
 }
@@ -171,7 +179,18 @@ void Stm32f0Tim::restart_here(Time now, uint32_t cnt, bool down) {
 
 // ---- events ----
 
+// Settles the model at `now`: the masters first (their TRGO drives this timer), then the
+// inputs due (filtered edges, the remapped clock's captures) in time order with the counter.
 void Stm32f0Tim::advance(Time now) {
+    if (advancing_) return;  // a master's TRGO reached us while it settles: we are already behind it
+    advancing_ = true;
+    sync_masters(now);
+    inputs_due(now);
+    advance_counter(now);
+    advancing_ = false;
+}
+
+void Stm32f0Tim::advance_counter(Time now) {
     while (CEN.on(cr1_) && hz_) {
         const uint64_t segment = segment_ticks();
         if (segment == 0) return;
@@ -211,6 +230,7 @@ void Stm32f0Tim::compare_match(unsigned ch, Time t) {
         sr_ |= nth(CC1IF, ch, 1).bit();
         if (nth(CC1DE, ch, 1).on(dier_) && !CCDS.on(cr2_)) dma_pending_ |= 1u << (kDmaCc1 + ch);
     }
+    cc_event(ch, t);
     const bool before = ref_[ch];
     switch (ccmr_field(ch, OCM)) {  // 18.3.8: what a match does to OCxREF
     case kActiveOnMatch: ref_[ch] = true; break;
@@ -219,6 +239,7 @@ void Stm32f0Tim::compare_match(unsigned ch, Time t) {
     default: break;
     }
     if (ref_[ch] != before) publish(t);
+    else refresh_trgo(t);  // PWM modes: OCxREF changes at the match without a wave change
 }
 
 // The counter overflows or underflows at the segment's last tick.
@@ -227,17 +248,7 @@ void Stm32f0Tim::boundary(uint64_t segment) {
     const Time t = time_of(cycle);
     const bool overflow = !down_;
     const uint32_t top = arr_active_;
-    // 17.3.3: the repetition counter counts overflows and underflows down; the update
-    // event comes when it has run out. UDIS suppresses the update event (18.4.1).
-    bool update = false;
-    if (!UDIS.on(cr1_)) {
-        if (repetition_ == 0) update = true;
-        else --repetition_;
-    }
-    if (update) {
-        load_shadows(t);
-        update_requests(false);
-    }
+    const bool update = overflow_update(t);
     // 18.3.2: counting up the counter restarts from 0, counting down from ARR;
     // centre-aligned it turns round at ARR and at 0.
     const uint32_t cnt = center() ? (overflow ? top : 0) : (down_ ? arr_active_ : 0);
@@ -251,6 +262,21 @@ void Stm32f0Tim::boundary(uint64_t segment) {
     publish(t);
 }
 
+// An overflow or underflow at t: 17.3.3, the repetition counter counts them down and the
+// update event comes when it has run out; UDIS suppresses the update event (18.4.1).
+bool Stm32f0Tim::overflow_update(Time t) {
+    bool update = false;
+    if (!UDIS.on(cr1_)) {
+        if (repetition_ == 0) update = true;
+        else --repetition_;
+    }
+    if (update) {
+        load_shadows(t);
+        update_requests(false, t);
+    }
+    return update;
+}
+
 void Stm32f0Tim::load_shadows(Time t) {
     // 18.3.2: the update event loads PSC, ARR (if ARPE) and the CCR preloads; 17.3.3: and RCR.
     psc_active_ = psc_;
@@ -258,14 +284,14 @@ void Stm32f0Tim::load_shadows(Time t) {
     for (unsigned ch = 0; ch < shape_.channels; ++ch)
         if (preload(ch)) ccr_active_[ch] = ccr_[ch];
     repetition_ = rcr_;
-    if (has_bdtr() && AOE.on(bdtr_)) bdtr_ |= MOE.bit();  // 17.4.18 AOE: MOE set at the next update event
+    if (has_bdtr() && AOE.on(bdtr_) && !break_active()) bdtr_ |= MOE.bit();  // 17.4.18 AOE: MOE set at the next update event
     if (compare_written_) {
         compare_written_ = false;
         if (on_compare_load) on_compare_load(t);
     }
 }
 
-void Stm32f0Tim::update_requests(bool from_software) {
+void Stm32f0Tim::update_requests(bool from_software, Time t) {
     // 18.4.1 URS: with URS set only an overflow or underflow sets UIF and requests DMA.
     if (!from_software || !URS.on(cr1_)) {
         sr_ |= UIF.bit();
@@ -274,6 +300,7 @@ void Stm32f0Tim::update_requests(bool from_software) {
     if (CCDS.on(cr2_))  // 18.4.2 CCDS: the CCx DMA requests go out at the update event instead
         for (unsigned ch = 0; ch < shape_.channels; ++ch)
             if (nth(CC1DE, ch, 1).on(dier_)) dma_pending_ |= 1u << (kDmaCc1 + ch);
+    if (MMS.mask() & shape_.cr2 && MMS.get(cr2_) == kMmsUpdate) trgo_pulse(t);  // 18.4.2 MMS = 010
 }
 
 void Stm32f0Tim::software_update(Time now) {
@@ -281,11 +308,13 @@ void Stm32f0Tim::software_update(Time now) {
     // down) and the prescaler; with UDIS set the shadow registers keep their values.
     if (!UDIS.on(cr1_)) {
         load_shadows(now);
-        update_requests(true);
+        update_requests(true, now);
     }
     const bool down = !center() && DIR.on(cr1_);
     const uint32_t cnt = down ? arr_active_ : 0;
+    ext_prescale_ = 0;
     rebase(now, cnt, down);
+    if (MMS.mask() & shape_.cr2 && MMS.get(cr2_) == kMmsReset) trgo_pulse(now);  // 18.4.2 MMS = 000: UG is TRGO
     if (!CEN.on(cr1_)) stopped_cnt_ = cnt;
     publish(now);
 }
@@ -294,15 +323,18 @@ void Stm32f0Tim::generate_events(uint32_t egr, Time now) {
     if (UG.on(egr)) software_update(now);
     for (unsigned ch = 0; ch < shape_.channels; ++ch) {
         if (!nth(CC1G, ch, 1).on(egr)) continue;
-        // 18.4.6 CCxG on an output channel: CCxIF is set, and its interrupt or DMA request sent.
+        // 18.4.6 CCxG: on an input channel CCRx captures the counter (CCxOF if CCxIF was
+        // still set); on an output channel CCxIF is set. Either way its interrupt or DMA request.
+        if (input_mode(ch)) {
+            capture(ch, now);
+            continue;
+        }
         sr_ |= nth(CC1IF, ch, 1).bit();
         if (nth(CC1DE, ch, 1).on(dier_)) dma_pending_ |= 1u << (kDmaCc1 + ch);
-        if (!output_channel(ch))
-            report_gap(now, EGR, "_EGR: CC" + std::to_string(ch + 1) + "G capture into an input channel not modelled");
     }
     if (COMG.on(egr)) sr_ |= COMIF.bit();  // 17.4.6: the COM event (its CCPC preload transfer is not modelled)
     if (TG.on(egr)) sr_ |= TIF.bit();      // 17.4.6: the trigger event (its slave-mode action is not modelled)
-    if (BG.on(egr)) {                      // 17.4.6 BG: a break: MOE cleared, BIF set
+    if (BG.on(egr)) {                      // 17.4.6 BG: a break: MOE cleared, BIF set (17.3.12)
         sr_ |= BIF.bit();
         bdtr_ &= ~MOE.bit();
         publish(now);
@@ -420,6 +452,7 @@ void Stm32f0Tim::publish(Time t) {
             if (on_complementary_wave) on_complementary_wave(t, ch, o.complementary);
         }
     }
+    refresh_trgo(t);
 }
 
 // RM0091 17.3.1, 18.3.1 (time-base unit, prescaler): the prescaler counts CK_PSC periods up
@@ -431,6 +464,7 @@ void Stm32f0Tim::clock_changed(Time now) {
     const uint32_t cnt = counter(now);
     rebase(now, cnt, down_, prescaler_count(now));
     if (!CEN.on(cr1_)) stopped_cnt_ = cnt;
+    restart_periodic(now);  // the filter's sampling clock, and a remapped MCO, may have moved
     publish(now);
     update_irq();
     schedule();
@@ -471,13 +505,16 @@ void Stm32f0Tim::update_irq() {
 }
 
 // Would software see the next compare match of `ch`: an interrupt, a DMA request or a pin change?
+// Or a listener: the CC event hook, or TRGO (compare pulse on channel 1, OCxREF of ch).
 bool Stm32f0Tim::match_observable(unsigned ch) const {
     if (!output_channel(ch)) return false;
     const bool irq = nth(CC1IE, ch, 1).on(dier_) && !nth(CC1IF, ch, 1).on(sr_);
     const bool dma = nth(CC1DE, ch, 1).on(dier_) && !CCDS.on(cr2_) && !((dma_pending_ >> (kDmaCc1 + ch)) & 1u);
     const uint32_t mode = ccmr_field(ch, OCM);
     const bool pin = (mode == kActiveOnMatch && !ref_[ch]) || (mode == kInactiveOnMatch && ref_[ch]);
-    return irq || dma || pin;
+    if (irq || dma || pin || cc_listened(ch)) return true;
+    const uint32_t mms = MMS.mask() & shape_.cr2 ? MMS.get(cr2_) : kMmsOc1Ref;  // TIM14/16/17: OC1REF (see trgo_pulse)
+    return (mms == kMmsOc1Ref + ch || (ch == 0 && mms == kMmsComparePulse)) && trgo_observable();
 }
 
 // Would software see the next overflow or underflow: an interrupt, a DMA request, a shadow
@@ -487,7 +524,11 @@ bool Stm32f0Tim::update_observable() const {
     const bool dma = (UDE.on(dier_) && !((dma_pending_ >> kDmaUpdate) & 1u)) ||
                      (CCDS.on(cr2_) && (dier_ & cc_bits(CC1DE, shape_.channels)) != 0);
     const bool outputs_on = has_bdtr() && AOE.on(bdtr_) && !MOE.on(bdtr_);
-    return irq || dma || outputs_on || compare_written_ || OPM.on(cr1_) || psc_ != psc_active_ || arr_ != arr_active_;
+    if (irq || dma || outputs_on || compare_written_ || OPM.on(cr1_) || psc_ != psc_active_ || arr_ != arr_active_)
+        return true;
+    // TRGO: an update pulse, or OCxREF's rise at the update in PWM mode, that something listens to.
+    const uint32_t mms = MMS.mask() & shape_.cr2 ? MMS.get(cr2_) : kMmsOc1Ref;
+    return (mms == kMmsUpdate || mms >= kMmsOc1Ref) && trgo_observable();
 }
 
 void Stm32f0Tim::schedule() {
@@ -503,6 +544,7 @@ void Stm32f0Tim::schedule() {
         }
         if (at_boundary) next = std::min(next, time_at_tick(segment));
     }
+    next = std::min(next, next_input_time(true));
     if (next == kNever) sched_.cancel(event_);
     else sched_.at(event_, next);
 }
@@ -561,7 +603,7 @@ uint32_t Stm32f0Tim::read(uint32_t offset, unsigned, Time now) {
         report(now, offset, " read of reserved offset");
     } else {
         switch (offset) {
-        case CR1: v = center() ? DIR.put(cr1_, down_) : cr1_; break;  // 18.4.1: centre-aligned, DIR shows the direction
+        case CR1: v = center() || externally_clocked() ? DIR.put(cr1_, down_) : cr1_; break;  // 18.4.1: DIR shows the direction
         case CR2: v = cr2_; break;
         case SMCR: v = smcr_; break;
         case DIER: v = dier_; break;
@@ -573,7 +615,12 @@ uint32_t Stm32f0Tim::read(uint32_t offset, unsigned, Time now) {
         case CNT: v = counter(now); break;
         case PSC: v = psc_; break;
         case ARR: v = arr_; break;
-        case CCR1: case CCR2: case CCR3: case CCR4: v = ccr_[(offset - CCR1) / 4]; break;
+        case CCR1: case CCR2: case CCR3: case CCR4: {
+            const unsigned ch = (offset - CCR1) / 4;
+            v = ccr_[ch];
+            if (input_mode(ch)) sr_ &= ~nth(CC1IF, ch, 1).bit();  // 18.4.5: reading CCRx clears CCxIF
+            break;
+        }
         case RCR: v = rcr_; break;
         case BDTR: v = bdtr_; break;
         case DCR: v = dcr_; break;
@@ -585,6 +632,15 @@ uint32_t Stm32f0Tim::read(uint32_t offset, unsigned, Time now) {
     update_irq();
     schedule();
     return v;
+}
+
+// A debugger's read: CCRx without clearing CCxIF (the only register whose read has an effect).
+uint32_t Stm32f0Tim::peek(uint32_t offset, Time now) {
+    if (offset < CCR1 || offset > CCR4 || !present(offset)) return read(offset, 4, now);
+    advance(now);
+    update_irq();
+    schedule();
+    return ccr_[(offset - CCR1) / 4];
 }
 
 void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
@@ -603,7 +659,9 @@ void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         if (CEN.on(old) && CMS.get(old) != CMS.get(next))
             report(now, offset, "_CR1: CMS changed while the counter is enabled, which RM0091 18.4.1 does not allow");
         cr1_ = next;
-        const bool down = center() ? down_ : DIR.on(next);  // 18.4.1: centre-aligned, DIR is read-only
+        const uint32_t sms = SMS.get(smcr_);
+        const bool encoder = sms >= kEncoder1 && sms <= kEncoder3;
+        const bool down = center() || encoder ? down_ : DIR.on(next);  // 18.4.1: centre-aligned or encoder, DIR is read-only
         const bool on = CEN.on(next), was_on = CEN.on(old);
         if (was_on && !on) stopped_cnt_ = cnt;
         if (on && !was_on) rebase(now, stopped_cnt_, down);
@@ -613,16 +671,16 @@ void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         publish(now);
         break;
     }
-    case CR2:
-        cr2_ = accept(offset, v, shape_.cr2, now);
-        if (MMS.get(cr2_)) report_gap(now, offset, "_CR2: master mode MMS=" + std::to_string(MMS.get(cr2_)) + " (TRGO) not modelled");
-        if (TI1S.on(cr2_)) report_gap(now, offset, "_CR2: TI1S (input XOR) not modelled");
+    case CR2: {
+        // 17.4.18 LOCK level 1 and above: the OISx/OISxN bits are frozen.
+        const uint32_t frozen = LOCK.get(bdtr_) >= 1 ? bits(OIS1, OIS1N, OIS2, OIS2N, OIS3, OIS3N, OIS4) & shape_.cr2 : 0;
+        cr2_ = (accept(offset, v, shape_.cr2, now) & ~frozen) | (cr2_ & frozen);
         if (CCPC.on(cr2_)) report_gap(now, offset, "_CR2: CCPC (CCxE/CCxNE/OCxM preloaded until COM) not modelled");
+        input_config_changed(now);  // TI1S
+        publish(now);               // TRGO as MMS now makes it
         break;
-    case SMCR:
-        smcr_ = accept(offset, v, shape_.smcr, now);
-        if (smcr_) report_gap(now, offset, "_SMCR=" + hex(smcr_) + ": slave modes and external clock not modelled");
-        break;
+    }
+    case SMCR: write_smcr(v, now); break;
     case DIER:
         dier_ = accept(offset, v, shape_.dier, now);
         if (dier_ & bits(TDE, COMDE)) report_gap(now, offset, "_DIER: trigger and COM DMA requests not modelled");
@@ -635,32 +693,55 @@ void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case EGR: generate_events(accept(offset, v, shape_.egr, now), now); break;
     case CCMR1: case CCMR2: {
         const unsigned i = offset == CCMR1 ? 0 : 1;
-        const uint32_t next = accept(offset, v, ccmr_writable(i), now);
-        for (unsigned ch = 2 * i; ch < 2 * i + 2 && ch < shape_.channels; ++ch)
-            if (OCM.get(next >> (8 * (ch % 2))) != ccmr_field(ch, OCM)) ref_[ch] = reference_level(ch, now);
+        uint32_t next = accept(offset, v, ccmr_writable(i), now);
+        for (unsigned ch = 2 * i; ch < 2 * i + 2 && ch < shape_.channels; ++ch) {
+            const unsigned lane = 8 * (ch % 2);
+            // 17.4.18 LOCK level 3: OCxM and OCxPE of an output channel are frozen.
+            if (LOCK.get(bdtr_) == 3 && output_channel(ch) && CCS.get(next >> lane) == kCcOutput) {
+                const uint32_t frozen = bits(OCM, OCPE) << lane;
+                next = (next & ~frozen) | (ccmr_[i] & frozen);
+            }
+            if (output_channel(ch) && OCM.get(next >> lane) != ccmr_field(ch, OCM)) ref_[ch] = reference_level(ch, now);
+        }
         ccmr_[i] = next;
         for (unsigned ch = 2 * i; ch < 2 * i + 2 && ch < shape_.channels; ++ch) {
             const std::string n = std::to_string(ch + 1);
-            if (ccmr_field(ch, CCS))
-                report_gap(now, offset, std::string("_") + reg_name(offset) + ": CC" + n + "S=" +
-                                        std::to_string(ccmr_field(ch, CCS)) + " (input capture) not modelled");
+            if (input_mode(ch)) {
+                if (ccmr_field(ch, CCS) == kCcTrc && !shape_.smcr)
+                    report(now, offset, std::string("_") + reg_name(offset) + ": CC" + n + "S=11 (TRC) is reserved on this timer");
+                continue;
+            }
             if (ccmr_field(ch, OCCE))
                 report_gap(now, offset, std::string("_") + reg_name(offset) + ": OC" + n + "CE (OCREF clear) not modelled");
             const uint32_t mode = ccmr_field(ch, OCM);
             if (mode == kForceActive || mode == kForceInactive) ref_[ch] = mode == kForceActive;
         }
+        input_config_changed(now);
         report_unmodelled_outputs(now, offset);
         publish(now);
         break;
     }
-    case CCER:
-        ccer_ = accept(offset, v, shape_.ccer, now);
+    case CCER: {
+        uint32_t next = accept(offset, v, shape_.ccer, now);
+        if (LOCK.get(bdtr_) >= 2)  // 17.4.18 LOCK level 2: the polarity bits of output channels are frozen
+            for (unsigned ch = 0; ch < shape_.channels; ++ch)
+                if (output_channel(ch)) {
+                    const uint32_t frozen = (CCP.mask() | CCNP.mask()) << (4 * ch);
+                    next = (next & ~frozen) | (ccer_ & frozen);
+                }
+        ccer_ = next;
         for (unsigned ch = shape_.complementary; ch < shape_.channels; ++ch)
             if (output_channel(ch) && nth(CCNP, ch, 4).on(ccer_))
                 report(now, offset, "_CCER: CC" + std::to_string(ch + 1) +
                                         "NP must be kept cleared on an output channel (RM0091 18.4.9)");
+        for (unsigned ch = 0; ch < shape_.channels; ++ch)
+            if (input_mode(ch) && nth(CCNP, ch, 4).on(ccer_) && !nth(CCP, ch, 4).on(ccer_))
+                report(now, offset, "_CCER: CC" + std::to_string(ch + 1) + "P/CC" + std::to_string(ch + 1) +
+                                        "NP = 0/1 is reserved on an input channel (RM0091 18.4.9)");
+        input_config_changed(now);
         publish(now);
         break;
+    }
     case CNT: {
         const uint32_t cnt = accept(offset, v, shape_.counter_max, now);
         if (CEN.on(cr1_)) rebase(now, cnt, down_);
@@ -679,6 +760,10 @@ void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         break;
     case CCR1: case CCR2: case CCR3: case CCR4: {
         const unsigned ch = (offset - CCR1) / 4;
+        if (input_mode(ch)) {  // 18.4.13: CCRx is read-only in input mode
+            report(now, offset, std::string("_") + reg_name(offset) + ": write to a capture register (channel in input mode), ignored");
+            break;
+        }
         ccr_[ch] = accept(offset, v, shape_.counter_max, now);
         if (on_compare_write) on_compare_write(now, ch);
         if (preload(ch)) {
@@ -691,17 +776,29 @@ void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         break;
     }
     case RCR: rcr_ = accept(offset, v, shape_.rcr, now); break;  // 17.4.13: loaded at the next update event
-    case BDTR:
-        bdtr_ = accept(offset, v, shape_.bdtr, now);
-        if (LOCK.get(bdtr_)) report_gap(now, offset, "_BDTR: LOCK=" + std::to_string(LOCK.get(bdtr_)) + " write protection not modelled");
-        if (BKE.on(bdtr_)) report_gap(now, offset, "_BDTR: BKE: the break input is not modelled (BKIN never active)");
+    case BDTR: {
+        // 17.4.18: LOCK can be written once after reset (the first write of BDTR freezes it);
+        // level 1 freezes DTG, BKE, BKP and AOE, level 2 also OSSR and OSSI (level 3 adds CCMR bits).
+        const uint32_t lock = LOCK.get(bdtr_);
+        uint32_t frozen = lock_written_ ? LOCK.mask() : 0;
+        if (lock >= 1) frozen |= bits(DTG, BKE, BKP, AOE);
+        if (lock >= 2) frozen |= bits(OSSR, OSSI);
+        bdtr_ = (accept(offset, v, shape_.bdtr, now) & ~frozen) | (bdtr_ & frozen);
+        lock_written_ = true;
+        if (break_active() && MOE.on(bdtr_)) {  // 17.3.12: MOE cannot be set while the break input is active
+            bdtr_ &= ~MOE.bit();
+            sr_ |= BIF.bit();
+        }
         publish(now);
         break;
+    }
     case DCR: dcr_ = accept(offset, v, shape_.dcr, now); break;
     case DMAR: report_gap(now, offset, "_DMAR: DMA burst access not modelled"); break;
     case OR:
         or_ = accept(offset, v, shape_.opt, now);
-        if (or_) report_gap(now, offset, "_OR: TI1 input remap not modelled (input capture is not modelled)");
+        if (TI1_RMP.get(or_) == kTi1RtcClk)
+            report_gap(now, offset, "_OR: TI1_RMP=01 (RTC clock): the RTC and LSE are not modelled, TI1 has no edges");
+        input_config_changed(now);
         break;
     default: break;
     }

@@ -8,7 +8,7 @@ set(common_flags -Os -g -ffunction-sections -fdata-sections -Wall -Wextra -Werro
 set(link_flags -nostartfiles -Wl,--gc-sections -T${CMAKE_CURRENT_SOURCE_DIR}/test_image.ld --specs=nano.specs --specs=nosys.specs)
 foreach(image systick_wfi unmodelled_access lockup spin_irq_off iwdg_reset dma hal_poll link_flood gyro_drdy
               i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi clock_walk spi_crc clock_walk2
-              poll_unmodelled gpio_inputs)
+              poll_unmodelled gpio_inputs tim_capture)
   add_executable(${image} ${image}.c testlib.c)
   target_compile_options(${image} PRIVATE ${common_flags})
   target_link_options(${image} PRIVATE ${link_flags})

@@ -84,6 +84,15 @@ public:
     void attach_spi(const SpiWiring &wiring, SpiTarget &target);
     // TIMn and USARTn by number (a board file names them so); nullptr for a block not modelled.
     Stm32f0Tim *timer(unsigned n);
+    // A timer input's pin on the STM32F072RB (DS9826 tables 14-15): port (0 = A), pin, AF,
+    // timer number and signal ("CH1".."CH4", "ETR", "BKIN"). The same facts as the pins of
+    // boards/mcu/stm32f072rb.yaml, kept here because the chip routes its pins without a board
+    // file (unit tests, a bare chip); a unit test checks that the two agree.
+    struct TimerPin {
+        unsigned port, pin, af, tim;
+        const char *signal;
+    };
+    static const std::vector<TimerPin> &timer_pins();
     Stm32f0Usart *usart(unsigned n);
     // The voltage an analog source outside the chip puts on a pin (port from 0 = A), NaN
     // where none does; the ADC's pin channels read it (DS9826 table 13: ADC_IN0-15).
@@ -157,6 +166,10 @@ public:
 
 private:
     void route_exti(Time now);  // GPIO pins to EXTI lines 0-15 through SYSCFG's multiplexers
+    void route_timer_inputs(unsigned port, Time now);  // pins in a timer's AF to its CHx, ETR, BKIN inputs
+    uint64_t tim14_ti1_hz(tim::Ti1Remap source, Time now);  // TIM14_OR TI1_RMP's clocks
+    uint64_t mco_hz(Time now);
+    uint64_t hse_hz_;
     struct SpiDevice {
         SpiWiring wiring;
         Stm32f0Spi *spi;

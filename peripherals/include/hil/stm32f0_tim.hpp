@@ -31,6 +31,8 @@ constexpr Field UIF{0}, CC1IF{1}, COMIF{5}, TIF{6}, BIF{7}, CC1OF{9};
 constexpr Field UG{0}, CC1G{1}, COMG{5}, TG{6}, BG{7};
 // TIMx_CCMRx output-compare fields for the first channel of the pair (+8 bits for the second)
 constexpr Field CCS{0, 2}, OCFE{2}, OCPE{3}, OCM{4, 3}, OCCE{7};
+// TIMx_CCMRx input-capture fields (17.4.7, 18.4.7): the same byte with CCxS != 00
+constexpr Field ICPSC{2, 2}, ICF{4, 4};
 // TIMx_CCER per channel (+4 bits per channel)
 constexpr Field CCE{0}, CCP{1}, CCNE{2}, CCNP{3};
 // TIMx_RCR (17.4.13), TIMx_BDTR (17.4.18), TIMx_DCR (17.4.19), TIM14_OR (19.4.11); TIM15-17 alike (20.5, 20.6)
@@ -41,6 +43,16 @@ constexpr Field TI1_RMP{0, 2};
 enum OcMode : uint32_t { kFrozen = 0, kActiveOnMatch = 1, kInactiveOnMatch = 2, kToggle = 3,
                          kForceInactive = 4, kForceActive = 5, kPwm1 = 6, kPwm2 = 7 };
 enum CenterMode : uint32_t { kEdgeAligned = 0, kCenter1 = 1, kCenter2 = 2, kCenter3 = 3 };
+// CCxS (18.4.7): output, or the input ICx is mapped on: its own TIx, the other TI of the pair, TRC.
+enum CaptureSelect : uint32_t { kCcOutput = 0, kCcDirect = 1, kCcIndirect = 2, kCcTrc = 3 };
+// SMCR SMS (18.4.3) and TS (the trigger input TRGI).
+enum SlaveMode : uint32_t { kSlaveOff = 0, kEncoder1 = 1, kEncoder2 = 2, kEncoder3 = 3, kSlaveReset = 4,
+                            kSlaveGated = 5, kSlaveTrigger = 6, kExternalClock1 = 7 };
+enum TriggerSelect : uint32_t { kItr0 = 0, kItr3 = 3, kTi1fEd = 4, kTi1fp1 = 5, kTi2fp2 = 6, kEtrf = 7 };
+// CR2 MMS (18.4.2): what TRGO carries.
+enum MasterMode : uint32_t { kMmsReset = 0, kMmsEnable = 1, kMmsUpdate = 2, kMmsComparePulse = 3, kMmsOc1Ref = 4 };
+// TIM14_OR TI1_RMP (19.4.11): what TIM14's TI1 is.
+enum Ti1Remap : uint32_t { kTi1Gpio = 0, kTi1RtcClk = 1, kTi1HseDiv32 = 2, kTi1Mco = 3 };
 
 // DMA request lines (DIER UDE and CCxDE): the index dma_request() takes.
 enum DmaLine : unsigned { kDmaUpdate = 0, kDmaCc1 = 1, kDmaCc2 = 2, kDmaCc3 = 3, kDmaCc4 = 4 };
@@ -146,6 +158,33 @@ public:
     bool dma_request(unsigned line) const;
     void dma_acknowledge(unsigned line);
 
+    // ---- Inputs (RM0091 17.3.4-17.3.7, 18.3.5-18.3.7, 18.3.14-18.3.16) ----
+    // The level at the pin routed to TIMx_CH(ch+1) (ch 0-based), to TIMx_ETR and to TIMx_BKIN,
+    // from time t on. Unchanged levels are ignored.
+    void channel_input(unsigned ch, bool level, Time t);
+    void etr_input(bool level, Time t);
+    void break_input(bool level, Time t);
+    // TIM14_OR (19.4.11): the frequency of the clock TI1_RMP selects (RTC clock, HSE/32, MCO),
+    // 0 for one that is not running; asked when TI1 is remapped or the clocks change.
+    std::function<uint64_t(tim::Ti1Remap, Time)> remap_source_hz;
+
+    // ---- Master and slave (17.3.15, 18.3.15, 18.3.19) ----
+    // ITRn (0..3) of this timer is `master`'s TRGO (the ITR tables of RM0091: 17.4.3, 18.4.3, 20.4.3).
+    void connect_itr(unsigned n, Stm32f0Tim &master);
+    bool trgo() const { return trgo_; }  // TRGO's level (pulses are instantaneous)
+    // Called at each TRGO pulse (MMS reset, update, compare pulse) and each rising edge of a
+    // level TRGO (enable, OCxREF), with its time. The model settles TRGO in time (wakes up for
+    // it) only while something listens: a slave timer using it, or trgo_listened() returning true.
+    // Without a listener the call still comes, when the model next settles (late).
+    std::function<void(Time)> on_trgo;
+    std::function<bool()> trgo_listened;
+    // Called at each capture (input channel) or compare match (output channel) event of ch
+    // (0-based), with its time; in time only while cc_event_listened(ch) returns true.
+    std::function<void(Time, unsigned ch)> on_cc_event;
+    std::function<bool(unsigned ch)> cc_event_listened;
+
+    uint32_t peek(uint32_t offset, Time now) override;
+
     // Bench observers (pins and bus as a logic analyser sees them).
     std::function<void(Time, unsigned ch, PwmWave)> on_wave;                // a channel's waveform changed
     std::function<void(Time, unsigned ch, PwmWave)> on_complementary_wave;  // a CHxN waveform changed
@@ -177,8 +216,10 @@ private:
     void compare_match(unsigned ch, Time t);
     void boundary(uint64_t segment);
     void load_shadows(Time t);
-    void update_requests(bool from_software);
+    void update_requests(bool from_software, Time t);
     void software_update(Time now);
+    bool break_active() const;
+    Time periodic_time(uint64_t edge) const;
     void generate_events(uint32_t egr, Time now);
     bool reference_level(unsigned ch, Time now) const;
     Outputs outputs(unsigned ch) const;
@@ -198,6 +239,41 @@ private:
     void on_event(Time t) override;
     void update_irq();
     void schedule();
+    // Counting and update events shared by internal and external clocks.
+    void advance_counter(Time now);
+    bool overflow_update(Time t);
+    uint64_t count_hz() const;
+    bool externally_clocked() const;
+    void external_tick(Time t, bool down);
+    void recount(Time now);
+    // Inputs, captures, the slave-mode controller, TRGO (stm32f0_tim_input.cpp).
+    bool input_mode(unsigned ch) const { return ch < shape_.channels && ccmr_field(ch, tim::CCS) != tim::kCcOutput; }
+    unsigned capture_source(unsigned ch) const;  // the TI (0-based) channel ch captures, or 4 for TRC
+    Time filter_delay(unsigned ti) const;
+    void raw_input(unsigned ti, bool level, Time t);
+    void filtered_edge(unsigned ti, bool level, Time t);
+    void capture_edge(unsigned ch, bool level, Time t);
+    void capture(unsigned ch, Time t);
+    void cc_event(unsigned ch, Time t);
+    bool trigger_level() const;
+    void trigger_changed(Time t, bool pulse);
+    void slave_trigger(bool level, Time t);
+    void encoder_edge(unsigned ti, Time t);
+    void itr_changed(const Stm32f0Tim &master, Time t, bool pulse);
+    void trgo_pulse(Time t);
+    void refresh_trgo(Time t);
+    bool trgo_observable() const;
+    bool cc_listened(unsigned ch) const { return cc_event_listened && cc_event_listened(ch); }
+    void sync_masters(Time now);
+    void inputs_due(Time now);
+    Time next_input_time(bool observable_only) const;
+    bool follows(const Stm32f0Tim &master) const;
+    void count_capture(unsigned ch, Time t);
+    void restart_periodic(Time now);
+    void periodic_captures(Time upto);
+    bool capture_observable(unsigned ch) const;
+    void input_config_changed(Time now);
+    void write_smcr(uint32_t v, Time now);
 
     const tim::Shape shape_;
     IrqFn cc_irq_;
@@ -224,6 +300,25 @@ private:
     uint64_t done_ticks_ = 0;
     uint32_t stopped_cnt_ = 0;
     std::array<PwmWave, 4> wave_{}, wave_n_{};
+    // Inputs: each TIx at the pin and after its filter (a filtered edge becomes due `ti_due_`
+    // after the pin's, and is dropped if the pin changes back first: 18.3.5), the ICx
+    // prescalers' event counts, TRGI, ETR and its prescaler, the external clock's prescaler.
+    std::array<bool, 4> pin_{}, ti_raw_{}, ti_f_{};
+    std::array<Time, 4> ti_due_{};
+    std::array<uint32_t, 4> ic_events_{};
+    bool trgi_ = false, etr_ = false, bkin_ = false;
+    uint32_t etr_events_ = 0, ext_prescale_ = 0;
+    // TIM14's TI1 remapped to a clock: a square wave of `periodic_hz_` (edge j at
+    // periodic_phase_ + j / (2 hz)); the next edge index that captures, and the step.
+    uint64_t periodic_hz_ = 0;
+    Time periodic_phase_ = 0, periodic_delay_ = 0;
+    uint64_t periodic_next_ = 0, periodic_step_ = 0;
+    // Master and slave.
+    std::array<Stm32f0Tim *, 4> itr_{};
+    std::vector<Stm32f0Tim *> slaves_;
+    bool trgo_ = false;
+    bool advancing_ = false;
+    bool lock_written_ = false;
 };
 
 }  // namespace hil
