@@ -8,6 +8,9 @@
  *   8 periods of HSE/32, i.e. every 256 HSE periods; with TIMCLK = HSI 8 MHz and the board's
  *   8 MHz crystal the difference of two captures is 256 (+-3: HSI's 1 % on silicon).
  * - Overcapture (18.3.6): captures left unread set CC1OF; reading CCR1 clears CC1IF.
+ * - PWM input (17.3.6): the case drives 2.5 kHz at 30 % into PA8 (AF2 = TIM1_CH1); IC1 (TI1FP1,
+ *   rising) resets TIM1 in slave reset mode and captures the period, IC2 (TI1FP2, falling) the
+ *   high time: 400 and 120 ticks of 1 MHz.
  * HSI 8 MHz, no PLL. */
 #include "testlib.h"
 
@@ -29,7 +32,15 @@
 #define ARR 0x2Cu
 #define CCR1 0x34u
 #define OR 0x50u
+#define TIM1_BASE 0x40012C00u
 #define TIM14_BASE 0x40002000u
+#define RCC_APB2ENR_TIM1EN (1u << 11)
+#define CCR2 0x38u
+#define CC2S_TI1 (2u << 8)
+#define TS_TI1FP1 (5u << 4)
+#define SMS_RESET 4u
+#define CCER_CC2E (1u << 4)
+#define CCER_CC2P (1u << 5)
 #define TIM15_BASE 0x40014000u
 #define MMS_UPDATE (2u << 4)
 #define TS_ITR2 (2u << 4)
@@ -120,5 +131,27 @@ int main(void) {
     }
     const uint32_t sr = TIMR(TIM14_BASE, SR);
     report((sr & SR_CC1IF) && (sr & SR_CC1OF), "tim14_overcapture_sets_cc1of", "CC1OF not set");
+
+    /* PWM input on TIM1 from PA8 */
+    RCC_AHBENR |= RCC_AHBENR_IOPAEN;
+    RCC_APB2ENR |= RCC_APB2ENR_TIM1EN;
+    GPIO_AFRH(GPIOA_BASE) = (GPIO_AFRH(GPIOA_BASE) & ~0xFu) | 2u;                    /* PA8 AF2 = TIM1_CH1 */
+    GPIO_MODER(GPIOA_BASE) = (GPIO_MODER(GPIOA_BASE) & ~(3u << 16)) | (2u << 16);  /* PA8 alternate */
+    TIMR(TIM1_BASE, PSC) = 7;
+    TIMR(TIM1_BASE, ARR) = 0xFFFFu;
+    TIMR(TIM1_BASE, CCMR1) = CC1S_TI1 | CC2S_TI1;
+    TIMR(TIM1_BASE, CCER) = TIM_CCER_CC1E | CCER_CC2E | CCER_CC2P;
+    TIMR(TIM1_BASE, SMCR) = TS_TI1FP1;
+    TIMR(TIM1_BASE, SMCR) = TS_TI1FP1 | SMS_RESET;
+    TIMR(TIM1_BASE, EGR) = TIM_EGR_UG;
+    TIMR(TIM1_BASE, CR1) = TIM_CR1_CEN;
+    TIMR(TIM15_BASE, CNT) = 0;
+    for (uint32_t n = 0; n < 100000u && TIMR(TIM15_BASE, CNT) < 1500u; ++n) {
+    }
+    const uint32_t pwm_period = TIMR(TIM1_BASE, CCR1), pwm_high = TIMR(TIM1_BASE, CCR2);
+    put_value("pwm_input_period_ticks", pwm_period);
+    put_value("pwm_input_high_ticks", pwm_high);
+    report(diff(pwm_period, 400u) <= 1u, "pwm_input_period", "CCR1 is not the 400 us period");
+    report(diff(pwm_high, 120u) <= 1u, "pwm_input_high_time", "CCR2 is not the 120 us high time");
     idle_forever();
 }
