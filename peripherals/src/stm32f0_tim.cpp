@@ -7,8 +7,8 @@
 // complementary outputs with dead time; MOE/AOE; the break input and LOCK; EGR event
 // generation. Input capture, slave modes, TRGO and ITR chaining: stm32f0_tim_input.cpp.
 // The counter is computed from virtual time, never ticked: the model wakes only for
-// events software can observe. COM preload (CCPC), OCREF clear, the ETR filter and DMA
-// bursts are reported as unmodelled. RM0091 sections 17 (TIM1), 18 (TIM2/3), 19 (TIM14),
+// events software can observe. DMA bursts through DMAR. COM preload (CCPC), OCREF clear and
+// the ETR filter are reported as unmodelled. RM0091 sections 17 (TIM1), 18 (TIM2/3), 19 (TIM14),
 // 20 (TIM15/16/17).
 #include "hil/stm32f0_tim.hpp"
 
@@ -73,6 +73,7 @@ void Stm32f0Tim::reset(Time now) {
     etr_events_ = ext_prescale_ = 0;
     periodic_hz_ = periodic_next_ = periodic_step_ = 0;
     trgo_ = lock_written_ = false;
+    burst_index_ = 0;
     trgi_ = false;
     for (unsigned i = 0; i < 4; ++i) ti_f_[i] = ti_raw_[i];  // the pins keep their levels; no edge from the reset
     epoch_ = now;
@@ -624,7 +625,11 @@ uint32_t Stm32f0Tim::read(uint32_t offset, unsigned, Time now) {
         case RCR: v = rcr_; break;
         case BDTR: v = bdtr_; break;
         case DCR: v = dcr_; break;
-        case DMAR: report_gap(now, offset, "_DMAR: DMA burst access not modelled"); break;
+        case DMAR: {  // 17.4.20: the register DBA + the burst's transfer count
+            const uint32_t target = burst_offset(now);
+            if (target != DMAR) v = read(target, 4, now);
+            break;
+        }
         case OR: v = or_; break;
         default: break;
         }
@@ -632,6 +637,19 @@ uint32_t Stm32f0Tim::read(uint32_t offset, unsigned, Time now) {
     update_irq();
     schedule();
     return v;
+}
+
+// DMA burst (17.4.19 TIMx_DCR, 17.4.20 TIMx_DMAR): the n-th access to DMAR reaches the register
+// at DBA + n (words from CR1), n counting 0..DBL and starting again, as the DMA's DBL+1
+// transfers per request step it.
+uint32_t Stm32f0Tim::burst_offset(Time now) {
+    const uint32_t target = 4 * (DBA.get(dcr_) + burst_index_);
+    burst_index_ = burst_index_ >= DBL.get(dcr_) ? 0 : burst_index_ + 1;
+    if (target == DMAR || DBL.get(dcr_) > 17) {
+        report(now, DMAR, "_DMAR: DCR's DBA/DBL point the burst at DMAR itself or past 18 transfers (RM0091 17.4.19)");
+        return DMAR;
+    }
+    return target;
 }
 
 // A debugger's read: CCRx without clearing CCxIF (the only register whose read has an effect).
@@ -792,8 +810,15 @@ void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         publish(now);
         break;
     }
-    case DCR: dcr_ = accept(offset, v, shape_.dcr, now); break;
-    case DMAR: report_gap(now, offset, "_DMAR: DMA burst access not modelled"); break;
+    case DCR:
+        dcr_ = accept(offset, v, shape_.dcr, now);
+        burst_index_ = 0;
+        break;
+    case DMAR: {
+        const uint32_t target = burst_offset(now);
+        if (target != DMAR) write(target, 4, v, now);
+        break;
+    }
     case OR:
         or_ = accept(offset, v, shape_.opt, now);
         if (TI1_RMP.get(or_) == kTi1RtcClk)

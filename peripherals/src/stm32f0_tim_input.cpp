@@ -301,6 +301,8 @@ void Stm32f0Tim::write_smcr(uint32_t v, Time now) {
     };
     smcr_ = accept(SMCR, v, shape_.smcr, now);
     if (ETF.get(smcr_)) report_gap(now, SMCR, "_SMCR: ETF (external trigger filter) not modelled; ETR is taken unfiltered");
+    if (externally_clocked() && center())
+        report_gap(now, SMCR, "_SMCR: centre-aligned counting on an external clock not modelled; it counts edge-aligned");
     // 18.4.3: TS is to be changed with SMS = 000, so a new source is taken at its level, not as an edge.
     if (TS.get(old) != TS.get(smcr_) || SMS.get(old) == kSlaveOff) trgi_ = trigger_level();
     if (SMS.get(old) != SMS.get(smcr_) || ECE.on(old) != ECE.on(smcr_) || TS.get(old) != TS.get(smcr_)) {

@@ -381,6 +381,19 @@ TEST(TimBreak, BreakInputClearsMoeAndLockFreezesBdtr) {
     EXPECT_FALSE(MOE.on(r.rd(BDTR, 300 * kUs))) << "MOE stays cleared while the break is active";
 }
 
+// ---- 17.4.19-17.4.20 DMA burst: DMAR reaches DBA, DBA + 1, ..., DBA + DBL in turn ----
+
+TEST(TimBurst, DmarStepsThroughTheRegistersFromDba) {
+    Rig r;
+    r.wr(DCR, DBA.put(0, CCR1 / 4) | DBL.put(0, 2), 0);  // CCR1, CCR2, CCR3
+    for (uint32_t v : {11u, 22u, 33u, 44u}) r.wr(DMAR, v, 0);
+    EXPECT_EQ(r.rd(CCR1, 0), 44u) << "the 4th access starts the next burst at DBA";
+    EXPECT_EQ(r.rd(CCR2, 0), 22u);
+    EXPECT_EQ(r.rd(CCR3, 0), 33u);
+    EXPECT_EQ(r.rd(DMAR, 0), 22u) << "reads step on from where the writes left off";
+    EXPECT_TRUE(r.sink.errors.empty() && r.sink.gaps.empty()) << r.errors();
+}
+
 // ---- the chip's timer-pin table against the board data (DS9826 tables 14-15) ----
 
 TEST(TimPins, TableMatchesTheMcuFile) {

@@ -274,6 +274,7 @@ private:
     bool capture_observable(unsigned ch) const;
     void input_config_changed(Time now);
     void write_smcr(uint32_t v, Time now);
+    uint32_t burst_offset(Time now);
 
     const tim::Shape shape_;
     IrqFn cc_irq_;
@@ -319,6 +320,7 @@ private:
     bool trgo_ = false;
     bool advancing_ = false;
     bool lock_written_ = false;
+    uint32_t burst_index_ = 0;  // DMAR accesses of the current DMA burst (17.3.21)
 };
 
 }  // namespace hil
