@@ -196,6 +196,10 @@ add_test(NAME determinism.fig7_cnf_relocated  # another board: other timer, bus 
           "-DEXTRA=--board;relocated;--image;${CMAKE_BINARY_DIR}/firmware-relocated/flight.elf" -DUART=uart2_tx.tsv
           -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
 set_tests_properties(determinism.fig7_cnf_relocated PROPERTIES LABELS "determinism;board" TIMEOUT 600)
+add_test(NAME determinism.gpio_inputs  # the case's pin signals, button and USART2 bytes: the same edges every run
+  COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_CURRENT_SOURCE_DIR}/emulator/gpio_inputs.yaml -DOUT=${TEST_OUT}/determinism_inputs
+          "-DEXTRA=--image;${IMAGES}/gpio_inputs.elf" -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
+set_tests_properties(determinism.gpio_inputs PROPERTIES LABELS "determinism;emulator" TIMEOUT 120)
 
 # Boards as data (issue 15): each board's image, built from the one firmware source with the
 # board file's header, passes the paper's cases on that board; an image built for another
