@@ -53,7 +53,9 @@ const std::vector<BoardKey> &board_keys() {
         {"console", "{usart, tx}", "the USART whose output is console.txt (default: the link's)"},
         {"leds", "mapping name: pin or {pin, active}", "LEDs (GPIO outputs); active high unless `active: low`"},
         {"buttons", "mapping name: pin or {pin, active}", "buttons (GPIO inputs); active high unless `active: low`"},
-        {"analog", "mapping name: pin", "analog inputs: the pin must have an ADC input (ADC_INx)"},
+        {"analog", "mapping name: pin or {pin, battery_gain} or {pin, volts}",
+         "analog inputs, each on a pin with an ADC input (ADC_INx): floating, the flight battery through a divider "
+         "(battery_gain, (0, 1] pin volts per pack volt), or a fixed voltage (volts, [0, 3.6] V)"},
         {"debug_pins", "mapping name: pin", "spare pins for a logic analyser, and the debug port: SWD's PA13/PA14 may be used by nothing else, and are listed here"},
     };
     return keys;
@@ -107,14 +109,13 @@ public:
         return p;
     }
     // Named GPIO pins: {name: PIN} or {name: {pin: PIN, active: high|low}}.
-    std::vector<NamedPin> named_pins(const YAML::Node &map, const std::string &what, bool with_level, bool analog) {
+    std::vector<NamedPin> named_pins(const YAML::Node &map, const std::string &what, bool with_level) {
         std::vector<NamedPin> out;
         if (!map) return out;
         if (!map.IsMap()) r_.fail(map, "'" + what + "' must be a mapping of name: pin");
         for (const auto &kv : map) {
             NamedPin np{kv.first.Scalar(), {}, true};
-            if (np.name.empty() || np.name.size() > 32 ||
-                np.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
+            if (!valid_name(np.name))
                 r_.fail(kv.first, "a name in '" + what + "' is 1-32 letters, digits, '_' or '-'");
             if (kv.second.IsMap()) {
                 if (!with_level) r_.fail(kv.second, "'" + what + "." + np.name + "' is a pin name (PA0 ...)");
@@ -131,15 +132,43 @@ public:
             const std::string label = what + "." + np.name;
             if (what == "debug_pins" && pin_node.IsScalar() && mcu_.reserved.count(pin_node.Scalar())) swd_listed_.insert(pin_node.Scalar());
             np.pin = pin(pin_node, label, "");
-            if (analog) {
-                const auto it = mcu_.analog.find(pin_node.Scalar());
-                const bool adc = it != mcu_.analog.end() &&
-                                 std::any_of(it->second.begin(), it->second.end(), [](const std::string &f) { return f.rfind("ADC_IN", 0) == 0; });
-                if (!adc) r_.fail(pin_node, label + ": " + pin_node.Scalar() + " has no ADC input (DS9826 table 13)");
-            }
             out.push_back(np);
         }
         return out;
+    }
+    // Analog inputs: {name: PIN} or {name: {pin: PIN, battery_gain: G}} or {name: {pin: PIN, volts: V}}.
+    std::vector<AnalogInput> analog_inputs(const YAML::Node &map) {
+        std::vector<AnalogInput> out;
+        if (!map) return out;
+        if (!map.IsMap()) r_.fail(map, "'analog' must be a mapping of name: pin");
+        for (const auto &kv : map) {
+            AnalogInput a;
+            a.name = kv.first.Scalar();
+            const std::string label = "analog." + a.name;
+            if (!valid_name(a.name)) r_.fail(kv.first, "a name in 'analog' is 1-32 letters, digits, '_' or '-'");
+            if (kv.second.IsMap()) {
+                r_.only(kv.second, label, {"pin", "battery_gain", "volts"});
+                if (!kv.second["pin"]) r_.fail(kv.second, "'" + label + "' needs 'pin'");
+                const YAML::Node gain = kv.second["battery_gain"], volts = kv.second["volts"];
+                if (gain && volts) r_.fail(kv.second, "'" + label + "' takes 'battery_gain' or 'volts', not both");
+                if (gain && r_.number(gain, "battery_gain", 0, 1) <= 0) r_.fail(gain, "'battery_gain' must be above 0");
+                if (gain) a = {a.name, {}, AnalogInput::Source::battery, r_.number(gain, "battery_gain", 0, 1), 0};
+                if (volts) a = {a.name, {}, AnalogInput::Source::fixed, 0, r_.number(volts, "volts", 0, 3.6)};
+            }
+            // (a yaml-cpp Node assigned to another aliases the two: this one is made once)
+            const YAML::Node pin_node = kv.second.IsMap() ? kv.second["pin"] : kv.second;
+            a.pin = pin(pin_node, label, "");
+            const auto it = mcu_.analog.find(pin_node.Scalar());
+            const bool adc = it != mcu_.analog.end() &&
+                             std::any_of(it->second.begin(), it->second.end(), [](const std::string &f) { return f.rfind("ADC_IN", 0) == 0; });
+            if (!adc) r_.fail(pin_node, label + ": " + pin_node.Scalar() + " has no ADC input (DS9826 table 13)");
+            out.push_back(a);
+        }
+        return out;
+    }
+    static bool valid_name(const std::string &n) {
+        return !n.empty() && n.size() <= 32 &&
+               n.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") == std::string::npos;
     }
     void set_crystal(bool fitted) { crystal_ = fitted; }
 
@@ -288,7 +317,7 @@ Board load_board(const std::string &path, const std::string &boards_dir) {
     }
     br.set_crystal(b.crystal_hz > 0);
     // Debug pins first: they say whether SWD's pins are the debug port's.
-    b.debug = br.named_pins(root["debug_pins"], "debug_pins", false, false);
+    b.debug = br.named_pins(root["debug_pins"], "debug_pins", false);
 
     if (const YAML::Node bl = root["buses"]) {
         if (!bl.IsMap()) r.fail(bl, "'buses' is a mapping of bus: pins (i2c1: {scl: PB6, sda: PB7})");
@@ -425,9 +454,9 @@ Board load_board(const std::string &path, const std::string &boards_dir) {
     };
     b.link = usart(root["link"], "link", true, nullptr);
     b.console = root["console"] ? usart(root["console"], "console", false, &b.link) : b.link;
-    b.leds = br.named_pins(root["leds"], "leds", true, false);
-    b.buttons = br.named_pins(root["buttons"], "buttons", true, false);
-    b.analog = br.named_pins(root["analog"], "analog", false, true);
+    b.leds = br.named_pins(root["leds"], "leds", true);
+    b.buttons = br.named_pins(root["buttons"], "buttons", true);
+    b.analog = br.analog_inputs(root["analog"]);
     return b;
 }
 

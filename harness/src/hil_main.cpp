@@ -362,9 +362,14 @@ int cmd_boards() {
                 std::printf("  link: USART%u TX %s, RX %s, %.0f baud\n", b.link.usart, b.link.tx.name().c_str(), b.link.rx.name().c_str(), b.link.baud);
             if (b.console.usart && b.console.usart != b.link.usart)
                 std::printf("  console: USART%u TX %s\n", b.console.usart, b.console.tx.name().c_str());
-            for (const auto &[what, pins] : {std::pair{"led", &b.leds}, std::pair{"button", &b.buttons}, std::pair{"analog", &b.analog},
-                                             std::pair{"debug", &b.debug}})
+            for (const auto &[what, pins] : {std::pair{"led", &b.leds}, std::pair{"button", &b.buttons}, std::pair{"debug", &b.debug}})
                 for (const NamedPin &p : *pins) std::printf("  %s %s on %s%s\n", what, p.name.c_str(), p.pin.name().c_str(), p.active_high ? "" : " (active low)");
+            for (const AnalogInput &a : b.analog) {
+                std::printf("  analog %s on %s", a.name.c_str(), a.pin.name().c_str());
+                if (a.source == AnalogInput::Source::battery) std::printf(": the battery x %g\n", a.gain);
+                else if (a.source == AnalogInput::Source::fixed) std::printf(": %g V\n", a.volts);
+                else std::printf(": floating\n");
+            }
         }
     } catch (const InputError &e) {
         std::fprintf(stderr, "hil boards: %s\n", e.what());
@@ -505,5 +510,10 @@ int main(int argc, char **argv) {
     Action chosen;
     add_commands(hil, chosen);
     add_help_command(hil, chosen);
-    return run_command_line(hil, chosen, argc, argv);
+    try {
+        return run_command_line(hil, chosen, argc, argv);
+    } catch (const std::exception &e) {  // a fault of hil's own, never a crash: say it and exit 2
+        std::fprintf(stderr, "hil: internal error: %s\n", e.what());
+        return kHarnessError;
+    }
 }

@@ -42,6 +42,14 @@ json named_json(const std::vector<NamedPin> &v) {
     for (const auto &n : v) a.push_back({{"name", n.name}, {"pin", pin_json(n.pin)}, {"active_high", n.active_high}});
     return a;
 }
+const char *const kAnalogSources[] = {"none", "battery", "fixed"};  // AnalogInput::Source's order
+json analog_json(const std::vector<AnalogInput> &v) {
+    json a = json::array();
+    for (const auto &n : v)
+        a.push_back({{"name", n.name}, {"pin", pin_json(n.pin)}, {"source", kAnalogSources[static_cast<int>(n.source)]},
+                     {"gain", n.gain}, {"volts", n.volts}});
+    return a;
+}
 std::vector<NamedPin> named_from(const json &j) {
     std::vector<NamedPin> v;
     for (const auto &n : j) v.push_back({n.at("name").get<std::string>(), pin_from(n.at("pin")), n.at("active_high").get<bool>()});
@@ -110,7 +118,7 @@ json board_json(const Board &b) {
                          {"miso", pin_json(w.miso)}, {"mosi", pin_json(w.mosi)}});
     return {{"name", b.name}, {"description", b.description}, {"mcu", b.mcu}, {"file", b.file}, {"crystal_hz", b.crystal_hz},
             {"escs", escs}, {"sensors", sensors}, {"buses", buses}, {"link", usart_json(b.link)}, {"console", usart_json(b.console)},
-            {"leds", named_json(b.leds)}, {"buttons", named_json(b.buttons)}, {"analog", named_json(b.analog)},
+            {"leds", named_json(b.leds)}, {"buttons", named_json(b.buttons)}, {"analog", analog_json(b.analog)},
             {"debug", named_json(b.debug)}};
 }
 
@@ -143,7 +151,14 @@ Board board_from_json(const json &j) {
     b.console = usart_from(j.at("console"));
     b.leds = named_from(j.at("leds"));
     b.buttons = named_from(j.at("buttons"));
-    b.analog = named_from(j.at("analog"));
+    for (const auto &a : j.at("analog")) {
+        const std::string src = a.at("source").get<std::string>();
+        const auto it = std::find(std::begin(kAnalogSources), std::end(kAnalogSources), src);
+        if (it == std::end(kAnalogSources)) throw std::runtime_error("run.json: unknown analog source " + src);
+        b.analog.push_back({a.at("name").get<std::string>(), pin_from(a.at("pin")),
+                            static_cast<AnalogInput::Source>(it - std::begin(kAnalogSources)), a.at("gain").get<double>(),
+                            a.at("volts").get<double>()});
+    }
     b.debug = named_from(j.at("debug"));
     return b;
 }

@@ -91,6 +91,7 @@ void Session::wire_board() {
     wiring_.emplace(cfg_, *chip_, i2c1_bus_, sched_, sensors_, plant_, faults_, *this);
     wiring_->wire_sensors();
     wiring_->wire_escs();
+    wiring_->wire_analog();
     wiring_->wire_link(
         [this](Time t, uint8_t b) {
             recorder_.link_byte(t, b);

@@ -21,6 +21,9 @@ const std::vector<RigParamSpec> &rig_param_specs() {
         {"imu_offset_y_m", "m", &RigParams::imu_offset_y_m, -0.5, 0.5, "IMU position from the hinge axis, body Y"},
         {"imu_offset_z_m", "m", &RigParams::imu_offset_z_m, -0.5, 0.5, "IMU position from the hinge axis, body Z"},
         {"com_offset_z_m", "m", &RigParams::com_offset_z_m, -0.3, 0.3, "centre of mass above (+) the hinge axis"},
+        {"battery_open_circuit_V", "V", &RigParams::battery_open_circuit_V, 0.0, 60.0, "flight battery voltage with no load"},
+        {"battery_internal_ohm", "ohm", &RigParams::battery_internal_ohm, 0.0, 2.0, "flight battery's internal and wiring resistance"},
+        {"motor_current_full_A", "A", &RigParams::motor_current_full_A, 0.0, 100.0, "one motor's battery current at full thrust"},
         {"step_s", "s", &RigParams::step_s, 1e-5, 0.005, "fixed integration step of the plant"},
     };
     return specs;

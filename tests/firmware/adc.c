@@ -4,7 +4,9 @@
  * DS9826 table 50), VDDA from VREFINT and its factory value (RM0091 A.7.16), the die
  * temperature from TS_CAL1/TS_CAL2 (13.9), the conversion time at two sampling times and on
  * PCLK/4, a three-channel sequence in continuous mode into a circular DMA buffer, overrun,
- * the analog watchdog, and the pin PA1 the board's analog source drives (printed in mV). */
+ * the analog watchdog; then the board's analog inputs (tests/emulator/boards/paper-rig-vbat.yaml):
+ * the 1.5 V reference on PA4, and the battery through its 1/11 divider on PA1, idle and after
+ * the four ESCs on TIM3 have run at full throttle for 1.5 s (the pack sags with their current). */
 #include "testlib.h"
 
 #define ADC_BASE 0x40012400u
@@ -189,6 +191,44 @@ int main(void) {
     const uint32_t sync = conversion_ticks(7, &ok);
     print_value("conversion_ticks_pclk4", sync);
     report(ok && sync >= 1008u && sync <= 1016u, "adc_pclk4_conversion_time", "not 252 cycles of PCLK/4");
+
+    /* The board's sources, in mV of the VDDA measured above. */
+    GPIO_MODER(GPIOA_BASE) |= 3u << (2 * 4); /* PA4 analog */
+    ADC_SMPR = 7;
+    const uint32_t ref_mv = vdda_mv * convert(4, &ok) / 4096u;
+    print_value("pa4_mv", ref_mv);
+    report(ok && ref_mv >= 1495u && ref_mv <= 1500u, "adc_fixed_source", "PA4 not the board's 1.5 V");
+    const uint32_t idle_mv = vdda_mv * convert(CH_PA1, &ok) / 4096u;
+    print_value("vbat_sense_idle_mv", idle_mv);
+    /* ESCs at 2000 us every 2.5 ms on TIM3 CH1-4 (PA6, PA7, PB0, PB1, AF1), 1 MHz ticks. */
+    RCC_AHBENR |= RCC_AHBENR_IOPBEN;
+    GPIO_MODER(GPIOA_BASE) = (GPIO_MODER(GPIOA_BASE) & ~(0xFu << 12)) | (0xAu << 12);
+    GPIO_AFRL(GPIOA_BASE) = (GPIO_AFRL(GPIOA_BASE) & ~0xFF000000u) | 0x11000000u;
+    GPIO_MODER(GPIOB_BASE) = (GPIO_MODER(GPIOB_BASE) & ~0xFu) | 0xAu;
+    GPIO_AFRL(GPIOB_BASE) = (GPIO_AFRL(GPIOB_BASE) & ~0xFFu) | 0x11u;
+    TIM3_CR1 = 0;
+    TIM3_PSC = 7;
+    TIM3_ARR = 2499;
+    TIM3_CCMR1 = TIM_CCMR1_OC1M_PWM1 | TIM_CCMR1_OC1PE | ((TIM_CCMR1_OC1M_PWM1 | TIM_CCMR1_OC1PE) << 8);
+    REG32(TIM3_BASE + 0x1C) = TIM3_CCMR1; /* CCMR2: channels 3 and 4 alike */
+    TIM3_CCR1 = 2000;
+    REG32(TIM3_BASE + 0x38) = 2000;
+    REG32(TIM3_BASE + 0x3C) = 2000;
+    REG32(TIM3_BASE + 0x40) = 2000;
+    TIM3_CCER = 0x1111u;
+    TIM3_EGR = TIM_EGR_UG;
+    TIM3_SR = 0;
+    TIM3_CR1 = TIM_CR1_CEN | TIM_CR1_ARPE;
+    for (uint32_t periods = 0; periods < 600u;) /* 1.5 s: six rotor time constants */
+        if (TIM3_SR & TIM_SR_UIF) {
+            TIM3_SR = 0;
+            ++periods;
+        }
+    const uint32_t loaded_mv = vdda_mv * convert(CH_PA1, &ok) / 4096u;
+    print_value("vbat_sense_full_throttle_mv", loaded_mv);
+    /* 11.4 V open circuit / 11 = 1036 mV; at full thrust 4 x 9 A through 50 mOhm: 9.6 V, 873 mV. */
+    report(ok && idle_mv >= 1030u && idle_mv <= 1040u && loaded_mv >= 865u && loaded_mv <= 880u, "adc_battery_sags_with_motor_current",
+           "not 11.4 V idle and 9.6 V at full throttle through 1/11");
     uart_puts("DONE\n");
     idle_forever();
 }

@@ -117,6 +117,24 @@ TEST(BoardFile, WiringMistakesAreErrorsNamingTheLine) {
     EXPECT_EQ(error(board_text() + "analog: {vbat: PA1}\n"), "");
 }
 
+// An analog input's source: floating, the battery through a divider, or a fixed voltage.
+TEST(BoardFile, AnalogSources) {
+    const Board b = load(board_text() + "analog:\n  vbat: {pin: PA1, battery_gain: 0.1}\n  ref: {pin: PA4, volts: 1.2}\n  pot: PA5\n");
+    ASSERT_EQ(b.analog.size(), 3u);
+    EXPECT_EQ(b.analog[0].source, AnalogInput::Source::battery);
+    EXPECT_DOUBLE_EQ(b.analog[0].gain, 0.1);
+    EXPECT_EQ(b.analog[1].source, AnalogInput::Source::fixed);
+    EXPECT_DOUBLE_EQ(b.analog[1].volts, 1.2);
+    EXPECT_EQ(b.analog[2].source, AnalogInput::Source::none);
+    EXPECT_EQ(b.analog[2].pin.name(), "PA5");
+    EXPECT_NE(error(board_text() + "analog: {vbat: {pin: PA1, battery_gain: 0.1, volts: 1}}\n").find("not both"), std::string::npos);
+    EXPECT_NE(error(board_text() + "analog: {vbat: {pin: PA1, battery_gain: 0}}\n").find("above 0"), std::string::npos);
+    EXPECT_NE(error(board_text() + "analog: {vbat: {pin: PA1, battery_gain: 2}}\n").find("battery_gain"), std::string::npos);
+    EXPECT_NE(error(board_text() + "analog: {ref: {pin: PA1, volts: 5}}\n").find("volts"), std::string::npos);
+    EXPECT_NE(error(board_text() + "analog: {ref: {pin: PA1, ohms: 5}}\n").find("unknown key 'ohms'"), std::string::npos);
+    EXPECT_NE(error(board_text() + "analog: {ref: {volts: 1}}\n").find("needs 'pin'"), std::string::npos);
+}
+
 TEST(BoardFile, TheFirmwareHeaderRefusesWhatTheFlightFirmwareCannotDrive) {
     const std::string header = board_header(load_board(kBoards + "/relocated.yaml", kBoards));
     EXPECT_NE(header.find("constexpr unsigned kEscTimer = 1;"), std::string::npos);

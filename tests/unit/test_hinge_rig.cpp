@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "hil/battery.hpp"
 #include "hil/hinge_rig.hpp"
 #include "hil/linear_model_plant.hpp"
 
@@ -95,4 +96,20 @@ TEST(LinearModelPlant, TorqueActsLikeTheEquivalentCommand) {
     b.set_disturbance(u * 2.0 * p.arm_length_m * p.thrust_full_N);
     for (int i = 0; i < 1000; ++i) { a.step(); b.step(); }
     EXPECT_NEAR(a.state().angle_rad, b.state().angle_rad, 1e-9);
+}
+
+// The battery (hil/battery.hpp): open-circuit with the rotors stopped; momentum theory's
+// power ~ thrust^1.5, so doubling a rotor's thrust draws 2^1.5 times the current; the sag is
+// Ohm's law over the internal resistance; an absurd load leaves 0 V, not a negative pack.
+TEST(Battery, SagsWithMotorCurrent) {
+    RigParams p;
+    RigState s;
+    EXPECT_DOUBLE_EQ(battery_voltage_V(p, s), p.battery_open_circuit_V);
+    EXPECT_NEAR(motor_current_A(p, 2.0) / motor_current_A(p, 1.0), std::pow(2.0, 1.5), 1e-12);
+    EXPECT_DOUBLE_EQ(motor_current_A(p, p.thrust_full_N), p.motor_current_full_A);
+    s.thrust_N = {p.thrust_full_N, p.thrust_full_N, 0.0, 0.0};
+    EXPECT_NEAR(battery_voltage_V(p, s), 11.4 - 0.05 * 18.0, 1e-9);
+    p.battery_internal_ohm = 2.0;
+    s.thrust_N.fill(p.thrust_full_N);
+    EXPECT_EQ(battery_voltage_V(p, s), 0.0);
 }

@@ -59,6 +59,16 @@ struct NamedPin {
     bool active_high = true;
 };
 
+// An analog input (an ADC_INx pin) and what outside the chip drives it: nothing (the pin
+// floats), the flight battery through a divider, or a fixed voltage.
+struct AnalogInput {
+    std::string name;
+    BoardPin pin;
+    enum class Source { none, battery, fixed } source = Source::none;
+    double gain = 0;   // battery: pin volts per pack volt (a divider, 0 < gain <= 1)
+    double volts = 0;  // fixed: the pin's voltage
+};
+
 struct Board {
     std::string name, description, mcu;
     std::string file;        // where it was loaded from (reports)
@@ -68,7 +78,8 @@ struct Board {
     std::vector<BusWiring> buses;
     UsartWiring link;        // the bench's link partner
     UsartWiring console;     // what console.txt records (default: the link's USART)
-    std::vector<NamedPin> leds, buttons, analog, debug;
+    std::vector<NamedPin> leds, buttons, debug;
+    std::vector<AnalogInput> analog;
 
     const SensorWiring *sensor(const std::string &role) const {
         for (const auto &s : sensors)

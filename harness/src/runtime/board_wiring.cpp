@@ -3,7 +3,10 @@
 #include "board_wiring.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+
+#include "hil/battery.hpp"
 
 namespace hil {
 
@@ -92,6 +95,20 @@ void BoardWiring::wire_i2c_lines() {
         if (faults_.acts_on_lines(bus))
             lines.disturbance = [this, bus](Time from, Time to) { return faults_.transfer_fault(bus, from, to); };
     }
+}
+
+void BoardWiring::wire_analog() {
+    if (cfg_.board.analog.empty()) return;
+    chip_.analog_in = [this](unsigned port, unsigned pin, Time t) {
+        for (const AnalogInput &a : cfg_.board.analog) {
+            if (a.pin.port != static_cast<int>(port) || a.pin.pin != pin) continue;
+            if (a.source == AnalogInput::Source::fixed) return a.volts;
+            if (a.source != AnalogInput::Source::battery) break;
+            plant_.advance_to(t);
+            return a.gain * battery_voltage_V(cfg_.rig, plant_.plant().state());
+        }
+        return std::nan("");
+    };
 }
 
 void BoardWiring::wire_escs() {

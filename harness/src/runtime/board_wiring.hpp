@@ -28,6 +28,9 @@ public:
     void wire_sensors();
     // Each ESC input follows its timer channel: the plant reaches the moment a wave changes.
     void wire_escs();
+    // Each analog input's source at its pin: the flight battery through its divider (the
+    // plant's motor currents at that moment), or a fixed voltage.
+    void wire_analog();
     // link_tx: a byte the firmware sent on the link's TX pin; console_tx: one on the console
     // USART's, when that is another USART than the link's.
     void wire_link(std::function<void(Time, uint8_t)> link_tx, std::function<void(uint8_t)> console_tx);

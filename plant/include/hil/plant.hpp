@@ -30,6 +30,10 @@ struct RigParams {
     double imu_offset_z_m = 0.03;
     double com_offset_z_m = 0.0;           // centre of mass above (+) the hinge axis
     std::array<double, 3> field_gauss = {0.2, 0.0, -0.4};    // Earth field in the world frame
+    // The flight battery (plant/include/hil/battery.hpp): a 3S LiPo at storage charge.
+    double battery_open_circuit_V = 11.4;  // pack voltage with no load (3 cells x 3.8 V)
+    double battery_internal_ohm = 0.05;    // pack and wiring resistance
+    double motor_current_full_A = 9.0;     // one motor's current at full thrust
     double step_s = 0.001;                 // fixed integration step
 };
 
