@@ -624,6 +624,9 @@ bool Stm32f072::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
     const uint32_t offset = addr - m->base;
     // Narrow writes land in their byte lanes; the model sees the register with the other lanes zero.
     m->block->write(offset & ~3u, size, value << (8 * (offset & 3u)), now);
+    // A pin newly routed to a timer's AF brings its level with it even when IDR does not change
+    // (a pin held high, then switched from input to the alternate function).
+    if (m->base >= kAhb2Base) route_timer_inputs((m->base - kAhb2Base) >> 10, now);
     return true;
 }
 

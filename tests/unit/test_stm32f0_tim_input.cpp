@@ -281,6 +281,22 @@ TEST(TimPwmInput, APinNotInTheTimersAlternateFunctionIsNotSeen) {
     EXPECT_FALSE(CC1IF.on(c.rd(kTim3 + SR, 200 * kUs)));
 }
 
+TEST(TimPwmInput, APinAlreadyHighWhenRoutedIsSeenAtItsLevel) {
+    Chip c;
+    c.wr(kRcc + 0x14, 1u << 17, 0);
+    c.wr(kRcc + 0x1C, 1u << 1, 0);
+    c.wr(kTim3 + PSC, 7, 0);
+    c.wr(kTim3 + CCMR1, CCS.put(0, kCcDirect), 0);
+    c.wr(kTim3 + CCER, CCE.bit() | CCP.bit(), 0);  // falling edges
+    c.wr(kTim3 + EGR, UG.bit(), 0);
+    c.wr(kTim3 + CR1, CEN.bit(), 0);
+    c.chip.gpio[0]->drive(6, 1, 10 * kUs);          // high while PA6 is still an input
+    c.wr(kGpioA + 0x20, 1u << 24, 20 * kUs);         // AF1 = TIM3_CH1
+    c.wr(kGpioA + 0x00, 0x28000000u | (2u << 12), 30 * kUs);
+    c.chip.gpio[0]->drive(6, 0, 100 * kUs);
+    EXPECT_EQ(c.rd(kTim3 + CCR1, 200 * kUs), 100u) << "the falling edge after routing is captured";
+}
+
 // ---- 18.3.19 TRGO and ITR: TIM3's update event clocks TIM2 (ITR2 = TIM3, RM0091 18.4.3) ----
 
 TEST(TimChain, Tim3UpdateClocksTim2ThroughItr2OnTheChip) {
@@ -363,6 +379,19 @@ TEST(TimTim14, CapturesHseDiv32) {
     // 8 periods of HSE/32 = 256 HSE periods = 256 TIMCLK periods (HSI 8 MHz, as the crystal)
     for (size_t i = 1; i < captures.size(); ++i) EXPECT_EQ((captures[i] - captures[i - 1]) & 0xFFFFu, 256u);
     EXPECT_TRUE(c.sink.errors.empty() && c.sink.gaps.empty());
+}
+
+TEST(TimTim14, CapturesMcoOnSysclk) {
+    Chip c;
+    c.wr(kRcc + 0x04, 4u << 24, 0);  // CFGR MCO = SYSCLK (HSI 8 MHz), MCOPRE = /1
+    c.wr(kRcc + 0x1C, 1u << 8, 0);
+    c.wr(kTim14 + OR, kTi1Mco, 0);
+    c.wr(kTim14 + CCMR1, CCS.put(0, kCcDirect) | ICPSC.put(0, 3), 0);
+    c.wr(kTim14 + CCER, CCE.bit(), 0);
+    c.wr(kTim14 + CR1, CEN.bit(), 0);
+    const uint32_t a = c.rd(kTim14 + CCR1, 1000 * kUs), b = c.rd(kTim14 + CCR1, 1000 * kUs + 8 * 125 * 5);
+    EXPECT_EQ((b - a) & 0xFFFFu, 40u) << "5 captures of 8 MCO periods, one TIMCLK period each";
+    EXPECT_TRUE(CC1OF.on(c.rd(kTim14 + SR, 1000 * kUs + 8 * 125 * 5))) << "captures left unread overcapture";
 }
 
 // ---- 17.3.12 break, 17.4.18 LOCK ----
