@@ -342,6 +342,63 @@ TEST(TimChain, TrgoWakesTheMasterOnlyWhenSomethingListens) {
     EXPECT_EQ(sched.next(), 4'000'000) << "a slave using ITR2 makes it observable";
 }
 
+// 18.4.2 MMS = 100: TRGO is OC1REF; TIM2 gated by it counts while TIM3's PWM pulse is high.
+TEST(TimChain, GatedByTheMastersOc1Ref) {
+    TestSink sink;
+    Scheduler sched;
+    const auto hz = [] { return uint64_t{48'000'000}; };
+    Stm32f0Tim master{"TIM3", sink, sched, [](bool) {}, hz, kTim3Shape};
+    Stm32f0Tim slave{"TIM2", sink, sched, [](bool) {}, hz, kTim2Shape};
+    slave.connect_itr(2, master);
+    slave.write(PSC, 4, 47, 0);
+    slave.write(EGR, 4, UG.bit(), 0);
+    slave.write(SMCR, 4, TS.put(0, 2) | SMS.put(0, kSlaveGated), 0);
+    slave.write(CR1, 4, CEN.bit(), 0);
+    master.write(PSC, 4, 47, 0);
+    master.write(ARR, 4, 999, 0);
+    master.write(CCR1, 4, 300, 0);
+    master.write(CCMR1, 4, OCM.put(0, kPwm1), 0);
+    master.write(CR2, 4, MMS.put(0, kMmsOc1Ref), 0);
+    master.write(EGR, 4, UG.bit(), 0);
+    master.write(CR1, 4, CEN.bit(), 0);
+    sched.run_due(5'500'000);
+    EXPECT_EQ(slave.read(CNT, 4, 5'500'000), 5u * 300u + 300u) << "300 us of each 1000 us period, 5.5 periods";
+    EXPECT_TRUE(sink.errors.empty() && sink.gaps.empty());
+}
+
+// CCxS = 11: IC1 on TRC, here TRGI = ITR2 = the master's update pulses (18.4.7).
+TEST(TimChain, CaptureOnTrc) {
+    TestSink sink;
+    Scheduler sched;
+    const auto hz = [] { return uint64_t{48'000'000}; };
+    Stm32f0Tim master{"TIM3", sink, sched, [](bool) {}, hz, kTim3Shape};
+    Stm32f0Tim slave{"TIM2", sink, sched, [](bool) {}, hz, kTim2Shape};
+    slave.connect_itr(2, master);
+    slave.write(SMCR, 4, TS.put(0, 2), 0);
+    slave.write(CCMR1, 4, CCS.put(0, kCcTrc), 0);
+    slave.write(CCER, 4, CCE.bit(), 0);
+    slave.write(CR1, 4, CEN.bit(), 0);  // 48 MHz counting, PSC = 0
+    master.write(PSC, 4, 47, 0);
+    master.write(ARR, 4, 249, 0);
+    master.write(EGR, 4, UG.bit(), 0);  // PSC takes effect at an update event (18.3.2); MMS = 000: a TRGO pulse
+    master.write(CR2, 4, MMS.put(0, kMmsUpdate), 0);
+    master.write(CR1, 4, CEN.bit(), 0);
+    EXPECT_EQ(slave.read(CCR1, 4, 600'000), 500'000u * 48u / 1000u) << "the second update, at 500 us";
+    EXPECT_TRUE(CC1OF.on(slave.read(SR, 4, 600'000)));
+}
+
+// 18.3.3 external clock mode 2: ECE counts ETR's edges (ETP: falling), ETPS = /2.
+TEST(TimSlave, ExternalClockMode2CountsEtrEdges) {
+    Rig r;
+    r.wr(SMCR, ECE.bit() | ETP.bit() | ETPS.put(0, 1), 0);
+    r.wr(CR1, CEN.bit(), 0);
+    for (unsigned k = 0; k < 9; ++k) {
+        r.tim.etr_input(true, (2 * k + 1) * kUs);
+        r.tim.etr_input(false, (2 * k + 2) * kUs);
+    }
+    EXPECT_EQ(r.rd(CNT, 100 * kUs), 4u) << "9 falling edges, every second counts";
+}
+
 TEST(TimChain, CcEventHookAndItsListener) {
     Rig r;
     std::vector<std::pair<Time, unsigned>> events;
