@@ -131,13 +131,15 @@ void Stm32f072::route_timer_inputs(unsigned port, Time now) {
 }
 
 // MCO (RM0091 6.4.2 CFGR MCO, MCOPRE, PLLNODIV): the clock it puts out, 0 if none or not modelled.
+// The RC oscillators at their nominal rates: HSI 8 MHz (6.2.2), HSI48 48 MHz (6.2.3), HSI14
+// 14 MHz (6.2.4), LSI 40 kHz (DS9826, LSI oscillator characteristics, typical).
 uint64_t Stm32f072::mco_hz(Time now) {
     const uint32_t cfgr = rcc.peek(rcc::CFGR, now), cr = rcc.peek(rcc::CR, now), cr2 = rcc.peek(rcc::CR2, now);
     const uint32_t csr = rcc.peek(rcc::CSR, now);
     uint64_t hz = 0;
     switch (rcc::MCO.get(cfgr)) {
     case 1: hz = rcc::HSI14RDY.on(cr2) ? 14'000'000 : 0; break;
-    case 2: hz = rcc::LSIRDY.on(csr) ? 40'000 : 0; break;  // DS9826: LSI 40 kHz typical
+    case 2: hz = rcc::LSIRDY.on(csr) ? 40'000 : 0; break;
     case 3: sink_.unmodelled(now, base("RCC") + rcc::CFGR, "MCO = LSE: the LSE is not modelled; TIM14 TI1 has no edges"); break;
     case 4: hz = rcc.sysclk_hz(); break;
     case 5: hz = rcc::HSIRDY.on(cr) ? 8'000'000 : 0; break;
@@ -595,6 +597,7 @@ bool Stm32f072::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
     const unsigned shift = 8 * (offset & 3u);
     const uint32_t v = m->block->read(offset & ~3u, size, now);
     value = size == 4 ? v : (v >> shift) & (size == 2 ? 0xFFFFu : 0xFFu);
+    if (m->block == &rcc) tim14.remap_source_changed(now);  // an oscillator ready or stopped: TIM14's TI1 may follow
     return true;
 }
 
@@ -627,6 +630,7 @@ bool Stm32f072::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
     // A pin newly routed to a timer's AF brings its level with it even when IDR does not change
     // (a pin held high, then switched from input to the alternate function).
     if (m->base >= kAhb2Base) route_timer_inputs((m->base - kAhb2Base) >> 10, now);
+    if (m->block == &rcc) tim14.remap_source_changed(now);
     return true;
 }
 
