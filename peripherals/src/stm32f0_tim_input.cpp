@@ -455,6 +455,15 @@ void Stm32f0Tim::restart_periodic(Time now) {
     periodic_step_ = events * stride;
 }
 
+void Stm32f0Tim::remap_source_changed(Time now) {
+    if (!shape_.opt || TI1_RMP.get(or_) == kTi1Gpio || !remap_source_hz) return;
+    if (remap_source_hz(static_cast<Ti1Remap>(TI1_RMP.get(or_)), now) == periodic_hz_) return;
+    advance(now);
+    restart_periodic(now);
+    update_irq();
+    schedule();
+}
+
 // The captures of the remapped clock up to `upto` (all in one counter segment): CCR1 holds
 // the last, CC1OF is set if one found CC1IF still set.
 void Stm32f0Tim::periodic_captures(Time upto) {

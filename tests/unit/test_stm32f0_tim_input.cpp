@@ -438,6 +438,21 @@ TEST(TimTim14, CapturesHseDiv32) {
     EXPECT_TRUE(c.sink.errors.empty() && c.sink.gaps.empty());
 }
 
+TEST(TimTim14, FollowsHseStartingAfterTheRemap) {
+    Chip c;
+    c.wr(kRcc + 0x1C, 1u << 8, 0);
+    c.wr(kTim14 + OR, kTi1HseDiv32, 0);
+    c.wr(kTim14 + CCMR1, CCS.put(0, kCcDirect), 0);
+    c.wr(kTim14 + CCER, CCE.bit(), 0);
+    c.wr(kTim14 + CR1, CEN.bit(), 0);
+    EXPECT_FALSE(CC1IF.on(c.rd(kTim14 + SR, 1000 * kUs))) << "HSE off: TI1 has no edges";
+    c.wr(kRcc + 0x00, c.rd(kRcc, 1000 * kUs) | (1u << 16), 1000 * kUs);  // HSEON
+    for (Time t = 1000 * kUs; t < 4000 * kUs && !((c.rd(kRcc, t) >> 17) & 1u); t += 10 * kUs) {
+    }
+    const uint32_t a = c.rd(kTim14 + CCR1, 4000 * kUs), b = c.rd(kTim14 + CCR1, 4000 * kUs + 40 * kUs);
+    EXPECT_EQ((b - a) & 0xFFFFu, 320u) << "10 periods of HSE/32 once HSERDY is seen";
+}
+
 TEST(TimTim14, CapturesMcoOnSysclk) {
     Chip c;
     c.wr(kRcc + 0x04, 4u << 24, 0);  // CFGR MCO = SYSCLK (HSI 8 MHz), MCOPRE = /1

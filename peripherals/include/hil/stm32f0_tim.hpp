@@ -167,6 +167,9 @@ public:
     // TIM14_OR (19.4.11): the frequency of the clock TI1_RMP selects (RTC clock, HSE/32, MCO),
     // 0 for one that is not running; asked when TI1 is remapped or the clocks change.
     std::function<uint64_t(tim::Ti1Remap, Time)> remap_source_hz;
+    // The clock TI1 is remapped to may have started, stopped or changed (an RCC access):
+    // asks remap_source_hz again. Nothing happens while TI1 is the pin.
+    void remap_source_changed(Time now);
 
     // ---- Master and slave (17.3.15, 18.3.15, 18.3.19) ----
     // ITRn (0..3) of this timer is `master`'s TRGO (the ITR tables of RM0091: 17.4.3, 18.4.3, 20.4.3).
