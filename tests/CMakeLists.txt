@@ -11,6 +11,7 @@ add_executable(unit_tests
   unit/test_stm32f0_crc.cpp unit/test_stm32f0_spi.cpp unit/test_stm32f0_adc.cpp
   unit/test_fault_types.cpp unit/test_run_records.cpp unit/test_link_partner.cpp unit/test_board_runtime.cpp
   unit/test_case_inputs.cpp
+  unit/test_stm32f0_usart_frames.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp
