@@ -85,6 +85,17 @@ endforeach()
 # The ADC (RM0091 13) with the temperature sensor, VREFINT and a pin the board drives.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/adc.yaml IMAGE ${IMAGES}/adc.elf NAME emulator.adc)
 
+# An image without a control loop (issue 17 item 5): no deadline metrics and the summary says
+# why, unless its case asks for them (a deadline.* criterion: then every period is missed).
+add_test(NAME emulator.no_loop_deadline_not_judged
+  COMMAND ${HIL} run ${CMAKE_CURRENT_SOURCE_DIR}/emulator/uart_timing.yaml --image ${IMAGES}/uart_timing.elf --out ${TEST_OUT}/no_loop)
+set_tests_properties(emulator.no_loop_deadline_not_judged PROPERTIES LABELS emulator
+  PASS_REGULAR_EXPRESSION "deadline +not judged: no control loop seen" FAIL_REGULAR_EXPRESSION "deadline\\.missed_periods")
+add_test(NAME emulator.no_loop_deadline_asked
+  COMMAND ${HIL} run ${CMAKE_CURRENT_SOURCE_DIR}/emulator/no_loop_deadline.yaml --image ${IMAGES}/uart_timing.elf --out ${TEST_OUT}/no_loop_asked)
+set_tests_properties(emulator.no_loop_deadline_asked PROPERTIES LABELS emulator
+  PASS_REGULAR_EXPRESSION "deadline\\.missed_periods +10\n(.|\n)*no_loop_deadline: PASS")
+
 # Time after every clock change (issue 14): SysTick, TIM2, USART1 and a HAL-style tick on
 # each clock of the walk, checked against the virtual time of the bundle's USART1 bytes.
 add_test(NAME emulator.clock_walk

@@ -410,6 +410,20 @@ std::string unjudgeable_bundle(const std::string &dir, const Case &c) {
 }
 
 namespace {
+// The deadline is the control loop's: judged when the run shows one (an actuation after a
+// sensor sample, or the firmware's link frames), or when the case asks (a deadline.*
+// criterion). An image without a loop would otherwise miss every period.
+bool deadline_judged(const PinTiming &pt, const json &status, const Case &c) {
+    if (!pt.actuations.empty()) return true;
+    if (status.is_object() && (status.value("telemetry_frames", 0) > 0 || status.value("boot_frames", 0) > 0)) return true;
+    return std::any_of(c.criteria.begin(), c.criteria.end(), [](const Criterion &cr) { return cr.metric.rfind("deadline.", 0) == 0; });
+}
+
+json deadline_not_judged() {
+    return {{"judged", false},
+            {"why", "no control loop seen (no PWM load after a sensor sample, no frame from the firmware); a deadline.* criterion asks for it"}};
+}
+
 json metrics_of(const std::string &dir, const Case &c, const Trace &tr, const PinTiming &pt) {
     json status = json::object();
     {
@@ -428,7 +442,7 @@ json metrics_of(const std::string &dir, const Case &c, const Trace &tr, const Pi
         }
     m["max_esc_us"] = max_esc_us;
     m["min_esc_us"] = number_or_null(min_esc_us);
-    m["deadline"] = deadline_metrics(pt, c.duration_s);
+    m["deadline"] = deadline_judged(pt, status, c) ? deadline_metrics(pt, c.duration_s) : deadline_not_judged();
     // The firmware's mistakes and the bench's gaps, apart (status.json "findings" has them per
     // block, register and PC); a debugger's accesses are neither.
     m["guest_errors"] = status.value("guest_errors", 0);

@@ -73,8 +73,11 @@ void print_summary(const nlohmann::json &m, const Verdict &v, const std::string 
         for (const char *k : {"failsafe_latency_ms", "recovery_ms"})
             if (!m[k].is_null()) show(k, m[k]);
         const auto &d = m["deadline"];
-        for (const char *k : {"periods", "missed_periods", "worst_latency_us", "p99_latency_us", "mean_latency_us"})
-            show((std::string("deadline.") + k).c_str(), d[k]);
+        if (d.is_object() && !d.value("judged", true))
+            std::printf("  %-26s not judged: %s\n", "deadline", d.value("why", std::string()).c_str());
+        else
+            for (const char *k : {"periods", "missed_periods", "worst_latency_us", "p99_latency_us", "mean_latency_us"})
+                show((std::string("deadline.") + k).c_str(), d.value(k, nlohmann::json()));
         // The first few of each (the firmware's mistakes; the bench's gaps), from the event log.
         for (const auto &[count, tag, label] : {std::tuple{"guest_errors", "\tguest_error\t", "guest error"},
                                                 std::tuple{"unmodelled_accesses", "\tunmodelled\t", "unmodelled"}}) {
