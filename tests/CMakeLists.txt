@@ -84,6 +84,8 @@ foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma hal_poll
 endforeach()
 # The ADC (RM0091 13) with the temperature sensor, VREFINT and a pin the board drives.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/adc.yaml IMAGE ${IMAGES}/adc.elf NAME emulator.adc)
+# USART2 frame formats (RM0091 27): parity, 9 bits, half-duplex, CMF, RTOF, PE from the bench.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/usart_frames.yaml IMAGE ${IMAGES}/usart_frames.elf NAME emulator.usart_frames)
 
 # An image without a control loop (issue 17 item 5): no deadline metrics and the summary says
 # why, unless its case asks for them (a deadline.* criterion: then every period is missed).

@@ -17,6 +17,10 @@ endforeach()
 add_executable(adc adc.c testlib.c)
 target_compile_options(adc PRIVATE ${common_flags})
 target_link_options(adc PRIVATE ${link_flags})
+# USART2 frame formats, half-duplex, CMF and RTOF, timed by TIM3.
+add_executable(usart_frames usart_frames.c testlib.c)
+target_compile_options(usart_frames PRIVATE ${common_flags})
+target_link_options(usart_frames PRIVATE ${link_flags})
 # The clock walks switch SYSCLK through the shared walk (clocks.c).
 foreach(image clock_walk clock_walk2)
   target_sources(${image} PRIVATE clocks.c)

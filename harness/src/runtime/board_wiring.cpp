@@ -152,7 +152,9 @@ void BoardWiring::wire_link(std::function<void(Time, uint8_t)> link_tx, std::fun
     console_usart_ = cfg_.board.console.usart ? chip_.usart(cfg_.board.console.usart) : nullptr;
     if (link_usart_)
         link_usart_->on_transmit = [this, link_tx](Time t, uint8_t b) {
-            if (routed(cfg_.board.link.tx)) link_tx(t, b);  // else the pin is not driven by the USART's TX
+            // else the pin is not driven by the USART's TX; with SWAP (RM0091 27.8.2) it drives the RX pin
+            if (routed(cfg_.board.link.tx) && !link_usart_->swapped()) link_tx(t, b);
+            else if (link_usart_->swapped()) log_.event(t, "uart_tx_lost", cfg_.board.link.tx.name() + ": USART" + std::to_string(cfg_.board.link.usart) + " SWAP puts TX on the RX pin");
         };
     if (console_usart_ && console_usart_ != link_usart_)
         console_usart_->on_transmit = [this, console_tx](Time, uint8_t b) {
@@ -161,7 +163,10 @@ void BoardWiring::wire_link(std::function<void(Time, uint8_t)> link_tx, std::fun
 }
 
 void BoardWiring::link_rx(Time t, uint8_t byte) {
-    if (link_usart_ && routed(cfg_.board.link.rx)) link_usart_->receive(t, byte, cfg_.link_baud);
+    // SWAP or half-duplex (RM0091 27.8.2, 27.5.13): the receiver listens on the other pin, not the one the bench drives.
+    if (link_usart_ && link_usart_->receives_on_tx_pin())
+        log_.event(t, "uart_rx_lost", cfg_.board.link.rx.name() + ": USART" + std::to_string(cfg_.board.link.usart) + " receives on its TX pin (SWAP/HDSEL)");
+    else if (link_usart_ && routed(cfg_.board.link.rx)) link_usart_->receive(t, byte, cfg_.link_baud);
     else log_.event(t, "uart_rx_lost", cfg_.board.link.rx.name() + " not routed to USART" + std::to_string(cfg_.board.link.usart) + "_RX");
 }
 
