@@ -92,6 +92,21 @@ TEST(TimCapture, CapturesTheCounterAtTheEdgeAndSetsTheFlags) {
     EXPECT_TRUE(r.sink.errors.empty() && r.sink.gaps.empty()) << r.errors();
 }
 
+TEST(TimCapture, CaptureRaisesItsDmaRequestAndTheCcHook) {
+    Rig r;
+    std::vector<std::pair<Time, unsigned>> events;
+    r.tim.on_cc_event = [&](Time t, unsigned ch) { events.push_back({t, ch}); };
+    r.wr(CCMR2, CCS.put(0, kCcDirect) << 8, 0);  // IC4 on TI4
+    r.wr(CCER, CCE.bit() << 12, 0);
+    r.wr(DIER, nth(CC1DE, 3, 1).bit(), 0);
+    r.start();
+    EXPECT_FALSE(r.tim.dma_request(kDmaCc4));
+    r.tim.channel_input(3, true, 42 * kUs);
+    EXPECT_TRUE(r.tim.dma_request(kDmaCc4)) << "18.4.4 CC4DE: the capture requests DMA";
+    EXPECT_EQ(events, (std::vector<std::pair<Time, unsigned>>{{42 * kUs, 3}}));
+    EXPECT_EQ(r.rd(CCR4, 50 * kUs), 42u);
+}
+
 TEST(TimCapture, CcrIsReadOnlyInInputModeAndPeekLeavesTheFlag) {
     Rig r;
     r.wr(CCMR1, CCS.put(0, kCcDirect), 0);
