@@ -13,6 +13,7 @@ add_library(hil_peripherals STATIC
   src/stm32f0_dma.cpp
   src/stm32f0_crc.cpp
   src/stm32f0_adc.cpp
+  src/stm32f0_dac.cpp
   src/stm32f0_spi.cpp
   src/stm32f0_syscfg.cpp
   src/stm32f0_exti.cpp

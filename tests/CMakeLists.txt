@@ -8,7 +8,7 @@ add_executable(unit_tests
   unit/test_stm32f072.cpp unit/test_sensor_pins.cpp unit/test_sensor_fifo.cpp unit/test_recordings.cpp unit/test_fail_closed.cpp
   unit/test_image_trailer.cpp unit/test_board_file.cpp unit/test_case_keys.cpp
   unit/test_findings.cpp
-  unit/test_stm32f0_crc.cpp unit/test_stm32f0_spi.cpp unit/test_stm32f0_adc.cpp
+  unit/test_stm32f0_crc.cpp unit/test_stm32f0_spi.cpp unit/test_stm32f0_adc.cpp unit/test_stm32f0_dac.cpp
   unit/test_fault_types.cpp unit/test_run_records.cpp unit/test_link_partner.cpp unit/test_board_runtime.cpp
   unit/test_case_inputs.cpp
   unit/test_stm32f0_usart_frames.cpp

@@ -38,7 +38,7 @@ constexpr BlockInfo kBlocks[] = {
     {"SPI1", 0x40013000, kIrqSpi1, Bus::apb2, 12, true},      {"USART1", 0x40013800, kIrqUsart1, Bus::apb2, 14, true},
     {"TIM15", 0x40014000, kIrqTim15, Bus::apb2, 16, true},    {"TIM16", 0x40014400, kIrqTim16, Bus::apb2, 17, true},
     {"TIM17", 0x40014800, kIrqTim17, Bus::apb2, 18, true},    {"DMA1", 0x40020000, kNoLine, Bus::ahb, 0, false},
-    {"ADC", adc::kBase, kIrqAdcComp, Bus::apb2, 9, true},
+    {"ADC", adc::kBase, kIrqAdcComp, Bus::apb2, 9, true},    {"DAC", dac::kBase, kIrqTim6Dac, Bus::apb1, 29, true},
     {"RCC", 0x40021000, kIrqRccCrs, Bus::none, 0, false},      {"FLASH", 0x40022000, kIrqFlash, Bus::none, 0, false},
     {"CRC", crc::kBase, kNoLine, Bus::ahb, 6, false},          {"GPIOA", 0x48000000, kNoLine, Bus::ahb, 17, true},
     {"GPIOB", 0x48000400, kNoLine, Bus::ahb, 18, true},       {"GPIOC", 0x48000800, kNoLine, Bus::ahb, 19, true},
@@ -72,7 +72,7 @@ constexpr KnownBlock kUnmodelled[] = {
     {0x40002800, "RTC"},
     {0x40004800, "USART3"}, {0x40004C00, "USART4"},
     {0x40005C00, "USB"}, {0x40006000, "USB_SRAM"}, {0x40006400, "CAN"}, {0x40006C00, "CRS"},
-    {0x40007000, "PWR"}, {0x40007400, "DAC"}, {0x40007800, "CEC"},
+    {0x40007000, "PWR"}, {0x40007800, "CEC"},
     {0x40024000, "TSC"},
 };
 
@@ -275,6 +275,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
           },
           [this](uint32_t ckmode) { return rcc.adc_clk_hz(ckmode); },
           AdcInputs{.pin_v = [this](unsigned ch, Time t) { return adc_pin_v(ch, t); }}),
+      dac(sink_at(base("DAC")), [this](bool l) { host_.set_irq(kIrqTim6Dac, l); }, [this] { return adc.vdda_v(); }),
       spi1("SPI1", sink_at(base("SPI1")), sched, [this](bool l) { host_.set_irq(irq("SPI1"), l); }, [this] { return rcc.pclk_hz(); }),
       spi2("SPI2", sink_at(base("SPI2")), sched, [this](bool l) { host_.set_irq(irq("SPI2"), l); }, [this] { return rcc.pclk_hz(); }),
       syscfg(sink_at(base("SYSCFG"))),
@@ -314,6 +315,12 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     };
     route(1, when(ADC_DMA_RMP, false), [this] { return adc.dma_request(); });
     route(2, when(ADC_DMA_RMP, true), [this] { return adc.dma_request(); });
+    for (unsigned ch : {0u, 1u})  // RM0091 table 30: DAC_Channel1 on channel 3, DAC_Channel2 on 4
+        route(3 + ch, always, [this, ch] {
+            if (!dac.dma_request(ch)) return false;
+            dac.dma_acknowledge(ch);
+            return true;
+        });
     dma.on_end_of_transfer = [this](unsigned ch) {
         if (ch == (syscfg.remapped(ADC_DMA_RMP) ? 1u : 0u)) adc.dma_end_of_transfer();
     };
@@ -398,7 +405,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
         {"RCC", &rcc},     {"FLASH", &flash},   {"TIM1", &tim1},  {"TIM2", &tim2},   {"TIM3", &tim3},   {"TIM14", &tim14},
         {"TIM15", &tim15}, {"TIM16", &tim16},   {"TIM17", &tim17}, {"I2C1", &i2c1},  {"I2C2", &i2c2},   {"USART2", &usart2},
         {"SPI1", &spi1},   {"SPI2", &spi2},     {"USART1", &usart1}, {"IWDG", &iwdg}, {"WWDG", &wwdg},
-        {"ADC", &adc},
+        {"ADC", &adc},     {"DAC", &dac},
     };
     for (const auto &[name, model] : models) {
         const BlockInfo &b = [&]() -> const BlockInfo & {
@@ -517,6 +524,7 @@ void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
     dma.reset(now);
     crc.reset(now);
     adc.reset(now);
+    dac.reset(now);
     syscfg.reset(now);
     exti.reset(now);
     route_exti(now);
@@ -549,6 +557,11 @@ double Stm32f072::adc_pin_v(unsigned ch, Time t) const {
     const unsigned port = ch < 8 ? 0 : ch < 10 ? 1 : 2, pin = ch < 8 ? ch : ch < 10 ? ch - 8 : ch - 10;
     const Stm32f0Gpio &g = *gpio[port];
     const double vdda = adc.vdda_v();
+    // RM0091 14.5.1: an enabled DAC channel drives its pin, DAC_OUT1 PA4 or DAC_OUT2 PA5.
+    if (port == 0 && (pin == 4 || pin == 5)) {
+        const double v = dac.output_v(pin - 4);
+        if (v == v) return v;
+    }
     if (g.mode(pin) != gpio::kOutput && analog_in) {
         const double v = analog_in(port, pin, t);
         if (v == v) return v < 0 ? 0.0 : v;

@@ -32,7 +32,7 @@ Stm32f0Adc::Stm32f0Adc(EventSink &sink, Scheduler &sched, IrqFn irq, std::functi
     reset(0);
 }
 
-void Stm32f0Adc::reset(Time) {
+void Stm32f0Adc::reset(Time now) {
     isr_ = ier_ = cfgr1_ = cfgr2_ = smpr_ = tr_ = chselr_ = dr_ = ccr_ = 0;
     tr_ = HT.put(0, 0xFFF);  // 13.12.7: ADC_TR resets to 0x0FFF 0000
     state_ = State::off;
@@ -42,6 +42,7 @@ void Stm32f0Adc::reset(Time) {
     warned_ = 0;
     sched_.cancel(event_);
     drive_irq(false);
+    listening_changed(now);
 }
 
 uint16_t Stm32f0Adc::code_at(double volts, double vref, unsigned bits) {
@@ -302,6 +303,7 @@ void Stm32f0Adc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             }
         }
         update_irq();
+        if (v & (ADSTART.bit() | ADSTP.bit() | ADDIS.bit())) listening_changed(now);
         return;
     }
     case CFGR1:
@@ -309,6 +311,7 @@ void Stm32f0Adc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         if (v & ~kCfgr1Writable) report(now, offset, "ADC_CFGR1 reserved bits written");
         cfgr1_ = v & kCfgr1Writable;
         dma_done_ = false;
+        listening_changed(now);
         return;
     case CFGR2:
         if (state_ != State::off) {

@@ -10,6 +10,7 @@
 #include "hil/periph.hpp"
 #include "hil/stm32f0_adc.hpp"
 #include "hil/stm32f0_crc.hpp"
+#include "hil/stm32f0_dac.hpp"
 #include "hil/stm32f0_dma.hpp"
 #include "hil/stm32f0_exti.hpp"
 #include "hil/stm32f0_flash.hpp"
@@ -29,7 +30,7 @@ namespace hil {
 // NVIC lines of the blocks modelled here (RM0091 table 37).
 enum Stm32f072Irq : unsigned {
     kIrqWwdg = 0, kIrqRccCrs = 4, kIrqFlash = 3, kIrqAdcComp = 12, kIrqDma1Ch1 = 9, kIrqDma1Ch2_3 = 10, kIrqDma1Ch4_7 = 11, kIrqTim1BrkUp = 13,
-    kIrqTim1Cc = 14, kIrqTim2 = 15, kIrqTim3 = 16, kIrqTim14 = 19, kIrqTim15 = 20, kIrqTim16 = 21, kIrqTim17 = 22,
+    kIrqTim1Cc = 14, kIrqTim2 = 15, kIrqTim3 = 16, kIrqTim6Dac = 17, kIrqTim14 = 19, kIrqTim15 = 20, kIrqTim16 = 21, kIrqTim17 = 22,
     kIrqI2c1 = 23, kIrqI2c2 = 24, kIrqSpi1 = 25, kIrqSpi2 = 26, kIrqUsart1 = 27, kIrqUsart2 = 28,
     kNmi = 32,  // the core's NMI input (HIL_BRIDGE_IRQ_NMI): the clock security system
 };
@@ -160,6 +161,7 @@ public:
     Stm32f0Dma dma;
     Stm32f0Crc crc;
     Stm32f0Adc adc;
+    Stm32f0Dac dac;
     Stm32f0Spi spi1, spi2;
     Stm32f0Syscfg syscfg;
     Stm32f0Exti exti;

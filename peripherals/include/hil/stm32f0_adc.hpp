@@ -81,8 +81,10 @@ public:
     double vdda_v() const { return inputs_.vdda_v(); }
     // External trigger TRGx (EXTSEL, 13.6.1 table 59) pulsed at t.
     void external_trigger(unsigned trg, Time t);
-    // Whether an edge on TRGx would start a conversion now (the source need not raise it otherwise).
+    // Whether an edge on TRGx would start a conversion now (the source need not raise it otherwise),
+    // and the hook told when that may have changed (the ADC armed, stopped, reconfigured or reset).
     bool listens_to(unsigned trg) const;
+    std::function<void(Time)> on_listening_changed;
     // DMA request (13.5.5): a conversion's data waits in DR; cleared by the DMA's read of DR.
     bool dma_request() const { return dma_pending_; }
     // The DMA channel serving the ADC reached the end of its transfer (DMA_EOT).
@@ -103,6 +105,9 @@ private:
     void stop(Time now);  // ADSTP, ADDIS or reset: abandon the sequence
     bool next_channel(bool first);    // channel_ to the next selected one; false past the end
     void report(Time now, uint32_t offset, const std::string &what) { sink_.guest_error(now, offset, what); }
+    void listening_changed(Time now) {
+        if (on_listening_changed) on_listening_changed(now);
+    }
 
     std::function<uint64_t(uint32_t)> clock_;
     AdcInputs inputs_;
