@@ -18,6 +18,8 @@
 #define NVIC_ISER REG32(0xE000E100u)
 #define EXTI0_1_IRQ 5u
 #define GPIOA_IDR REG32(GPIOA_BASE + 0x10)
+#define GPIO_PUPDR(b) REG32((b) + 0x0C)
+#define GPIO_IDR(b) REG32((b) + 0x10)
 #define USART2_BASE 0x40004400u
 #define USART2_CR1 REG32(USART2_BASE + 0x00)
 #define USART2_BRR REG32(USART2_BASE + 0x0C)
@@ -152,5 +154,27 @@ int main(void) {
     /* 1000 us of delay, then one 8N1 frame at 115200 (86.8 us) until the first byte's RXNE. */
     report(got == 3u && reply[0] == 'g' && reply[1] == 'o' && reply[2] == '\n', "usart2_expect_reply", "no \"go\\n\" reply");
     report(within(first_us - sent_us, 1080u, 1095u), "usart2_reply_delay", "not 1 ms + one frame");
+
+    /* A linear sweep on PA1 from 1 kHz to 3 kHz over [150 ms, 160 ms): its phase reaches
+     * (1000 + 3000) / 2 x 0.01 = 20 cycles, so 20 rising edges (and the last cycle's fall). */
+    reset_edges(&pa1);
+    while (TIM2_CNT < 165000u) __asm volatile("wfi");
+    const struct edges sweep = pa1;
+    put_number("sweep rises ", sweep.rises);
+    report(sweep.rises == 20u && sweep.falls == 20u, "sweep_edges_counted", "not 20 cycles");
+
+    /* PB4: the case holds it low from 170 ms, then releases it at 175 ms: with the pull-up on
+     * it reads 1 again. */
+    RCC_AHBENR |= RCC_AHBENR_IOPBEN;
+    GPIO_PUPDR(GPIOB_BASE) = (GPIO_PUPDR(GPIOB_BASE) & ~(3u << 8)) | (1u << 8);
+    const uint32_t before = (GPIO_IDR(GPIOB_BASE) >> 4) & 1u;
+    while (TIM2_CNT < 172000u) __asm volatile("wfi");
+    const uint32_t held = (GPIO_IDR(GPIOB_BASE) >> 4) & 1u;
+    while (TIM2_CNT < 177000u) __asm volatile("wfi");
+    const uint32_t released = (GPIO_IDR(GPIOB_BASE) >> 4) & 1u;
+    report(before == 1u && held == 0u && released == 1u, "level_low_then_released", "PB4 not 1, 0, 1");
+
+    /* PA3 back to an input: the bytes the case sends at 180 ms never reach USART2 (uart_rx_lost). */
+    GPIO_MODER(GPIOA_BASE) &= ~(3u << 6);
     idle_forever();
 }

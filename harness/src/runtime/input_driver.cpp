@@ -44,17 +44,9 @@ void InputDriver::start(Scheduler &sched) {
         if (run.edges) sched.at(run.id, pin_edge(*run.in, 0).t_ns);
     }
     for (Line &line : lines_) {
-        line.id = sched.add([this, &line](Time t) { deliver(line, t); });
-        std::vector<const SerialSend *> sends;
+        line.id = sched.add([this, &line](Time t) { service(line, t); });
         for (const SerialSend &s : inputs_.sends)
-            if (s.usart == line.port->usart) sends.push_back(&s);
-        std::stable_sort(sends.begin(), sends.end(), [](const SerialSend *a, const SerialSend *b) { return a->at_ns < b->at_ns; });
-        for (const SerialSend *s : sends) {
-            const Time from = std::max<Time>(s->at_ns, line.free);
-            log_.event(from, "input", s->what);
-            queue_bytes(line, from, s->bytes);
-        }
-        if (!line.queue.empty()) sched.at(line.id, line.queue.front().first);
+            if (s.usart == line.port->usart) post(line, {s.at_ns, &s.bytes, &s.what});
         if (line.steps.empty()) continue;
         Stm32f0Usart *u = chip_.usart(line.port->usart);
         auto board_hook = u->on_transmit;
@@ -89,24 +81,34 @@ void InputDriver::edge(PinRun &run, Time) {
     if (run.next < run.edges) sched_->at(run.id, pin_edge(*run.in, run.next).t_ns);
 }
 
-void InputDriver::queue_bytes(Line &line, Time t, const std::vector<uint8_t> &bytes) {
-    Time at = std::max(t, line.free);
-    for (uint8_t b : bytes) line.queue.emplace_back(at += line.frame_ns, b);
-    line.free = at;
+// A message joins the line's list after those due no later than it (sends in case order).
+void InputDriver::post(Line &line, const Message &m) {
+    auto it = line.pending.begin();
+    while (it != line.pending.end() && it->at <= m.at) ++it;
+    line.pending.insert(it, m);
+    if (line.queue.empty()) sched_->at(line.id, std::max(line.pending.front().at, line.free));
 }
 
-void InputDriver::deliver(Line &line, Time t) {
+// Delivers the bytes due at t, then puts the next due message on the wire (one 8N1 frame
+// after another, from when it is due or the line is free).
+void InputDriver::service(Line &line, Time t) {
     const SerialPort &p = *line.port;
     while (!line.queue.empty() && line.queue.front().first <= t) {
         const auto [when, value] = line.queue.front();
         line.queue.pop_front();
-        Stm32f0Usart *u = chip_.usart(p.usart);
-        // SWAP or half-duplex (RM0091 27.8.2, 27.5.13): the receiver is not on the RX pin the bench drives.
-        if (u->receives_on_tx_pin()) log_.event(when, "uart_rx_lost", p.rx.name() + ": USART" + std::to_string(p.usart) + " receives on its TX pin (SWAP/HDSEL)");
-        else if (chip_.gpio[p.rx.port]->routed(p.rx.pin, p.rx.af)) u->receive(when, value, p.baud);
+        if (chip_.gpio[p.rx.port]->routed(p.rx.pin, p.rx.af)) chip_.usart(p.usart)->receive(when, value, p.baud);
         else log_.event(when, "uart_rx_lost", p.rx.name() + " not routed to USART" + std::to_string(p.usart) + "_RX");
     }
+    if (line.queue.empty() && !line.pending.empty() && std::max(line.pending.front().at, line.free) <= t) {
+        const Message m = line.pending.front();
+        line.pending.pop_front();
+        Time at = std::max(m.at, line.free);
+        log_.event(at, "input", *m.what);
+        for (uint8_t b : *m.bytes) line.queue.emplace_back(at += line.frame_ns, b);
+        line.free = at;
+    }
     if (!line.queue.empty()) sched_->at(line.id, line.queue.front().first);
+    else if (!line.pending.empty()) sched_->at(line.id, std::max(line.pending.front().at, line.free));
 }
 
 void InputDriver::tx_byte(Line &line, Time t, uint8_t b) {
@@ -117,11 +119,7 @@ void InputDriver::tx_byte(Line &line, Time t, uint8_t b) {
     if (line.seen != step.expect) return;
     line.seen.clear();
     ++line.step;
-    const Time from = std::max(t + step.delay_ns, line.free);
-    log_.event(from, "input", step.what);
-    const bool idle = line.queue.empty();
-    queue_bytes(line, from, step.send);
-    if (idle) sched_->at(line.id, line.queue.front().first);
+    post(line, {t + step.delay_ns, &step.send, &step.what});
 }
 
 }  // namespace hil

@@ -21,9 +21,9 @@ public:
     InputDriver(const InputDriver &) = delete;  // the chip's TX hooks point back here
     InputDriver &operator=(const InputDriver &) = delete;
 
-    // Logs every timed action, schedules the first edge of each pin input and the first byte
-    // of each port, and taps the TX of each USART with an expect list (after the board's own
-    // hooks are set: they are kept and called first).
+    // Logs every pin action, schedules the first edge of each and each port's messages (each
+    // logged when it goes on the wire), and taps the TX of each USART with an expect list
+    // (after the board's own hooks are set: they are kept and called first).
     void start(Scheduler &sched);
     void stop(Scheduler &sched);
     // A reset of the MCU released every pin the bench drives: drive them again as they were
@@ -39,9 +39,15 @@ private:
         uint64_t next = 0, edges = 0;
         Scheduler::Id id = 0;
     };
+    struct Message {
+        Time at;
+        const std::vector<uint8_t> *bytes;
+        const std::string *what;
+    };
     struct Line {
         const SerialPort *port;
-        std::deque<std::pair<Time, uint8_t>> queue;  // each byte's arrival (the end of its stop bit)
+        std::deque<Message> pending;                 // in time order: sent when due and the line is free
+        std::deque<std::pair<Time, uint8_t>> queue;  // the message on the wire: each byte's arrival (its stop bit's end)
         Time free = 0;                               // when the line is idle again
         Time frame_ns = 0;
         Scheduler::Id id = 0;
@@ -51,8 +57,8 @@ private:
     };
     void edge(PinRun &run, Time t);
     void drive(const BoardPin &p, int level, Time t);
-    void queue_bytes(Line &line, Time t, const std::vector<uint8_t> &bytes);
-    void deliver(Line &line, Time t);
+    void post(Line &line, const Message &m);
+    void service(Line &line, Time t);
     void tx_byte(Line &line, Time t, uint8_t b);
 
     const RunInputs &inputs_;
