@@ -7,8 +7,8 @@
 // complementary outputs with dead time; MOE/AOE; the break input and LOCK; EGR event
 // generation. Input capture, slave modes, TRGO and ITR chaining: stm32f0_tim_input.cpp.
 // The counter is computed from virtual time, never ticked: the model wakes only for
-// events software can observe. DMA bursts through DMAR. COM preload (CCPC), OCREF clear and
-// the ETR filter are reported as unmodelled. RM0091 sections 17 (TIM1), 18 (TIM2/3), 19 (TIM14),
+// events software can observe. DMA bursts through DMAR. COM preload (CCPC) and OCREF clear
+// are reported as unmodelled. RM0091 sections 17 (TIM1), 18 (TIM2/3), 19 (TIM14),
 // 20 (TIM15/16/17).
 #include "hil/stm32f0_tim.hpp"
 
@@ -69,6 +69,8 @@ void Stm32f0Tim::reset(Time now) {
     compare_written_ = false;
     dma_pending_ = 0;
     ti_due_.fill(kNever);
+    etr_due_ = kNever;
+    etr_ = etr_raw_;
     ic_events_.fill(0);
     etr_events_ = ext_prescale_ = 0;
     periodic_hz_ = periodic_next_ = periodic_step_ = 0;

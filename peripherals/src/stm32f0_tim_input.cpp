@@ -98,9 +98,11 @@ unsigned Stm32f0Tim::capture_source(unsigned ch) const {
 }
 
 // ICxF of channel ti filters TIx (18.3.5): an edge is seen after N stable samples.
-Time Stm32f0Tim::filter_delay(unsigned ti) const {
-    if (!input_mode(ti)) return 0;
-    const FilterSetting &f = kFilter[ccmr_field(ti, ICF)];
+Time Stm32f0Tim::filter_delay(unsigned ti) const { return input_mode(ti) ? filter_time(ccmr_field(ti, ICF)) : 0; }
+
+// The time N samples of a filter setting (ICxF, ETF: the same encoding, 18.4.3, 18.4.7) take.
+Time Stm32f0Tim::filter_time(uint32_t setting) const {
+    const FilterSetting &f = kFilter[setting & 15u];
     if (f.samples == 0) return 0;
     const uint64_t per_sample = (uint64_t{1} << f.div_log2) << (f.dts ? CKD.get(cr1_) : 0);  // fDTS = fCK_INT / 2^CKD
     const uint64_t hz = kernel_hz_();
@@ -192,12 +194,25 @@ void Stm32f0Tim::encoder_edge(unsigned ti, Time t) {
 }
 
 void Stm32f0Tim::etr_input(bool level, Time t) {
-    if (level == etr_) return;
+    if (level == etr_raw_) return;
     advance(t);
+    etr_raw_ = level;
+    const Time delay = shape_.smcr & ETF.mask() ? filter_time(ETF.get(smcr_)) : 0;  // 18.4.3 ETF, as ICxF
+    if (delay == 0) {
+        etr_due_ = kNever;
+        if (level != etr_) etr_edge(level, t);
+    } else {
+        etr_due_ = level == etr_ ? kNever : t + delay;
+    }
+    update_irq();
+    schedule();
+}
+
+void Stm32f0Tim::etr_edge(bool level, Time t) {
     etr_ = level;
     if (shape_.smcr & ETP.mask()) {
         // 18.3.3 external clock mode 2: ETRP = ETR inverted by ETP, divided by ETPS; ETRF
-        // counts the counter with ECE, and is TRGI with TS = 111 (ETF is not modelled).
+        // counts the counter with ECE, and is TRGI with TS = 111.
         const bool etrp = level != ETP.on(smcr_);
         bool etrf_rise = false;
         if (etrp && ++etr_events_ >= (1u << ETPS.get(smcr_))) {
@@ -210,8 +225,6 @@ void Stm32f0Tim::etr_input(bool level, Time t) {
             else if (etrf_rise) trigger_changed(t, true);
         }
     }
-    update_irq();
-    schedule();
 }
 
 // ---- the break input (17.3.12) ----
@@ -300,7 +313,6 @@ void Stm32f0Tim::write_smcr(uint32_t v, Time now) {
         return ts <= kItr3 ? itr_[ts] : nullptr;
     };
     smcr_ = accept(SMCR, v, shape_.smcr, now);
-    if (ETF.get(smcr_)) report_gap(now, SMCR, "_SMCR: ETF (external trigger filter) not modelled; ETR is taken unfiltered");
     if (externally_clocked() && center())
         report_gap(now, SMCR, "_SMCR: centre-aligned counting on an external clock not modelled; it counts edge-aligned");
     // 18.4.3: TS is to be changed with SMS = 000, so a new source is taken at its level, not as an edge.
@@ -386,6 +398,7 @@ bool Stm32f0Tim::trgo_observable() const {
 Time Stm32f0Tim::next_input_time(bool observable_only) const {
     Time t = kNever;
     for (unsigned ti = 0; ti < 4; ++ti) t = std::min(t, ti_due_[ti]);
+    t = std::min(t, etr_due_);
     if (periodic_step_ && (!observable_only || capture_observable(0))) t = std::min(t, periodic_time(periodic_next_));
     return t;
 }
@@ -403,11 +416,17 @@ void Stm32f0Tim::inputs_due(Time now) {
             filtered_edge(first, ti_raw_[first], te);
             continue;
         }
+        if (etr_due_ == te) {
+            etr_due_ = kNever;
+            etr_edge(etr_raw_, te);
+            continue;
+        }
         // The remapped clock's captures, up to the end of this counter segment or the next filtered edge.
         Time upto = now;
         if (CEN.on(cr1_) && hz_ && segment_ticks()) upto = std::min(upto, time_at_tick(segment_ticks()) - 1);
         for (unsigned ti = 0; ti < 4; ++ti)
             if (ti_due_[ti] != kNever) upto = std::min(upto, ti_due_[ti] - 1);
+        if (etr_due_ != kNever) upto = std::min(upto, etr_due_ - 1);
         periodic_captures(std::max(upto, te));
     }
 }

@@ -414,6 +414,23 @@ TEST(TimSlave, ExternalClockMode2CountsEtrEdges) {
     EXPECT_EQ(r.rd(CNT, 100 * kUs), 4u) << "9 falling edges, every second counts";
 }
 
+// 18.4.3 ETF = 1111 (fDTS/32, N = 8: 5.33 us at 48 MHz) on ETR: 2 us pulses are rejected.
+TEST(TimSlave, EtrFilterRejectsShortPulses) {
+    Rig r;
+    r.wr(SMCR, ECE.bit() | ETF.put(0, 15), 0);
+    r.wr(CR1, CEN.bit(), 0);
+    for (unsigned k = 0; k < 5; ++k) {  // 5 short pulses, then 3 long ones
+        r.tim.etr_input(true, (10 * k + 10) * kUs);
+        r.tim.etr_input(false, (10 * k + 12) * kUs);
+    }
+    for (unsigned k = 0; k < 3; ++k) {
+        r.tim.etr_input(true, (20 * k + 100) * kUs);
+        r.tim.etr_input(false, (20 * k + 110) * kUs);
+    }
+    EXPECT_EQ(r.rd(CNT, 200 * kUs), 3u);
+    EXPECT_TRUE(r.sink.gaps.empty()) << r.errors();
+}
+
 TEST(TimChain, CcEventHookAndItsListener) {
     Rig r;
     std::vector<std::pair<Time, unsigned>> events;

@@ -253,6 +253,8 @@ private:
     bool input_mode(unsigned ch) const { return ch < shape_.channels && ccmr_field(ch, tim::CCS) != tim::kCcOutput; }
     unsigned capture_source(unsigned ch) const;  // the TI (0-based) channel ch captures, or 4 for TRC
     Time filter_delay(unsigned ti) const;
+    Time filter_time(uint32_t setting) const;
+    void etr_edge(bool level, Time t);
     void raw_input(unsigned ti, bool level, Time t);
     void filtered_edge(unsigned ti, bool level, Time t);
     void capture_edge(unsigned ch, bool level, Time t);
@@ -310,7 +312,8 @@ private:
     std::array<bool, 4> pin_{}, ti_raw_{}, ti_f_{};
     std::array<Time, 4> ti_due_{};
     std::array<uint32_t, 4> ic_events_{};
-    bool trgi_ = false, etr_ = false, bkin_ = false;
+    bool trgi_ = false, etr_ = false, etr_raw_ = false, bkin_ = false;
+    Time etr_due_ = kNever;
     uint32_t etr_events_ = 0, ext_prescale_ = 0;
     // TIM14's TI1 remapped to a clock: a square wave of `periodic_hz_` (edge j at
     // periodic_phase_ + j / (2 hz)); the next edge index that captures, and the step.
