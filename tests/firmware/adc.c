@@ -104,11 +104,7 @@ static int disable(void) {
 
 int main(void) {
     uart_init(8000000u);
-    RCC_APB1ENR |= RCC_APB1ENR_TIM3EN;
-    TIM3_PSC = 0;
-    TIM3_ARR = 0xFFFF;
-    TIM3_EGR = TIM_EGR_UG;
-    TIM3_CR1 = TIM_CR1_CEN;
+    tim3_free_running(); /* 8 MHz: one PCLK cycle a tick */
     RCC_APB2ENR |= RCC_APB2ENR_ADCEN;
     RCC_AHBENR |= RCC_AHBENR_IOPAEN | RCC_AHBENR_DMAEN;
     GPIO_MODER(GPIOA_BASE) |= 3u << (2 * CH_PA1); /* PA1 analog */

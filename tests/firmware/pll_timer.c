@@ -16,11 +16,7 @@
 int main(void) {
     RCC_CFGR3 = (RCC_CFGR3 & ~3u) | 3u; /* USART1 from HSI */
     uart_init(8000000u);
-    RCC_APB1ENR |= RCC_APB1ENR_TIM3EN;
-    TIM3_PSC = 0;
-    TIM3_ARR = 0xFFFF;
-    TIM3_EGR = TIM_EGR_UG;
-    TIM3_CR1 = TIM_CR1_CEN;
+    tim3_free_running(); /* 8 MHz: one PCLK cycle a tick */
     const uint32_t hsi = uart_send_ticks(4, '-');
     FLASH_ACR = 0x11u; /* prefetch, one wait state above 24 MHz (RM0091 3.5.1) */
     RCC_CFGR = RCC_CFGR_PLLMUL12;

@@ -126,11 +126,7 @@ static void test_byte_time(uint32_t br, const char *name) {
 
 int main(void) {
     uart_init(PCLK_HZ);
-    RCC_APB1ENR |= RCC_APB1ENR_TIM3EN;
-    TIM3_PSC = 0; /* 8 MHz, one PCLK cycle a tick */
-    TIM3_ARR = 0xFFFF;
-    TIM3_EGR = TIM_EGR_UG;
-    TIM3_CR1 = TIM_CR1_CEN;
+    tim3_free_running(); /* 8 MHz: one PCLK cycle a tick */
 
     test_crc();
 

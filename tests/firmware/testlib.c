@@ -37,6 +37,14 @@ void idle_forever(void) {
 }
 
 
+void tim3_free_running(void) {
+    RCC_APB1ENR |= RCC_APB1ENR_TIM3EN;
+    TIM3_PSC = 0;
+    TIM3_ARR = 0xFFFF;
+    TIM3_EGR = TIM_EGR_UG;
+    TIM3_CR1 = TIM_CR1_CEN;
+}
+
 void uart_init(uint32_t pclk_hz) {
     RCC_AHBENR |= RCC_AHBENR_IOPAEN;
     RCC_APB2ENR |= RCC_APB2ENR_USART1EN;

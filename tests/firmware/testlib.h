@@ -136,6 +136,8 @@ int i2c1_read(uint8_t addr, uint8_t reg, uint8_t *buf, uint32_t n);
 /* Print "PASS name" or "FAIL name: detail" lines (detail only on failure); the case checks
  * them with console criteria. */
 void report(int ok, const char *name, const char *detail);
+/* TIM3 counting every PCLK cycle from 0 to 0xFFFF and round again: the images' stopwatch. */
+void tim3_free_running(void);
 /* Spin forever (the case ends on its own virtual-time limit). */
 void idle_forever(void) __attribute__((noreturn));
 int main(void);
