@@ -386,6 +386,12 @@ void Stm32f0Tim::refresh_trgo(Time t) {
     if (level && on_trgo) on_trgo(t);
 }
 
+void Stm32f0Tim::listeners_changed(Time now) {
+    advance(now);
+    update_irq();
+    schedule();
+}
+
 // A slave timer acting on TRGO, or a hook that says it listens.
 bool Stm32f0Tim::trgo_observable() const {
     for (const Stm32f0Tim *s : slaves_)

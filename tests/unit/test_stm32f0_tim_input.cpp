@@ -346,13 +346,13 @@ TEST(TimChain, TrgoWakesTheMasterOnlyWhenSomethingListens) {
     bool adc_enabled = true;
     master.on_trgo = [&](Time t) { pulses.push_back(t); };
     master.trgo_listened = [&] { return adc_enabled; };
-    master.write(DIER, 4, 0, 0);  // any access re-plans the wake-ups
+    master.listeners_changed(0);
     EXPECT_EQ(sched.next(), 1'000'000) << "a listener makes the update observable";
     sched.run_due(3'000'000);
     EXPECT_EQ(pulses, (std::vector<Time>{1'000'000, 2'000'000, 3'000'000}));
     adc_enabled = false;
-    master.write(DIER, 4, 0, 3'000'000);
-    EXPECT_EQ(sched.next(), kNever);
+    master.listeners_changed(3'000'000);
+    EXPECT_EQ(sched.next(), kNever) << "the listener stopped: no more wake-ups";
     slave.write(SMCR, 4, TS.put(0, 2) | SMS.put(0, kExternalClock1), 3'000'000);
     EXPECT_EQ(sched.next(), 4'000'000) << "a slave using ITR2 makes it observable";
 }

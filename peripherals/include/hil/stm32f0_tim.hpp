@@ -185,6 +185,9 @@ public:
     // (0-based), with its time; in time only while cc_event_listened(ch) returns true.
     std::function<void(Time, unsigned ch)> on_cc_event;
     std::function<bool(unsigned ch)> cc_event_listened;
+    // A listener started or stopped listening (trgo_listened or cc_event_listened now answers
+    // otherwise): the timer settles at now and plans its wake-ups again.
+    void listeners_changed(Time now);
 
     uint32_t peek(uint32_t offset, Time now) override;
 
