@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* USART2 frame formats on the chip (RM0091 27), reported on USART1:
  * - frame time from the TDR write to TC, measured by TIM3 at 1 MHz, at BRR 69 from the
- *   8 MHz HSI (115942 baud, 8.625 us a bit): 7E1 (M = 8 bits with PCE) is 10 bits, 86.25 us;
+ *   8 MHz HSI (115942 baud, 8.625 us a bit): 7N1 (M = 7 bits) is 9 bits, 77.625 us; 7E1
+ *   (M = 8 bits with PCE) is 10 bits, 86.25 us;
  *   8E1 (M = 9 bits with PCE) and 9N1 are 11 bits, 94.875 us: the parity bit is the word's
  *   MSB (27.5.2), not a bit more;
  * - half-duplex (HDSEL, 27.5.13): the word sent is received, with RDR's MSB the parity bit
@@ -96,9 +97,11 @@ int main(void) {
     TIM3_EGR = TIM_EGR_UG;
     TIM3_CR1 = TIM_CR1_CEN;
 
-    const uint32_t t7e1 = frame_us(CR1_M1 | CR1_PCE, 0, 0x41);
+    const uint32_t t7n1 = frame_us(CR1_M1, 0, 0x41);
+    const uint32_t t7e1 = frame_us(CR1_PCE, 0, 0x41);
     const uint32_t t8e1 = frame_us(CR1_M0 | CR1_PCE, 0, 0x41);
     const uint32_t t9n1 = frame_us(CR1_M0, 0, 0x141);
+    check_frame("usart2_7n1_is_9_bits", t7n1, 76, 79);
     check_frame("usart2_7e1_is_10_bits", t7e1, 85, 88);
     check_frame("usart2_8e1_is_11_bits", t8e1, 94, 97);
     check_frame("usart2_9n1_is_11_bits", t9n1, 94, 97);
