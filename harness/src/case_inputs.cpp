@@ -42,7 +42,7 @@ const std::vector<InputKey> &input_keys() {
         {"to_hz", "Hz", kMinSignalHz, kMaxSignalHz, "sweep: the frequency at until_s, linear in time between"},
         {"usart", "", 0, 0, "usart1, usart2, or the board's link or console"},
         {"text", "", 0, 0, "bytes to send: the text as written (YAML escapes: \"\\n\"); at most 4096"},
-        {"bytes", "", 0, 255, "bytes to send, a list of numbers 0-255; at most 4096"},
+        {"bytes", "", 0, 255, "bytes to send, a list of numbers 0-255 or 0x00-0xFF; at most 4096"},
         {"expect", "", 0, 0, "an expect/send step: this text (at most 256 bytes) seen in the USART's TX, after the previous step's"},
         {"send", "", 0, 0, "the step's reply, sent to the USART's RX"},
         {"delay_s", "s", 0, 60, "the step's reply this long after the pattern's last byte (default 0)"},
@@ -398,8 +398,15 @@ private:
             if (!n.IsSequence()) r_.fail(n, "'bytes' is a list of numbers 0-255");
             if (n.size() > kMaxSerialText) r_.fail(n, "'bytes' holds at most " + std::to_string(kMaxSerialText));
             for (const auto &x : n) {
+                // A byte as datasheets write it (0x55) or in decimal.
+                const std::string t = x.IsScalar() ? x.Scalar() : "";
+                if (t.size() > 2 && t.size() <= 4 && (t.rfind("0x", 0) == 0 || t.rfind("0X", 0) == 0) &&
+                    t.find_first_not_of("0123456789abcdefABCDEF", 2) == std::string::npos) {
+                    out.push_back(static_cast<uint8_t>(std::stoul(t.substr(2), nullptr, 16)));
+                    continue;
+                }
                 const double v = r_.number(x, "bytes", 0, 255);
-                if (v != std::floor(v)) r_.fail(x, "'bytes' are whole numbers 0-255");
+                if (v != std::floor(v)) r_.fail(x, "'bytes' are whole numbers 0-255 (or 0x00-0xFF)");
                 out.push_back(static_cast<uint8_t>(v));
             }
             return out;

@@ -112,7 +112,7 @@ TEST(CaseInputs, AreReadByBoardNamesAndPins) {
                          "  - {at_s: 0.1, pin: USER, press_s: 0.05}\n"
                          "  - {at_s: 0.2, pin: PC5, level: low}\n"
                          "  - {at_s: 0.3, pin: PB4, signal: sweep, from_hz: 10, to_hz: 1000, until_s: 0.5}\n"
-                         "  - {at_s: 0.01, usart: usart2, bytes: [1, 2, 255]}\n"
+                         "  - {at_s: 0.01, usart: usart2, bytes: [1, 0x02, 0xFF]}\n"
                          "  - {usart: usart2, expect: OK, send: \"x\\n\", delay_s: 0.002}\n"
                          "  - {at_s: 0.02, usart: link, text: hi}\n");
     ASSERT_EQ(c.inputs.pins.size(), 3u);
@@ -187,6 +187,7 @@ TEST(CaseInputs, EveryErrorNamesFileAndLine) {
         {"link: false\nserial_ports: {usart3: {baud: 9600}}\n", at4, "'usart' is usart1 or usart2"},
         {"link: false\ninputs:\n  - {at_s: 0.1, usart: usart1, text: hi, bytes: [1]}\n", std::string(kPath) + ":5: ", "'text' or 'bytes' (one of them)"},
         {"link: false\ninputs:\n  - {at_s: 0.1, usart: usart1, bytes: [1, 256]}\n", std::string(kPath) + ":5: ", "'bytes' = 256 is out of range"},
+        {"link: false\ninputs:\n  - {at_s: 0.1, usart: usart1, bytes: [0x100]}\n", std::string(kPath) + ":5: ", "'bytes' must be a number"},
         {"link: false\ninputs:\n  - {usart: usart1, expect: \"" + std::string(300, 'x') + "\", send: a}\n", std::string(kPath) + ":5: ",
          "longer than 256"},
         {"inputs:\n  - {at_s: 0.1}\n", at4, "an input needs one of"},

@@ -96,7 +96,10 @@ void InputDriver::service(Line &line, Time t) {
     while (!line.queue.empty() && line.queue.front().first <= t) {
         const auto [when, value] = line.queue.front();
         line.queue.pop_front();
-        if (chip_.gpio[p.rx.port]->routed(p.rx.pin, p.rx.af)) chip_.usart(p.usart)->receive(when, value, p.baud);
+        Stm32f0Usart *u = chip_.usart(p.usart);
+        // SWAP or half-duplex (RM0091 27.8.2, 27.5.13): the receiver is not on the RX pin the bench drives.
+        if (u->receives_on_tx_pin()) log_.event(when, "uart_rx_lost", p.rx.name() + ": USART" + std::to_string(p.usart) + " receives on its TX pin (SWAP/HDSEL)");
+        else if (chip_.gpio[p.rx.port]->routed(p.rx.pin, p.rx.af)) u->receive(when, value, p.baud);
         else log_.event(when, "uart_rx_lost", p.rx.name() + " not routed to USART" + std::to_string(p.usart) + "_RX");
     }
     if (line.queue.empty() && !line.pending.empty() && std::max(line.pending.front().at, line.free) <= t) {
