@@ -106,8 +106,9 @@ TEST(Findings, FeaturesAModelLacksAreGapsAndForbiddenWritesAreMistakes) {
     EXPECT_EQ(c.only().kind, Finding::unmodelled);
     c.wr(kApb2Enr, 1u << 14);  // USART1EN
     c.wr(kUsart1 + 0x0C, 69);
-    c.wr(kUsart1 + 0x00, (1u << 10) | 1u);  // PCE | UE: parity is not modelled
+    c.wr(kUsart1 + 0x08, 1u << 5);  // CR3 SCEN: the smartcard mode is not modelled
     EXPECT_EQ(c.only().kind, Finding::unmodelled);
+    c.wr(kUsart1 + 0x00, (1u << 10) | 1u);  // PCE | UE: parity is modelled (RM0091 27.5.2), no finding
     c.wr(kUsart1 + 0x0C, 70);  // RM0091 27.8.4: BRR written only while UE=0
     EXPECT_EQ(c.only().kind, Finding::guest_error);
     c.wr(kUsart1 + 0x1C, 0);  // ISR is read-only
