@@ -288,6 +288,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     for (const ItrRow &r : kItrTable)
         for (unsigned n = 0; n < 4; ++n) timer(r.slave)->connect_itr(n, *timer(r.itr[n]));
     tim14.remap_source_hz = [this](tim::Ti1Remap source, Time now) { return tim14_ti1_hz(source, now); };
+    wire_conversion_triggers();
     rcc.irq = [this](bool l) { host_.set_irq(irq("RCC"), l); };
     rcc.nmi = [this](bool l) { host_.set_irq(kNmi, l); };  // RM0091 6.2.7: CSSI is linked to the NMI
     iwdg.on_start = [this](Time t) { rcc.force_lsi_on(t); };  // RM0091 6.2: a started IWDG forces the LSI on
@@ -442,6 +443,36 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
             if (r.reg == reg && r.bit == bit) r.block->reset(now);
         if (reg == rcc::APB2RSTR && bit == info("SYSCFG").enable_bit) route_exti(now);  // the multiplexers back to port A
     };
+}
+
+// The timers' outputs that start conversions: the ADC's TRG0-TRG4 (RM0091 13.6.1, table 59:
+// TIM1_TRGO, TIM1_CC4, TIM2_TRGO, TIM3_TRGO, TIM15_TRGO) and the DAC's TSEL (14.5.3: 001
+// TIM3_TRGO, 011 TIM15_TRGO, 100 TIM2_TRGO; TIM6 and TIM7 are not modelled). A timer wakes
+// up for its TRGO only while a converter listens, and is told when that changes.
+void Stm32f072::wire_conversion_triggers() {
+    constexpr int kNone = -1;
+    const struct { Stm32f0Tim *tim; int adc_trg, dac_trg; } routes[] = {
+        {&tim1, 0, kNone}, {&tim2, 2, 4}, {&tim3, 3, 1}, {&tim15, 4, 3}};
+    for (const auto &r : routes) {
+        const int a = r.adc_trg, d = r.dac_trg;
+        r.tim->on_trgo = [this, a, d](Time t) {
+            adc.external_trigger(static_cast<unsigned>(a), t);
+            if (d != kNone) dac.external_trigger(static_cast<unsigned>(d), t);
+        };
+        r.tim->trgo_listened = [this, a, d] {
+            return adc.listens_to(static_cast<unsigned>(a)) || (d != kNone && dac.listens_to(static_cast<unsigned>(d)));
+        };
+    }
+    constexpr unsigned kCc4 = 3, kTrgTim1Cc4 = 1;
+    tim1.on_cc_event = [this](Time t, unsigned ch) {
+        if (ch == kCc4) adc.external_trigger(kTrgTim1Cc4, t);
+    };
+    tim1.cc_event_listened = [this](unsigned ch) { return ch == kCc4 && adc.listens_to(kTrgTim1Cc4); };
+    const auto changed = [this](Time t) {
+        for (Stm32f0Tim *tm : {&tim1, &tim2, &tim3, &tim15}) tm->listeners_changed(t);
+    };
+    adc.on_listening_changed = changed;
+    dac.on_listening_changed = changed;
 }
 
 // Each EXTI line x follows pin x of the port SYSCFG_EXTICR selects. The multiplexer sits

@@ -309,6 +309,7 @@ void Stm32f0Adc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case CFGR1:
         if (!idle("CFGR1")) return;
         if (v & ~kCfgr1Writable) report(now, offset, "ADC_CFGR1 reserved bits written");
+        if (EXTEN.get(v) != 0 && EXTSEL.get(v) > 4) report(now, offset, "ADC_CFGR1 EXTSEL TRG5-TRG7 are reserved (RM0091 table 59)");
         cfgr1_ = v & kCfgr1Writable;
         dma_done_ = false;
         listening_changed(now);

@@ -150,6 +150,8 @@ void Stm32f0Dac::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             if (WAVE.get(c) != kNoWave && !TEN.on(c))
                 sink_.guest_error(now, offset, "DAC wave generation without TEN" + std::to_string(ch + 1) + " (RM0091 14.5.5-14.5.6)");
             if (TSEL.get(c) == 5 && TEN.on(c)) sink_.guest_error(now, offset, "DAC_CR TSEL" + std::to_string(ch + 1) + " = 101 is reserved");
+            if (TSEL.get(c) == 6 && TEN.on(c) && EN.on(c))
+                sink_.unmodelled(now, offset, "DAC trigger on EXTI line 9 (TSEL" + std::to_string(ch + 1) + " = 110) not modelled");
             const bool was = EN.on((old >> (kChannelShift * ch)) & kCrChannel);
             if (EN.on(c) != was && on_output) on_output(now, ch, output_v(ch));
         }

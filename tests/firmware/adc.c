@@ -6,7 +6,9 @@
  * PCLK/4, a three-channel sequence in continuous mode into a circular DMA buffer, overrun,
  * the analog watchdog; then the board's analog inputs (tests/emulator/boards/paper-rig-vbat.yaml):
  * the 1.5 V reference on PA4, and the battery through its 1/11 divider on PA1, idle and after
- * the four ESCs on TIM3 have run at full throttle for 1.5 s (the pack sags with their current). */
+ * the four ESCs on TIM3 have run at full throttle for 1.5 s (the pack sags with their current);
+ * and eight conversions paced by TIM2's update TRGO at 1 kHz (13.6.1, TRG2) of the DAC's channel 2
+ * on PA5 (14.5), into a one-shot DMA buffer. */
 #include "testlib.h"
 
 #define ADC_BASE 0x40012400u
@@ -187,6 +189,46 @@ int main(void) {
     const uint32_t sync = conversion_ticks(7, &ok);
     print_value("conversion_ticks_pclk4", sync);
     report(ok && sync >= 1008u && sync <= 1016u, "adc_pclk4_conversion_time", "not 252 cycles of PCLK/4");
+
+    /* TIM2's update TRGO at 1 kHz starts each conversion of PA5, which DAC channel 2 drives at
+     * 2000/4096 of VDDA: eight samples, the last 8 ms + 1 us after TIM2 starts = 64008 ticks. */
+    ok = disable();
+    ADC_CFGR2 = 0;
+    ok = ok && enable();
+    RCC_APB1ENR |= RCC_APB1ENR_TIM2EN | (1u << 29); /* DACEN */
+    GPIO_MODER(GPIOA_BASE) |= 3u << (2 * 5);        /* PA5 analog: DAC_OUT2, ADC_IN5 */
+    REG32(0x40007400u) = (1u << 16) | (1u << 17);   /* DAC_CR EN2, BOFF2 */
+    REG32(0x40007414u) = 2000;                      /* DAC_DHR12R2 */
+    static volatile uint16_t paced[8];
+    DMA_CPAR(1) = ADC_DR_ADDR;
+    DMA_CMAR(1) = (uint32_t)paced;
+    DMA_CNDTR(1) = 8;
+    DMA_IFCR = DMA_ISR_TCIF(1);
+    DMA_CCR(1) = (1u << 10) | (1u << 8) | DMA_CCR_MINC | DMA_CCR_EN;
+    TIM2_PSC = 7;
+    TIM2_ARR = 999;
+    TIM2_EGR = TIM_EGR_UG;
+    REG32(TIM2_BASE + 0x04) = 2u << 4; /* CR2 MMS = update, after UG (a TRGO of its own) */
+    ADC_SMPR = 0;
+    ADC_CHSELR = 1u << 5;
+    ADC_CFGR1 = ADC_CFGR1_DMAEN | (1u << 10) | (2u << 6); /* one-shot DMA, EXTEN rising, EXTSEL TRG2 */
+    ADC_CR = ADC_CR_ADSTART;
+    t0 = TIM3_CNT;
+    TIM2_CR1 = TIM_CR1_CEN;
+    for (uint32_t n = 0; n < 2000000u && !(DMA_ISR & DMA_ISR_TCIF(1)); ++n) {
+    }
+    const uint32_t paced_ticks = ticks_since(t0);
+    TIM2_CR1 = 0;
+    ok = ok && (DMA_ISR & DMA_ISR_TCIF(1)) && disable();
+    DMA_CCR(1) = 0;
+    ADC_CFGR1 = 0;
+    int same = 1;
+    for (int i = 0; i < 8; ++i) same = same && paced[i] >= 1999u && paced[i] <= 2000u;
+    print_value("tim2_paced_ticks", paced_ticks);
+    print_value("dac_pa5_code", paced[7]);
+    report(ok && same && paced_ticks >= 64008u && paced_ticks <= 64030u, "adc_tim2_paced_dma_of_the_dac",
+           "not eight readings of 2000 a millisecond apart");
+    ok = enable();
 
     /* The board's sources, in mV of the VDDA measured above. */
     GPIO_MODER(GPIOA_BASE) |= 3u << (2 * 4); /* PA4 analog */

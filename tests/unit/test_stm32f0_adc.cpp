@@ -385,3 +385,51 @@ TEST(Adc, ProceduresOutOfOrderAreReported) {
     EXPECT_FALSE(ADEN.on(c.reg(CR)));
     EXPECT_EQ(c.sink.errors.size(), 3u);
 }
+
+// 13.6.1 on the chip: TIM3 with MMS = update (18.4.2) at 1 kHz starts a conversion at each of its
+// updates (TRG3, rising edge), and nothing else does; a 10 ms run gives 10 conversions, each at a
+// whole millisecond of the timer's 8 MHz clock.
+TEST(AdcOnChip, Tim3UpdatePacesConversions) {
+    AdcChip c;
+    std::vector<Time> ends;
+    c.volts = {{0, 1.0}};
+    c.calibrate_and_enable();
+    constexpr uint32_t kTim3 = 0x40000400u;
+    c.wr(0x4002101Cu, 1u << 1);      // APB1ENR TIM3EN
+    c.wr(kTim3 + 0x28, 7);           // PSC: 1 MHz
+    c.wr(kTim3 + 0x2C, 999);         // ARR: 1 kHz
+    c.wr(kTim3 + 0x14, 1);           // EGR UG: PSC is preloaded, taken at an update (18.3.2)
+    c.wr(kTim3 + 0x04, 2u << 4);     // CR2 MMS = update (after UG, which would be a TRGO too)
+    c.set(CFGR1, EXTEN.put(0, 1) | EXTSEL.put(0, 3));
+    c.set(CHSELR, 1u);
+    c.set(IER, EOC.bit());
+    c.set(CR, ADSTART.bit());
+    const Time t0 = c.now;
+    c.wr(kTim3 + 0x00, 1);           // CEN
+    for (Time t = t0; t < t0 + 10'500'000; t += 1'000) {
+        c.run_to(t);
+        if (c.nvic[kIrqAdcComp]) {
+            ends.push_back(c.now);
+            EXPECT_EQ(c.reg(DR), 1241u);
+        }
+    }
+    ASSERT_EQ(ends.size(), 10u);
+    for (size_t i = 0; i < ends.size(); ++i)  // each ends 1 us (14 cycles of 14 MHz) after its update, seen within 1 us
+        EXPECT_NEAR(static_cast<double>(ends[i] - t0), 1e6 * static_cast<double>(i + 1) + 1000.0, 1000.0) << i;
+    EXPECT_TRUE(c.sink.errors.empty());
+}
+
+// 14.5.3 on the chip: the DAC's triangle stepped by TIM2's update TRGO (TSEL 100) at 10 kHz.
+TEST(AdcOnChip, Tim2UpdateStepsTheDacTriangle) {
+    AdcChip c;
+    constexpr uint32_t kTim2 = 0x40000000u, kDac = 0x40007400u;
+    c.wr(0x4002101Cu, (1u << 0) | (1u << 29));  // APB1ENR TIM2EN, DACEN
+    c.wr(kTim2 + 0x28, 7);
+    c.wr(kTim2 + 0x2C, 99);          // 10 kHz
+    c.wr(kTim2 + 0x14, 1);           // UG loads PSC (and is TRGO with MMS = reset: before the DAC listens)
+    c.wr(kTim2 + 0x04, 2u << 4);     // MMS = update
+    c.wr(kDac + 0x00, 1u | (1u << 2) | (4u << 3) | (2u << 6) | (3u << 8));  // EN1, TEN1, TSEL1 TIM2, triangle, MAMP 3
+    c.wr(kTim2 + 0x00, 1);
+    c.run_to(c.now + 1'000'000 + 50'000);  // 10 updates: the counter climbs to 10
+    EXPECT_EQ(c.rd(kDac + 0x2C), 10u);
+}

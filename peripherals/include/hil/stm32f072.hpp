@@ -168,6 +168,7 @@ public:
 
 private:
     void route_exti(Time now);  // GPIO pins to EXTI lines 0-15 through SYSCFG's multiplexers
+    void wire_conversion_triggers();  // timers' TRGO and TIM1 CC4 to the ADC and DAC
     void route_timer_inputs(unsigned port, Time now);  // pins in a timer's AF to its CHx, ETR, BKIN inputs
     uint64_t tim14_ti1_hz(tim::Ti1Remap source, Time now);  // TIM14_OR TI1_RMP's clocks
     uint64_t mco_hz(Time now);
