@@ -17,6 +17,8 @@ add_library(hil_peripherals STATIC
   src/stm32f0_spi.cpp
   src/stm32f0_syscfg.cpp
   src/stm32f0_exti.cpp
+  src/stm32f0_pwr.cpp
+  src/stm32f0_rtc.cpp
   src/stm32f072.cpp
   src/l3gd20.cpp
   src/lsm303dlhc.cpp)

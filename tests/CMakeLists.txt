@@ -12,6 +12,8 @@ add_executable(unit_tests
   unit/test_fault_types.cpp unit/test_run_records.cpp unit/test_link_partner.cpp unit/test_board_runtime.cpp
   unit/test_case_inputs.cpp
   unit/test_stm32f0_usart_frames.cpp
+  unit/test_stm32f0_rtc.cpp
+  unit/test_stm32f0_pwr.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp
@@ -175,7 +177,7 @@ hil_cli_test(range_is_ordered 64 "^hil search: --range: 0.2 0.02: LO must be bel
 # An unmodelled access names its address and the guest PC of the instruction.
 add_test(NAME emulator.unmodelled_access_names_pc
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/unmodelled_access.yaml;--image;${IMAGES}/unmodelled_access.elf;--out;${TEST_OUT}/unmodelled_pc"
-          -DEXPECT_EXIT=0 "-DEXPECT_REGEX=guest error: addr 0x40000428 pc 0x080[0-9A-F]+: TIM3 written with its RCC clock disabled. ignored \\(write 0x00000007, size 4\\).*PASS unmodelled_accesses = 1,.*PASS guest_errors = 1,.*PASS event log matches /unmodelled addr 0x40007000 pc"
+          -DEXPECT_EXIT=0 "-DEXPECT_REGEX=guest error: addr 0x40000428 pc 0x080[0-9A-F]+: TIM3 written with its RCC clock disabled. ignored \\(write 0x00000007, size 4\\).*PASS unmodelled_accesses = 1,.*PASS guest_errors = 1,.*PASS event log matches /unmodelled addr 0x40006C00 pc"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(emulator.unmodelled_access_names_pc PROPERTIES LABELS emulator)
 

@@ -44,6 +44,9 @@ constexpr BlockInfo kBlocks[] = {
     {"GPIOB", 0x48000400, kNoLine, Bus::ahb, 18, true},       {"GPIOC", 0x48000800, kNoLine, Bus::ahb, 19, true},
     {"GPIOD", 0x48000C00, kNoLine, Bus::ahb, 20, true},       {"GPIOE", 0x48001000, kNoLine, Bus::ahb, 21, true},
     {"GPIOF", 0x48001400, kNoLine, Bus::ahb, 22, true},
+    // PWR: APB1ENR.PWREN, APB1RSTR.PWRRST (bit 28). The RTC has no enable of its own (its APB
+    // interface is always clocked) and reaches NVIC line 2 through EXTI lines 17, 19, 20.
+    {"PWR", pwr::kBase, kNoLine, Bus::apb1, 28, true},       {"RTC", rtc::kBase, kNoLine, Bus::none, 0, false},
 };
 constexpr const BlockInfo &info(const char *name) {
     for (const BlockInfo &b : kBlocks) {
@@ -69,10 +72,9 @@ struct KnownBlock {
 // Blocks of the STM32F072 that the models do not implement yet (RM0091 table 1).
 constexpr KnownBlock kUnmodelled[] = {
     {0x40001000, "TIM6"}, {0x40001400, "TIM7"},
-    {0x40002800, "RTC"},
     {0x40004800, "USART3"}, {0x40004C00, "USART4"},
     {0x40005C00, "USB"}, {0x40006000, "USB_SRAM"}, {0x40006400, "CAN"}, {0x40006C00, "CRS"},
-    {0x40007000, "PWR"}, {0x40007800, "CEC"},
+    {0x40007800, "CEC"},
     {0x40024000, "TSC"},
 };
 
@@ -282,7 +284,19 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
       exti(sink_at(base("EXTI")), [this](unsigned line, bool level) {
           if (line == kIrqAdcComp) exti_adc_comp_level_ = level;  // COMP1/COMP2 (lines 21, 22) share it with the ADC
           host_.set_irq(line, line == kIrqAdcComp ? adc_level_ || level : level);
-      }) {
+      }),
+      pwr(sink_at(base("PWR")), [this](bool level, Time t) { exti.input(16, level, t); }),  // RM0091 11.2.5: line 16 is the PVD
+      rtc(sink_at(base("RTC")), sched,
+          [this] {
+              const auto c = rcc.rtc_clock();
+              return Stm32f0Rtc::Clock{c.hz, c.since};
+          },
+          [this] { return pwr.backup_writable(); }, [this](unsigned line, bool level, Time t) { exti.input(line, level, t); }) {
+    // The backup domain (RM0091 5.1.4, 6.1.3): RCC_BDCR and the RTC take writes with DBP set;
+    // BDRST resets the RTC; a change of RTCCLK lets the RTC count up to it on the old clock.
+    rcc.backup_writable = [this] { return pwr.backup_writable(); };
+    rcc.rtc_clock_changing = [this](Time t) { rtc.clock_changing(t); };
+    rcc.on_backup_reset = [this](Time t) { rtc.reset(t); };
     tim1.split_cc_irq([this](bool l) { host_.set_irq(kIrqTim1Cc, l); });
     hse_hz_ = rcc_timing.hse_hz;
     for (const ItrRow &r : kItrTable)
@@ -406,7 +420,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
         {"RCC", &rcc},     {"FLASH", &flash},   {"TIM1", &tim1},  {"TIM2", &tim2},   {"TIM3", &tim3},   {"TIM14", &tim14},
         {"TIM15", &tim15}, {"TIM16", &tim16},   {"TIM17", &tim17}, {"I2C1", &i2c1},  {"I2C2", &i2c2},   {"USART2", &usart2},
         {"SPI1", &spi1},   {"SPI2", &spi2},     {"USART1", &usart1}, {"IWDG", &iwdg}, {"WWDG", &wwdg},
-        {"ADC", &adc},     {"DAC", &dac},
+        {"ADC", &adc},     {"DAC", &dac},       {"PWR", &pwr},    {"RTC", &rtc},
     };
     for (const auto &[name, model] : models) {
         const BlockInfo &b = [&]() -> const BlockInfo & {
@@ -559,7 +573,9 @@ void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
     syscfg.reset(now);
     exti.reset(now);
     route_exti(now);
+    pwr.reset(now);  // the RTC and its backup registers are in the backup domain: a system reset keeps them
     rcc.system_reset(now, cause);
+    rtc.clock_changed(now);
 }
 
 bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
@@ -674,7 +690,10 @@ bool Stm32f072::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
     // A pin newly routed to a timer's AF brings its level with it even when IDR does not change
     // (a pin held high, then switched from input to the alternate function).
     if (m->base >= kAhb2Base) route_timer_inputs((m->base - kAhb2Base) >> 10, now);
-    if (m->block == &rcc) tim14.remap_source_changed(now);
+    if (m->block == &rcc) {
+        tim14.remap_source_changed(now);
+        rtc.clock_changed(now);  // RTCEN, RTCSEL, an oscillator on or off: the RTC follows
+    }
     return true;
 }
 

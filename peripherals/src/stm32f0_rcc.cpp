@@ -54,6 +54,7 @@ void Stm32f0Rcc::reset(Time now) {
     hse_bypass_ = false;
     css_on_ = false;
     lsi_forced_ = false;  // the reset stops the IWDG, and with it the forcing
+    lsion_ = false;       // 6.4.10: RCC_CSR resets to 0x0C000000 on a system reset, LSION 0
     run_lsi(now);
     ready_seen_ = 0;
     sws_ = kHsi;
@@ -63,6 +64,7 @@ void Stm32f0Rcc::reset(Time now) {
 }
 
 void Stm32f0Rcc::system_reset(Time now, ResetCause cause) {
+    if (rtc_clock_changing) rtc_clock_changing(now);  // the LSI stops; the backup domain keeps the rest
     reset(now);
     // Every internal reset also drives NRST low, so PINRSTF is set too (RM0091 6.1.2).
     switch (cause) {
@@ -166,8 +168,32 @@ Time Stm32f0Rcc::ready_at(unsigned flag) const {
     case 4: return pll_on_ == kNever ? kNever : std::max(at(pll_on_, timing_.pll_lock), PLLSRC.get(cfgr_) == 2 ? at(hse_on_, timing_.hse_startup) : 0);
     case 5: return at(hsi14_on_, timing_.hsi14_startup);
     case 6: return at(hsi48_on_, timing_.hsi48_startup);
+    case 1: return lse_on_ == kNever || !timing_.lse_crystal ? kNever : at(lse_on_, lse_startup());
     }
-    return kNever;  // 1: LSE, not modelled
+    return kNever;
+}
+
+Time Stm32f0Rcc::lse_startup() const { return LSEBYP.on(bdcr_) ? 0 : timing_.lse_startup; }
+
+// 6.2.8: RTCSEL picks LSE, LSI or HSE divided by 32; RTCEN gates it. An oscillator clocks the
+// RTC from its ready time on.
+Stm32f0Rcc::RtcClock Stm32f0Rcc::rtc_clock() const {
+    if (!RTCEN.on(bdcr_)) return {0, kNever};
+    switch (RTCSEL.get(bdcr_)) {
+    case kRtcLse: {
+        const Time at = ready_at(1);
+        return at == kNever ? RtcClock{0, kNever} : RtcClock{kLseHz, at};
+    }
+    case kRtcLsi: {
+        const Time at = ready_at(0);
+        return at == kNever ? RtcClock{0, kNever} : RtcClock{kLsiHz, at};
+    }
+    case kRtcHseDiv32: {
+        const Time at = ready_at(3);
+        return at == kNever ? RtcClock{0, kNever} : RtcClock{timing_.hse_hz / 32, at};
+    }
+    default: return {0, kNever};
+    }
 }
 
 // RM0091 6.4.3: a ready flag is set when its oscillator becomes stable while its enable is
@@ -180,7 +206,7 @@ void Stm32f0Rcc::check_ready(Time now) {
         const Time at = ready_at(f);
         if (at == kNever) { ready_seen_ &= ~bit; continue; }  // off: the next start-up counts again
         if (ready_seen_ & bit) continue;
-        const bool stable = now >= at && (f == 0 || f == 2 || f == 5 || ready(kReadySource[f], now));
+        const bool stable = now >= at && (f == 0 || f == 1 || f == 2 || f == 5 || ready(kReadySource[f], now));
         if (stable) {
             ready_seen_ |= bit;
             if (cir_ & (bit << kCirEnableShift)) cir_ |= bit;
@@ -244,6 +270,37 @@ void Stm32f0Rcc::crystal_stopped(Time now) {
     check_ready(now);
 }
 
+// 6.4.9: the backup domain control register is write-protected unless PWR_CR.DBP is set
+// (5.1.4); RTCSEL, once set, changes only after a backup domain reset; LSEBYP is written only
+// while the LSE is off; BDRST resets the whole backup domain (6.1.3).
+void Stm32f0Rcc::write_bdcr(uint32_t v, Time now) {
+    if (!backup_writable || !backup_writable()) {
+        sink_.guest_error(now, BDCR, "RCC_BDCR written with PWR_CR.DBP = 0 (backup domain write-protected, RM0091 5.1.4); ignored: " + hex(v));
+        return;
+    }
+    if (rtc_clock_changing) rtc_clock_changing(now);
+    if (BDRST.on(v)) {
+        bdcr_ = BDRST.bit();
+        lse_on_ = kNever;
+        if (on_backup_reset) on_backup_reset(now);
+        check_ready(now);
+        return;
+    }
+    uint32_t next = v & kBdcrWritable;
+    if (RTCSEL.get(bdcr_) != kRtcNone && RTCSEL.get(next) != RTCSEL.get(bdcr_)) {
+        sink_.guest_error(now, BDCR, "RCC_BDCR.RTCSEL changed without a backup domain reset (RM0091 6.4.9); kept");
+        next = RTCSEL.put(next, RTCSEL.get(bdcr_));
+    }
+    if (lse_on_ != kNever && LSEBYP.on(next) != LSEBYP.on(bdcr_)) {
+        sink_.guest_error(now, BDCR, "RCC_BDCR.LSEBYP written while LSEON = 1 (RM0091 6.4.9); kept");
+        next = LSEBYP.put(next, LSEBYP.get(bdcr_));
+    }
+    bdcr_ = next;
+    if (LSEON.on(next) && lse_on_ == kNever) lse_on_ = now;
+    if (!LSEON.on(next)) lse_on_ = kNever;
+    check_ready(now);
+}
+
 uint32_t Stm32f0Rcc::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
     case CR: {
@@ -265,7 +322,12 @@ uint32_t Stm32f0Rcc::read(uint32_t offset, unsigned, Time now) {
     case AHBENR: return ahbenr_;
     case APB2ENR: return apb2enr_;
     case APB1ENR: return apb1enr_;
-    case BDCR: return bdcr_;
+    case BDCR: {
+        uint32_t v = bdcr_;
+        const Time at = ready_at(1);
+        if (at != kNever && now >= at) v |= LSERDY.bit();
+        return v;
+    }
     case CSR: {
         uint32_t v = csr_flags_;
         if (lsi_on_ != kNever) v |= LSION.bit();
@@ -300,6 +362,7 @@ void Stm32f0Rcc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     };
     switch (offset) {
     case CR: {
+        if (rtc_clock_changing) rtc_clock_changing(now);  // HSE/32 may clock the RTC
         cr_bits_ = HSITRIM.put(cr_bits_, HSITRIM.get(v));
         const bool pll_running = pll_on_ != kNever;
         switch_osc(hsi_on_, HSION.on(v), sws_ == kHsi || (pll_running && pll_uses(0)), "HSI");
@@ -329,8 +392,6 @@ void Stm32f0Rcc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         const uint32_t enables = kCirReadyFlags << kCirEnableShift;
         cir_ = (cir_ & ~enables) | (v & enables);
         cir_ &= ~((v >> kCirClearShift) & (kCirReadyFlags | CSSF.bit()));  // LSIRDYC..CSSC (write 1 to clear)
-        if (v & (LSERDYF.bit() << kCirEnableShift))
-            sink_.unmodelled(now, offset, "RCC_CIR.LSERDYIE: the LSE (32 kHz crystal) is not modelled");
         update_irq();
         check_ready(now);
         return;
@@ -348,11 +409,9 @@ void Stm32f0Rcc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case AHBENR: ahbenr_ = v; return;
     case APB2ENR: apb2enr_ = v; return;
     case APB1ENR: apb1enr_ = v; return;
-    case BDCR:
-        bdcr_ = v;
-        if (v) sink_.unmodelled(now, offset, "RCC_BDCR (LSE/RTC) not modelled: " + hex(v));
-        return;
+    case BDCR: write_bdcr(v, now); return;
     case CSR:
+        if (rtc_clock_changing) rtc_clock_changing(now);
         if (RMVF.on(v)) csr_flags_ = 0;  // RM0091 6.4.10: RMVF clears the reset flags
         lsion_ = LSION.on(v);  // clearing it does not stop an LSI the IWDG forces on
         run_lsi(now);

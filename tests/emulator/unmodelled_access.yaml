@@ -1,4 +1,4 @@
-# The bench's gap and the firmware's mistake, apart: a read of PWR (not modelled) is one
+# The bench's gap and the firmware's mistake, apart: a read of CRS (not modelled) is one
 # unmodelled access, a write to TIM3 with its clock off (RM0091 6.4.7) one guest error;
 # each is logged with its address and the guest PC, and counted, while the image runs on.
 name: unmodelled_access
@@ -10,5 +10,5 @@ duration_s: 0.2
 criteria:
   unmodelled_accesses: {min: 1, max: 1}
   guest_errors: {min: 1, max: 1}
-  events: {match: "unmodelled addr 0x40007000 pc 0x080[0-9A-F]+: PWR not modelled \\(read, size 4\\)"}
+  events: {match: "unmodelled addr 0x40006C00 pc 0x080[0-9A-F]+: CRS not modelled \\(read, size 4\\)"}
   console: {match: "PASS still_running_after_unmodelled_accesses"}

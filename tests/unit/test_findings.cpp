@@ -53,20 +53,20 @@ struct Chip {
         return r;
     }
 };
-constexpr uint32_t kPwrCr = 0x40007000u, kUsbIstr = 0x40005C44u, kCanMcr = 0x40006400u, kTim3Psc = 0x40000428u;
+constexpr uint32_t kCrsCr = 0x40006C00u, kUsbIstr = 0x40005C44u, kCanMcr = 0x40006400u, kTim3Psc = 0x40000428u;
 constexpr uint32_t kApb1Enr = 0x4002101Cu, kApb2Enr = 0x40021018u, kRccBdcr = 0x40021020u, kUsart1 = 0x40013800u;
 }  // namespace
 
 TEST(Findings, AnUnmodelledBlockIsTheBenchsGap) {
     Chip c;
-    c.rd(kPwrCr);
+    c.rd(kCrsCr);
     const Report r = c.only();
     EXPECT_EQ(r.kind, Finding::unmodelled);
-    EXPECT_EQ(r.addr, kPwrCr);
+    EXPECT_EQ(r.addr, kCrsCr);
     EXPECT_EQ(r.scope, GapScope::access);
-    EXPECT_EQ(r.what, "PWR not modelled");
-    EXPECT_STREQ(c.chip.block_at(kPwrCr + 4).name, "PWR");
-    EXPECT_EQ(c.chip.block_at(kPwrCr + 4).base, kPwrCr);
+    EXPECT_EQ(r.what, "CRS not modelled");
+    EXPECT_STREQ(c.chip.block_at(kCrsCr + 4).name, "CRS");
+    EXPECT_EQ(c.chip.block_at(kCrsCr + 4).base, kCrsCr);
 }
 
 TEST(Findings, ABlockTheBenchLeavesOutStandsForItself) {
@@ -102,8 +102,8 @@ TEST(Findings, AReservedAddressIsABusErrorAndTheFirmwaresMistake) {
 
 TEST(Findings, FeaturesAModelLacksAreGapsAndForbiddenWritesAreMistakes) {
     Chip c;
-    c.wr(kRccBdcr, 1);  // LSEON: the LSE and the RTC are not modelled
-    EXPECT_EQ(c.only().kind, Finding::unmodelled);
+    c.wr(kRccBdcr, 1);  // LSEON with PWR_CR.DBP = 0: the backup domain is write-protected (RM0091 5.1.4)
+    EXPECT_EQ(c.only().kind, Finding::guest_error);
     c.wr(kApb2Enr, 1u << 14);  // USART1EN
     c.wr(kUsart1 + 0x0C, 69);
     c.wr(kUsart1 + 0x08, 1u << 5);  // CR3 SCEN: the smartcard mode is not modelled

@@ -16,6 +16,8 @@
 #include "hil/stm32f0_flash.hpp"
 #include "hil/stm32f0_gpio.hpp"
 #include "hil/stm32f0_i2c.hpp"
+#include "hil/stm32f0_pwr.hpp"
+#include "hil/stm32f0_rtc.hpp"
 #include "hil/stm32f0_iwdg.hpp"
 #include "hil/stm32f0_wwdg.hpp"
 #include "hil/stm32f0_rcc.hpp"
@@ -165,6 +167,8 @@ public:
     Stm32f0Spi spi1, spi2;
     Stm32f0Syscfg syscfg;
     Stm32f0Exti exti;
+    Stm32f0Pwr pwr;
+    Stm32f0Rtc rtc;
 
 private:
     void route_exti(Time now);  // GPIO pins to EXTI lines 0-15 through SYSCFG's multiplexers

@@ -32,6 +32,13 @@ constexpr uint32_t kHsi14TrimReset = 16;  // 6.4.14: CR2 resets to 0xXX00 XX80
 // RCC_CSR (6.4.10)
 constexpr Field LSION{0}, LSIRDY{1}, RMVF{24}, OBLRSTF{25}, PINRSTF{26}, PORRSTF{27}, SFTRSTF{28},
     IWDGRSTF{29}, WWDGRSTF{30}, LPWRRSTF{31};
+// RCC_BDCR (6.4.9), in the backup domain: written only with PWR_CR.DBP set, kept over a
+// system reset, cleared by BDRST (or a power-on reset).
+constexpr Field LSEON{0}, LSERDY{1}, LSEBYP{2}, LSEDRV{3, 2}, RTCSEL{8, 2}, RTCEN{15}, BDRST{16};
+constexpr uint32_t kBdcrWritable = LSEON.mask() | LSEBYP.mask() | LSEDRV.mask() | RTCSEL.mask() | RTCEN.mask() | BDRST.mask();
+// RTCSEL's encoding: none, LSE, LSI, HSE/32.
+enum RtcSource : uint32_t { kRtcNone = 0, kRtcLse = 1, kRtcLsi = 2, kRtcHseDiv32 = 3 };
+constexpr uint64_t kLseHz = 32'768, kLsiHz = 40'000;  // DS9826 6.3.6, 6.3.8 (LSI typical)
 // SYSCLK sources as SW/SWS encode them.
 enum Source : uint32_t { kHsi = 0, kHse = 1, kPll = 2, kHsi48 = 3 };
 }  // namespace rcc
@@ -45,6 +52,10 @@ struct RccTiming {
     Time hse_startup = 2'000'000;    // tsu(HSE) 2 ms, 8 MHz crystal
     Time pll_lock = 200'000;         // tLOCK 200 us
     uint64_t hse_hz = 8'000'000;     // crystal on OSC_IN/OSC_OUT
+    Time lse_startup = 2'000'000'000;  // tsu(LSE) 2 s (DS9826 6.3.6, typical)
+    // Whether the board fits a 32.768 kHz crystal on OSC32_IN/OSC32_OUT (or, with LSEBYP, drives
+    // OSC32_IN from an external 32.768 kHz clock): without one LSERDY never sets.
+    bool lse_crystal = true;
 };
 
 class Stm32f0Rcc : public BusBlock {
@@ -86,6 +97,20 @@ public:
     // The IWDG was started (its key 0xCCCC): RM0091 6.2, watchdog clock: "the LSI
     // oscillator is forced ON and cannot be disabled", until the next system reset.
     void force_lsi_on(Time now);
+    // The RTC clock RTCSEL selects (6.2.8) while RTCEN is set: its frequency and the time
+    // from which it runs (an oscillator's ready time, possibly later than now); hz 0 if none.
+    struct RtcClock {
+        uint64_t hz;
+        Time since;
+    };
+    RtcClock rtc_clock() const;
+    // Whether the backup domain takes writes (PWR_CR.DBP, RM0091 5.1.4); unset: it does not.
+    std::function<bool()> backup_writable;
+    // Called before anything that may change the RTC clock (BDCR, LSI, HSE, a system reset),
+    // so that the RTC settles its calendar on the old clock first.
+    std::function<void(Time)> rtc_clock_changing;
+    // A backup domain reset by BDRST (6.1.3): the RTC and its backup registers reset too.
+    std::function<void(Time)> on_backup_reset;
     // RCC_CRS interrupt (NVIC line 4): ready flags with their enables; NMI: CSSF.
     std::function<void(bool)> irq;
     std::function<void(bool)> nmi;
@@ -99,7 +124,9 @@ private:
     void update_irq();
     uint64_t pll_hz() const;
     uint64_t source_hz(uint32_t sws) const;
-    void run_lsi(Time now);  // start or stop the LSI as LSION and the IWDG's forcing want
+    void run_lsi(Time now);
+    void write_bdcr(uint32_t v, Time now);
+    Time lse_startup() const;  // start or stop the LSI as LSION and the IWDG's forcing want
 
     EventSink &sink_;
     Scheduler &sched_;
@@ -107,7 +134,8 @@ private:
     RccTiming timing_;
     Scheduler::Id switch_event_, ready_event_;
     // Time at which each oscillator was switched on (kNever = off).
-    Time hsi_on_ = 0, hse_on_ = kNever, pll_on_ = kNever, hsi48_on_ = kNever, hsi14_on_ = kNever, lsi_on_ = kNever;
+    Time hsi_on_ = 0, hse_on_ = kNever, pll_on_ = kNever, hsi48_on_ = kNever, hsi14_on_ = kNever, lsi_on_ = kNever,
+         lse_on_ = kNever;
     uint32_t cr_bits_ = 0;   // stored writable bits of CR (trim)
     uint32_t cfgr_ = 0, cfgr2_ = 0, cfgr3_ = 0, cir_ = 0;
     uint32_t cr2_bits_ = 0;  // stored writable bits of CR2 besides the enables (HSI14DIS, HSI14TRIM)
