@@ -343,3 +343,20 @@ TEST_F(FramesTest, UnmodelledFeaturesAreReported) {
     EXPECT_NE(sink.gaps[2].find("CLKEN"), std::string::npos) << sink.gaps[2];
     EXPECT_TRUE(sink.errors.empty());
 }
+
+// The link and the case inputs send 8N1 at the bench's baud into a USART whose BRR rounds
+// it (BRR 35 at 8 MHz for 230400 is 0.8 % slow, 208 at 48 MHz 0.16 % fast): every byte
+// arrives as sent with no error flag, as under the old rule (no error within 3 %), so
+// the flight firmware's bundles do not change.
+TEST_F(FramesTest, Link8n1WithinBrrRoundingIsUnchanged) {
+    for (const double mismatch : {-0.02, -0.008, 0.0, 0.0016, 0.02}) {
+        configure(u, RE.bit());
+        for (unsigned b = 0; b < 256; ++b) {
+            const Time t = 1'000'000 + static_cast<Time>(b) * 200'000;
+            u.receive(t, static_cast<uint8_t>(b), baud() * (1.0 + mismatch));
+            const uint32_t isr = u.read(ISR, 4, t);
+            ASSERT_EQ(isr & (PE.bit() | FE.bit() | NF.bit() | ORE.bit()), 0u) << "byte " << b << " at " << mismatch;
+            ASSERT_EQ(u.read(RDR, 4, t), b) << "at " << mismatch;
+        }
+    }
+}
