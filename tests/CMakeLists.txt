@@ -88,6 +88,8 @@ endforeach()
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/adc.yaml IMAGE ${IMAGES}/adc.elf NAME emulator.adc)
 # USART2 frame formats (RM0091 27): parity, 9 bits, half-duplex, CMF, RTOF, PE from the bench.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/usart_frames.yaml IMAGE ${IMAGES}/usart_frames.elf NAME emulator.usart_frames)
+# PWR and the RTC (RM0091 5, 22): calendar on the LSI, its second against TIM3, alarm A on NVIC line 2.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/rtc_pwr.yaml IMAGE ${IMAGES}/rtc_pwr.elf NAME emulator.rtc_pwr)
 
 # An image without a control loop (issue 17 item 5): no deadline metrics and the summary says
 # why, unless its case asks for them (a deadline.* criterion: then every period is missed).

@@ -575,7 +575,7 @@ void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
     route_exti(now);
     pwr.reset(now);  // the RTC and its backup registers are in the backup domain: a system reset keeps them
     rcc.system_reset(now, cause);
-    rtc.clock_changed(now);
+    rtc.system_reset(now);
 }
 
 bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &value) {

@@ -104,6 +104,13 @@ void Stm32f0Rtc::clock_changing(Time now) {
     change_at_ = now;
 }
 
+void Stm32f0Rtc::system_reset(Time now) {
+    rsf_clear_at_ = now;
+    shadow_locked_ = false;
+    wpr_state_ = 0;
+    clock_changed(now);
+}
+
 void Stm32f0Rtc::clock_changed(Time now) {
     sync_clock();
     schedule(now);

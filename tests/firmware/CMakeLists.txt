@@ -21,6 +21,10 @@ target_link_options(adc PRIVATE ${link_flags})
 add_executable(usart_frames usart_frames.c testlib.c)
 target_compile_options(usart_frames PRIVATE ${common_flags})
 target_link_options(usart_frames PRIVATE ${link_flags})
+# PWR and the RTC on the LSI, timed by TIM3.
+add_executable(rtc_pwr rtc_pwr.c testlib.c)
+target_compile_options(rtc_pwr PRIVATE ${common_flags})
+target_link_options(rtc_pwr PRIVATE ${link_flags})
 # The clock walks switch SYSCLK through the shared walk (clocks.c).
 foreach(image clock_walk clock_walk2)
   target_sources(${image} PRIVATE clocks.c)

@@ -254,10 +254,12 @@ TEST_F(Rtc, WakeupTimerOnCkSpre) {
 TEST_F(Rtc, BackupRegistersSurviveSystemResetNotBdrst) {
     hal_init(false, 0x00100000u, 0x0024A315u);
     for (uint32_t i = 0; i < 5; ++i) w(kBkp0 + 4 * i, 0xA5A50000u + i);
-    advance(10 * kS);
+    advance(10 * kS + kMs);
     chip->system_reset(now, Stm32f0Rcc::ResetCause::Software);
     for (uint32_t i = 0; i < 5; ++i) EXPECT_EQ(r(kBkp0 + 4 * i), 0xA5A50000u + i) << i;
     EXPECT_EQ(r(kBdcr) & (kRtcEn | 3u << 8), kRtcEn | kRtcSelLsi) << "RCC_BDCR is in the backup domain";
+    EXPECT_EQ(r(kIsr) & kRsf, 0u) << "22.3.8: RSF clears on a system reset (and the LSI is off now)";
+    EXPECT_EQ(r(kTr), 0x00100010u) << "the calendar kept its 10 s";
     w(kApb1Enr, kPwrEn);  // a system reset clears PWREN too
     EXPECT_EQ(r(kPwr) & kDbp, 0u) << "PWR_CR resets: DBP is 0 again";
     w(kPwr, kDbp);

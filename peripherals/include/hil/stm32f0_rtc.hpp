@@ -62,6 +62,9 @@ public:
     void reset(Time now) override;
     // Before RTCCLK changes (RCC: BDCR, LSI, HSE, a system reset): count up to now on the old clock.
     void clock_changing(Time now);
+    // A system reset (22.3.8): RSF clears, so software waits for the next shadow copy; the
+    // write protection locks again; the calendar, alarm and backup registers carry on.
+    void system_reset(Time now);
     // After a change that may have touched RTCCLK: follow the new clock, schedule the alarm anew.
     void clock_changed(Time now);
 
