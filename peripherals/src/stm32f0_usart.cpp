@@ -278,6 +278,10 @@ void Stm32f0Usart::receive(Time t, uint8_t byte, double sender_baud) {
 }
 
 void Stm32f0Usart::receive_frame(Time t, const UartFrame &frame, double sender_baud) {
+    if (!(sender_baud > 0)) {
+        sink_.event(t, "uart_rx_lost", std::string(name_) + ": sender baud not positive");
+        return;
+    }
     // A new start bit ends the idle line: IDLE and RTOF only if they fell due before it.
     const Time start = t - static_cast<Time>(std::llround(frame.bit_times() * 1e9 / sender_baud));
     advance(std::min(start, t));
