@@ -38,7 +38,8 @@ constexpr BlockInfo kBlocks[] = {
     {"SPI1", 0x40013000, kIrqSpi1, Bus::apb2, 12, true},      {"USART1", 0x40013800, kIrqUsart1, Bus::apb2, 14, true},
     {"TIM15", 0x40014000, kIrqTim15, Bus::apb2, 16, true},    {"TIM16", 0x40014400, kIrqTim16, Bus::apb2, 17, true},
     {"TIM17", 0x40014800, kIrqTim17, Bus::apb2, 18, true},    {"DMA1", 0x40020000, kNoLine, Bus::ahb, 0, false},
-    {"ADC", adc::kBase, kIrqAdcComp, Bus::apb2, 9, true},    {"DAC", dac::kBase, kIrqTim6Dac, Bus::apb1, 29, true},
+    {"ADC", adc::kBase, kIrqAdcComp, Bus::apb2, 9, true},    {"TIM6", 0x40001000, kIrqTim6Dac, Bus::apb1, 4, true},
+    {"TIM7", 0x40001400, kIrqTim7, Bus::apb1, 5, true},    {"DAC", dac::kBase, kIrqTim6Dac, Bus::apb1, 29, true},
     {"RCC", 0x40021000, kIrqRccCrs, Bus::none, 0, false},      {"FLASH", 0x40022000, kIrqFlash, Bus::none, 0, false},
     {"CRC", crc::kBase, kNoLine, Bus::ahb, 6, false},          {"GPIOA", 0x48000000, kNoLine, Bus::ahb, 17, true},
     {"GPIOB", 0x48000400, kNoLine, Bus::ahb, 18, true},       {"GPIOC", 0x48000800, kNoLine, Bus::ahb, 19, true},
@@ -71,7 +72,6 @@ struct KnownBlock {
 };
 // Blocks of the STM32F072 that the models do not implement yet (RM0091 table 1).
 constexpr KnownBlock kUnmodelled[] = {
-    {0x40001000, "TIM6"}, {0x40001400, "TIM7"},
     {0x40004800, "USART3"}, {0x40004C00, "USART4"},
     {0x40005C00, "USB"}, {0x40006000, "USB_SRAM"}, {0x40006400, "CAN"}, {0x40006C00, "CRS"},
     {0x40007800, "CEC"},
@@ -205,6 +205,8 @@ Stm32f0Tim *Stm32f072::timer(unsigned n) {
     case 15: return &tim15;
     case 16: return &tim16;
     case 17: return &tim17;
+    case 6: return &tim6;
+    case 7: return &tim7;
     default: return nullptr;
     }
 }
@@ -249,6 +251,14 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
             [this] { return rcc.timclk_hz(); }, tim::kTim16Shape),
       tim17("TIM17", sink_at(base("TIM17")), sched, [this](bool l) { host_.set_irq(irq("TIM17"), l); },
             [this] { return rcc.timclk_hz(); }, tim::kTim17Shape),
+      tim6("TIM6", sink_at(base("TIM6")), sched,
+           [this](bool l) {
+               tim6_level_ = l;
+               host_.set_irq(kIrqTim6Dac, tim6_level_ || dac_level_);
+           },
+           [this] { return rcc.timclk_hz(); }, tim::kTim6Shape),
+      tim7("TIM7", sink_at(base("TIM7")), sched, [this](bool l) { host_.set_irq(kIrqTim7, l); },
+           [this] { return rcc.timclk_hz(); }, tim::kTim6Shape),
       usart1("USART1", sink_at(base("USART1")), sched, [this](bool l) { host_.set_irq(irq("USART1"), l); },
              [this] { return rcc.usart1_clk_hz(); }),
       usart2("USART2", sink_at(base("USART2")), sched, [this](bool l) { host_.set_irq(irq("USART2"), l); },
@@ -277,7 +287,12 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
           },
           [this](uint32_t ckmode) { return rcc.adc_clk_hz(ckmode); },
           AdcInputs{.pin_v = [this](unsigned ch, Time t) { return adc_pin_v(ch, t); }}),
-      dac(sink_at(base("DAC")), [this](bool l) { host_.set_irq(kIrqTim6Dac, l); }, [this] { return adc.vdda_v(); }),
+      dac(sink_at(base("DAC")),
+          [this](bool l) {
+              dac_level_ = l;
+              host_.set_irq(kIrqTim6Dac, tim6_level_ || dac_level_);
+          },
+          [this] { return adc.vdda_v(); }),
       spi1("SPI1", sink_at(base("SPI1")), sched, [this](bool l) { host_.set_irq(irq("SPI1"), l); }, [this] { return rcc.pclk_hz(); }),
       spi2("SPI2", sink_at(base("SPI2")), sched, [this](bool l) { host_.set_irq(irq("SPI2"), l); }, [this] { return rcc.pclk_hz(); }),
       syscfg(sink_at(base("SYSCFG"))),
@@ -330,6 +345,8 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     };
     route(1, when(ADC_DMA_RMP, false), [this] { return adc.dma_request(); });
     route(2, when(ADC_DMA_RMP, true), [this] { return adc.dma_request(); });
+    route(3, always, timer(tim6, tim::kDmaUpdate));  // table 30: TIM6_UP with DAC_Channel1, TIM7_UP with DAC_Channel2
+    route(4, always, timer(tim7, tim::kDmaUpdate));
     for (unsigned ch : {0u, 1u})  // RM0091 table 30: DAC_Channel1 on channel 3, DAC_Channel2 on 4
         route(3 + ch, always, [this, ch] {
             if (!dac.dma_request(ch)) return false;
@@ -420,7 +437,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
         {"RCC", &rcc},     {"FLASH", &flash},   {"TIM1", &tim1},  {"TIM2", &tim2},   {"TIM3", &tim3},   {"TIM14", &tim14},
         {"TIM15", &tim15}, {"TIM16", &tim16},   {"TIM17", &tim17}, {"I2C1", &i2c1},  {"I2C2", &i2c2},   {"USART2", &usart2},
         {"SPI1", &spi1},   {"SPI2", &spi2},     {"USART1", &usart1}, {"IWDG", &iwdg}, {"WWDG", &wwdg},
-        {"ADC", &adc},     {"DAC", &dac},       {"PWR", &pwr},    {"RTC", &rtc},
+        {"ADC", &adc},     {"DAC", &dac},   {"TIM6", &tim6},  {"TIM7", &tim7},       {"PWR", &pwr},    {"RTC", &rtc},
     };
     for (const auto &[name, model] : models) {
         const BlockInfo &b = [&]() -> const BlockInfo & {
@@ -460,21 +477,21 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
 }
 
 // The timers' outputs that start conversions: the ADC's TRG0-TRG4 (RM0091 13.6.1, table 59:
-// TIM1_TRGO, TIM1_CC4, TIM2_TRGO, TIM3_TRGO, TIM15_TRGO) and the DAC's TSEL (14.5.3: 001
-// TIM3_TRGO, 011 TIM15_TRGO, 100 TIM2_TRGO; TIM6 and TIM7 are not modelled). A timer wakes
+// TIM1_TRGO, TIM1_CC4, TIM2_TRGO, TIM3_TRGO, TIM15_TRGO) and the DAC's TSEL (14.5.3: 000
+// TIM6_TRGO, 001 TIM3_TRGO, 010 TIM7_TRGO, 011 TIM15_TRGO, 100 TIM2_TRGO). A timer wakes
 // up for its TRGO only while a converter listens, and is told when that changes.
 void Stm32f072::wire_conversion_triggers() {
     constexpr int kNone = -1;
     const struct { Stm32f0Tim *tim; int adc_trg, dac_trg; } routes[] = {
-        {&tim1, 0, kNone}, {&tim2, 2, 4}, {&tim3, 3, 1}, {&tim15, 4, 3}};
+        {&tim1, 0, kNone}, {&tim2, 2, 4}, {&tim3, 3, 1}, {&tim15, 4, 3}, {&tim6, kNone, 0}, {&tim7, kNone, 2}};
     for (const auto &r : routes) {
         const int a = r.adc_trg, d = r.dac_trg;
         r.tim->on_trgo = [this, a, d](Time t) {
-            adc.external_trigger(static_cast<unsigned>(a), t);
+            if (a != kNone) adc.external_trigger(static_cast<unsigned>(a), t);
             if (d != kNone) dac.external_trigger(static_cast<unsigned>(d), t);
         };
         r.tim->trgo_listened = [this, a, d] {
-            return adc.listens_to(static_cast<unsigned>(a)) || (d != kNone && dac.listens_to(static_cast<unsigned>(d)));
+            return (a != kNone && adc.listens_to(static_cast<unsigned>(a))) || (d != kNone && dac.listens_to(static_cast<unsigned>(d)));
         };
     }
     constexpr unsigned kCc4 = 3, kTrgTim1Cc4 = 1;
@@ -483,7 +500,7 @@ void Stm32f072::wire_conversion_triggers() {
     };
     tim1.cc_event_listened = [this](unsigned ch) { return ch == kCc4 && adc.listens_to(kTrgTim1Cc4); };
     const auto changed = [this](Time t) {
-        for (Stm32f0Tim *tm : {&tim1, &tim2, &tim3, &tim15}) tm->listeners_changed(t);
+        for (Stm32f0Tim *tm : {&tim1, &tim2, &tim3, &tim15, &tim6, &tim7}) tm->listeners_changed(t);
     };
     adc.on_listening_changed = changed;
     dac.on_listening_changed = changed;

@@ -577,7 +577,8 @@ uint32_t Stm32f0Tim::accept(uint32_t offset, uint32_t value, uint32_t writable, 
 
 bool Stm32f0Tim::present(uint32_t offset) const {
     switch (offset) {
-    case CR1: case DIER: case SR: case EGR: case CCMR1: case CCER: case CNT: case PSC: case ARR: case CCR1: return true;
+    case CR1: case DIER: case SR: case EGR: case CNT: case PSC: case ARR: return true;
+    case CCMR1: case CCER: case CCR1: return shape_.channels > 0;  // the basic timers have none
     case CR2: return shape_.cr2 != 0;
     case SMCR: return shape_.smcr != 0;
     case CCMR2: case CCR3: return shape_.channels > 2;

@@ -149,3 +149,41 @@ TEST(DacOnChip, AdcReadsTheDacPin) {
     EXPECT_TRUE(sink.errors.empty());
     EXPECT_TRUE(sink.gaps.empty());
 }
+
+// RM0091 21 and 14.5.3 on the chip: the basic timer TIM6 (no channels: CCMR1 is reserved) with
+// MMS = update triggers the DAC (TSEL 000) at each update, its UIF shares NVIC line 17 with the
+// DAC's underrun, and TIM7's update is its own line 18.
+TEST(DacOnChip, Tim6TriggersTheDacAndSharesItsLine) {
+    TestSink sink;
+    Scheduler sched;
+    I2cBus bus;
+    bool nvic[33] = {};
+    Stm32f072 chip{sink, sched, bus, test_host([&](unsigned line, bool l) { nvic[line] = l; })};
+    Time now = 0;
+    const auto wr = [&](uint32_t a, uint32_t v) { chip.write(a, 4, v, now); };
+    const auto rd = [&](uint32_t a) { uint32_t v = 0; chip.read(a, 4, now, v); return v; };
+    constexpr uint32_t kTim6 = 0x40001000u, kTim7 = 0x40001400u;
+    wr(0x4002101Cu, (1u << 4) | (1u << 5) | (1u << 29));  // APB1ENR TIM6EN, TIM7EN, DACEN
+    wr(kTim6 + 0x18, 0x68);  // CCMR1: reserved on a basic timer
+    EXPECT_EQ(sink.errors.size(), 1u);
+    wr(kTim6 + 0x28, 7);
+    wr(kTim6 + 0x2C, 99);    // 10 kHz
+    wr(kTim6 + 0x14, 1);     // UG
+    wr(kTim6 + 0x10, 0);
+    wr(kTim6 + 0x04, 2u << 4);
+    wr(kBase + CR, EN.bit() | TEN.bit() | TSEL.put(0, 0) | WAVE.put(0, kTriangle) | MAMP.put(0, 5));
+    wr(kTim6 + 0x0C, 1);     // UIE
+    wr(kTim6 + 0x00, 1);
+    sched.run_due(now = 1'000'000 + 50'000);
+    EXPECT_EQ(rd(kBase + DOR1), 10u);
+    EXPECT_TRUE(nvic[kIrqTim6Dac]);
+    wr(kTim6 + 0x10, 0);
+    EXPECT_FALSE(nvic[kIrqTim6Dac]);
+    wr(kTim7 + 0x2C, 9);
+    wr(kTim7 + 0x0C, 1);
+    wr(kTim7 + 0x00, 1);
+    sched.run_due(now += 2'000);
+    EXPECT_TRUE(nvic[kIrqTim7]);
+    EXPECT_EQ(sink.errors.size(), 1u);
+    EXPECT_TRUE(sink.gaps.empty());
+}

@@ -32,7 +32,7 @@ namespace hil {
 // NVIC lines of the blocks modelled here (RM0091 table 37).
 enum Stm32f072Irq : unsigned {
     kIrqWwdg = 0, kIrqRccCrs = 4, kIrqFlash = 3, kIrqAdcComp = 12, kIrqDma1Ch1 = 9, kIrqDma1Ch2_3 = 10, kIrqDma1Ch4_7 = 11, kIrqTim1BrkUp = 13,
-    kIrqTim1Cc = 14, kIrqTim2 = 15, kIrqTim3 = 16, kIrqTim6Dac = 17, kIrqTim14 = 19, kIrqTim15 = 20, kIrqTim16 = 21, kIrqTim17 = 22,
+    kIrqTim1Cc = 14, kIrqTim2 = 15, kIrqTim3 = 16, kIrqTim6Dac = 17, kIrqTim7 = 18, kIrqTim14 = 19, kIrqTim15 = 20, kIrqTim16 = 21, kIrqTim17 = 22,
     kIrqI2c1 = 23, kIrqI2c2 = 24, kIrqSpi1 = 25, kIrqSpi2 = 26, kIrqUsart1 = 27, kIrqUsart2 = 28,
     kNmi = 32,  // the core's NMI input (HIL_BRIDGE_IRQ_NMI): the clock security system
 };
@@ -156,6 +156,7 @@ public:
     I2cBus i2c2_bus;  // nothing on it on this board: every address NACKs
     Stm32f0I2c i2c2;
     Stm32f0Tim tim1, tim2, tim3, tim14, tim15, tim16, tim17;
+    Stm32f0Tim tim6, tim7;  // the basic timers (RM0091 21)
     Stm32f0Usart usart1;
     Stm32f0Usart usart2;  // not wired on this board: what it sends goes nowhere
     Stm32f0Iwdg iwdg;
@@ -204,7 +205,8 @@ private:
     };
     std::vector<PeripheralReset> resets_;
     std::array<bool, dma::kChannels> dma_level_{};
-    bool adc_level_ = false, exti_adc_comp_level_ = false;  // the two halves of NVIC line 12 (ADC_COMP)
+    bool adc_level_ = false, exti_adc_comp_level_ = false;
+    bool tim6_level_ = false, dac_level_ = false;  // the two halves of NVIC line 17 (TIM6_DAC)  // the two halves of NVIC line 12 (ADC_COMP)
     double adc_pin_v(unsigned channel, Time t) const;
 };
 

@@ -124,6 +124,10 @@ constexpr Shape kTim16Shape{
     .egr = bits(UG, CC1G, COMG, TG, BG), .ccer = kCcerComplementary, .rcr = REP.mask(), .bdtr = kBdtr,
     .dcr = kDcr, .opt = 0};
 constexpr Shape kTim17Shape = kTim16Shape;  // RM0091 20: TIM16 and TIM17 are the same block
+constexpr Shape kTim6Shape{  // RM0091 21: the basic timers TIM6 and TIM7, no channels, TRGO for the DAC
+    .channels = 0, .counter_max = 0xFFFF, .complementary = 0, .cr1 = bits(CEN, UDIS, URS, OPM, ARPE), .cr2 = MMS.mask(),
+    .smcr = 0, .dier = bits(UIE, UDE), .sr = UIF.mask(), .egr = UG.mask(), .ccer = 0, .rcr = 0, .bdtr = 0, .dcr = 0,
+    .opt = 0};
 }  // namespace tim
 
 // The waveform a channel puts on its pin: what a logic analyser measures.
