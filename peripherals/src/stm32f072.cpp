@@ -476,7 +476,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     };
 }
 
-// The timers' outputs that start conversions: the ADC's TRG0-TRG4 (RM0091 13.6.1, table 59:
+// The timers' outputs that start conversions: the ADC's TRG0-TRG4 (RM0091 13.6.1, external triggers:
 // TIM1_TRGO, TIM1_CC4, TIM2_TRGO, TIM3_TRGO, TIM15_TRGO) and the DAC's TSEL (14.5.3: 000
 // TIM6_TRGO, 001 TIM3_TRGO, 010 TIM7_TRGO, 011 TIM15_TRGO, 100 TIM2_TRGO). A timer wakes
 // up for its TRGO only while a converter listens, and is told when that changes.

@@ -19,7 +19,8 @@ namespace {
 // Sampling time by SMP (13.12.6) and successive-approximation time by RES (13.6.4), in ADC cycles.
 constexpr double kSampleCycles[8] = {1.5, 7.5, 13.5, 28.5, 41.5, 55.5, 71.5, 239.5};
 constexpr double kSarCycles[4] = {12.5, 11.5, 9.5, 7.5};
-// DS9826 table 25 and 55: VREFINT and the temperature sensor need at least 4 us of sampling.
+// DS9826, the embedded reference voltage and temperature sensor characteristics: each needs at
+// least 4 us of sampling.
 constexpr Time kInternalMinSample = 4'000;
 }  // namespace
 
@@ -72,7 +73,7 @@ double Stm32f0Adc::channel_v(unsigned ch, Time t) {
     if (ch != kChVbat && cycles(kSampleCycles[SMP.get(smpr_)]) < kInternalMinSample && !(warned_ & (8u << i))) {
         warned_ |= 8u << i;
         report(t, SMPR, std::string("ADC channel ") + std::to_string(ch) +
-                            " sampled for less than the 4 us the datasheet requires (DS9826 tables 25, 55): the reading is not accurate");
+                            " sampled for less than the 4 us the datasheet requires (DS9826: ts_vrefint, ts_temp): the reading is not accurate");
     }
     if (ch == kChTemp) return temperature_v(inputs_.die_temperature_c());
     if (ch == kChVrefint) return silicon_.vrefint_v;
@@ -309,7 +310,7 @@ void Stm32f0Adc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case CFGR1:
         if (!idle("CFGR1")) return;
         if (v & ~kCfgr1Writable) report(now, offset, "ADC_CFGR1 reserved bits written");
-        if (EXTEN.get(v) != 0 && EXTSEL.get(v) > 4) report(now, offset, "ADC_CFGR1 EXTSEL TRG5-TRG7 are reserved (RM0091 table 59)");
+        if (EXTEN.get(v) != 0 && EXTSEL.get(v) > 4) report(now, offset, "ADC_CFGR1 EXTSEL TRG5-TRG7 are reserved (RM0091 13.6.1, external triggers)");
         cfgr1_ = v & kCfgr1Writable;
         dma_done_ = false;
         listening_changed(now);

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* The ADC (RM0091 13) as a HAL user drives it, timed by TIM3 at 8 MHz (a clock of its own):
  * self-calibration (tCAL 83 cycles of the 14 MHz HSI14, which the ADC switches on by itself,
- * DS9826 table 50), VDDA from VREFINT and its factory value (RM0091 A.7.16), the die
+ * DS9826's ADC characteristics), VDDA from VREFINT and its factory value (RM0091 A.7.16), the die
  * temperature from TS_CAL1/TS_CAL2 (13.9), the conversion time at two sampling times and on
  * PCLK/4, a three-channel sequence in continuous mode into a circular DMA buffer, overrun,
  * the analog watchdog; then the board's analog inputs (tests/emulator/boards/paper-rig-vbat.yaml):
@@ -42,7 +42,7 @@
 #define ADC_CCR_VREFEN (1u << 22)
 #define ADC_CCR_TSEN (1u << 23)
 #define RCC_APB2ENR_ADCEN (1u << 9)
-/* System memory (DS9826 3.10.1-2): factory values at VDDA = 3.3 V. */
+/* System memory (DS9826 3.10.1, 3.10.2): factory values at VDDA = 3.3 V. */
 #define TS_CAL1 (*(volatile uint16_t *)0x1FFFF7B8u)
 #define VREFINT_CAL (*(volatile uint16_t *)0x1FFFF7BAu)
 #define TS_CAL2 (*(volatile uint16_t *)0x1FFFF7C2u)

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The ADC per RM0091 section 13, on the chip's composition (clock from RCC, pins from GPIO,
 // calibration values in system memory, DMA channel 1), checked against numbers the model was
-// not derived from: the datasheet's conversion and calibration times at 14 MHz (DS9826
-// table 50: tCONV 1 us at 1.5 cycles, 18 us at 239.5; tCAL 5.9 us), and the readings firmware
+// not derived from: the datasheet's conversion and calibration times at 14 MHz (DS9826's
+// ADC characteristics: tCONV 1 us at 1.5 cycles, 18 us at 239.5; tCAL 5.9 us), and the readings firmware
 // makes of VDDA and the die temperature with the formulas of RM0091 A.7.16 and 13.9, fed
 // from the factory calibration values it reads back.
 #include <gtest/gtest.h>
@@ -106,7 +106,7 @@ TEST(Adc, ResetValues) {
     EXPECT_TRUE(c.sink.errors.empty());
 }
 
-// 13.4.1 and DS9826 table 50: calibration takes 83 ADC cycles (5.9 us at 14 MHz, the HSI14 the ADC
+// 13.4.1 and DS9826's ADC characteristics: calibration takes 83 ADC cycles (5.9 us at 14 MHz, the HSI14 the ADC
 // switches on by itself while HSI14DIS = 0), then CALFACT is in DR[6:0].
 TEST(Adc, CalibrationTimeAndFactor) {
     AdcChip c;
@@ -128,7 +128,7 @@ TEST(Adc, NoClockWithHsi14Disabled) {
     EXPECT_FALSE(c.sink.errors.empty());
 }
 
-// DS9826 table 50: tCONV = sampling + 12.5 cycles: 1 us with 1.5 cycles, 18 us with 239.5, at 14 MHz;
+// DS9826's ADC characteristics: tCONV = sampling + 12.5 cycles: 1 us with 1.5 cycles, 18 us with 239.5, at 14 MHz;
 // the EOSMP flag rises after the sampling time (0.107 us and 17.1 us).
 TEST(Adc, ConversionTimeAtFourteenMegahertz) {
     for (const auto &[smp, eoc_ns, eosmp_ns] : {std::tuple{0u, 1000.0, 107.0}, std::tuple{7u, 18000.0, 17107.0}}) {

@@ -2,7 +2,7 @@
 // The DAC per RM0091 section 14, alone and on the chip, where the ADC reads its pin back: the
 // data formats of 14.5.1, DOR at once or on a trigger, the triangle's period from MAMP
 // (14.5.6: 2^(MAMP+1) steps up and as many down), the noise generator's maximal sequence,
-// DMA underrun, and DS9826 table 57's buffered output swing (0.2 V to VDDA - 0.2 V).
+// DMA underrun, and DS9826's (DAC characteristics) buffered output swing (0.2 V to VDDA - 0.2 V).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,7 +47,7 @@ TEST_F(Dac, DataFormats) {
     EXPECT_EQ(d.read(DHR12LD, 4, 0), (0x220u << 4) | (0x110u << 20));
 }
 
-// 14.5.4 and DS9826 table 57: VDDA x DOR / 4096; the buffer cannot swing within 0.2 V of the rails.
+// 14.5.4 and DS9826's DAC characteristics: VDDA x DOR / 4096; the buffer cannot swing within 0.2 V of the rails.
 TEST_F(Dac, OutputVoltageAndBufferSwing) {
     d.write(CR, 4, EN.bit() | BOFF.bit(), 0);
     d.write(DHR12R1, 4, 2048, 0);

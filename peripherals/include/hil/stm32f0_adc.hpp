@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // STM32F0 12-bit analog-to-digital converter (ADC), RM0091 section 13, with the
 // temperature sensor, VREFINT and VBAT channels and their factory calibration
-// values (DS9826 3.10, 6.3.4, 6.3.18-6.3.20).
+// values (DS9826 3.10; the ADC, VREFINT and temperature sensor characteristics of section 6.3;
+// table numbers left out: they move between revisions).
 #pragma once
 #include <array>
 
@@ -34,13 +35,13 @@ constexpr unsigned kChannels = 19;  // 0-15 the pins, 16 the temperature sensor,
 constexpr unsigned kChTemp = 16, kChVrefint = 17, kChVbat = 18;
 constexpr uint32_t kChselWritable = (1u << kChannels) - 1u;
 
-// System memory (DS9826 table 3.10.1-2): calibration values written in the factory at
+// System memory (DS9826 3.10.1 temperature sensor, 3.10.2 VREFINT): calibration values written in the factory at
 // VDDA = 3.3 V, the temperature sensor's at 30 and 110 degC, VREFINT's at 30 degC.
 constexpr uint32_t kTsCal1Addr = 0x1FFFF7B8u, kVrefintCalAddr = 0x1FFFF7BAu, kTsCal2Addr = 0x1FFFF7C2u;
 constexpr double kCalVddaV = 3.3, kCalT1C = 30.0, kCalT2C = 110.0;
 }  // namespace adc
 
-// The chip's own analog references (DS9826 6.3.4 table 25, 6.3.18 table 55): what this
+// The chip's own analog references (DS9826's VREFINT and temperature sensor tables): what this
 // die's VREFINT and temperature sensor put out. Within the datasheet's spread; the
 // factory calibration values in system memory are this die's own conversions of them.
 struct AdcSilicon {
@@ -48,8 +49,8 @@ struct AdcSilicon {
     double ts_v30_v = 1.43;        // V30, sensor output at 30 degC, 1.34 .. 1.52 V
     double ts_slope_v_per_c = 0.0043;  // Avg_Slope, 4.0 .. 4.6 mV/degC (the output falls with temperature)
     unsigned calibration_factor = 0x3C;  // CALFACT the self-calibration leaves in DR[6:0] (13.4.1)
-    Time power_up = 1'000;         // tSTAB, ADEN to ADRDY (and AUTOFF's wake-up): 1 us (DS9826 table 50)
-    unsigned calibration_cycles = 83;  // tCAL in ADC clock cycles (DS9826 table 50)
+    Time power_up = 1'000;         // tSTAB, ADEN to ADRDY (and AUTOFF's wake-up): 1 us (DS9826, ADC characteristics)
+    unsigned calibration_cycles = 83;  // tCAL in ADC clock cycles (DS9826, ADC characteristics)
 };
 
 // What the ADC's inputs see at a time: the supply, the die, and each pin channel's voltage.
@@ -79,7 +80,7 @@ public:
     static uint16_t code_at(double volts, double vref, unsigned bits);
 
     double vdda_v() const { return inputs_.vdda_v(); }
-    // External trigger TRGx (EXTSEL, 13.6.1 table 59) pulsed at t.
+    // External trigger TRGx (EXTSEL, the external triggers of 13.6.1) pulsed at t.
     void external_trigger(unsigned trg, Time t);
     // Whether an edge on TRGx would start a conversion now (the source need not raise it otherwise),
     // and the hook told when that may have changed (the ADC armed, stopped, reconfigured or reset).
@@ -123,7 +124,7 @@ private:
     int channel_ = -1;
     Time sample_at_ = 0, end_at_ = kNever, ready_at_ = kNever;
     uint16_t sample_ = 0;
-    uint32_t warned_ = 0;  // bit per internal channel: its sampling-time warning given
+    uint32_t warned_ = 0;  // bits 0-2: internal channel converted unconnected; 3-5: sampled too briefly (reported once)
 };
 
 }  // namespace hil

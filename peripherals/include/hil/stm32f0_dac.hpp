@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // STM32F0 12-bit digital-to-analog converter (DAC, two channels on the STM32F07x),
-// RM0091 section 14, with the output buffer's range of DS9826 table 57.
+// RM0091 section 14, with the output buffer's range of DS9826's DAC characteristics.
 #pragma once
 #include <array>
 
@@ -22,7 +22,7 @@ constexpr uint32_t kCrChannel = 0x3FFFu;
 constexpr Field DMAUDR{13};
 enum Wave : uint32_t { kNoWave = 0, kNoise = 1, kTriangle = 2 };
 constexpr unsigned kSoftwareTrigger = 7;  // TSEL 111 (14.10.1)
-// DS9826 table 57: with the output buffer on, the output reaches 0.2 V to VDDA - 0.2 V.
+// DS9826, DAC characteristics: with the output buffer on, the output reaches 0.2 V to VDDA - 0.2 V.
 constexpr double kBufferHeadroomV = 0.2;
 }  // namespace dac
 
