@@ -5,6 +5,8 @@ add_library(hil_peripherals STATIC
   src/stm32f0_flash.cpp
   src/stm32f0_gpio.cpp
   src/stm32f0_i2c.cpp
+  src/stm32f0_i2c_slave.cpp
+  src/i2c_bench_master.cpp
   src/stm32f0_tim.cpp
   src/stm32f0_tim_input.cpp
   src/stm32f0_usart.cpp
@@ -19,6 +21,7 @@ add_library(hil_peripherals STATIC
   src/stm32f0_exti.cpp
   src/stm32f0_pwr.cpp
   src/stm32f0_rtc.cpp
+  src/stm32f0_comp.cpp
   src/stm32f072.cpp
   src/l3gd20.cpp
   src/lsm303dlhc.cpp)

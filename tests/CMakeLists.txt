@@ -14,6 +14,8 @@ add_executable(unit_tests
   unit/test_stm32f0_usart_frames.cpp
   unit/test_stm32f0_rtc.cpp
   unit/test_stm32f0_pwr.cpp
+  unit/test_stm32f0_comp.cpp
+  unit/test_stm32f0_i2c_slave.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp

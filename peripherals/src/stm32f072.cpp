@@ -125,35 +125,73 @@ void Stm32f072::route_timer_inputs(unsigned port, Time now) {
     for (const TimerPin &p : kTimerPins) {
         if (p.port != port || !gpio[port]->routed(p.pin, p.af)) continue;
         Stm32f0Tim &t = *timer(p.tim);
-        const bool level = (levels >> p.pin) & 1u;
+        const bool level = ((levels >> p.pin) & 1u) || comp_selects(p.tim, p.signal);
         if (p.signal[0] == 'C') t.channel_input(static_cast<unsigned>(p.signal[2] - '1'), level, now);
         else if (p.signal[0] == 'E') t.etr_input(level, now);
         else t.break_input(level, now);
     }
 }
 
-// MCO (RM0091 6.4.2 CFGR MCO, MCOPRE, PLLNODIV): the clock it puts out, 0 if none or not modelled.
-// The RC oscillators at their nominal rates: HSI 8 MHz (6.2.2), HSI48 48 MHz (6.2.3), HSI14
-// 14 MHz (6.2.4), LSI 40 kHz (DS9826, LSI oscillator characteristics, typical).
-uint64_t Stm32f072::mco_hz(Time now) {
-    const uint32_t cfgr = rcc.peek(rcc::CFGR, now), cr = rcc.peek(rcc::CR, now), cr2 = rcc.peek(rcc::CR2, now);
-    const uint32_t csr = rcc.peek(rcc::CSR, now);
-    uint64_t hz = 0;
-    switch (rcc::MCO.get(cfgr)) {
-    case 1: hz = rcc::HSI14RDY.on(cr2) ? 14'000'000 : 0; break;
-    case 2: hz = rcc::LSIRDY.on(csr) ? 40'000 : 0; break;
-    case 3: sink_.unmodelled(now, base("RCC") + rcc::CFGR, "MCO = LSE: the LSE is not modelled; TIM14 TI1 has no edges"); break;
-    case 4: hz = rcc.sysclk_hz(); break;
-    case 5: hz = rcc::HSIRDY.on(cr) ? 8'000'000 : 0; break;
-    case 6: hz = rcc::HSERDY.on(cr) ? hse_hz_ : 0; break;
-    case 7:
-        if (rcc::SWS.get(cfgr) == rcc::kPll) hz = rcc::PLLNODIV.on(cfgr) ? rcc.sysclk_hz() : rcc.sysclk_hz() / 2;
-        else sink_.unmodelled(now, base("RCC") + rcc::CFGR, "MCO = PLL while the PLL is not SYSCLK: its rate is not modelled here");
-        break;
-    case 8: hz = rcc::HSI48RDY.on(cr2) ? 48'000'000 : 0; break;
-    default: break;
+// COMPxOUTSEL (RM0091 15.5.1): whether an enabled comparator's output, high now, goes to this
+// timer input (TIM1 BKIN, TIM1 IC1, TIM2 IC4, TIM3 IC1; the OCREF_CLR inputs are not modelled).
+bool Stm32f072::comp_selects(unsigned tim, const char *signal) const {
+    for (unsigned c = 0; c < 2; ++c) {
+        if (!comp.enabled(c) || !comp.output(c)) continue;
+        const comp::Outsel o = comp.outsel(c);
+        const auto is = [signal](const char *s) { return std::strcmp(signal, s) == 0; };
+        if ((o == comp::kTim1Bkin && tim == 1 && is("BKIN")) || (o == comp::kTim1Ic1 && tim == 1 && is("CH1")) ||
+            (o == comp::kTim2Ic4 && tim == 2 && is("CH4")) || (o == comp::kTim3Ic1 && tim == 3 && is("CH1")))
+            return true;
     }
-    return hz >> rcc::MCOPRE.get(cfgr);
+    return false;
+}
+
+// Each OUTSEL timer input: the comparators' outputs ORed with the pins routed to it.
+void Stm32f072::route_comp_outputs(Time now) {
+    const struct { unsigned tim; const char *signal; } inputs[] = {{1, "BKIN"}, {1, "CH1"}, {2, "CH4"}, {3, "CH1"}};
+    for (const auto &in : inputs) {
+        bool level = comp_selects(in.tim, in.signal);
+        for (const TimerPin &p : kTimerPins)
+            if (p.tim == in.tim && std::strcmp(p.signal, in.signal) == 0 && gpio[p.port]->routed(p.pin, p.af))
+                level = level || ((gpio[p.port]->input_levels() >> p.pin) & 1u);
+        Stm32f0Tim &t = *timer(in.tim);
+        if (in.signal[0] == 'B') t.break_input(level, now);
+        else t.channel_input(static_cast<unsigned>(in.signal[2] - '1'), level, now);
+    }
+}
+
+// COMP1_OUT and COMP2_OUT on their AF7 pins (DS9826 table 14).
+int Stm32f072::comp_out_pin(unsigned port, unsigned pin) const {
+    if (port != 0 || !gpio[0]->routed(pin, 7)) return -1;
+    if (pin == 0 || pin == 6 || pin == 11) return comp.output(0);
+    if (pin == 2 || pin == 7 || pin == 12) return comp.output(1);
+    return -1;
+}
+
+// MCO (RM0091 6.2.13, 6.4.2 CFGR MCO, MCOPRE, PLLNODIV): the clock it puts out, 0 if none.
+uint64_t Stm32f072::mco_hz(Time now) { return rcc.mco_clock(now).hz; }
+
+// MCO's clock changes only with RCC (a register write, a SYSCLK switch, an oscillator becoming
+// ready or stopping): PA8 shows it as a clock state, not as edges, and TIM14's TI1 follows.
+void Stm32f072::update_mco(Time now) {
+    if (mco_event_ == kNoMcoEvent) return;  // during construction
+    const Stm32f0Rcc::McoClock c = rcc.mco_clock(now);
+    if (c.changes_at == kNever) sched_->cancel(mco_event_);
+    else sched_->at(mco_event_, c.changes_at);
+    const bool changed = c.hz != mco_hz_;
+    mco_hz_ = c.hz;
+    const uint64_t pa8 = gpio[0]->routed(kMcoPin, kMcoAf) ? c.hz : 0;
+    if (pa8 != pa8_hz_) {
+        pa8_hz_ = pa8;
+        sink_.event(now, "pin", "PA8 clock " + std::to_string(pa8) + " Hz");
+    }
+    if (changed) tim14.remap_source_changed(now);
+}
+
+Stm32f072::PinClock Stm32f072::pin_clock(unsigned port, unsigned pin) const {
+    // 6.2.13 says nothing of the duty; a divided clock is a 50 % square wave, and so is this one.
+    if (port == 0 && pin == kMcoPin && gpio[0]->routed(kMcoPin, kMcoAf)) return {mco_hz_, mco_hz_ ? 0.5 : 0.0};
+    return {0, 0.0};
 }
 
 // TIM14_OR TI1_RMP (RM0091 19.4.11): RTCCLK (the RTC is not modelled), HSE/32, MCO.
@@ -227,6 +265,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
               for (auto *t : timers_) t->clock_changed(now);
               wwdg.clock_changed(now);
               host_.set_cpu_clock_hz(rcc.hclk_hz());
+              update_mco(now);
           },
           rcc_timing),
       flash(sink_at(base("FLASH")), sched, [this](bool l) { host_.set_irq(irq("FLASH"), l); },
@@ -306,7 +345,26 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
               const auto c = rcc.rtc_clock();
               return Stm32f0Rtc::Clock{c.hz, c.since};
           },
-          [this] { return pwr.backup_writable(); }, [this](unsigned line, bool level, Time t) { exti.input(line, level, t); }) {
+          [this] { return pwr.backup_writable(); }, [this](unsigned line, bool level, Time t) { exti.input(line, level, t); }),
+      comp(sink_at(base("SYSCFG")), sched,
+           CompInputs{[this](unsigned pin, Time t) { return pin_voltage(0, pin, t); }, [this] { return adc.vrefint_v(); }}) {
+    sched_ = &sched;
+    // The comparators (RM0091 15): COMP_CSR in SYSCFG's page; each output on its EXTI line
+    // (21, 22: NVIC line 12 with the ADC), its COMPx_OUT pins and the OUTSEL timer input. They
+    // compare again when the DAC's output moves (SW1 and INSEL 4/5 reach it) or port A does.
+    syscfg.comp = &comp;
+    comp.on_output = [this](unsigned c, bool level, Time t) {
+        exti.input(comp::kExtiLine[c], level, t);
+        if (sink_.recording()) {
+            std::string pins;
+            for (unsigned pin : {0u, 2u, 6u, 7u, 11u, 12u})
+                if (comp_out_pin(0, pin) >= 0 && (pin == 0 || pin == 6 || pin == 11) == (c == 0)) pins += " PA" + std::to_string(pin);
+            sink_.event(t, "comp", "COMP" + std::to_string(c + 1) + " OUT " + (level ? "1" : "0") + (pins.empty() ? "" : " on" + pins));
+        }
+        route_comp_outputs(t);
+    };
+    dac.on_output = [this](Time t, unsigned, double) { comp.inputs_changed(t); };
+    mco_event_ = sched.add([this](Time t) { update_mco(t); });
     // The backup domain (RM0091 5.1.4, 6.1.3): RCC_BDCR and the RTC take writes with DBP set;
     // BDRST resets the RTC; a change of RTCCLK lets the RTC count up to it on the old clock.
     rcc.backup_writable = [this] { return pwr.backup_writable(); };
@@ -423,6 +481,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
             route_exti(t);
             update_chip_selects(t);
             route_timer_inputs(static_cast<unsigned>(p), t);
+            if (p == 0) comp.inputs_changed(t);
         };
     }
     syscfg.on_exti_mux = [this](Time t) { route_exti(t); };
@@ -472,7 +531,11 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     rcc.on_peripheral_reset = [this](uint32_t reg, unsigned bit, Time now) {
         for (const auto &r : resets_)
             if (r.reg == reg && r.bit == bit) r.block->reset(now);
-        if (reg == rcc::APB2RSTR && bit == info("SYSCFG").enable_bit) route_exti(now);  // the multiplexers back to port A
+        if (reg == rcc::APB2RSTR && bit == info("SYSCFG").enable_bit) {
+            route_exti(now);  // the multiplexers back to port A
+            comp.block_reset(now);
+            route_comp_outputs(now);
+        }
     };
 }
 
@@ -593,6 +656,9 @@ void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
     pwr.reset(now);  // the RTC and its backup registers are in the backup domain: a system reset keeps them
     rcc.system_reset(now, cause);
     rtc.system_reset(now);
+    comp.reset(now);
+    route_comp_outputs(now);
+    update_mco(now);
 }
 
 bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
@@ -615,10 +681,17 @@ bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &va
     return true;
 }
 
-// ADC_INx is PA0-PA7, PB0-PB1, PC0-PC5 (DS9826 table 13). The pin's voltage: an output drives it
-// to VDDA or 0, else an analog source outside the chip, else its pull (a floating pin reads 0 V).
+// ADC_INx is PA0-PA7, PB0-PB1, PC0-PC5 (DS9826 table 13).
 double Stm32f072::adc_pin_v(unsigned ch, Time t) const {
     const unsigned port = ch < 8 ? 0 : ch < 10 ? 1 : 2, pin = ch < 8 ? ch : ch < 10 ? ch - 8 : ch - 10;
+    return pin_voltage(port, pin, t);
+}
+
+// A pin's voltage: an output drives it to VDDA or 0, else an analog source outside the chip,
+// else its pull (a floating pin reads 0 V).
+double Stm32f072::pin_voltage(unsigned port, unsigned pin, Time t) const {
+    // RM0091 15.3.2: COMP1's SW1 joins PA1 to PA4, so the DAC's output (or PA4's source) is on both.
+    if (port == 0 && pin == comp::kInpPin[0] && comp.sw1_closed()) pin = comp::kInm4Pin;
     const Stm32f0Gpio &g = *gpio[port];
     const double vdda = adc.vdda_v();
     // RM0091 14.5.1: an enabled DAC channel drives its pin, DAC_OUT1 PA4 or DAC_OUT2 PA5.
@@ -707,7 +780,13 @@ bool Stm32f072::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
     // A pin newly routed to a timer's AF brings its level with it even when IDR does not change
     // (a pin held high, then switched from input to the alternate function).
     if (m->base >= kAhb2Base) route_timer_inputs((m->base - kAhb2Base) >> 10, now);
+    if (m->block == gpio[0].get()) {
+        comp.inputs_changed(now);  // a pin's mode or output level: an input may have moved
+        update_mco(now);           // PA8 to AF0 or away from it
+    }
+    if (m->block == &syscfg && offset == comp::kCsrOffset) route_comp_outputs(now);  // OUTSEL, EN
     if (m->block == &rcc) {
+        update_mco(now);
         tim14.remap_source_changed(now);
         rtc.clock_changed(now);  // RTCEN, RTCSEL, an oscillator on or off: the RTC follows
     }

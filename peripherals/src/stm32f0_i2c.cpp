@@ -37,6 +37,8 @@ void Stm32f0I2c::reset(Time) {
     remaining_ = 0;
     txdr_full_ = rxne_ = false;
     txdr_ = shift_ = rxdr_ = held_ = 0;
+    slave_reset();
+    master_waiting_ = false;
     sched_.cancel(event_);
     drive_irq(false);
 }
@@ -260,7 +262,7 @@ void Stm32f0I2c::on_event(Time t) {
 void Stm32f0I2c::update_irq() {
     const uint32_t s = isr_ | (rxne_ ? RXNE.bit() : 0);
     const bool level = PE.on(cr1_) &&
-                       ((TXIS.on(s) && TXIE.on(cr1_)) || (RXNE.on(s) && RXIE.on(cr1_)) ||
+                       ((TXIS.on(s) && TXIE.on(cr1_)) || (RXNE.on(s) && RXIE.on(cr1_)) || (ADDR.on(s) && ADDRIE.on(cr1_)) ||
                         (NACKF.on(s) && NACKIE.on(cr1_)) || (STOPF.on(s) && STOPIE.on(cr1_)) ||
                         ((TC.on(s) || TCR.on(s)) && TCIE.on(cr1_)) ||
                         ((s & (BERR.mask() | ARLO.mask() | OVR.mask() | TIMEOUT.mask())) && ERRIE.on(cr1_)));
@@ -285,7 +287,8 @@ uint32_t Stm32f0I2c::read(uint32_t offset, unsigned, Time now) {
     case TIMINGR: v = timingr_; break;
     case TIMEOUTR: v = timeoutr_; break;
     case ISR:
-        v = isr_ | (txdr_full_ ? 0 : TXE.bit()) | (rxne_ ? RXNE.bit() : 0) | (phase_ != Phase::Idle ? BUSY.bit() : 0);
+        v = isr_ | (txdr_full_ ? 0 : TXE.bit()) | (rxne_ ? RXNE.bit() : 0) |
+            (phase_ != Phase::Idle || bus_busy_ ? BUSY.bit() : 0) | (slave_dir_ ? DIR.bit() : 0) | ADDCODE.put(0, addcode_);
         break;
     case ICR: v = 0; break;  // write-only
     case PECR: v = 0; break;
@@ -300,6 +303,11 @@ uint32_t Stm32f0I2c::read(uint32_t offset, unsigned, Time now) {
             } else {
                 end_of_transfer(now);
             }
+        } else if (rx_pending_) {  // slave: the byte held before its ACK moves in, SCL goes
+            rx_pending_ = false;
+            rxdr_ = rx_shift_;
+            slave_take_rx(now);
+            slave_release(now);
         }
         break;
     case TXDR: v = txdr_; break;
@@ -323,15 +331,21 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             phase_ = Phase::Idle;
             phase_end_ = kNever;
             target_ = nullptr;
+            slave_reset();
         }
-        if (DNF.get(cr1_) || SBC.on(cr1_) || PECEN.on(cr1_))
-            sink_.unmodelled(now, offset, std::string(name_) + "_CR1: digital filter/SBC/PEC not modelled");
+        if (SBC.on(cr1_) && NOSTRETCH.on(cr1_))  // 26.4.8: slave byte control is not compatible with NOSTRETCH
+            sink_.guest_error(now, offset, std::string(name_) + "_CR1: SBC set with NOSTRETCH=1 (RM0091 26.4.8: not allowed)");
+        if (DNF.get(cr1_) || PECEN.on(cr1_))
+            sink_.unmodelled(now, offset, std::string(name_) + "_CR1: digital filter/PEC not modelled");
+        slave_release(now);  // PE off or NOSTRETCH on: SCL is let go
         break;
     }
     case CR2: {
         if (!PE.on(cr1_)) { cr2_ = v & ~(START.bit() | STOP.bit()); break; }
         cr2_ = v;
-        if (phase_ == Phase::WaitTcr && NBYTES.get(v) != 0) {
+        if (slave_write_cr2(v, now)) {
+            slave_release(now);
+        } else if (phase_ == Phase::WaitTcr && NBYTES.get(v) != 0) {
             continue_after_reload(now);
         } else if (START.on(v) && (phase_ == Phase::Idle || phase_ == Phase::WaitTc)) {
             begin_address(now);
@@ -343,8 +357,7 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         }
         break;
     }
-    case OAR1: oar1_ = v & 0x87FFu; break;
-    case OAR2: oar2_ = v & 0x87FEu; break;
+    case OAR1: case OAR2: write_oar(offset, v, now); break;
     case TIMINGR:
         if (PE.on(cr1_)) sink_.guest_error(now, offset, std::string(name_) + "_TIMINGR written while PE=1 (RM0091: configure with PE=0)");
         timingr_ = v & 0xF0FFFFFFu;
@@ -357,10 +370,20 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             sink_.unmodelled(now, offset, std::string(name_) + "_TIMEOUTR.TEXTEN: the cumulative clock-low timeout is not modelled");
         break;
     case ISR:
-        // TXE may be set by software to flush TXDR; TXIS only with NOSTRETCH (RM0091 26.7.7).
+        // TXE may be set by software to flush TXDR; TXIS only with NOSTRETCH (RM0091 26.7.7),
+        // to raise a TXIS event.
         if (TXE.on(v)) txdr_full_ = false;
+        if (TXIS.on(v) && NOSTRETCH.on(cr1_)) isr_ |= TXIS.bit();
         break;
-    case ICR: isr_ &= ~(v & kIcrClearable); break;
+    case ICR: {
+        const bool addr_cleared = ADDR.on(isr_) && ADDR.on(v);
+        isr_ &= ~(v & kIcrClearable);
+        if (addr_cleared) {
+            slave_address_cleared(now);
+            slave_release(now);
+        }
+        break;
+    }
     case TXDR:
         if (txdr_full_) {  // RM0091 26.7.11: TXDR is written only when TXE=1
             sink_.guest_error(now, offset, std::string(name_) + "_TXDR written while TXE=0; byte lost");
@@ -370,6 +393,7 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         txdr_full_ = true;
         isr_ &= ~TXIS.bit();
         if (phase_ == Phase::WaitTx) start_send(now);
+        slave_release(now);  // a slave transmitter waiting for its byte
         break;
     case RXDR: case PECR: sink_.guest_error(now, offset, std::string(name_) + " write of read-only register"); break;
     default: sink_.guest_error(now, offset, std::string(name_) + " write of reserved offset"); break;

@@ -196,6 +196,36 @@ Stm32f0Rcc::RtcClock Stm32f0Rcc::rtc_clock() const {
     }
 }
 
+// 6.2.13: MCO outputs the selected clock divided by 2^MCOPRE (the PLL's halved unless PLLNODIV);
+// an oscillator's clock from its ready time on (the CIR flag numbers of ready_at). HSI14 counts
+// as running once HSI14RDY is set (HSI14ON); the ADC's own request for it is not a clock at MCO.
+Stm32f0Rcc::McoClock Stm32f0Rcc::mco_clock(Time now) const {
+    const auto from = [now](Time at, uint64_t hz) -> McoClock {
+        if (at == kNever) return {0, kNever};
+        return now >= at ? McoClock{hz, kNever} : McoClock{0, at};
+    };
+    McoClock c{0, kNever};
+    switch (MCO.get(cfgr_)) {
+    case kMcoHsi14: c = from(ready_at(5), 14'000'000); break;
+    case kMcoLsi: c = from(ready_at(0), kLsiHz); break;
+    case kMcoLse: c = from(ready_at(1), kLseHz); break;
+    case kMcoSysclk: c = {sysclk_hz(), kNever}; break;
+    case kMcoHsi: c = from(ready_at(2), kHsiHz); break;
+    case kMcoHse:
+        c = from(ready_at(3), timing_.hse_hz);
+        if (c.hz && !ready(kHse, now)) c = {0, kNever};  // a failed crystal gives no clock
+        break;
+    case kMcoPll:
+        c = from(ready_at(4), PLLNODIV.on(cfgr_) ? pll_hz() : pll_hz() / 2);
+        if (c.hz && !ready(kPll, now)) c = {0, kNever};
+        break;
+    case kMcoHsi48: c = from(ready_at(6), kHsi48Hz); break;
+    default: break;  // none, or reserved
+    }
+    c.hz >>= MCOPRE.get(cfgr_);
+    return c;
+}
+
 // RM0091 6.4.3: a ready flag is set when its oscillator becomes stable while its enable is
 // set. Only enabled flags are watched, so firmware that polls the RDY bits costs no events.
 void Stm32f0Rcc::check_ready(Time now) {

@@ -21,6 +21,9 @@ uint32_t Stm32f0Syscfg::read(uint32_t offset, unsigned, Time now) {
     case CFGR1: return cfgr1_;
     case EXTICR1: case EXTICR2: case EXTICR3: case EXTICR4: return exticr_[(offset - EXTICR1) / 4];
     case CFGR2: return cfgr2_;
+    case comp::kCsrOffset:
+        if (comp) return comp->read_csr(now);
+        break;
     }
     sink_.guest_error(now, offset, "SYSCFG read of reserved offset");
     return 0;
@@ -65,6 +68,10 @@ void Stm32f0Syscfg::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         if ((v & ~(locks | SRAM_PEF.bit())) != 0) sink_.guest_error(now, offset, "SYSCFG_CFGR2 reserved bits written");
         return;
     }
+    case comp::kCsrOffset:
+        if (!comp) break;
+        comp->write_csr(v, now);
+        return;
     }
     sink_.guest_error(now, offset, "SYSCFG write of reserved offset");
 }

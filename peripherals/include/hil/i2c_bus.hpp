@@ -25,6 +25,33 @@ public:
     virtual Time hold_scl_until(Time t) { return t; }
 };
 
+// A controller in slave mode (the STM32's I2C addressed by a master on its bus, RM0091 26.4.8),
+// as that master sees it: each call is one step of the master's frame, made when the step's
+// clocks have run (t: the end of the step's last SCL pulse). At the points where a slave may
+// stretch the clock (before a byte, and between a received byte's 8th and 9th pulse) the
+// master asks scl_held(); while it is true the master waits, and the slave calls `released`
+// when it lets SCL go (UM10204 3.1.9).
+class I2cSlavePort {
+public:
+    virtual ~I2cSlavePort() = default;
+    // START or repeated START on the bus.
+    virtual void bus_start(Time t) = 0;
+    // An address byte clocked in (7-bit address and R/W, a 10-bit header, or a 10-bit address's
+    // low byte after its header): whether the slave ACKs it.
+    virtual bool bus_address(Time t, uint8_t byte) = 0;
+    // A data byte from the master clocked in (8 pulses); its ACK follows at bus_write_ack.
+    virtual void bus_write(Time t, uint8_t byte) = 0;
+    virtual bool bus_write_ack(Time t) = 0;
+    // The slave's next byte, whose first bit goes on SDA now; the master's ACK or NACK of it.
+    virtual uint8_t bus_read(Time t) = 0;
+    virtual void bus_read_ack(Time t, bool ack) = 0;
+    virtual void bus_stop(Time t) = 0;
+    virtual bool scl_held(Time t) = 0;
+    // The controller uses the bus as a master itself (its START came first).
+    virtual bool master_active(Time t) = 0;
+    std::function<void(Time)> released;
+};
+
 class I2cBus {
 public:
     void attach(uint8_t address7, I2cTarget *target) { targets_[address7] = target; }

@@ -9,6 +9,7 @@
 #include "hil/i2c_bus.hpp"
 #include "hil/periph.hpp"
 #include "hil/stm32f0_adc.hpp"
+#include "hil/stm32f0_comp.hpp"
 #include "hil/stm32f0_crc.hpp"
 #include "hil/stm32f0_dac.hpp"
 #include "hil/stm32f0_dma.hpp"
@@ -100,6 +101,20 @@ public:
     // The voltage an analog source outside the chip puts on a pin (port from 0 = A), NaN
     // where none does; the ADC's pin channels read it (DS9826 table 13: ADC_IN0-15).
     std::function<double(unsigned port, unsigned pin, Time)> analog_in;
+    // The voltage on pin `pin` of `port` as an analog input sees it (the ADC, the comparators).
+    double pin_voltage(unsigned port, unsigned pin, Time t) const;
+    // What a comparator's output drives on a pin routed to COMPx_OUT (DS9826 table 14: AF7 of
+    // PA0, PA6, PA11 for COMP1, PA2, PA7, PA12 for COMP2): 0 or 1, -1 if the pin is not routed to one.
+    int comp_out_pin(unsigned port, unsigned pin) const;
+    // The clock MCO puts on PA8 (RM0091 6.2.13, 6.4.2): while PA8 is routed to AF0 (MCO), the
+    // frequency of the source MCO selects divided by MCOPRE, 0 if none runs; duty 0.5.
+    struct PinClock {
+        uint64_t hz;
+        double duty;
+    };
+    PinClock pin_clock(unsigned port, unsigned pin) const;
+    // The MCO signal inside the chip (what TIM14's TI1 remap sees), whatever PA8 does.
+    uint64_t mco_output_hz() const { return mco_hz_; }
     // Lets DMA serve the requests peripherals raise; call after every event.
     void service_dma(Time now) { dma.service(now); }
 
@@ -170,6 +185,7 @@ public:
     Stm32f0Exti exti;
     Stm32f0Pwr pwr;
     Stm32f0Rtc rtc;
+    Stm32f0Comp comp;  // COMP1/COMP2, in SYSCFG's page (COMP_CSR)
 
 private:
     void route_exti(Time now);  // GPIO pins to EXTI lines 0-15 through SYSCFG's multiplexers
@@ -177,6 +193,17 @@ private:
     void route_timer_inputs(unsigned port, Time now);  // pins in a timer's AF to its CHx, ETR, BKIN inputs
     uint64_t tim14_ti1_hz(tim::Ti1Remap source, Time now);  // TIM14_OR TI1_RMP's clocks
     uint64_t mco_hz(Time now);
+    // The comparators' outputs to the OUTSEL timer inputs, ORed with the pins routed there.
+    void route_comp_outputs(Time now);
+    bool comp_selects(unsigned tim, const char *signal) const;
+    // MCO: settles the pin's clock after anything that may change it (RCC, GPIOA, an
+    // oscillator becoming ready at a time nobody reads RCC): "pin PA8 clock <Hz>" on a change.
+    void update_mco(Time now);
+    static constexpr Scheduler::Id kNoMcoEvent = ~0u;
+    static constexpr unsigned kMcoPin = 8, kMcoAf = 0;  // DS9826 table 14: PA8 AF0 is MCO
+    Scheduler *sched_ = nullptr;
+    Scheduler::Id mco_event_ = kNoMcoEvent;
+    uint64_t mco_hz_ = 0, pa8_hz_ = 0;
     uint64_t hse_hz_;
     struct SpiDevice {
         SpiWiring wiring;

@@ -80,6 +80,7 @@ public:
     static uint16_t code_at(double volts, double vref, unsigned bits);
 
     double vdda_v() const { return inputs_.vdda_v(); }
+    double vrefint_v() const { return silicon_.vrefint_v; }  // this die's VREFINT (the comparators' reference too)
     // External trigger TRGx (EXTSEL, the external triggers of 13.6.1) pulsed at t.
     void external_trigger(unsigned trg, Time t);
     // Whether an edge on TRGx would start a conversion now (the source need not raise it otherwise),

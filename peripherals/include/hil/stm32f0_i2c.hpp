@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
-// STM32F0 I2C v2 controller (I2C1/I2C2) in master mode, RM0091 section 26: 7- and 10-bit
-// addressing, NBYTES with RELOAD/TCR for transfers of more than 255 bytes, AUTOEND or TC.
+// STM32F0 I2C v2 controller (I2C1/I2C2), RM0091 section 26: master mode with 7- and 10-bit
+// addressing, NBYTES with RELOAD/TCR for transfers of more than 255 bytes, AUTOEND or TC
+// (stm32f0_i2c.cpp); slave mode towards a master on the bus (stm32f0_i2c_slave.cpp): own
+// addresses OAR1 (7/10-bit) and OAR2 with OA2MSK, the general call, ADDR with ADDCODE/DIR,
+// clock stretching or NOSTRETCH with OVR, slave byte control (SBC, NBYTES, RELOAD).
 #pragma once
 #include "hil/i2c_bus.hpp"
 #include "hil/periph.hpp"
@@ -15,6 +18,9 @@ enum Offset : uint32_t {
 // I2C_CR1 (26.7.1)
 constexpr Field PE{0}, TXIE{1}, RXIE{2}, ADDRIE{3}, NACKIE{4}, STOPIE{5}, TCIE{6}, ERRIE{7}, DNF{8, 4},
     ANFOFF{12}, TXDMAEN{14}, RXDMAEN{15}, SBC{16}, NOSTRETCH{17}, GCEN{19}, PECEN{23};
+// I2C_OAR1 (26.7.3), I2C_OAR2 (26.7.4)
+constexpr Field OA1{0, 10}, OA1_7{1, 7}, OA1MODE{10}, OA1EN{15};
+constexpr Field OA2{1, 7}, OA2MSK{8, 3}, OA2EN{15};
 // I2C_CR2 (26.7.2)
 constexpr Field SADD{0, 10}, RD_WRN{10}, ADD10{11}, HEAD10R{12}, START{13}, STOP{14}, NACK{15},
     NBYTES{16, 8}, RELOAD{24}, AUTOEND{25}, PECBYTE{26};
@@ -24,10 +30,10 @@ constexpr Field SCLL{0, 8}, SCLH{8, 8}, SDADEL{16, 4}, SCLDEL{20, 4}, PRESC{28, 
 constexpr Field TIMEOUTA{0, 12}, TIDLE{12}, TIMOUTEN{15}, TIMEOUTB{16, 12}, TEXTEN{31};
 // I2C_ISR (26.7.7) and I2C_ICR (26.7.8)
 constexpr Field TXE{0}, TXIS{1}, RXNE{2}, ADDR{3}, NACKF{4}, STOPF{5}, TC{6}, TCR{7}, BERR{8}, ARLO{9},
-    OVR{10}, PECERR{11}, TIMEOUT{12}, ALERT{13}, BUSY{15}, DIR{16};
+    OVR{10}, PECERR{11}, TIMEOUT{12}, ALERT{13}, BUSY{15}, DIR{16}, ADDCODE{17, 7};
 }  // namespace i2c
 
-class Stm32f0I2c : public TimedBlock {
+class Stm32f0I2c : public TimedBlock, public I2cSlavePort {
 public:
     // kernel_hz: the I2CCLK (RCC_CFGR3.I2C1SW selects HSI or SYSCLK).
     Stm32f0I2c(const char *name, EventSink &sink, Scheduler &sched, I2cBus &bus, IrqFn irq,
@@ -43,6 +49,17 @@ public:
     bool dma_rx_request() const { return i2c::RXDMAEN.on(cr1_) && rxne_; }
     // Bench observer: called at the start of each address phase (address, read bit).
     std::function<void(Time, uint8_t, bool)> on_address;
+
+    // Slave mode (26.4.8), what a master on the bus drives (I2cSlavePort).
+    void bus_start(Time t) override;
+    bool bus_address(Time t, uint8_t byte) override;
+    void bus_write(Time t, uint8_t byte) override;
+    bool bus_write_ack(Time t) override;
+    uint8_t bus_read(Time t) override;
+    void bus_read_ack(Time t, bool ack) override;
+    void bus_stop(Time t) override;
+    bool scl_held(Time t) override;
+    bool master_active(Time t) override;
 
 private:
     // SclLow: a target stretches SCL past the bus timeout.
@@ -64,6 +81,18 @@ private:
     void on_event(Time t) override;
     void update_irq();
     void schedule();
+    // Slave mode (stm32f0_i2c_slave.cpp)
+    enum class Slave { idle, header10, receiving, transmitting };
+    bool own_address7(uint8_t addr7) const;
+    void addressed(Time t, bool read, uint8_t addcode);
+    void slave_reset();
+    void slave_request_tx(Time t);  // TXIS for the next byte, within SBC's NBYTES
+    void slave_take_rx(Time t);     // the received byte into RXDR, SBC's count and TCR
+    void slave_release(Time t);     // SCL let go: tell the master
+    bool slave_holds() const;
+    void slave_address_cleared(Time t);
+    bool slave_write_cr2(uint32_t v, Time now);
+    void write_oar(uint32_t offset, uint32_t v, Time now);
 
     I2cBus &bus_;
     uint32_t cr1_ = 0, cr2_ = 0, oar1_ = 0, oar2_ = 0, timingr_ = 0, timeoutr_ = 0;
@@ -76,6 +105,21 @@ private:
     bool txdr_full_ = false;
     uint8_t txdr_ = 0, shift_ = 0, rxdr_ = 0, held_ = 0;
     bool rxne_ = false;
+    // Slave state: what the master addressed, the byte received but not yet in RXDR (SCL
+    // stretched before its ACK), SBC's count, whether the master is waiting on SCL.
+    Slave slave_ = Slave::idle;
+    bool bus_busy_ = false;          // a START seen on the bus, no STOP yet
+    bool slave_dir_ = false;         // ISR.DIR: 1 the master reads (slave transmitter)
+    uint8_t addcode_ = 0;            // ISR.ADDCODE
+    uint8_t header10_ = 0;           // the 10-bit header last ACKed (for a read's repeated START)
+    bool addressed10_ = false;       // the last address match was OA1's 10-bit address (write)
+    bool rx_pending_ = false;        // a received byte waits for RXDR (RXNE still set)
+    uint8_t rx_shift_ = 0;
+    unsigned slave_remaining_ = 0;   // SBC: bytes (RX) or TXIS events (TX) left of NBYTES
+    bool master_waiting_ = false;    // the master asked scl_held() and got true
+    bool slave_involved_ = false;    // addressed since the last START: STOPF at the STOP
+    bool rx_overrun_ = false;        // NOSTRETCH overrun: the byte is NACKed
+
 };
 
 }  // namespace hil

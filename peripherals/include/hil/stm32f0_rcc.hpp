@@ -39,6 +39,10 @@ constexpr uint32_t kBdcrWritable = LSEON.mask() | LSEBYP.mask() | LSEDRV.mask() 
 // RTCSEL's encoding: none, LSE, LSI, HSE/32.
 enum RtcSource : uint32_t { kRtcNone = 0, kRtcLse = 1, kRtcLsi = 2, kRtcHseDiv32 = 3 };
 constexpr uint64_t kLseHz = 32'768, kLsiHz = 40'000;  // DS9826 6.3.6, 6.3.8 (LSI typical)
+// MCO[3:0] (6.4.2): the clock MCO selects; 9-15 are reserved.
+enum McoSource : uint32_t {
+    kMcoNone = 0, kMcoHsi14 = 1, kMcoLsi = 2, kMcoLse = 3, kMcoSysclk = 4, kMcoHsi = 5, kMcoHse = 6, kMcoPll = 7, kMcoHsi48 = 8,
+};
 // SYSCLK sources as SW/SWS encode them.
 enum Source : uint32_t { kHsi = 0, kHse = 1, kPll = 2, kHsi48 = 3 };
 }  // namespace rcc
@@ -104,6 +108,14 @@ public:
         Time since;
     };
     RtcClock rtc_clock() const;
+    // MCO (6.2.13; CFGR MCO, MCOPRE, PLLNODIV, 6.4.2): the frequency of the clock MCO puts out
+    // at now, 0 for none or a source that is not running, and the next time that may change
+    // without a register access (the source becoming ready; kNever if nothing is due).
+    struct McoClock {
+        uint64_t hz;
+        Time changes_at;
+    };
+    McoClock mco_clock(Time now) const;
     // Whether the backup domain takes writes (PWR_CR.DBP, RM0091 5.1.4); unset: it does not.
     std::function<bool()> backup_writable;
     // Called before anything that may change the RTC clock (BDCR, LSI, HSE, a system reset),

@@ -6,6 +6,7 @@
 // (remapping system memory or SRAM is not modelled, and a write asking for it says so).
 #pragma once
 #include "hil/periph.hpp"
+#include "hil/stm32f0_comp.hpp"
 
 namespace hil {
 
@@ -40,6 +41,8 @@ public:
     uint32_t cfgr1() const { return cfgr1_; }
     // An EXTICR write changed which port feeds some EXTI lines.
     std::function<void(Time)> on_exti_mux;
+    // COMP_CSR (offset 0x1C) belongs to the comparators, in this block's page (RM0091 15.5.1).
+    Stm32f0Comp *comp = nullptr;
 
 private:
     EventSink &sink_;
