@@ -57,6 +57,7 @@ add_executable(flight
     src/stack_watermark.cpp
     src/watchdog.cpp
     src/esc_pwm.cpp
+    src/esc_dshot.cpp
     src/image_check.cpp
     src/i2c_master.cpp
     src/l3gd20.cpp

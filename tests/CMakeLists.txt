@@ -14,6 +14,7 @@ add_executable(unit_tests
   unit/test_stm32f0_usart_frames.cpp
   unit/test_stm32f0_rtc.cpp
   unit/test_stm32f0_pwr.cpp
+  unit/test_esc_protocol.cpp
   unit/test_stm32f0_comp.cpp
   unit/test_stm32f0_i2c_slave.cpp
   # the firmware's pure control code, compiled for the host
@@ -71,6 +72,10 @@ endforeach()
 # The firmware's boot-time image check, on an image with one bit flipped after sealing.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/cases/image_bitflip.yaml IMAGE ${CMAKE_BINARY_DIR}/firmware/flight_bitflip.bin
   NAME firmware.image_bitflip)
+# Fig. 7 with the ESCs on DShot300 (board paper-rig-dshot): the flight firmware built for it
+# sends DShot frames by timer and DMA; Fig. 7's criteria and fig7_cnf's response within 2 %.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/cases/fig7_cnf_dshot.yaml IMAGE ${CMAKE_BINARY_DIR}/firmware-paper-rig-dshot/flight.elf
+  NAME case.fig7_cnf_dshot)
 # The crash record of a HardFault (a bus error on I2C1): cause 3 and a stacked PC inside
 # the I2C driver, looked up in the ELF's symbols.
 find_program(ARM_NM arm-none-eabi-nm REQUIRED)
@@ -90,6 +95,9 @@ endforeach()
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/adc.yaml IMAGE ${IMAGES}/adc.elf NAME emulator.adc)
 # USART2 frame formats (RM0091 27): parity, 9 bits, half-duplex, CMF, RTOF, PE from the bench.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/usart_frames.yaml IMAGE ${IMAGES}/usart_frames.elf NAME emulator.usart_frames)
+# ESC protocols at the pins: DShot frames from TIM3's DMA burst (good, wrong CRC, 15 bits,
+# telemetry bit) and a OneShot125 pulse, decoded by the board's ESC inputs.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/esc_frames.yaml IMAGE ${IMAGES}/esc_frames.elf NAME emulator.esc_frames)
 # PWR and the RTC (RM0091 5, 22): calendar on the LSI, its second against TIM3, alarm A on NVIC line 2.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/rtc_pwr.yaml IMAGE ${IMAGES}/rtc_pwr.elf NAME emulator.rtc_pwr)
 
@@ -238,7 +246,7 @@ add_test(NAME board.fault_off_board_exits_2
           -DEXPECT_EXIT=2 "-DEXPECT_REGEX=crystal_failure.yaml:[0-9]+: there is no crystal on board stm32f072b-disco" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 add_test(NAME board.unknown_board_exits_2
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/unknown_board.yaml;--out;${TEST_OUT}/board_unknown"
-          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=unknown_board.yaml:3: unknown board 'paper-rig2' \\(known: paper-rig, relocated, stm32f072b-disco" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=unknown_board.yaml:3: unknown board 'paper-rig2' \\(known: paper-rig, paper-rig-dshot, relocated, stm32f072b-disco" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(board.stm32f072b-disco.paper_cases_pass board.relocated.paper_cases_pass board.paper_rig_image_fails_on_relocated
   board.fault_off_board_exits_2 board.unknown_board_exits_2 PROPERTIES LABELS board)
 

@@ -36,6 +36,14 @@ constexpr unsigned kSensorI2c = board_config::kAccelBusNumber;
 constexpr bool kGyroOnSpi = board_config::kGyroBusKind == board_config::kBusSpi;
 constexpr unsigned kGyroSpi = board_config::kGyroBusNumber;  // SPIn when kGyroOnSpi
 constexpr unsigned kLinkUsart = board_config::kLinkUsart;
+// The ESC protocol (board file esc_protocol): servo PWM at 400 Hz, or DShot frames the ESC
+// timer drives from a DMA burst, one bit an update. With DShot the ESC timer counts bits, so
+// the 5 ms period clock is the basic timer TIM7 (RM0091 §21), which no pin needs.
+constexpr bool kEscDshot = board_config::kEscProtocol == board_config::kEscDshot;
+constexpr uint32_t kEscDshotBitHz = board_config::kEscDshotBitHz;
+constexpr unsigned kPeriodTimer = kEscDshot ? 7 : kEscTimer;
+static_assert(!kEscDshot || kEscDshotBitHz == 150'000 || kEscDshotBitHz == 300'000 || kEscDshotBitHz == 600'000,
+              "board file: DShot150, DShot300 or DShot600");
 
 static_assert(kEscTimer >= 1 && kEscTimer <= 3, "board file: the ESCs need TIM1, TIM2 or TIM3 (4 channels)");
 static_assert(kEscCount == 4, "board file: the mixer drives 4 ESCs");
@@ -64,10 +72,17 @@ static_assert(kAccelAddress7 == 0x19 && kMagAddress7 == 0x1E,
 // (TXDMAEN = 0), the SPI is polled and the timers request nothing, so I2C1_TX and SPI1_RX on
 // channel 2 or I2C2_TX and SPI2_RX on channel 4 never compete with USART1_TX or USART2_TX
 // there, and no board needs a remap (USART2 with I2C2, as on the relocated board, included).
+// With DShot the ESC timer's update request is a third (TIM1_UP 5, TIM2_UP 2, TIM3_UP 3);
+// TIM3_UP shares channel 3 with I2C1_RX, which SYSCFG_CFGR1 I2C1_DMA_RMP then moves to 7.
 namespace dma_channel {
 constexpr unsigned kLinkTx = kLinkUsart == 1 ? 2 : 4;    // USART1_TX, USART2_TX
-constexpr unsigned kSensorRx = kSensorI2c == 1 ? 3 : 5;  // I2C1_RX, I2C2_RX
+constexpr unsigned kEscUpdate = kEscTimer == 1 ? 5 : kEscTimer == 2 ? 2 : 3;  // TIMx_UP
+constexpr bool kI2c1Remapped = kEscDshot && kSensorI2c == 1 && kEscUpdate == 3;
+constexpr unsigned kSensorRx = kSensorI2c == 1 ? (kI2c1Remapped ? 7 : 3) : 5;  // I2C1_RX, I2C2_RX
 static_assert(kLinkTx != kSensorRx, "the link TX and the sensor RX need channels of their own");
+static_assert(!kEscDshot || (kEscUpdate != kLinkTx && kEscUpdate != kSensorRx),
+              "board file: DShot needs the ESC timer's update DMA channel (TIM1_UP 5, TIM2_UP 2, TIM3_UP 3) "
+              "free of the link's TX (USART1 2, USART2 4) and the sensor bus's RX (I2C2 5)");
 }  // namespace dma_channel
 
 // IRQ numbers, RM0091 §11.1.3 Table 37 (vector table).
@@ -83,7 +98,9 @@ constexpr unsigned kUsart1 = 27;
 constexpr unsigned kUsart2 = 28;
 
 // The lines this board's firmware uses.
+constexpr unsigned kTim7 = 18;
 constexpr unsigned kEscTimer = board::kEscTimer == 1 ? kTim1BrkUpTrgCom : board::kEscTimer == 2 ? kTim2 : kTim3;
+constexpr unsigned kPeriodTimer = kEscDshot ? kTim7 : kEscTimer;  // the 5 ms period clock's update
 constexpr unsigned kSensorI2c = board::kSensorI2c == 1 ? kI2c1 : kI2c2;
 constexpr unsigned kLink = kLinkUsart == 1 ? kUsart1 : kUsart2;
 constexpr unsigned kLinkTxDma = dma_channel::kLinkTx <= 3 ? kDma1Ch2_3 : kDma1Ch4_7;

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 // ESC PWM and control-period clock on TIM1, TIM2 or TIM3: RM0091 §18.3 (TIM2/TIM3
 // functional description), §17.3 (TIM1: the same, plus the main output enable), §18.4, §17.4.
+// With DShot ESCs (esc_dshot.hpp) the period clock is TIM7 (§21, the same counter registers)
+// and its update starts the DShot frame written since the last one.
 #include "esc_pwm.hpp"
 
 #include "board.hpp"
 #include "cortex_m.hpp"
+#include "esc_dshot.hpp"
 #include "regs/tim.hpp"
 
 namespace esc_pwm {
@@ -22,10 +25,12 @@ static_assert(kPrescaler == 47 && kAutoReload == 2499, "bench contract: PSC 47, 
 static_assert(kPulseMax_us <= kAutoReload, "a full ESC pulse fits in one PWM frame");
 static_assert(board::kEscCount == kChannels, "one ESC on each timer channel");
 
-constexpr bool kAdvancedTimer = board::kEscTimer == 1;  // TIM1: BDTR, two more status flags
-constexpr reg::Bits<Sr> kAllFlags = kAdvancedTimer ? Sr::kAllFlagsAdvanced : Sr::kAllFlags;
+constexpr bool kAdvancedTimer = board::kPeriodTimer == 1;  // TIM1: BDTR, two more status flags
+// TIM7 has UIF alone (§21.4.4): the other bits are reserved, so 0 is written, clearing UIF.
+constexpr bool kBasicTimer = board::kPeriodTimer == 7;
+constexpr reg::Bits<Sr> kAllFlags = kBasicTimer ? Sr::UIF : kAdvancedTimer ? Sr::kAllFlagsAdvanced : Sr::kAllFlags;
 
-tim::Registers &timer() { return tim::regs(board::kEscTimer); }
+tim::Registers &timer() { return tim::regs(board::kPeriodTimer); }
 
 // PWM mode 1 with preload for both channels of one CCMR register.
 constexpr reg::Bits<Ccmr> kPwmPreloadBothChannels = Ccmr::CC1S::of(Ccmr::kCcOutput) |
@@ -52,15 +57,20 @@ void init(uint16_t safe_pulse_us) {
     auto &t = timer();
     t.psc.write(tim::Psc::PSC::of(kPrescaler));
     t.arr.write(tim::Arr::ARR::of(kAutoReload));
-    for (unsigned ch = 0; ch < kChannels; ++ch) t.ccr[ch].write(tim::Ccr::CCR::of(clamp_pulse(safe_pulse_us)));
-    t.ccmr1.write(kPwmPreloadBothChannels);  // CH1, CH2
-    t.ccmr2.write(kPwmPreloadBothChannels);  // CH3, CH4
+    if constexpr (!board::kEscDshot) {
+        for (unsigned ch = 0; ch < kChannels; ++ch) t.ccr[ch].write(tim::Ccr::CCR::of(clamp_pulse(safe_pulse_us)));
+        t.ccmr1.write(kPwmPreloadBothChannels);  // CH1, CH2
+        t.ccmr2.write(kPwmPreloadBothChannels);  // CH3, CH4
+    } else {
+        (void)safe_pulse_us;
+        esc_dshot::init();  // the ESCs see DShot 0 (disarmed) at each update from here on
+    }
     t.cr1.write(Cr1::ARPE);                  // edge-aligned, up-counting, ARR preloaded
     // UG loads PSC, ARR and CCRx into their shadow registers (RM0091 §18.3.1); the
     // update flag it raises is cleared before the interrupt is enabled.
     t.egr.write(tim::Egr::UG);
     t.sr.write(kAllFlags & ~Sr::UIF);
-    t.ccer.write(Ccer::CC1E | Ccer::CC2E | Ccer::CC3E | Ccer::CC4E);  // active high
+    if constexpr (!board::kEscDshot) t.ccer.write(Ccer::CC1E | Ccer::CC2E | Ccer::CC3E | Ccer::CC4E);  // active high
     // TIM1's outputs also need MOE (RM0091 §17.4.18); OSSR = OSSI = 0, no break, no dead time.
     if constexpr (kAdvancedTimer) t.bdtr.write(tim::Bdtr::MOE);
     t.dier.write(Dier::UIE);
@@ -105,6 +115,7 @@ extern "C" void EscTimer_IRQHandler() {
     auto &t = timer();
     if (!t.sr.read().any(Sr::UIF)) return;
     t.sr.write(kAllFlags & ~Sr::UIF);  // rc_w0: clears UIF only
+    if constexpr (board::kEscDshot) esc_dshot::on_update();
     const uint32_t updates = g_updates + 1u;
     g_updates = updates;
     if (!g_started || updates % kUpdatesPerPeriod != 0u) return;

@@ -8,6 +8,7 @@
 #include "clock.hpp"
 #include "control.hpp"
 #include "cortex_m.hpp"
+#include "esc_dshot.hpp"
 #include "esc_pwm.hpp"
 #include "fault_record.hpp"
 #include "flash_page.hpp"
@@ -312,7 +313,15 @@ void run_period() {
     sample.accel_z = accel.z_g;
 
     const control::Output out = g_controller.step(sample, g_hardware_ok);
-    esc_pwm::write_pulses(out.pulse_us);
+    if constexpr (board::kEscDshot) {  // disarmed: DShot 0; armed: the pulse's throttle
+        uint16_t value[esc_dshot::kChannels];
+        const control::Params &p = g_controller.params();
+        for (unsigned m = 0; m < esc_dshot::kChannels; ++m)
+            value[m] = esc_dshot::value_from_pulse(out.pulse_us[m], g_controller.armed(), p.esc_min_us, p.esc_max_us);
+        esc_dshot::write(value);
+    } else {
+        esc_pwm::write_pulses(out.pulse_us);
+    }
 
     if (clock::crystal_lost()) g_persistent_faults |= hlink::FaultHse;  // the clock security system fired
     uint16_t faults = g_persistent_faults;
@@ -404,7 +413,7 @@ int main() {
     if (clk.hse_failed) g_persistent_faults |= hlink::FaultHse;  // reported in Boot and every Telemetry frame
     board::configure_sensor_and_esc_pins();
     esc_pwm::init(control::pulse_from_command(g_controller.params(), 0.0f));  // ESCs see the safe pulse from here on
-    nvic::enable_irq(board::irq::kEscTimer);
+    nvic::enable_irq(board::irq::kPeriodTimer);
     nvic::enable_irq(board::irq::kSensorI2c);
     cortex::irq_enable();
 

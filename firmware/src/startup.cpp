@@ -84,11 +84,12 @@ struct VectorTable {
 };
 static_assert(sizeof(VectorTable) == 48 * 4, "16 system vectors + 32 IRQs");
 
-// The board's lines (board.hpp: TIM1_BRK_UP_TRG_COM 13, TIM2 15 or TIM3 16; I2C1 23 or
-// I2C2 24; USART1 27 or USART2 28; DMA1_Channel2_3 10 or DMA1_Channel4_5_6_7 11).
+// The board's lines (board.hpp: the period clock TIM1_BRK_UP_TRG_COM 13, TIM2 15, TIM3 16 or,
+// with DShot ESCs, TIM7 18; I2C1 23 or I2C2 24; USART1 27 or USART2 28; DMA1_Channel2_3 10 or
+// DMA1_Channel4_5_6_7 11).
 constexpr Handler irq_table_entry(unsigned irq) {
     return irq == board::irq::kLinkTxDma  ? LinkTxDma_IRQHandler
-           : irq == board::irq::kEscTimer ? EscTimer_IRQHandler
+           : irq == board::irq::kPeriodTimer ? EscTimer_IRQHandler
            : irq == board::irq::kSensorI2c ? SensorI2c_IRQHandler
            : irq == board::irq::kLink      ? Link_IRQHandler
                                            : Fault_Handler;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "hil/plant.hpp"
+#include "runtime/esc_protocol.hpp"
 #include "yaml_reader.hpp"
 
 namespace hil {
@@ -41,9 +42,15 @@ const std::vector<BoardKey> &board_keys() {
         {"description", "text", "one line for `hil boards` and reports"},
         {"mcu", "MCU name", "boards/mcu/NAME.yaml: the chip's pins and alternate functions (stm32f072rb)"},
         {"crystal_hz", "number, 0 or [4e6, 32e6] Hz", "the HSE crystal on OSC_IN/OSC_OUT (PF0/PF1, then taken); 0 or absent: none fitted"},
+        {"esc_protocol", "one of pwm, oneshot125, oneshot42, multishot, dshot150, dshot300, dshot600",
+         "what every ESC input reads unless its own `protocol` says otherwise (default pwm): servo PWM 1000-2000 us, OneShot125 "
+         "125-250 us, OneShot42 42-84 us, Multishot 5-25 us (pulse widths, zero to full throttle), or DShot at 150/300/600 kbit/s "
+         "(16-bit frames: 11-bit value, 0 disarmed, 1-47 commands, 48-2047 throttle; telemetry bit; 4-bit CRC; bit times 6.67/3.33/1.67 us, "
+         "a 1 high 75 % of it, a 0 37.5 %). A DShot frame the ESC cannot take is an `esc_frame_error` event (metric esc.frame_errors); "
+         "the ESC holds its last good frame for 1/esc_min_rate_hz of the rig (25 ms on paper-450) and then stops the motor"},
         {"escs", "list of {motor, timer, channel, pin, af, protocol}",
          "each ESC input: the rig motor (1-4) it drives, the timer (tim1 ...) and channel (1-4) whose output it is, the pin, "
-         "its alternate function (optional: found from the MCU table, checked if given), protocol pwm (1000-2000 us servo PWM)"},
+         "its alternate function (optional: found from the MCU table, checked if given), its protocol (default: esc_protocol)"},
         {"buses", "mapping bus: pins", "i2c1/i2c2: {scl, sda}; spi1/spi2: {sck, miso, mosi}; each pin's AF is found and checked"},
         {"sensors", "mapping role: {chip, bus, address, cs, pins..., axes}",
          "gyro (chip l3gd20, I2C address 0x6A/0x6B or SPI with cs; pins drdy = DRDY/INT2, int1), accel (lsm303dlhc-accel, I2C 0x19; "
@@ -403,6 +410,13 @@ Board load_board(const std::string &path, const std::string &boards_dir) {
             r.fail(sl, "the LSM303DLHC's accelerometer and magnetometer are one package on one bus, not " + accel->bus + " and " + mag->bus);
     }
 
+    std::string esc_protocol = "pwm";
+    const auto protocol = [&](const YAML::Node &n, const char *key) {
+        const std::string p = r.text(n, key, 16);
+        if (!find_esc_protocol(p)) r.fail(n, "'" + std::string(key) + "': unknown ESC protocol '" + p + "' (" + esc_protocol_names() + ")");
+        return p;
+    };
+    if (root["esc_protocol"]) esc_protocol = protocol(root["esc_protocol"], "esc_protocol");
     if (const YAML::Node el = root["escs"]) {
         if (!el.IsSequence()) r.fail(el, "'escs' is a list of {motor, timer, channel, pin}");
         std::map<std::pair<unsigned, unsigned>, unsigned> channels;  // (timer, channel) -> motor
@@ -424,10 +438,7 @@ Board load_board(const std::string &path, const std::string &boards_dir) {
             if (const auto it = channels.find({e.timer, e.channel}); it != channels.end())
                 r.fail(n["channel"], upper(tim) + " CH" + std::to_string(e.channel) + " already drives motor " + std::to_string(it->second));
             channels[{e.timer, e.channel}] = e.motor;
-            if (n["protocol"]) {
-                e.protocol = r.text(n["protocol"], "protocol", 16);
-                if (e.protocol != "pwm") r.fail(n["protocol"], "ESC protocol '" + e.protocol + "' is not modelled (pwm: 1000-2000 us servo PWM)");
-            }
+            e.protocol = n["protocol"] ? protocol(n["protocol"], "protocol") : esc_protocol;
             const YAML::Node af = n["af"];
             e.pin = br.pin(n["pin"], "motor " + std::to_string(e.motor) + "'s ESC", upper(tim) + "_CH" + std::to_string(e.channel), &af);
             b.escs.push_back(e);

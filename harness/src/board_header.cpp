@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "hil/plant.hpp"
+#include "runtime/esc_protocol.hpp"
 #include "yaml_reader.hpp"
 
 namespace hil {
@@ -23,6 +24,12 @@ std::string board_header(const Board &b) {
     for (const auto &e : b.escs)
         if (e.timer != timer) fail("its four ESCs are on one timer (TIM" + std::to_string(timer) + " and TIM" + std::to_string(e.timer) + " given)");
     if (timer > 3) fail("its ESC timer is TIM1, TIM2 or TIM3 (4 channels, the 5 ms period clock), not TIM" + std::to_string(timer));
+    const std::string protocol = b.escs[0].protocol;
+    for (const auto &e : b.escs)
+        if (e.protocol != protocol) fail("its four ESCs read one protocol (" + protocol + " and " + e.protocol + " given)");
+    const EscProtocolSpec *esc = find_esc_protocol(protocol);
+    if (!esc || (esc->protocol != EscProtocol::pwm && !esc->dshot()))
+        fail("it drives its ESCs with pwm, dshot150, dshot300 or dshot600, not " + protocol);
     for (const char *role : {"gyro", "accel", "mag"})
         if (!b.sensor(role)) fail(std::string("it needs the board's ") + role);
     if (!b.link.usart) fail("it needs a link USART");
@@ -49,6 +56,10 @@ std::string board_header(const Board &b) {
       << "constexpr uint32_t kHseHz = " << b.crystal_hz << ";  // the crystal on OSC_IN/OSC_OUT; 0: none\n\n"
       << "// ESC outputs in the order of the rig motors they drive (motor 1 first), all on one timer.\n"
       << "constexpr unsigned kEscCount = " << escs.size() << ";\nconstexpr unsigned kEscTimer = " << timer << ";  // TIMn: 1, 2, 3 (a 4-channel timer)\n"
+      << "// The ESC protocol: servo PWM (400 Hz) or DShot at kEscDshotBitHz (timer and DMA).\n"
+      << "enum : uint8_t { kEscPwm = 0, kEscDshot = 1 };\n"
+      << "constexpr uint8_t kEscProtocol = " << (esc->dshot() ? "kEscDshot" : "kEscPwm") << ";  // " << protocol << "\n"
+      << "constexpr uint32_t kEscDshotBitHz = " << static_cast<uint64_t>(esc->bit_rate_hz) << ";\n"
       << "constexpr uint8_t kEscChannel[kEscCount] = {";
     for (size_t i = 0; i < escs.size(); ++i) o << (i ? ", " : "") << escs[i].channel;
     o << "};\nconstexpr PinAf kEscPin[kEscCount] = {";

@@ -503,6 +503,8 @@ const std::vector<std::string> &criterion_metrics() {
         "deadline.unsampled_periods", "deadline.p99_latency_us", "deadline.latency_jitter_us", "deadline.margin_us",
         "deadline.periods", "guest_errors", "unmodelled_accesses", "resets", "watchdog_resets", "max_esc_us", "min_esc_us", "model_fit_pct", "console", "events",
         "failsafe_latency_ms", "recovery_ms",
+        // The frames the ESCs decoded and those they rejected (esc_frame, esc_frame_error events).
+        "esc.frames", "esc.frame_errors",
         // What the firmware reports over the link (status.json "firmware"); firmware.param.NAME
         // is a value read back by read_params_at_s.
         "firmware.boots", "firmware.fault_reports", "firmware.boot_faults", "firmware.boot_reset_flags",

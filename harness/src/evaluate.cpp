@@ -130,7 +130,7 @@ std::string console_text(const std::vector<UartByte> &bytes, double from_s, doub
 }
 
 const std::vector<std::string> &timing_event_kinds() {
-    static const std::vector<std::string> kinds = {"gyro_read", "ccr_write", "pwm_load"};
+    static const std::vector<std::string> kinds = {"gyro_read", "ccr_write", "pwm_load", "esc_frame"};
     return kinds;
 }
 
@@ -236,9 +236,22 @@ PinTiming pin_timing(const std::vector<Event> &ev) {
     auto &actuations = pt.actuations;
     // A sample counts for the first actuation after it only: a period that reads no new
     // sample (a sensor off the bus) has no sample-to-actuation latency, not a long one.
-    int64_t last_sample = -1, pending = -1, last_used = -1;
+    int64_t last_sample = -1, pending = -1, last_used = -1, last_frame = -1;
     for (const auto &e : ev) {
         if (e.kind == "gyro_read") last_sample = e.t_ns;
+        else if (e.kind == "esc_frame") {
+            // A DShot frame on the pins (its CCRs come from DMA): an actuation when it is the
+            // first after a sample; the ESCs of one timer end their frames together, one actuation.
+            if (std::exchange(last_frame, e.t_ns) == e.t_ns) continue;
+            if (last_sample > last_used) {
+                actuations.push_back(e.t_ns);
+                latencies_us.push_back(static_cast<double>(e.t_ns - last_sample) * 1e-3);
+                last_used = last_sample;
+            } else if (!actuations.empty()) {
+                actuations.push_back(e.t_ns);
+                ++pt.unsampled;
+            }
+        }
         else if (e.kind == "ccr_write") {
             if (pending < 0 && last_sample > last_used) pending = last_used = last_sample;
         }
@@ -424,6 +437,17 @@ json deadline_not_judged() {
             {"why", "no control loop seen (no PWM load after a sensor sample, no frame from the firmware); a deadline.* criterion asks for it"}};
 }
 
+// The ESCs' frames as they decoded them (esc_frame, esc_frame_error events): for a board
+// with an ESC protocol other than servo PWM, or a case with an esc.* criterion.
+json esc_metrics(const std::string &dir, const Case &c) {
+    const bool decoded = std::any_of(c.board.escs.begin(), c.board.escs.end(), [](const EscWiring &e) { return e.protocol != "pwm"; });
+    const bool asked = std::any_of(c.criteria.begin(), c.criteria.end(), [](const Criterion &cr) { return cr.metric.rfind("esc.", 0) == 0; });
+    if (!decoded && !asked) return nullptr;
+    int64_t frames = 0, errors = 0;
+    for (const Event &e : read_events(dir + "/events.tsv", {"esc_frame", "esc_frame_error"})) ++(e.kind == "esc_frame" ? frames : errors);
+    return {{"frames", frames}, {"frame_errors", errors}};
+}
+
 json metrics_of(const std::string &dir, const Case &c, const Trace &tr, const PinTiming &pt) {
     json status = json::object();
     {
@@ -443,6 +467,7 @@ json metrics_of(const std::string &dir, const Case &c, const Trace &tr, const Pi
     m["max_esc_us"] = max_esc_us;
     m["min_esc_us"] = number_or_null(min_esc_us);
     m["deadline"] = deadline_judged(pt, status, c) ? deadline_metrics(pt, c.duration_s) : deadline_not_judged();
+    if (const json esc = esc_metrics(dir, c); !esc.is_null()) m["esc"] = esc;
     // The firmware's mistakes and the bench's gaps, apart (status.json "findings" has them per
     // block, register and PC); a debugger's accesses are neither.
     m["guest_errors"] = status.value("guest_errors", 0);

@@ -76,6 +76,7 @@ void Stm32f0Tim::reset(Time now) {
     periodic_hz_ = periodic_next_ = periodic_step_ = 0;
     trgo_ = lock_written_ = false;
     burst_index_ = 0;
+    burst_line_ = -1;
     trgi_ = false;
     for (unsigned i = 0; i < 4; ++i) ti_f_[i] = ti_raw_[i];  // the pins keep their levels; no edge from the reset
     epoch_ = now;
@@ -484,6 +485,7 @@ bool Stm32f0Tim::dma_request(unsigned line) const {
 void Stm32f0Tim::dma_acknowledge(unsigned line) {
     if (line > kDmaCc4) return;
     dma_pending_ &= ~(1u << line);
+    if (DBL.get(dcr_) > 0 && burst_index_ == 0) burst_line_ = static_cast<int>(line);  // a burst may start
     schedule();
 }
 
@@ -648,6 +650,11 @@ uint32_t Stm32f0Tim::read(uint32_t offset, unsigned, Time now) {
 uint32_t Stm32f0Tim::burst_offset(Time now) {
     const uint32_t target = 4 * (DBA.get(dcr_) + burst_index_);
     burst_index_ = burst_index_ >= DBL.get(dcr_) ? 0 : burst_index_ + 1;
+    // 17.3.19 (18.3.17): "on a given timer event, the timer launches a sequence of DMA
+    // requests (burst)": the request that started the burst is raised again until the
+    // DBL + 1 transfers are done.
+    if (burst_index_ == 0) burst_line_ = -1;
+    else if (burst_line_ >= 0) dma_pending_ |= 1u << burst_line_;
     if (target == DMAR || DBL.get(dcr_) > 17) {
         report(now, DMAR, "_DMAR: DCR's DBA/DBL point the burst at DMAR itself or past 18 transfers (RM0091 17.4.19)");
         return DMAR;
@@ -816,6 +823,7 @@ void Stm32f0Tim::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case DCR:
         dcr_ = accept(offset, v, shape_.dcr, now);
         burst_index_ = 0;
+        burst_line_ = -1;
         break;
     case DMAR: {
         const uint32_t target = burst_offset(now);

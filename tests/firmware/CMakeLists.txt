@@ -25,6 +25,10 @@ target_link_options(usart_frames PRIVATE ${link_flags})
 add_executable(rtc_pwr rtc_pwr.c testlib.c)
 target_compile_options(rtc_pwr PRIVATE ${common_flags})
 target_link_options(rtc_pwr PRIVATE ${link_flags})
+# ESC protocols at the pins: DShot frames by TIM3's update DMA burst, a OneShot125 pulse on TIM2.
+add_executable(esc_frames esc_frames.c testlib.c)
+target_compile_options(esc_frames PRIVATE ${common_flags})
+target_link_options(esc_frames PRIVATE ${link_flags})
 # The clock walks switch SYSCLK through the shared walk (clocks.c).
 foreach(image clock_walk clock_walk2)
   target_sources(${image} PRIVATE clocks.c)

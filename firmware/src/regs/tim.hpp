@@ -11,6 +11,7 @@ namespace tim {
 constexpr uintptr_t kTim1Base = 0x40012C00;  // RM0091 §2.2.2, Table 1 (APB)
 constexpr uintptr_t kTim2Base = 0x40000000;
 constexpr uintptr_t kTim3Base = 0x40000400;
+constexpr uintptr_t kTim7Base = 0x40001400;  // the basic timer TIM7 (RM0091 §21): CR1..ARR only, no channels
 constexpr unsigned kChannels = 4;
 
 // RM0091 §18.4.1 TIMx_CR1, reset 0.
@@ -118,6 +119,14 @@ struct Bdtr {
     static constexpr reg::Bits<Bdtr> MOE = reg::bit<Bdtr>(15);
 };
 
+// RM0091 §18.4.19 TIMx_DCR and §18.4.20 TIMx_DMAR: a DMA burst of DBL + 1 transfers through
+// DMAR reaches the registers from DBA (in words from CR1) on.
+struct Dcr {
+    using DBA = reg::Field<Dcr, 0, 5>;
+    using DBL = reg::Field<Dcr, 8, 5>;
+};
+struct Dmar {};
+
 struct Registers {
     reg::Reg<Cr1> cr1;         // 0x00
     reg::Unused cr2;           // 0x04
@@ -134,8 +143,8 @@ struct Registers {
     reg::Unused rcr;           // 0x30 TIM1_RCR (repetition counter); reserved on TIM2/TIM3
     reg::Reg<Ccr> ccr[kChannels];  // 0x34..0x40 CCR1..CCR4
     reg::Reg<Bdtr> bdtr;       // 0x44 TIM1_BDTR; reserved on TIM2/TIM3
-    reg::Unused dcr;           // 0x48
-    reg::Unused dmar;          // 0x4C
+    reg::Reg<Dcr> dcr;         // 0x48
+    reg::Reg<Dmar> dmar;       // 0x4C
 };
 static_assert(offsetof(Registers, ccer) == 0x20, "RM0091 §18.4.19 register map");
 static_assert(offsetof(Registers, psc) == 0x28, "RM0091 §18.4.19 register map");
@@ -143,9 +152,9 @@ static_assert(offsetof(Registers, ccr) == 0x34, "RM0091 §18.4.19 register map")
 static_assert(offsetof(Registers, dmar) == 0x4C, "RM0091 §18.4.19 register map");
 static_assert(offsetof(Registers, bdtr) == 0x44, "RM0091 §17.4.21 register map");
 
-// TIMn, n = 1, 2 or 3.
+// TIMn, n = 1, 2, 3 or 7 (TIM7: only the counter's registers may be used).
 inline Registers &regs(unsigned n) {
-    return *reinterpret_cast<Registers *>(n == 1 ? kTim1Base : n == 2 ? kTim2Base : kTim3Base);
+    return *reinterpret_cast<Registers *>(n == 1 ? kTim1Base : n == 2 ? kTim2Base : n == 7 ? kTim7Base : kTim3Base);
 }
 
 }  // namespace tim

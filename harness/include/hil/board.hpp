@@ -25,7 +25,7 @@ struct EscWiring {
     unsigned timer = 0;    // TIMn
     unsigned channel = 0;  // 1..4
     BoardPin pin;
-    std::string protocol = "pwm";  // standard servo PWM, 1000-2000 us (the only one modelled)
+    std::string protocol = "pwm";  // pwm, oneshot125, oneshot42, multishot, dshot150/300/600 (runtime/esc_protocol.hpp)
 };
 
 // A sensor chip: its role (what fault targets and events call it), the chip, where it sits.

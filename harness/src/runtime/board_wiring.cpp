@@ -113,22 +113,45 @@ void BoardWiring::wire_analog() {
 
 void BoardWiring::wire_escs() {
     std::vector<Stm32f0Tim *> hooked;
-    for (const EscWiring &e : cfg_.board.escs) {
-        Stm32f0Tim *tim = chip_.timer(e.timer);
-        escs_.push_back({&e, tim, std::to_string(e.motor)});
+    for (const EscWiring &e : cfg_.board.escs)
+        escs_.push_back({&e, chip_.timer(e.timer), std::to_string(e.motor), std::make_unique<EscInput>(e.protocol, cfg_.rig)});
+    for (const Esc &esc : escs_) {
+        Stm32f0Tim *tim = esc.timer;
         if (std::find(hooked.begin(), hooked.end(), tim) != hooked.end()) continue;
         hooked.push_back(tim);
         const std::string name = tim->name();
-        tim->on_wave = [this](Time t, unsigned ch, PwmWave w) {
+        // A DShot timer's CCRs are written by its DMA at every bit: its frames are the events.
+        const bool dshot = std::any_of(escs_.begin(), escs_.end(), [tim](const Esc &x) { return x.timer == tim && x.input->dshot(); });
+        if (dshot && !esc_hold_added_) {
+            esc_hold_ = sched_.add([this](Time t) {
+                plant_.advance_to(t);
+                for (Esc &x : escs_) x.input->expire(t);
+                apply_esc_inputs();
+                hold_escs();
+            });
+            esc_hold_added_ = true;
+        }
+        tim->on_wave = [this, tim, dshot](Time t, unsigned ch, PwmWave w) {
             plant_.advance_to(t);
-            if (log_.recording()) {  // a CCR written in a loop changes the wave each time
+            if (log_.recording() && !dshot) {  // a CCR written in a loop changes the wave each time
                 char b[96];
                 std::snprintf(b, sizeof b, "ch%u high %.3f us period %.3f us", ch + 1, w.high_s * kMicrosecondsPerSecond,
                               w.period_s * kMicrosecondsPerSecond);
                 log_.event(t, "pwm_wave", b);
             }
+            for (Esc &x : escs_) {
+                if (x.timer != tim || x.wiring->channel != ch + 1) continue;
+                const PwmWave pin = routed(x.wiring->pin) ? w : PwmWave{};
+                const std::optional<DshotFrame> f = x.input->on_wave(t, pin);
+                if (f && !f->ok) log_.event(t, "esc_frame_error", "motor " + x.motor + " " + x.input->spec().name + ": " + f->error);
+                else if (f && log_.recording()) log_.event(t, "esc_frame", dshot_frame_text(x.wiring->motor, x.input->spec(), *f));
+                else if (!x.input->dshot() && x.input->spec().protocol != EscProtocol::pwm && log_.recording())
+                    log_.event(t, "esc_command", analog_command_text(x.wiring->motor, x.input->spec(), pin, x.input->command()));
+            }
             apply_esc_inputs();
+            if (dshot) hold_escs();
         };
+        if (dshot) continue;
         tim->on_compare_write = [this, name](Time t, unsigned ch) {
             if (log_.recording()) log_.event(t, "ccr_write", name + " CCR" + std::to_string(ch + 1));
         };
@@ -138,10 +161,17 @@ void BoardWiring::wire_escs() {
     }
 }
 
+void BoardWiring::hold_escs() {
+    Time until = kNever;
+    for (const Esc &x : escs_) until = std::min(until, x.input->hold_until());
+    if (until == kNever) sched_.cancel(esc_hold_);
+    else sched_.at(esc_hold_, until + 1);
+}
+
 void BoardWiring::apply_esc_inputs() {
     for (const Esc &esc : escs_) {
         const EscWiring &e = *esc.wiring;
-        EscPulse p{routed(e.pin) ? esc.timer->wave(e.channel - 1) : PwmWave{}, cfg_.rig.esc_min_pulse_s};
+        EscPulse p{esc.input->plant_wave(routed(e.pin) ? esc.timer->wave(e.channel - 1) : PwmWave{}), cfg_.rig.esc_min_pulse_s};
         faults_.apply(esc.motor, plant_.now(), p);
         plant_.plant().set_esc_input(e.motor - 1, p.wave.high_s, p.wave.period_s);
     }

@@ -11,6 +11,7 @@
 
 #include "board_sensors.hpp"
 #include "bus_probes.hpp"
+#include "esc_protocol.hpp"
 #include "fault_injector.hpp"
 #include "hil/stm32f072.hpp"
 #include "plant_stepper.hpp"
@@ -47,7 +48,9 @@ private:
         const EscWiring *wiring;
         Stm32f0Tim *timer;
         std::string motor;  // its faults' target: "1".."4"
+        std::unique_ptr<EscInput> input;  // its protocol's decoder (runtime/esc_protocol.hpp)
     };
+    void hold_escs();  // the DShot ESCs' command timeout, planned on the scheduler
     I2cBus &i2c_bus(const std::string &bus);
     Stm32f0I2c &i2c_block(const std::string &bus);
     std::function<void(Time, uint8_t)> data_read_event(const char *kind, const char *reg_name, uint8_t reg, uint8_t mask);
@@ -65,6 +68,8 @@ private:
     std::vector<std::unique_ptr<I2cProbe>> i2c_probes_;
     std::unique_ptr<SpiProbe> spi_probe_;
     std::vector<Esc> escs_;
+    Scheduler::Id esc_hold_ = 0;
+    bool esc_hold_added_ = false;
     Stm32f0Usart *link_usart_ = nullptr, *console_usart_ = nullptr;
 };
 

@@ -334,6 +334,7 @@ private:
     bool advancing_ = false;
     bool lock_written_ = false;
     uint32_t burst_index_ = 0;  // DMAR accesses of the current DMA burst (17.3.21)
+    int burst_line_ = -1;       // the DMA request line whose burst is under way (-1: none)
 };
 
 }  // namespace hil
