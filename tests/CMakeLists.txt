@@ -241,9 +241,11 @@ endforeach()
 # The DShot300 board's image (timer + DMA) on the paper cases, on its board.
 add_test(NAME board.paper-rig-dshot.paper_cases_pass
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};gate;${CMAKE_BINARY_DIR}/firmware-paper-rig-dshot/flight.elf;--suite;${CMAKE_SOURCE_DIR}/cases/paper;--board;paper-rig-dshot;--out;${TEST_OUT}/board_paper-rig-dshot;--jobs;1"
+          -DEXPECT_EXIT=0 "-DEXPECT_REGEX=GATE: RELEASABLE: 12 of 12 cases passed" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(board.paper-rig-dshot.paper_cases_pass PROPERTIES LABELS "board;esc" TIMEOUT 600)
 # ... and the PWM image on the DShot board: its ESCs take no frame, the motors never run.
 add_test(NAME board.pwm_image_fails_on_dshot_board
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/fig7_cnf_dshot.yaml;--out;${TEST_OUT}/board_pwm_on_dshot"
           -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL esc.frames = 0" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(board.pwm_image_fails_on_dshot_board PROPERTIES LABELS "board;esc")
 add_test(NAME board.paper_rig_image_fails_on_relocated
