@@ -17,6 +17,7 @@ add_executable(unit_tests
   unit/test_esc_protocol.cpp
   unit/test_stm32f0_comp.cpp
   unit/test_stm32f0_i2c_slave.cpp
+  unit/test_i2c_master_inputs.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp
@@ -101,6 +102,10 @@ hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/esc_frames.yaml IMAGE ${IMAGES
 # PWR and the RTC (RM0091 5, 22): calendar on the LSI, its second against TIM3, alarm A on NVIC line 2.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/rtc_pwr.yaml IMAGE ${IMAGES}/rtc_pwr.elf NAME emulator.rtc_pwr)
 
+# The comparators (RM0091 15): thresholds with hysteresis against the DAC, EXTI 21, tD on TIM2 IC4.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/comp.yaml IMAGE ${IMAGES}/comp.elf NAME emulator.comp)
+# I2C1 as a slave (RM0091 26.4.8) towards the bench's bus master, with clock stretching.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/i2c_slave.yaml IMAGE ${IMAGES}/i2c_slave.elf NAME emulator.i2c_slave)
 # An image without a control loop (issue 17 item 5): no deadline metrics and the summary says
 # why, unless its case asks for them (a deadline.* criterion: then every period is missed).
 add_test(NAME emulator.no_loop_deadline_not_judged

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <sstream>
@@ -46,6 +47,13 @@ const std::vector<InputKey> &input_keys() {
         {"expect", "", 0, 0, "an expect/send step: this text (at most 256 bytes) seen in the USART's TX, after the previous step's"},
         {"send", "", 0, 0, "the step's reply, sent to the USART's RX"},
         {"delay_s", "s", 0, 60, "the step's reply this long after the pattern's last byte (default 0)"},
+        {"i2c_master", "", 0, 0, "the bench as master of this bus (i2c1 or i2c2, named in the board's buses) towards the chip's I2C as a slave"},
+        {"address", "", 0, 1023, "i2c_master: the slave address, 0x00-0x7F (or 0x000-0x3FF with address_bits 10)"},
+        {"address_bits", "", 7, 10, "i2c_master: 7 (default) or 10"},
+        {"write", "", 0, 255, "i2c_master: bytes written after the address with W, 0-255 or 0x00-0xFF; at most 256"},
+        {"read", "", 0, 256, "i2c_master: bytes read (after a repeated START with R if something was written)"},
+        {"bus_hz", "Hz", 1e3, 1e6, "i2c_master: the SCL frequency (default 100000)"},
+        {"stretch_timeout_s", "s", 1e-6, 1, "i2c_master: how long the master waits while the slave stretches SCL (default 0.025)"},
     };
     return keys;
 }
@@ -71,6 +79,7 @@ const std::vector<EntryKind> &entry_kinds() {
         {"sweep", {"at_s", "pin", "signal", "from_hz", "to_hz"}, {"until_s"}},
         {"send", {"at_s", "usart"}, {"text", "bytes"}},
         {"expect", {"usart", "expect", "send"}, {"delay_s"}},
+        {"i2c_master", {"at_s", "i2c_master", "address"}, {"write", "read", "bus_hz", "address_bits", "stretch_timeout_s"}},
     };
     return kinds;
 }
@@ -239,11 +248,12 @@ private:
     void entry(const YAML::Node &n) {
         if (!n.IsMap()) r_.fail(n, "an input is a mapping ({at_s: 0.1, pin: PC5, level: low}, ...)");
         const EntryKind *kind = nullptr;
-        const char *kind_name = n["level"]     ? "level"
-                                : n["press_s"] ? "press"
-                                : n["expect"]  ? "expect"
-                                : n["usart"]   ? "send"
-                                               : nullptr;
+        const char *kind_name = n["level"]        ? "level"
+                                : n["press_s"]    ? "press"
+                                : n["expect"]     ? "expect"
+                                : n["usart"]      ? "send"
+                                : n["i2c_master"] ? "i2c_master"
+                                                  : nullptr;
         if (n["signal"]) {
             const std::string s = r_.text(n["signal"], "signal", 16);
             if (s != "square" && s != "pwm" && s != "pulses" && s != "sweep")
@@ -252,7 +262,7 @@ private:
             kind_name = signal_kind_.c_str();
         }
         if (!kind_name)
-            r_.fail(n, "an input needs one of 'level', 'press_s', 'signal' (a pin), or 'usart' with 'text'/'bytes' or 'expect'");
+            r_.fail(n, "an input needs one of 'level', 'press_s', 'signal' (a pin), 'usart' with 'text'/'bytes' or 'expect', or 'i2c_master'");
         for (const auto &k : entry_kinds())
             if (kind_name == std::string(k.name)) kind = &k;
         std::vector<std::string> allowed(kind->required.begin(), kind->required.end());
@@ -262,7 +272,65 @@ private:
             if (!n[k]) r_.fail(n, std::string("a ") + kind->name + " input needs '" + k + "'");
         const std::string kn = kind->name;
         if (kn == "send" || kn == "expect") return serial_entry(n, kn);
+        if (kn == "i2c_master") return i2c_master_entry(n);
         pin_entry(n, kn);
+    }
+
+    // A number as datasheets write it (0x42) or in decimal, whole, within [min, max].
+    unsigned whole(const YAML::Node &x, const char *key, double min, double max) {
+        const std::string t = x.IsScalar() ? x.Scalar() : "";
+        if (t.size() > 2 && t.size() <= 6 && (t.rfind("0x", 0) == 0 || t.rfind("0X", 0) == 0) &&
+            t.find_first_not_of("0123456789abcdefABCDEF", 2) == std::string::npos) {
+            const unsigned long v = std::stoul(t.substr(2), nullptr, 16);
+            if (v < min || v > max) r_.fail(x, std::string("'") + key + "' is " + t + ", out of its range [" + std::to_string(static_cast<int>(min)) + ", " + std::to_string(static_cast<int>(max)) + "]");
+            return static_cast<unsigned>(v);
+        }
+        const double v = r_.number(x, key, min, max);
+        if (v != std::floor(v)) r_.fail(x, std::string("'") + key + "' is a whole number");
+        return static_cast<unsigned>(v);
+    }
+
+    // The bench as the bus's master (I2cBenchMaster): the bus as the board wires it, the address
+    // in its range, the bytes; logged as one input action, the outcome an i2c_master event.
+    void i2c_master_entry(const YAML::Node &n) {
+        I2cMasterInput m;
+        const std::string bus = lower(r_.text(n["i2c_master"], "i2c_master", 8));
+        if (bus != "i2c1" && bus != "i2c2") r_.fail(n["i2c_master"], "'i2c_master' is i2c1 or i2c2 (the bus), not " + r_.quoted(bus));
+        const BusWiring *w = c_.board.bus(bus);
+        if (!w || !w->scl.wired() || !w->sda.wired())
+            r_.fail(n["i2c_master"], "board " + c_.board.name + " does not wire " + bus + " (its buses: give " + bus + ": {scl: PIN, sda: PIN})");
+        m.bus = bus == "i2c1" ? 1 : 2;
+        m.scl = w->scl;
+        m.sda = w->sda;
+        m.at_ns = ns_from_seconds(num(n, "at_s"));
+        const unsigned bits = n["address_bits"] ? whole(n["address_bits"], "address_bits", 7, 10) : 7;
+        if (bits != 7 && bits != 10) r_.fail(n["address_bits"], "'address_bits' is 7 or 10");
+        m.ten_bit = bits == 10;
+        m.address = static_cast<uint16_t>(whole(n["address"], "address", 0, m.ten_bit ? 1023 : 127));
+        if (n["write"]) {
+            if (!n["write"].IsSequence()) r_.fail(n["write"], "'write' is a list of bytes 0-255 (or 0x00-0xFF)");
+            if (n["write"].size() > kMaxI2cBytes) r_.fail(n["write"], "'write' holds at most " + std::to_string(kMaxI2cBytes) + " bytes");
+            for (const auto &x : n["write"]) m.write.push_back(static_cast<uint8_t>(whole(x, "write", 0, 255)));
+        }
+        m.read = n["read"] ? whole(n["read"], "read", 0, kMaxI2cBytes) : 0;
+        if (n["bus_hz"]) m.bus_hz = num(n, "bus_hz");
+        if (n["stretch_timeout_s"]) m.stretch_timeout_ns = ns_from_seconds(num(n, "stretch_timeout_s"));
+        std::ostringstream what;
+        char addr[8];
+        std::snprintf(addr, sizeof addr, "0x%0*X", m.ten_bit ? 3 : 2, m.address);
+        what << "i2c_master I2C" << m.bus << " " << addr;
+        if (!m.write.empty()) {
+            what << " write";
+            for (uint8_t b : m.write) {
+                char h[4];
+                std::snprintf(h, sizeof h, "%02X", b);
+                what << " " << h;
+            }
+        }
+        if (m.read) what << " read " << m.read;
+        what << " at " << m.bus_hz << " Hz";
+        m.what = what.str();
+        c_.inputs.i2c_masters.push_back(m);
     }
 
     void pin_entry(const YAML::Node &n, const std::string &kind) {
@@ -491,7 +559,12 @@ std::string inputs_schema_markdown() {
          "line, a USART pin of the board, an LED, a debug pin); two actions on one pin may not overlap. Each action is an `input` "
          "event in events.tsv (a signal one line, not one per edge). At most "
       << kMaxInputs << " actions, " << kMaxInputEdges << " edges and " << kMaxSerialBytes
-      << " bytes a run. `serial_ports: {usartN: {rx: PIN, tx: PIN, baud: B}}` gives a USART's pins the board does not "
+      << " bytes a run. An `i2c_master` action makes the bench the master of a bus the board wires, towards the chip's "
+         "I2C in slave mode: START, the address with W and the `write` bytes, then (a repeated START) R and `read` bytes "
+         "(ACKing all but the last), STOP, at `bus_hz`; it waits while the slave stretches SCL, at most `stretch_timeout_s`. "
+         "Its outcome is one `i2c_master` event (`I2C1 0x42 wrote 01 read 11 22`, `NACK on the address`, `timeout: ...`, or "
+         "`not made: ...` when SCL/SDA are not routed to the I2C); transactions on one bus run one after another. "
+         "`serial_ports: {usartN: {rx: PIN, tx: PIN, baud: B}}` gives a USART's pins the board does not "
          "wire (each checked against the MCU's AF table) and the bench's baud (the link's: the board's); bytes go "
          "one 8N1 frame after another, and reach the USART only while its RX pin is routed to it (else `uart_rx_lost`). "
          "An expect/send list runs in order per USART.\n";

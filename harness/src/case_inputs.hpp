@@ -18,6 +18,7 @@ constexpr size_t kMaxInputs = 256;              // entries of `inputs`
 constexpr size_t kMaxSerialBytes = 65536;       // every byte the inputs send, together
 constexpr size_t kMaxSerialText = 4096;         // one entry's text, bytes or reply
 constexpr size_t kMaxExpectText = 256;          // one expected pattern
+constexpr unsigned kMaxI2cBytes = 256;          // an i2c_master action's write or read
 
 // Reads `inputs` and `serial_ports` of the case's root into c.inputs (after the board, the
 // duration and `link` are known).

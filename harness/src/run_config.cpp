@@ -68,7 +68,16 @@ json inputs_json(const RunInputs &in) {
     for (const auto &s : in.sends) sends.push_back({{"usart", s.usart}, {"at_ns", s.at_ns}, {"bytes", s.bytes}, {"what", s.what}});
     for (const auto &e : in.expects)
         expects.push_back({{"usart", e.usart}, {"expect", e.expect}, {"send", e.send}, {"delay_ns", e.delay_ns}, {"what", e.what}});
-    return {{"pins", pins}, {"ports", ports}, {"sends", sends}, {"expects", expects}};
+    json j = {{"pins", pins}, {"ports", ports}, {"sends", sends}, {"expects", expects}};
+    if (!in.i2c_masters.empty()) {  // only then: run.json of a case without one stays as it was
+        json masters = json::array();
+        for (const auto &m : in.i2c_masters)
+            masters.push_back({{"bus", m.bus}, {"scl", pin_json(m.scl)}, {"sda", pin_json(m.sda)}, {"at_ns", m.at_ns},
+                               {"address", m.address}, {"ten_bit", m.ten_bit}, {"write", m.write}, {"read", m.read},
+                               {"bus_hz", m.bus_hz}, {"stretch_timeout_ns", m.stretch_timeout_ns}, {"what", m.what}});
+        j["i2c_masters"] = masters;
+    }
+    return j;
 }
 
 RunInputs inputs_from(const json &j) {
@@ -100,6 +109,22 @@ RunInputs inputs_from(const json &j) {
     for (const auto &e : j.at("expects"))
         in.expects.push_back({e.at("usart").get<unsigned>(), e.at("expect").get<std::string>(), e.at("send").get<std::vector<uint8_t>>(),
                               e.at("delay_ns").get<int64_t>(), e.at("what").get<std::string>()});
+    if (j.contains("i2c_masters"))
+        for (const auto &m : j.at("i2c_masters")) {
+            I2cMasterInput x;
+            x.bus = m.at("bus").get<unsigned>();
+            x.scl = pin_from(m.at("scl"));
+            x.sda = pin_from(m.at("sda"));
+            x.at_ns = m.at("at_ns").get<int64_t>();
+            x.address = m.at("address").get<uint16_t>();
+            x.ten_bit = m.at("ten_bit").get<bool>();
+            x.write = m.at("write").get<std::vector<uint8_t>>();
+            x.read = m.at("read").get<unsigned>();
+            x.bus_hz = m.at("bus_hz").get<double>();
+            x.stretch_timeout_ns = m.at("stretch_timeout_ns").get<int64_t>();
+            x.what = m.at("what").get<std::string>();
+            in.i2c_masters.push_back(x);
+        }
     return in;
 }
 

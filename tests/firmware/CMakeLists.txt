@@ -29,6 +29,14 @@ target_link_options(rtc_pwr PRIVATE ${link_flags})
 add_executable(esc_frames esc_frames.c testlib.c)
 target_compile_options(esc_frames PRIVATE ${common_flags})
 target_link_options(esc_frames PRIVATE ${link_flags})
+# The comparators against the DAC (RM0091 15).
+add_executable(comp comp.c testlib.c)
+target_compile_options(comp PRIVATE ${common_flags})
+target_link_options(comp PRIVATE ${link_flags})
+# I2C1 as a slave at 0x42 towards the bench's master (RM0091 26.4.8).
+add_executable(i2c_slave i2c_slave.c testlib.c)
+target_compile_options(i2c_slave PRIVATE ${common_flags})
+target_link_options(i2c_slave PRIVATE ${link_flags})
 # The clock walks switch SYSCLK through the shared walk (clocks.c).
 foreach(image clock_walk clock_walk2)
   target_sources(${image} PRIVATE clocks.c)

@@ -78,12 +78,28 @@ struct SerialExpect {
     std::string what;
 };
 
+// A transaction the bench makes as the master of an I2C bus (a case's i2c_master input)
+// towards the chip's I2C in slave mode, on the bus's SCL/SDA pins as the board wires them.
+struct I2cMasterInput {
+    unsigned bus = 1;  // I2C1 or I2C2
+    BoardPin scl, sda;
+    int64_t at_ns = 0;
+    uint16_t address = 0;
+    bool ten_bit = false;
+    std::vector<uint8_t> write;
+    unsigned read = 0;
+    double bus_hz = 100e3;
+    int64_t stretch_timeout_ns = 25'000'000;
+    std::string what;  // the event log's text
+};
+
 struct RunInputs {
     std::vector<PinInput> pins;
     std::vector<SerialPort> ports;
     std::vector<SerialSend> sends;
     std::vector<SerialExpect> expects;
-    bool empty() const { return pins.empty() && sends.empty() && expects.empty(); }
+    std::vector<I2cMasterInput> i2c_masters;
+    bool empty() const { return pins.empty() && sends.empty() && expects.empty() && i2c_masters.empty(); }
 };
 
 struct RunConfig {

@@ -43,6 +43,31 @@ void InputDriver::start(Scheduler &sched) {
         run.id = sched.add([this, &run](Time t) { edge(run, t); });
         if (run.edges) sched.at(run.id, pin_edge(*run.in, 0).t_ns);
     }
+    std::vector<const I2cMasterInput *> transactions;  // each bus's in time order (the case's order for a tie)
+    for (const I2cMasterInput &m : inputs_.i2c_masters) transactions.push_back(&m);
+    std::stable_sort(transactions.begin(), transactions.end(),
+                     [](const I2cMasterInput *a, const I2cMasterInput *b) { return a->at_ns < b->at_ns; });
+    for (const I2cMasterInput *mp : transactions) {
+        const I2cMasterInput &m = *mp;
+        auto &master = i2c_masters_[m.bus - 1];
+        if (!master) {
+            Stm32f0I2c &i2c = m.bus == 1 ? chip_.i2c1 : chip_.i2c2;
+            const BoardPin scl = m.scl, sda = m.sda;
+            master = std::make_unique<I2cBenchMaster>(m.bus == 1 ? "I2C1" : "I2C2", sched, log_, i2c, [this, scl, sda] {
+                return chip_.gpio[scl.port]->routed(scl.pin, scl.af) && chip_.gpio[sda.port]->routed(sda.pin, sda.af);
+            });
+        }
+        log_.event(m.at_ns, "input", m.what);
+        I2cMasterTransfer t;
+        t.address = m.address;
+        t.ten_bit = m.ten_bit;
+        t.write = m.write;
+        t.read = m.read;
+        t.bus_hz = m.bus_hz;
+        t.stretch_timeout = m.stretch_timeout_ns;
+        t.at = m.at_ns;
+        master->submit(t);
+    }
     for (Line &line : lines_) {
         line.id = sched.add([this, &line](Time t) { service(line, t); });
         for (const SerialSend &s : inputs_.sends)
@@ -61,6 +86,8 @@ void InputDriver::start(Scheduler &sched) {
 void InputDriver::stop(Scheduler &sched) {
     for (const PinRun &run : pins_) sched.cancel(run.id);
     for (const Line &line : lines_) sched.cancel(line.id);
+    for (auto &m : i2c_masters_)
+        if (m) m->stop();
 }
 
 void InputDriver::after_reset(Time t) {

@@ -2,14 +2,17 @@
 // The bench as signal generator and serial terminal: the case's pin inputs driven onto the
 // GPIO pins edge by edge at their virtual times (so EXTI and the timers' inputs see them),
 // and the case's bytes into USART RX pins, at times or in reply to what the USART's TX sent
-// (an expect/send list). Each action is one `input` event.
+// (an expect/send list), and I2C transactions as the master of a bus towards the chip's I2C
+// in slave mode. Each action is one `input` event.
 #pragma once
 #include <array>
 #include <deque>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "hil/i2c_bench_master.hpp"
 #include "hil/run_config.hpp"
 #include "hil/stm32f072.hpp"
 
@@ -67,6 +70,8 @@ private:
     Scheduler *sched_ = nullptr;
     std::vector<PinRun> pins_;
     std::deque<Line> lines_;  // stable addresses: the TX hooks hold them
+    // The bench as master of I2C1 and I2C2 (index bus - 1), made for a case that uses them.
+    std::array<std::unique_ptr<I2cBenchMaster>, 2> i2c_masters_;
     std::array<std::array<int, 16>, 6> held_;
 };
 
