@@ -6,12 +6,12 @@ target_link_libraries(hil_runconfig PUBLIC hil_plant hil_peripherals nlohmann_js
 target_sources(hil_runconfig PRIVATE src/runtime/esc_protocol.cpp)  # ESC protocols: the board loader's and the session's decoders
 
 # The library QEMU's hil-bridge loads: chip models + sensors + rig + recorder.
-add_library(hilrig SHARED src/session.cpp src/capped_file.cpp src/bridge_entry.cpp src/runtime/board_sensors.cpp src/runtime/board_wiring.cpp src/runtime/fault_injector.cpp src/runtime/fault_types.cpp src/runtime/finding_report.cpp src/runtime/input_driver.cpp src/runtime/firmware_reports.cpp src/runtime/link_partner.cpp src/runtime/plant_stepper.cpp src/runtime/recorder.cpp src/runtime/run_status.cpp)
+add_library(hilrig SHARED src/session.cpp src/capped_file.cpp src/bridge_entry.cpp src/runtime/board_sensors.cpp src/runtime/board_wiring.cpp src/runtime/fault_injector.cpp src/runtime/fault_types.cpp src/runtime/finding_report.cpp src/runtime/input_driver.cpp src/runtime/firmware_reports.cpp src/runtime/link_partner.cpp src/runtime/pin_observer.cpp src/runtime/plant_stepper.cpp src/runtime/recorder.cpp src/runtime/run_status.cpp)
 target_link_libraries(hilrig PRIVATE hil_runconfig)
 set_target_properties(hilrig PROPERTIES CXX_VISIBILITY_PRESET hidden)
 
 # The harness: cases, images, emulator runs, evaluation; and its CLI.
-add_library(hil_core STATIC src/yaml_reader.cpp src/board_file.cpp src/board_header.cpp src/case_file.cpp src/case_inputs.cpp src/image.cpp src/evaluate.cpp src/bundle_report.cpp src/export.cpp src/report.cpp src/identify.cpp src/plot.cpp src/runner.cpp src/pattern.cpp src/children.cpp src/shards.cpp)
+add_library(hil_core STATIC src/yaml_reader.cpp src/board_file.cpp src/board_header.cpp src/case_file.cpp src/case_inputs.cpp src/image.cpp src/evaluate.cpp src/pin_timeline.cpp src/pin_criteria.cpp src/bundle_report.cpp src/export.cpp src/report.cpp src/identify.cpp src/plot.cpp src/runner.cpp src/pattern.cpp src/children.cpp src/shards.cpp)
 target_sources(hil_core PRIVATE src/image_trailer.cpp)  # the gate's image trailer check
 target_include_directories(hil_core PUBLIC src ${CMAKE_SOURCE_DIR}/firmware/link)
 pkg_check_modules(RE2 REQUIRED IMPORTED_TARGET re2)

@@ -11,6 +11,7 @@ add_executable(unit_tests
   unit/test_stm32f0_crc.cpp unit/test_stm32f0_spi.cpp unit/test_stm32f0_adc.cpp unit/test_stm32f0_dac.cpp
   unit/test_fault_types.cpp unit/test_run_records.cpp unit/test_link_partner.cpp unit/test_board_runtime.cpp
   unit/test_case_inputs.cpp
+  unit/test_pin_timeline.cpp
   unit/test_stm32f0_usart_frames.cpp
   unit/test_stm32f0_rtc.cpp
   unit/test_stm32f0_pwr.cpp
@@ -27,6 +28,7 @@ add_executable(unit_tests
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/fault_types.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/finding_report.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/firmware_reports.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/link_partner.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/input_driver.cpp
+  ${CMAKE_SOURCE_DIR}/harness/src/runtime/pin_observer.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/plant_stepper.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/recorder.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/run_status.cpp)
 target_include_directories(unit_tests PRIVATE unit ${CMAKE_SOURCE_DIR}/harness/src ${CMAKE_SOURCE_DIR}/firmware/link
@@ -94,6 +96,7 @@ foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma hal_poll
 endforeach()
 # The ADC (RM0091 13) with the temperature sensor, VREFINT and a pin the board drives.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/adc.yaml IMAGE ${IMAGES}/adc.elf NAME emulator.adc)
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/pins.yaml IMAGE ${IMAGES}/pins.elf NAME emulator.pins)
 # USART2 frame formats (RM0091 27): parity, 9 bits, half-duplex, CMF, RTOF, PE from the bench.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/usart_frames.yaml IMAGE ${IMAGES}/usart_frames.elf NAME emulator.usart_frames)
 # ESC protocols at the pins: DShot frames from TIM3's DMA burst (good, wrong CRC, 15 bits,
@@ -150,6 +153,14 @@ add_test(NAME harness.truncated_elf_exits_2
 add_test(NAME harness.fault_without_value_exits_2
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/fault_without_value.yaml;--out;${TEST_OUT}/fault_without_value"
           -DEXPECT_EXIT=2 "-DEXPECT_REGEX=fault_without_value.yaml:5: 'weak_motor' needs 'value' \\[fraction\\]" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+# Pin criteria (pin_criteria.hpp): one that cannot hold fails and names itself; an unknown pin is refused.
+add_test(NAME harness.pin_criterion_fails
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/pins_wrong.yaml;--image;${IMAGES}/pins.elf;--out;${TEST_OUT}/pins_wrong"
+          -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL pins.ld3_red.toggle_interval_ms.max = 100, limit <= 50" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+add_test(NAME harness.pin_unknown_exits_2
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/pin_unknown.yaml;--out;${TEST_OUT}/pin_unknown"
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=pin_unknown.yaml:7: 'ld9_purple' is neither a pin \\(PA0-PF15\\) nor a pin the board stm32f072b-disco names" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(harness.pin_criterion_fails harness.pin_unknown_exits_2 PROPERTIES LABELS harness)
 set_tests_properties(harness.failing_criterion_exits_1 harness.unknown_key_exits_2 harness.out_of_range_exits_2 harness.fault_without_value_exits_2
   harness.truncated_elf_exits_2 PROPERTIES LABELS harness)
 

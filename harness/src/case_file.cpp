@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "pin_criteria.hpp"
 #include "link_protocol.hpp"
 #include "board_file.hpp"
 #include "case_inputs.hpp"
@@ -449,7 +450,7 @@ const std::vector<CaseKeySpec> &case_key_specs() {
         number("max_bundle_mb", &Case::max_bundle_bytes, "MiB", 1.0, 262144.0, 1024.0, "cap on all the recorded files together, likewise")
             .scaled(1u << 20),
         own_code("criteria", "mapping metric: {min, max}", "criteria below", "{}",
-            "what the run must show; console / events: {match, never, from_s, to_s}"),
+            "what the run must show; console / events: {match, never, from_s, to_s}; pins, latency: see Pin criteria"),
     };
     return keys;
 }
@@ -572,6 +573,7 @@ std::string case_schema_markdown() {
          "parameter read back, `console: {match: RE, never: RE, from_s: S, to_s: S}` on the console USART (the link's unless the board names one), and `events: {...}` "
          "the same on the event log, one line `kind detail` an event (events.tsv without its times):\n\n";
     for (const auto &m : criterion_metrics()) o << "- `" << m << "`\n";
+    o << pin_criteria_schema_markdown();
     return o.str();
 }
 
@@ -742,6 +744,14 @@ void load_criteria(const Reader &r, const YAML::Node &cr, Case &c) {
     const std::set<std::string> known(criterion_metrics().begin(), criterion_metrics().end());
     for (const auto &kv : cr) {
         const std::string k = kv.first.Scalar();
+        if (k == "pins") {
+            load_pin_criteria(r, kv.second, c);
+            continue;
+        }
+        if (k == "latency") {
+            load_latency_criteria(r, kv.second, c);
+            continue;
+        }
         if (k == "console" || k == "events") {
             r.only(kv.second, "criterion " + k, {"match", "never", "from_s", "to_s"});
             Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, 0, 1e300, kv.first.Mark().line + 1};

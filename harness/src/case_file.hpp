@@ -35,6 +35,25 @@ struct Criterion {
     int line = 0;
 };
 
+// A pin criterion (`criteria: pins: NAME: {...}`, pin_criteria.hpp): the measurements of one
+// pin over a window, judged by the Criterion rows it adds (pins.NAME.period_ms.max, ...).
+struct PinCriterion {
+    std::string key;  // as the case names it: a board name (ld3_red) or a pin (PC6)
+    BoardPin pin;
+    double from_s = 0, to_s = 0;
+    std::vector<std::pair<double, int>> levels;  // level_at: (t_s, 0 or 1)
+};
+enum class EdgeDir { rising, falling, any };
+// A latency criterion (`criteria: latency: NAME: {...}`): from each edge of a pin, or each
+// event of a kind, to the next edge of another pin.
+struct LatencyCriterion {
+    std::string name;
+    BoardPin from, to;
+    std::string from_event;  // the event kind, when `from` is `event:KIND`
+    EdgeDir from_edge = EdgeDir::rising, to_edge = EdgeDir::rising;
+    double from_s = 0, to_s = 0;
+};
+
 // A case as loaded. The members a scalar top-level key sets (duration_s, mode, ...) take their
 // value and their default from that key's row of case_key_specs(); Case() holds every default.
 struct Case {
@@ -78,6 +97,8 @@ struct Case {
     std::vector<FaultSpec> faults;
     RunInputs inputs;                         // levels, presses, signals, serial bytes (case_inputs.hpp)
     std::vector<Criterion> criteria;
+    std::vector<PinCriterion> pin_criteria;         // what the pins.* criteria measure
+    std::vector<LatencyCriterion> latency_criteria; // what the latency.* criteria measure
     // Caps on what the run records: each bundle file, and the bundle as a whole (bytes).
     uint64_t max_file_bytes;
     uint64_t max_bundle_bytes;

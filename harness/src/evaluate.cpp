@@ -20,6 +20,7 @@
 
 #include "link_protocol.hpp"
 #include "pattern.hpp"
+#include "pin_criteria.hpp"
 
 namespace hil {
 using nlohmann::json;
@@ -134,7 +135,7 @@ const std::vector<std::string> &timing_event_kinds() {
     return kinds;
 }
 
-std::vector<Event> read_events(const std::string &path, const std::vector<std::string> &kinds) {
+std::vector<Event> read_events(const std::string &path, const std::vector<std::string> &kinds, bool details) {
     std::vector<Event> ev;
     ev.reserve(kinds.empty() ? 1u << 16 : 1u << 14);
     bool header = true;
@@ -145,7 +146,7 @@ std::vector<Event> read_events(const std::string &path, const std::vector<std::s
         if (b == std::string_view::npos) return;
         const std::string_view kind = line.substr(a + 1, b - a - 1);
         if (!kinds.empty() && std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) return;
-        Event e{0, std::string(kind), kinds.empty() ? std::string(line.substr(b + 1)) : std::string()};
+        Event e{0, std::string(kind), kinds.empty() || details ? std::string(line.substr(b + 1)) : std::string()};
         std::from_chars(line.data(), line.data() + a, e.t_ns);
         ev.push_back(std::move(e));
     });
@@ -479,6 +480,9 @@ json metrics_of(const std::string &dir, const Case &c, const Trace &tr, const Pi
     m["telemetry_frames"] = status.value("telemetry_frames", 0);
     m["capped"] = status.value("capped", json::array());
     m["case"] = c.name;
+    const json pm = pin_metrics(read_events(dir + "/events.tsv", pin_metric_event_kinds(c), true), c);
+    m["pins"] = pm["pins"];
+    m["latency"] = pm["latency"];
     return m;
 }
 }  // namespace

@@ -73,8 +73,9 @@ Evaluation evaluate(const std::string &bundle_dir, const Case &c);
 Verdict judge(const nlohmann::json &metrics, const std::vector<UartByte> &console, const std::vector<Event> &events,
               const Case &c);
 // Sorted by time; empty if missing. With `kinds`, only events of those kinds (the timing
-// metrics need three of dozens, and the log has tens of thousands of lines a run).
-std::vector<Event> read_events(const std::string &path, const std::vector<std::string> &kinds = {});
+// metrics need three of dozens, and the log has tens of thousands of lines a run), and then
+// without their details unless asked.
+std::vector<Event> read_events(const std::string &path, const std::vector<std::string> &kinds = {}, bool details = false);
 // The kinds the pin timing (period_latencies_us, the deadline metrics) reads.
 const std::vector<std::string> &timing_event_kinds();
 std::vector<UartByte> read_uart(const std::string &path);  // empty if missing

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Bundle export (export.hpp). The VCD holds what a logic analyser on the board would
-// capture: the four ESC PWM pins (edges from the timer's period and pulse, rising at each
-// update event that loaded them), the link USART's TX at bit level (start, 8 data bits LSB first,
+// capture: every pin the chip drove (the pin log: GPIO outputs, timer channels with their
+// polarity, phase and dead time, named as the board names them), the link USART's TX at bit level (start, 8 data bits LSB first,
 // stop), every NVIC input line the models drove, and
 // each sensor I2C bus's SCL and SDA at wire level (from the bus analyser's segments). The trace-event
 // JSON has a track per activity.
@@ -19,9 +19,11 @@
 #include "case_file.hpp"
 #include "runner.hpp"
 #include "evaluate.hpp"
+#include "pin_timeline.hpp"
 
 namespace hil {
 namespace {
+constexpr size_t kMaxPinChanges = 2000000;  // per pin: a VCD stays one a viewer opens
 
 // One frame's bit time: back-to-back bytes are one frame (10 bits) apart.
 double uart_bit_ns(const std::vector<UartByte> &bytes) {
@@ -35,38 +37,46 @@ double uart_bit_ns(const std::vector<UartByte> &bytes) {
 
 class Vcd {
 public:
-    char add(const std::string &name) {
-        const char id = static_cast<char>('!' + names_.size());
-        names_.push_back({id, name});
+    // A signal; its identifier code is one or more printable characters (IEEE 1364 18.2.1).
+    std::string add(const std::string &name, char initial) {
+        std::string id;
+        for (size_t n = names_.size();; n = n / 94 - 1) {
+            id += static_cast<char>('!' + n % 94);
+            if (n < 94) break;
+        }
+        names_.push_back({id, name, initial});
         return id;
     }
-    void change(int64_t t, char id, int v) { changes_.push_back({t, id, v}); }
+    void change(int64_t t, const std::string &id, int v) { changes_.push_back({t, id, v}); }  // v < 0: undriven
     size_t write(const std::string &path) {
         std::stable_sort(changes_.begin(), changes_.end(), [](const Change &a, const Change &b) { return a.t < b.t; });
         std::ofstream out(path);
         out << "$comment hilbench bundle pins (hil export) $end\n$timescale 1 ns $end\n$scope module board $end\n";
-        for (const auto &[id, name] : names_) out << "$var wire 1 " << id << " " << name << " $end\n";
+        for (const auto &s : names_) out << "$var wire 1 " << s.id << " " << s.name << " $end\n";
         out << "$upscope $end\n$enddefinitions $end\n#0\n$dumpvars\n";
-        for (const auto &[id, name] : names_)  // idle lines: UART TX and the I2C lines are high
-            out << (name.rfind("usart", 0) == 0 || name.rfind("i2c", 0) == 0 ? '1' : '0') << id << "\n";
+        for (const auto &s : names_) out << s.initial << s.id << "\n";
         out << "$end\n";
         int64_t last = -1;
         for (const auto &c : changes_) {
             if (c.t != last) out << "#" << c.t << "\n";
             last = c.t;
-            out << c.v << c.id << "\n";
+            out << (c.v < 0 ? 'z' : static_cast<char>('0' + c.v)) << c.id << "\n";
         }
         if (!out) throw InputError("cannot write " + path);
         return changes_.size();
     }
 
 private:
+    struct Signal {
+        std::string id, name;
+        char initial;
+    };
     struct Change {
         int64_t t;
-        char id;
+        std::string id;
         int v;
     };
-    std::vector<std::pair<char, std::string>> names_;
+    std::vector<Signal> names_;
     std::vector<Change> changes_;
 };
 
@@ -83,54 +93,30 @@ ExportCounts export_bundle(const std::string &dir) {
 
     // --- pins.vcd ---
     Vcd vcd;
-    char esc[kRigMotors];
-    for (unsigned m = 0; m < kRigMotors; ++m) esc[m] = vcd.add("esc" + std::to_string(m + 1) + "_pwm");
     const std::string link_name = "usart" + std::to_string(board.link.usart ? board.link.usart : 1);
-    const char utx = vcd.add(link_name + "_tx");
-    std::map<int, char> irq_id;
+    const std::string utx = vcd.add(link_name + "_tx", '1');  // idle high
+    std::map<int, std::string> irq_id;
     for (const auto &e : ev)
         if (e.kind == "irq") {
             const int line = std::atoi(e.detail.c_str() + 5);
-            if (!irq_id.count(line)) irq_id[line] = 0;
+            if (!irq_id.count(line)) irq_id[line] = "";
         }
-    for (auto &[line, id] : irq_id) id = vcd.add("nvic_irq" + std::to_string(line));
+    for (auto &[line, id] : irq_id) id = vcd.add("nvic_irq" + std::to_string(line), '0');
     // Each I2C bus a sensor sits on: its two lines, and the addresses on it.
-    std::map<std::string, std::pair<char, char>> bus_lines;
-    std::map<unsigned, std::pair<char, char>> lines_of_address;
+    std::map<std::string, std::pair<std::string, std::string>> bus_lines;  // idle high
+    std::map<unsigned, std::pair<std::string, std::string>> lines_of_address;
     for (const SensorWiring &s : board.sensors) {
         if (s.bus.rfind("i2c", 0) != 0) continue;
-        if (!bus_lines.count(s.bus)) bus_lines[s.bus] = {vcd.add(s.bus + "_scl"), vcd.add(s.bus + "_sda")};
+        if (!bus_lines.count(s.bus)) bus_lines[s.bus] = {vcd.add(s.bus + "_scl", '1'), vcd.add(s.bus + "_sda", '1')};
         lines_of_address[s.address] = bus_lines[s.bus];
     }
-    // Each channel's wave drives the ESC of the motor the board wires to it (pwm_wave events
-    // name the channel, not the timer: a board with ESCs on two timers is drawn by the first).
-    std::map<unsigned, int> motor_of;  // channel -> motor index
-    for (const EscWiring &e : board.escs) motor_of.emplace(e.channel, static_cast<int>(e.motor) - 1);
-    // PWM: each wave holds until the next wave of its channel.
-    struct Wave { int64_t t; double high_ns, period_ns; };
-    std::vector<Wave> waves[kRigMotors];
-    for (const auto &e : ev) {
-        unsigned ch = 0;
-        double high = 0, period = 0;
-        if (e.kind == "pwm_wave" && std::sscanf(e.detail.c_str(), "ch%u high %lf us period %lf us", &ch, &high, &period) == 3 &&
-            motor_of.count(ch))
-            waves[motor_of.at(ch)].push_back({e.t_ns, high * 1e3, period * 1e3});
-    }
-    for (unsigned m = 0; m < kRigMotors; ++m) {
-        for (size_t i = 0; i < waves[m].size(); ++i) {
-            const Wave &w = waves[m][i];
-            const int64_t until = i + 1 < waves[m].size() ? waves[m][i + 1].t : end_ns;
-            if (w.period_ns <= 0 || w.high_ns <= 0) {
-                vcd.change(w.t, esc[m], 0);
-                continue;
-            }
-            for (double k = 0;; ++k) {
-                const int64_t rise = w.t + static_cast<int64_t>(k * w.period_ns);
-                if (rise >= until) break;
-                vcd.change(rise, esc[m], 1);
-                vcd.change(std::min<int64_t>(until, rise + static_cast<int64_t>(w.high_ns)), esc[m], 0);
-            }
-        }
+    // Every pin the chip drove (the pin log, runtime/pin_observer.hpp), named as the board
+    // names it (ld3_red_PC6; the ESC inputs escN_pwm), undriven stretches as z.
+    for (const auto &[pin, history] : pin_histories(ev)) {
+        const std::string label = pin_label(board, pin);
+        const bool esc = label.size() == 4 && label.rfind("esc", 0) == 0;
+        const std::string id = vcd.add(esc ? label + "_pwm" : label == pin ? pin : label + "_" + pin, 'z');
+        for (const PinChange &c : pin_changes(history, 0, end_ns, kMaxPinChanges)) vcd.change(c.t_ns, id, c.level);
     }
     // The link's TX: the recorded time is the end of the stop bit.
     const double bit = uart_bit_ns(tx);

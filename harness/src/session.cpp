@@ -92,6 +92,10 @@ void Session::wire_board() {
     wiring_->wire_sensors();
     wiring_->wire_escs();
     wiring_->wire_analog();
+    if (recorder_.recording()) {
+        pins_.emplace(*chip_, *this);
+        pins_->wire();
+    }
     wiring_->wire_link(
         [this](Time t, uint8_t b) {
             recorder_.link_byte(t, b);

@@ -20,6 +20,7 @@
 #include "runtime/firmware_reports.hpp"
 #include "runtime/input_driver.hpp"
 #include "runtime/link_partner.hpp"
+#include "runtime/pin_observer.hpp"
 #include "runtime/plant_stepper.hpp"
 #include "runtime/recorder.hpp"
 
@@ -69,6 +70,7 @@ private:
     FirmwareReports firmware_;
     std::unique_ptr<Stm32f072> chip_;
     std::optional<BoardWiring> wiring_;
+    std::optional<PinObserver> pins_;  // only while the event log is kept
     std::optional<LinkPartner> link_;
     std::optional<InputDriver> inputs_;  // only for a case with inputs (its scheduler slots come last)
     Scheduler::Id end_event_ = 0, irq_refresh_event_ = 0;

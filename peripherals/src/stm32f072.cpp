@@ -82,7 +82,7 @@ constexpr KnownBlock kUnmodelled[] = {
 // reported once for the whole block, not once per access.
 constexpr const char *kLeftOut[] = {"USB", "USB_SRAM", "CAN", "CEC", "TSC"};
 
-// The timer inputs' pins of the STM32F072RB (LQFP64), DS9826 table 14 (port A) and 15 (port B),
+// The timer channels' pins of the STM32F072RB (LQFP64), DS9826 table 14 (port A) and 15 (port B),
 // ports C and D from the same tables: {port, pin, AF, timer, signal}. TIM2_CH1_ETR is one pin
 // function, CH1 and ETR at once.
 constexpr unsigned kA = 0, kB = 1, kC = 2, kD = 3;
@@ -99,6 +99,10 @@ const Stm32f072::TimerPin kTimerPins[] = {
     {kB, 11, 2, 2, "CH4"},  {kB, 12, 2, 1, "BKIN"}, {kB, 12, 5, 15, "BKIN"}, {kB, 14, 1, 15, "CH1"},
     {kB, 15, 1, 15, "CH2"}, {kC, 6, 0, 3, "CH1"},   {kC, 7, 0, 3, "CH2"},   {kC, 8, 0, 3, "CH3"},
     {kC, 9, 0, 3, "CH4"},   {kD, 2, 0, 3, "ETR"},
+    // the complementary outputs (outputs only)
+    {kA, 1, 5, 15, "CH1N"}, {kA, 7, 2, 1, "CH1N"},  {kB, 0, 2, 1, "CH2N"},  {kB, 1, 2, 1, "CH3N"},
+    {kB, 6, 2, 16, "CH1N"}, {kB, 7, 2, 17, "CH1N"}, {kB, 13, 2, 1, "CH1N"}, {kB, 14, 2, 1, "CH2N"},
+    {kB, 15, 2, 1, "CH3N"}, {kB, 15, 3, 15, "CH1N"},
 };
 
 // ITR0..ITR3 of each slave-capable timer: RM0091 17.4.3 (TIM1_SMCR, "TIMx internal trigger
@@ -126,6 +130,7 @@ void Stm32f072::route_timer_inputs(unsigned port, Time now) {
         if (p.port != port || !gpio[port]->routed(p.pin, p.af)) continue;
         Stm32f0Tim &t = *timer(p.tim);
         const bool level = ((levels >> p.pin) & 1u) || comp_selects(p.tim, p.signal);
+        if (p.signal[0] == 'C' && p.signal[3] == 'N') continue;  // CHxN: an output only
         if (p.signal[0] == 'C') t.channel_input(static_cast<unsigned>(p.signal[2] - '1'), level, now);
         else if (p.signal[0] == 'E') t.etr_input(level, now);
         else t.break_input(level, now);

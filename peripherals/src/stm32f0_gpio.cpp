@@ -21,6 +21,7 @@ void Stm32f0Gpio::reset(Time now) {
     otyper_ = odr_ = afrl_ = afrh_ = lckr_ = lock_seq_ = 0;
     locked_ = false;
     for (int &e : external_) e = -1;
+    for (unsigned &st : states_) st = kPinUndriven;
     notify(now);
 }
 
@@ -31,9 +32,18 @@ void Stm32f0Gpio::drive(unsigned pin, int level, Time now) {
 
 void Stm32f0Gpio::notify(Time now) {
     const uint32_t levels = input_levels();
-    if (levels == levels_) return;
-    levels_ = levels;
-    if (on_input_change) on_input_change(now, levels);
+    if (levels != levels_) {
+        levels_ = levels;
+        if (on_input_change) on_input_change(now, levels);
+    }
+    if (!on_pin_change) return;
+    uint32_t changed = 0;
+    for (unsigned pin = 0; pin < 16; ++pin) {
+        const unsigned st = pin_state(pin);
+        if (st != states_[pin]) changed |= 1u << pin;
+        states_[pin] = st;
+    }
+    if (changed) on_pin_change(now, changed);
 }
 
 uint32_t Stm32f0Gpio::input_levels() const {
@@ -41,7 +51,7 @@ uint32_t Stm32f0Gpio::input_levels() const {
     for (unsigned pin = 0; pin < 16; ++pin) {
         int level;
         if (mode(pin) == kAnalog) level = 0;
-        else if (mode(pin) == kOutput) level = (odr_ >> pin) & 1u;
+        else if (output_drive(pin) >= 0) level = output_drive(pin);
         else if (external_[pin] >= 0) level = external_[pin];
         else level = ((pupdr_ >> (2 * pin)) & 3u) == kPullUp;
         v |= static_cast<uint32_t>(level) << pin;
@@ -49,8 +59,20 @@ uint32_t Stm32f0Gpio::input_levels() const {
     return v;
 }
 
+int Stm32f0Gpio::output_drive(unsigned pin) const {
+    if (mode(pin) != kOutput) return -1;
+    const bool high = (odr_ >> pin) & 1u, open_drain = (otyper_ >> pin) & 1u;
+    return high ? (open_drain ? -1 : 1) : 0;
+}
+
+unsigned Stm32f0Gpio::pin_state(unsigned pin) const {
+    if (mode(pin) == kAlternate) return kPinAlternate + alternate(pin);
+    const int drive = output_drive(pin);
+    return drive < 0 ? kPinUndriven : static_cast<unsigned>(drive);
+}
+
 int Stm32f0Gpio::pin_level(unsigned pin) const {
-    if (mode(pin) == kOutput) return static_cast<int>((odr_ >> pin) & 1u);
+    if (output_drive(pin) >= 0) return output_drive(pin);
     if (external_[pin] >= 0) return external_[pin];
     if (mode(pin) == kAnalog) return -1;  // 8.3.12: the pulls are disconnected in analog mode
     const uint32_t pull = (pupdr_ >> (2 * pin)) & 3u;

@@ -13,6 +13,7 @@
 #include "hil/stm32f0_tim.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iterator>
 
@@ -396,24 +397,34 @@ Stm32f0Tim::Outputs Stm32f0Tim::outputs(unsigned ch) const {
     const bool comp_on = ch < shape_.complementary && nth(CCNE, ch, 4).on(ccer_);
     const uint64_t arr = arr_active_, ccr = ccr_active_[ch];
     if ((!main_on && !comp_on) || arr == 0) return o;
-    // OCxREF over one counter period: edge-aligned ARR+1 ticks, centre-aligned 2*ARR (18.3.9).
+    // OCxREF over one counter period: edge-aligned ARR+1 ticks, centre-aligned 2*ARR (18.3.9),
+    // high for `active` ticks from tick `start` of the period (modulo the period).
     uint64_t period = center() ? 2 * arr : arr + 1;
-    uint64_t active = 0;  // ticks per period OCxREF is high
+    uint64_t active = 0, start = 0;
     const uint32_t mode = ccmr_field(ch, OCM);
     switch (mode) {
     case kPwm1: case kPwm2: {
-        uint64_t pwm1 = 0;
-        if (center()) pwm1 = ccr >= arr ? period : 2 * ccr;
-        else if (down_) pwm1 = std::min(ccr + 1, period);  // counting down: active while CNT <= CCR
-        else pwm1 = std::min(ccr, period);                 // counting up: active while CNT < CCR
+        // PWM mode 1 is active while CNT < CCR counting up, CNT <= CCR counting down (18.3.9, 18.3.10).
+        uint64_t pwm1 = 0, pwm1_start = 0;
+        if (center()) {  // high while CNT < CCR on the way up and on the way down: one pulse round CNT = 0
+            pwm1 = ccr >= arr ? period : 2 * ccr;
+            pwm1_start = period - pwm1 / 2;
+        } else if (down_) {  // from ARR down: inactive until CNT reaches CCR
+            pwm1 = std::min(ccr + 1, period);
+            pwm1_start = period - pwm1;
+        } else {
+            pwm1 = std::min(ccr, period);
+        }
         active = mode == kPwm1 ? pwm1 : period - pwm1;
+        start = mode == kPwm1 ? pwm1_start : pwm1_start + pwm1;
         break;
     }
     case kToggle:
         if (center()) return o;  // reported as unmodelled when selected
-        if (ccr <= arr) {        // 18.3.8: one toggle per counter period
+        if (ccr <= arr) {        // 18.3.8: one toggle per counter period, at the match
             period *= 2;
             active = period / 2;
+            start = ccr;
         } else {
             active = ref_[ch] ? period : 0;  // CCR beyond ARR: never matches, the level holds
         }
@@ -425,28 +436,53 @@ Stm32f0Tim::Outputs Stm32f0Tim::outputs(unsigned ch) const {
     const double tick = static_cast<double>(uint64_t{psc_active_} + 1) / static_cast<double>(hz_);
     const double period_s = tick * static_cast<double>(period);
     const bool main_inverted = nth(CCP, ch, 4).on(ccer_), comp_inverted = nth(CCNP, ch, 4).on(ccer_);
+    // A pin high from tick `from` for `len` ticks, or its complement (the polarity bit inverts it).
+    const auto wave = [&](double from, double len, bool inverted) {
+        if (inverted) {
+            from += len;
+            len = static_cast<double>(period) - len;
+        }
+        return PwmWave{period_s, tick * len, len <= 0 || len >= static_cast<double>(period) ? 0.0 : std::fmod(from, static_cast<double>(period))};
+    };
+    const double a = static_cast<double>(start), on = static_cast<double>(active), off = static_cast<double>(period - active);
     if (!(main_on && comp_on)) {
         // 17.4.9 (CCxE/CCxNE output control): one output alone is OCxREF with its polarity, no dead time.
-        const double high = tick * static_cast<double>((main_on ? main_inverted : comp_inverted) ? period - active : active);
-        (main_on ? o.main : o.complementary) = PwmWave{period_s, high};
+        (main_on ? o.main : o.complementary) = wave(a, on, main_on ? main_inverted : comp_inverted);
         return o;
     }
     // Both: CHx is OCxREF, CHxN its complement, each rising edge delayed by the dead time;
     // a pulse shorter than the dead time is not generated (17.3.11).
-    const double dead = dead_time_s();
-    const auto delayed = [&](uint64_t high_ticks) {
-        const double high = tick * static_cast<double>(high_ticks);
-        return high_ticks == 0 || high_ticks == period ? high : std::max(high - dead, 0.0);
+    const double dead = dead_time_s() / tick;
+    const auto delayed = [&](double from, double len) {
+        if (len <= 0 || len >= static_cast<double>(period)) return std::pair{from, len};
+        return std::pair{from + dead, std::max(len - dead, 0.0)};
     };
-    const double main_high = delayed(active), comp_high = delayed(period - active);
-    o.main = PwmWave{period_s, main_inverted ? period_s - main_high : main_high};
-    o.complementary = PwmWave{period_s, comp_inverted ? period_s - comp_high : comp_high};
+    const auto [main_from, main_len] = delayed(a, on);
+    const auto [comp_from, comp_len] = delayed(a + on, off);
+    o.main = wave(main_from, main_len, main_inverted);
+    o.complementary = wave(comp_from, comp_len, comp_inverted);
     return o;
+}
+
+// Where the counter is in its period at t, in ticks (RM0091 18.3.2: up from 0, down from
+// ARR, centre-aligned up then down): what turns a wave's rising tick into a time.
+double Stm32f0Tim::period_position(Time t) const {
+    const double arr = arr_active_, cnt = counter(t);
+    const double frac = static_cast<double>(prescaler_count(t)) / static_cast<double>(uint64_t{psc_active_} + 1);
+    if (center()) return (down_ ? 2 * arr - cnt : cnt) + frac;
+    return (down_ ? arr - cnt : cnt) + frac;
 }
 
 void Stm32f0Tim::publish(Time t) {
     for (unsigned ch = 0; ch < 4; ++ch) {
-        const Outputs o = outputs(ch);
+        Outputs o = outputs(ch);
+        if (o.main.period_s > 0 || o.complementary.period_s > 0) {
+            const double tick = static_cast<double>(uint64_t{psc_active_} + 1) / static_cast<double>(hz_);
+            const double period_ticks = o.main.period_s > 0 ? o.main.period_s / tick : o.complementary.period_s / tick;
+            const double now_at = period_position(t);
+            for (PwmWave *w : {&o.main, &o.complementary})
+                if (w->high_s > 0 && w->high_s < w->period_s) w->rise_s = tick * std::fmod(w->rise_s - now_at + 2 * period_ticks, period_ticks);
+        }
         if (o.main != wave_[ch]) {
             wave_[ch] = o.main;
             if (on_wave) on_wave(t, ch, o.main);

@@ -49,3 +49,7 @@ foreach(probe 1 2 3 4 5)
   target_compile_options(cost_probe${probe} PRIVATE ${common_flags})
   target_link_options(cost_probe${probe} PRIVATE ${link_flags})
 endforeach()
+# Pins as a logic analyser sees them: a GPIO LED, TIM3 PWM, TIM1 complementary outputs with dead time, a debug pin per period.
+add_executable(pins pins.c testlib.c)
+target_compile_options(pins PRIVATE ${common_flags})
+target_link_options(pins PRIVATE ${link_flags})

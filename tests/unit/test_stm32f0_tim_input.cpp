@@ -541,7 +541,7 @@ TEST(TimPins, TableMatchesTheMcuFile) {
     std::set<std::string> yaml, cpp;
     // Each pin row: "PA6: {0: ..., 1: TIM3_CH1, ...}" possibly over two lines.
     const std::regex row(R"(P([A-F])(\d+): \{([^}]*)\})"), af(R"((\d+): (\[[^\]]*\]|[A-Z0-9_]+))"),
-        sig(R"(TIM(\d+)_(CH\d|ETR|BKIN|CH1_ETR)\b)");
+        sig(R"(TIM(\d+)_(CH\dN?|ETR|BKIN|CH1_ETR)\b)");
     for (auto r = std::sregex_iterator(pins.begin(), pins.end(), row); r != std::sregex_iterator(); ++r) {
         const std::string body = (*r)[3];
         for (auto a = std::sregex_iterator(body.begin(), body.end(), af); a != std::sregex_iterator(); ++a) {

@@ -88,8 +88,8 @@ public:
     void attach_spi(const SpiWiring &wiring, SpiTarget &target);
     // TIMn and USARTn by number (a board file names them so); nullptr for a block not modelled.
     Stm32f0Tim *timer(unsigned n);
-    // A timer input's pin on the STM32F072RB (DS9826 tables 14-15): port (0 = A), pin, AF,
-    // timer number and signal ("CH1".."CH4", "ETR", "BKIN"). The same facts as the pins of
+    // A timer channel's pin on the STM32F072RB (DS9826 tables 14-15): port (0 = A), pin, AF,
+    // timer number and signal ("CH1".."CH4", "CH1N".."CH3N", "ETR", "BKIN"). The same facts as the pins of
     // boards/mcu/stm32f072rb.yaml, kept here because the chip routes its pins without a board
     // file (unit tests, a bare chip); a unit test checks that the two agree.
     struct TimerPin {

@@ -41,8 +41,18 @@ public:
     // no analog source drives it): the output in output mode, else the external drive, else
     // the pull (none in analog mode); -1 for a floating pin.
     int pin_level(unsigned pin) const;
+    // What the port's own output driver puts on the pin: 0 or 1, or -1 where it does not
+    // drive it (input, analog, alternate function, an open-drain output at 1: RM0091 8.3.10).
+    int output_drive(unsigned pin) const;
+    // What the chip drives onto the pin (RM0091 8.3.10-8.3.12): kPinLow or kPinHigh (a GPIO
+    // output), kPinUndriven (input, analog, an open-drain output at 1: the outside decides),
+    // or kPinAlternate + AF (an alternate function drives it; the peripheral says what).
+    unsigned pin_state(unsigned pin) const;
+    static constexpr unsigned kPinLow = 0, kPinHigh = 1, kPinUndriven = 2, kPinAlternate = 16;
     // Some pin's input level changed (the EXTI multiplexers listen).
     std::function<void(Time, uint32_t levels)> on_input_change;
+    // Some pins' pin_state() changed (bit n: pin n): a bench observer listens.
+    std::function<void(Time, uint32_t pins)> on_pin_change;
 
 private:
     void write_reg(uint32_t offset, unsigned size, uint32_t value, Time now);
@@ -56,6 +66,7 @@ private:
     bool locked_ = false;
     int external_[16];
     uint32_t levels_ = 0;  // input_levels() when last notified
+    unsigned states_[16];  // pin_state() when last notified
 };
 
 }  // namespace hil

@@ -134,6 +134,10 @@ constexpr Shape kTim6Shape{  // RM0091 21: the basic timers TIM6 and TIM7, no ch
 struct PwmWave {
     double period_s = 0;  // 0: no signal (counter stopped or output disabled)
     double high_s = 0;    // time the pin is high in each period
+    // From the moment the wave is reported to its first rising edge, in [0, period_s): where
+    // the counter is in its period then. Not part of ==: a wave is the same wave whatever
+    // the moment it is looked at.
+    double rise_s = 0;
     bool operator==(const PwmWave &o) const { return period_s == o.period_s && high_s == o.high_s; }
     bool operator!=(const PwmWave &o) const { return !(*this == o); }
 };
@@ -202,9 +206,12 @@ public:
     std::function<void(Time)> on_compare_load;                              // an update event loaded written CCRx
 
 private:
+    // rise_s here: ticks from the counter period's start (CNT = 0 counting up, ARR counting
+    // down) to the rising edge; publish() makes it a time.
     struct Outputs {
         PwmWave main, complementary;
     };
+    double period_position(Time t) const;  // ticks (fractional) since the counter period began
     uint64_t cycles_at(Time t) const;
     Time time_of(uint64_t cycle) const;
     uint64_t ticks_at(Time t) const;
