@@ -33,6 +33,7 @@ criteria:
       period_ms: {min: 4.9999, max: 5.0001}
       high_ms: {max: 0.5}
   latency:
+    power_on_to_first_period: {from: event:reset, to: PB12, latency_us: {min: 5000, max: 5020}}   # 5 SysTicks after boot
     dead_time_ch1_to_ch1n: {from: PA8, from_edge: falling, to: PA7, to_edge: rising, from_s: 0.1, to_s: 0.2, latency_us: {min: 0.999, max: 1.001}}
     dead_time_ch1n_to_ch1: {from: PA7, from_edge: falling, to: PA8, to_edge: rising, from_s: 0.1, to_s: 0.2, latency_us: {min: 0.999, max: 1.001}}
   guest_errors: {max: 0}
