@@ -210,6 +210,24 @@ TEST(Comp, PollsAnOutsideSourceOnItsPin) {
     EXPECT_LE(rose, static_cast<Time>(cross_us * kUs) + Stm32f0Comp::kPinPollPeriod + 50);
 }
 
+// 15.3.2: SW1 joins PA1 to PA4: the ADC's channel 1 (PA1) converts the DAC's output then, and
+// 0 V (nothing on PA1) with the switch open.
+TEST(Comp, Sw1JoinsPa1ToTheDacForTheAdcToo) {
+    Chip c;
+    c.comparators();
+    c.wr(kApb2Enr, (1u << 0) | (1u << 9), 0);  // SYSCFGCOMPEN, ADCEN
+    c.dac(1000, 0);
+    const auto convert = [&](Time t) {
+        c.wr(adc::kBase + adc::CR, adc::ADEN.bit(), t);
+        c.wr(adc::kBase + adc::CHSELR, 1u << 1, t + 10 * kUs);
+        c.wr(adc::kBase + adc::CR, adc::ADEN.bit() | adc::ADSTART.bit(), t + 10 * kUs);
+        return c.rd(adc::kBase + adc::DR, t + 100 * kUs);
+    };
+    EXPECT_EQ(convert(0), 0u) << "PA1 floating: 0 V";
+    c.wr(kCompCsr, SW1.bit(), 200 * kUs);
+    EXPECT_NEAR(static_cast<double>(convert(200 * kUs)), 1000.0, 1.0) << "the DAC's 1000 through SW1";
+}
+
 // Guest errors: INSEL 111 and COMP2's bit 17 are reserved; OCREF_CLR is the bench's gap.
 TEST(Comp, ReservedSelectionsAndTheUnmodelledOcrefClear) {
     Chip c;
