@@ -570,7 +570,8 @@ std::string case_schema_markdown() {
     head({"name", "unit", "range", "meaning"});
     for (const auto &p : rig_param_specs()) row({p.name, p.unit, interval(p.min, p.max), p.description});
     o << "\n## Criteria\n\n`metric: {min: X, max: Y}` on any of these (metrics.json), `firmware.param.NAME` for a "
-         "parameter read back, `console: {match: RE, never: RE, from_s: S, to_s: S}` on the console USART (the link's unless the board names one), and `events: {...}` "
+         "parameter read back, `console: {match: RE, never: RE, from_s: S, to_s: S}` on the console USART (the link's unless the board names one; "
+         "`usart: usartN` for another USART's TX: the link's, the console's or a serial port the case names, each recorded as uartN_tx.tsv; a list of such criteria for several), and `events: {...}` "
          "the same on the event log, one line `kind detail` an event (events.tsv without its times):\n\n";
     for (const auto &m : criterion_metrics()) o << "- `" << m << "`\n";
     o << pin_criteria_schema_markdown();
@@ -739,6 +740,36 @@ void load_faults(const Reader &r, const YAML::Node &fl, Case &c) {
     }
 }
 
+// console.usart: usartN, whose TX the run records (uartN_tx.tsv): the link's, the console's or
+// a serial port the case names.
+unsigned recorded_usart(const Reader &r, const YAML::Node &n, const Case &c) {
+    const std::string v = r.text(n, "usart", 16);
+    if (v.size() != 6 || v.rfind("usart", 0) != 0 || v[5] < '1' || v[5] > '4') r.fail(n, "'usart' is usart1 .. usart4, not " + r.quoted(v));
+    const unsigned u = static_cast<unsigned>(v[5] - '0');
+    const bool recorded = u == (c.board.link.usart ? c.board.link.usart : 1) || u == c.board.console.usart ||
+                          std::any_of(c.inputs.ports.begin(), c.inputs.ports.end(), [u](const SerialPort &p) { return p.usart == u; });
+    if (!recorded) r.fail(n, "the run does not record " + v + "'s TX: it is neither the board's link nor its console; name its pins in serial_ports");
+    return u;
+}
+
+// console / events: {match, never, from_s, to_s} (console: and usart).
+Criterion pattern_criterion(const Reader &r, const std::string &k, const YAML::Node &n, const Case &c) {
+    if (k == "console") r.only(n, "criterion console", {"match", "never", "from_s", "to_s", "usart"});
+    else r.only(n, "criterion " + k, {"match", "never", "from_s", "to_s"});
+    Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, 0, 1e300, n.Mark().line + 1};
+    if (const YAML::Node u = n["usart"]) c1.usart = recorded_usart(r, u, c);
+    c1.from_s = r.number(n, "from_s", 0.0, c.duration_s, 0.0);
+    c1.to_s = r.number(n, "to_s", c1.from_s, c.duration_s, c.duration_s);
+    for (const char *which : {"match", "never"}) {
+        if (!n[which]) continue;
+        const std::string re = r.text(n[which], k + "." + which, 1000);
+        if (std::string why; !valid_pattern(re, why)) r.fail(n[which], k + "." + which + ": bad regular expression (RE2 syntax): " + why);
+        (std::string(which) == "match" ? c1.match : c1.never) = re;
+    }
+    if (!c1.match && !c1.never) r.fail(n, "criterion " + k + " needs 'match' or 'never'");
+    return c1;
+}
+
 void load_criteria(const Reader &r, const YAML::Node &cr, Case &c) {
     if (!cr.IsMap()) r.fail(cr, "'criteria' must be a mapping of metric: {min: X, max: Y}");
     const std::set<std::string> known(criterion_metrics().begin(), criterion_metrics().end());
@@ -753,19 +784,13 @@ void load_criteria(const Reader &r, const YAML::Node &cr, Case &c) {
             continue;
         }
         if (k == "console" || k == "events") {
-            r.only(kv.second, "criterion " + k, {"match", "never", "from_s", "to_s"});
-            Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, 0, 1e300, kv.first.Mark().line + 1};
-            c1.from_s = r.number(kv.second, "from_s", 0.0, c.duration_s, 0.0);
-            c1.to_s = r.number(kv.second, "to_s", c1.from_s, c.duration_s, c.duration_s);
-            for (const char *which : {"match", "never"}) {
-                if (!kv.second[which]) continue;
-                const std::string re = r.text(kv.second[which], k + "." + which, 1000);
-                if (std::string why; !valid_pattern(re, why))
-                    r.fail(kv.second[which], k + "." + which + ": bad regular expression (RE2 syntax): " + why);
-                (std::string(which) == "match" ? c1.match : c1.never) = re;
+            // One pattern criterion, or (console) a list of them: one per USART, say.
+            if (k == "console" && kv.second.IsSequence()) {
+                if (kv.second.size() == 0 || kv.second.size() > 16) r.fail(kv.second, "'console' as a list holds 1 to 16 criteria");
+                for (const auto &one : kv.second) c.criteria.push_back(pattern_criterion(r, k, one, c));
+            } else {
+                c.criteria.push_back(pattern_criterion(r, k, kv.second, c));
             }
-            if (!c1.match && !c1.never) r.fail(kv.second, "criterion " + k + " needs 'match' or 'never'");
-            c.criteria.push_back(c1);
             continue;
         }
         const bool firmware_fact = k.rfind("firmware.param.", 0) == 0 && hlink::param_spec(k.substr(15).c_str());

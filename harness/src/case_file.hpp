@@ -33,6 +33,7 @@ struct Criterion {
     std::optional<std::string> match, never;
     double from_s = 0, to_s = 1e300;          // console / events: only what happened in this window
     int line = 0;
+    unsigned usart = 0;                       // console: USARTn's TX (uartN_tx.tsv); 0: the console's
 };
 
 // A pin criterion (`criteria: pins: NAME: {...}`, pin_criteria.hpp): the measurements of one

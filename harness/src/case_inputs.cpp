@@ -164,13 +164,7 @@ public:
         for (const auto &s : c_.inputs.sends) bytes += s.bytes.size();
         for (const auto &e : c_.inputs.expects) bytes += e.send.size();
         if (bytes > kMaxSerialBytes) r_.fail(list, "the inputs send " + std::to_string(bytes) + " bytes, past the cap of " + std::to_string(kMaxSerialBytes));
-        // Only the ports something uses go to the run.
-        std::vector<SerialPort> used;
-        for (const SerialPort &p : c_.inputs.ports)
-            if (std::any_of(c_.inputs.sends.begin(), c_.inputs.sends.end(), [&](const SerialSend &s) { return s.usart == p.usart; }) ||
-                std::any_of(c_.inputs.expects.begin(), c_.inputs.expects.end(), [&](const SerialExpect &e) { return e.usart == p.usart; }))
-                used.push_back(p);
-        c_.inputs.ports = used;
+        // Every port goes to the run: the bench records what the firmware sends on each (uartN_tx.tsv).
     }
 
 private:

@@ -507,7 +507,10 @@ Evaluation evaluate(const std::string &dir, const Case &c) {
     e.has_console_text = std::ifstream(dir + "/console.txt").good();
     if (wants("console") || !e.has_console_text) e.console = read_uart(dir + "/" + link_tx_file(c.board));
     const std::vector<Event> events = wants("events") ? read_events(dir + "/events.tsv") : std::vector<Event>{};
-    e.verdict = judge(e.metrics, e.console, events, c);
+    std::map<unsigned, std::vector<UartByte>> ports;
+    for (const Criterion &cr : c.criteria)
+        if (cr.usart && !ports.count(cr.usart)) ports[cr.usart] = read_uart(dir + "/uart" + std::to_string(cr.usart) + "_tx.tsv");
+    e.verdict = judge(e.metrics, e.console, events, c, ports);
     return e;
 }
 
@@ -521,7 +524,8 @@ std::string events_text(const std::vector<Event> &events, double from_s, double 
     return text;
 }
 
-Verdict judge(const json &m, const std::vector<UartByte> &console, const std::vector<Event> &events, const Case &c) {
+Verdict judge(const json &m, const std::vector<UartByte> &console, const std::vector<Event> &events, const Case &c,
+              const std::map<unsigned, std::vector<UartByte>> &ports) {
     Verdict v;
     v.pass = true;
     json list = json::array();
@@ -536,7 +540,9 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const std::ve
         bool pass;
         if (cr.match || cr.never) {
             const bool on_events = cr.metric == "events";
-            const std::string text = on_events ? events_text(events, cr.from_s, cr.to_s) : console_text(console, cr.from_s, cr.to_s);
+            const auto port = ports.find(cr.usart);
+            const std::vector<UartByte> &bytes = cr.usart && port != ports.end() ? port->second : console;
+            const std::string text = on_events ? events_text(events, cr.from_s, cr.to_s) : console_text(bytes, cr.from_s, cr.to_s);
             const bool seen_match = !cr.match || Pattern(*cr.match).found_in(text);
             const bool seen_never = cr.never && Pattern(*cr.never).found_in(text);
             pass = seen_match && !seen_never;
@@ -544,7 +550,8 @@ Verdict judge(const json &m, const std::vector<UartByte> &console, const std::ve
                     (cr.never ? "never /" + *cr.never + "/" : "") +
                     (cr.from_s > 0 || cr.to_s < 1e300 ? " between " + number_text(cr.from_s) + " s and " + number_text(std::min(cr.to_s, c.duration_s)) + " s" : "");
             row["measured"] = nullptr;
-            const std::string console_usart = "console (USART" + std::to_string(c.board.console.usart ? c.board.console.usart : 1) + ") ";
+            const std::string console_usart = cr.usart ? "USART" + std::to_string(cr.usart) + " TX "
+                                                       : "console (USART" + std::to_string(c.board.console.usart ? c.board.console.usart : 1) + ") ";
             row["message"] = (on_events ? std::string("event log ") : console_usart) + (pass ? "" : "does not satisfy: ") + limit;
         } else if (!p || !p->is_number()) {
             pass = false;

@@ -69,9 +69,10 @@ struct Evaluation {
 };
 Evaluation evaluate(const std::string &bundle_dir, const Case &c);
 
-// Each criterion against the metrics, the console USART's text (console) and the event log (events).
+// Each criterion against the metrics, the console USART's text (console), the event log
+// (events) and, for a console criterion naming a USART, that USART's bytes (ports, by number).
 Verdict judge(const nlohmann::json &metrics, const std::vector<UartByte> &console, const std::vector<Event> &events,
-              const Case &c);
+              const Case &c, const std::map<unsigned, std::vector<UartByte>> &ports = {});
 // Sorted by time; empty if missing. With `kinds`, only events of those kinds (the timing
 // metrics need three of dozens, and the log has tens of thousands of lines a run), and then
 // without their details unless asked.

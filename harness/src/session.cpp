@@ -102,7 +102,11 @@ void Session::wire_board() {
             if (wiring_->console_is_link()) recorder_.console_byte(b);
             firmware_.feed(t, b);
         },
-        [this](uint8_t b) { recorder_.console_byte(b); });
+        [this](Time t, uint8_t b) {
+            recorder_.console_byte(b);
+            recorder_.usart_byte(cfg_.board.console.usart, t, b);
+        },
+        [this](unsigned usart, Time t, uint8_t b) { recorder_.usart_byte(usart, t, b); });
     if (faults_.any()) plant_.before_step = [this](Time) { wiring_->apply_esc_inputs(); };
     if (recorder_.tracing())
         plant_.after_step = [this](Time t, const RigState &s) {

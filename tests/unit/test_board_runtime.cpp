@@ -181,7 +181,7 @@ TEST(BoardWiring, ThePaperRigsSensorsAnswerAtTheirAddressesAndAnUnroutedRxLosesT
     BoardWiring wiring(cfg, chip, i2c1, sched, sensors, plant, faults, log);
     wiring.wire_sensors();
     wiring.wire_escs();
-    wiring.wire_link([](Time, uint8_t) {}, [](uint8_t) {});
+    wiring.wire_link([](Time, uint8_t) {}, [](Time, uint8_t) {}, [](unsigned, Time, uint8_t) {});
     for (const SensorWiring &s : cfg.board.sensors) EXPECT_NE(i2c1.find(static_cast<uint8_t>(s.address)), nullptr) << s.role;
     EXPECT_TRUE(wiring.console_is_link());
     wiring.link_rx(5000, 0x42);  // out of reset PA10 is an input, not USART1_RX

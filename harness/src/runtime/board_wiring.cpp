@@ -177,7 +177,8 @@ void BoardWiring::apply_esc_inputs() {
     }
 }
 
-void BoardWiring::wire_link(std::function<void(Time, uint8_t)> link_tx, std::function<void(uint8_t)> console_tx) {
+void BoardWiring::wire_link(std::function<void(Time, uint8_t)> link_tx, std::function<void(Time, uint8_t)> console_tx,
+                            std::function<void(unsigned, Time, uint8_t)> port_tx) {
     link_usart_ = cfg_.board.link.usart ? chip_.usart(cfg_.board.link.usart) : nullptr;
     console_usart_ = cfg_.board.console.usart ? chip_.usart(cfg_.board.console.usart) : nullptr;
     if (link_usart_)
@@ -187,9 +188,18 @@ void BoardWiring::wire_link(std::function<void(Time, uint8_t)> link_tx, std::fun
             else if (link_usart_->swapped()) log_.event(t, "uart_tx_lost", cfg_.board.link.tx.name() + ": USART" + std::to_string(cfg_.board.link.usart) + " SWAP puts TX on the RX pin");
         };
     if (console_usart_ && console_usart_ != link_usart_)
-        console_usart_->on_transmit = [this, console_tx](Time, uint8_t b) {
-            if (routed(cfg_.board.console.tx)) console_tx(b);
+        console_usart_->on_transmit = [this, console_tx](Time t, uint8_t b) {
+            if (routed(cfg_.board.console.tx)) console_tx(t, b);
         };
+    for (const SerialPort &p : cfg_.inputs.ports) {
+        Stm32f0Usart *u = chip_.usart(p.usart);
+        if (!u || u == link_usart_ || u == console_usart_) continue;
+        const BoardPin tx = p.tx;
+        const unsigned n = p.usart;
+        u->on_transmit = [this, port_tx, tx, n](Time t, uint8_t b) {
+            if (routed(tx)) port_tx(n, t, b);
+        };
+    }
 }
 
 void BoardWiring::link_rx(Time t, uint8_t byte) {

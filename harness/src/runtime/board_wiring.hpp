@@ -33,8 +33,10 @@ public:
     // plant's motor currents at that moment), or a fixed voltage.
     void wire_analog();
     // link_tx: a byte the firmware sent on the link's TX pin; console_tx: one on the console
-    // USART's, when that is another USART than the link's.
-    void wire_link(std::function<void(Time, uint8_t)> link_tx, std::function<void(uint8_t)> console_tx);
+    // USART's, when that is another USART than the link's; port_tx: one on the TX pin of a
+    // serial port the case names (serial_ports), any other USART.
+    void wire_link(std::function<void(Time, uint8_t)> link_tx, std::function<void(Time, uint8_t)> console_tx,
+                   std::function<void(unsigned usart, Time, uint8_t)> port_tx);
     bool console_is_link() const { return link_usart_ && console_usart_ == link_usart_; }
 
     // The pulses the ESCs see now (their pins, their faults at the plant's time) to the plant.

@@ -21,7 +21,15 @@ Recorder::Recorder(const RunConfig &cfg) {
     budget_.left = cfg.max_bundle_bytes;
     trace_.open(cfg.bundle_dir + "/trace.csv", cfg.max_file_bytes, budget_);
     events_.open(cfg.bundle_dir + "/events.tsv", cfg.max_file_bytes, budget_);
-    uart_.open(cfg.bundle_dir + "/" + link_tx_file(cfg.board), cfg.max_file_bytes, budget_);
+    // Every USART whose TX pin the board or the case names: its bytes with their times.
+    link_usart_ = cfg.board.link.usart ? cfg.board.link.usart : 1;
+    std::vector<unsigned> ports = {link_usart_, cfg.board.console.usart};
+    for (const SerialPort &p : cfg.inputs.ports) ports.push_back(p.usart);
+    for (unsigned n : ports) {
+        if (n == 0 || n > kUsarts || ports_[n]) continue;
+        ports_[n].open(cfg.bundle_dir + "/uart" + std::to_string(n) + "_tx.tsv", cfg.max_file_bytes, budget_);
+        header(ports_[n], "t_ns\tbyte\tchar\n");
+    }
     console_.open(cfg.bundle_dir + "/console.txt", cfg.max_file_bytes, budget_);
     std::string columns = "t_s,reference_rad,angle_rad,rate_rad_s,disturbance_N_m,";
     for (unsigned m = 0; m < kRigMotors; ++m) columns += esc_column(m) + ",";
@@ -29,7 +37,6 @@ Recorder::Recorder(const RunConfig &cfg) {
                "fw_faults,fw_loop,fw_work_us,fw_stack_free\n";
     header(trace_, columns.c_str());
     header(events_, "t_ns\tkind\tdetail\n");
-    header(uart_, "t_ns\tbyte\tchar\n");
 }
 
 void Recorder::event(Time t, const char *kind, const std::string &text) {
@@ -51,8 +58,10 @@ void Recorder::trace_row(Time t, double reference_rad, const RigState &s, const 
     row.write(trace_);
 }
 
-void Recorder::link_byte(Time t, uint8_t byte) {
-    if (uart_) RecordLine().i(t).ch('\t').hex2(byte).ch('\t').ch(printable(byte) ? static_cast<char>(byte) : kUnprintable).write(uart_);
+void Recorder::usart_byte(unsigned usart, Time t, uint8_t byte) {
+    if (usart == 0 || usart > kUsarts || !ports_[usart]) return;
+    CappedFile &f = ports_[usart];
+    RecordLine().i(t).ch('\t').hex2(byte).ch('\t').ch(printable(byte) ? static_cast<char>(byte) : kUnprintable).write(f);
 }
 
 void Recorder::console_byte(uint8_t byte) {
@@ -61,13 +70,16 @@ void Recorder::console_byte(uint8_t byte) {
 
 std::vector<std::string> Recorder::capped() const {
     std::vector<std::string> names;
-    for (const CappedFile *f : {&trace_, &events_, &uart_, &console_})
+    for (const CappedFile *f : {&trace_, &events_, &console_})
         if (f->capped()) names.push_back(f->name());
+    for (const CappedFile &f : ports_)
+        if (f.capped()) names.push_back(f.name());
     return names;
 }
 
 void Recorder::close() {
-    for (CappedFile *f : {&trace_, &events_, &uart_, &console_}) f->close();
+    for (CappedFile *f : {&trace_, &events_, &console_}) f->close();
+    for (CappedFile &f : ports_) f.close();
 }
 
 }  // namespace hil

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // What a run records into its bundle: trace.csv (the plant and the firmware's telemetry at
 // every step), events.tsv (the event log), uartN_tx.tsv (every byte the firmware sent on
-// the link USART) and console.txt (the console USART's bytes as text), each capped.
+// USARTn, for the link's, the console's and each serial port the case names) and console.txt (the console USART's bytes as text), each capped.
 #pragma once
 #include <string>
 #include <vector>
@@ -24,7 +24,8 @@ public:
     void event(Time t, const char *kind, const std::string &text);
     // One row at t: what the harness commanded, the plant's state, the firmware's last telemetry.
     void trace_row(Time t, double reference_rad, const RigState &s, const hlink::Telemetry &fw);
-    void link_byte(Time t, uint8_t byte);  // a byte the firmware sent on the link
+    void link_byte(Time t, uint8_t byte) { usart_byte(link_usart_, t, byte); }  // a byte the firmware sent on the link
+    void usart_byte(unsigned usart, Time t, uint8_t byte);                        // one it sent on USARTn's TX pin
     void console_byte(uint8_t byte);       // a byte on the console, as console_text() renders it
 
     // The files that reached their cap, by name.
@@ -33,7 +34,10 @@ public:
 
 private:
     RecordBudget budget_{0};
-    CappedFile trace_, events_, uart_, console_;
+    static constexpr unsigned kUsarts = 4;  // USART1..USART4 (RM0091 27)
+    CappedFile trace_, events_, console_;
+    CappedFile ports_[kUsarts + 1];         // by USART number
+    unsigned link_usart_ = 1;
 };
 
 }  // namespace hil
