@@ -31,6 +31,7 @@ add_subdirectory(signals)
 add_subdirectory(peripherals)
 add_subdirectory(plant)
 add_subdirectory(harness)
+add_subdirectory(emulator/plugins)  # the coverage plugin (hil run --coverage)
 
 # The flight firmware, cross-built for the chip once per board from one source. Its pin map
 # (board_config.hpp) is generated from the board file by `hil board-header`, so an image and

@@ -80,17 +80,22 @@ sed -i 's/unpack_edk2_blobs = bzip2.found()/unpack_edk2_blobs = false/' "$src/me
 #      class on every entry to the execution loop (without the cache, a hash lookup and
 #      string compares each time); the checks also catch a bad cast at once;
 #    - link-time optimisation across QEMU's objects.
+#    TCG plugins on (--enable-plugins): `hil run --coverage` loads emulator/plugins/hil_coverage.c,
+#    built against this tree's include/qemu/qemu-plugin.h (copied to $out/include). Without a
+#    -plugin option QEMU translates as before: the plugin hooks are generated only for a loaded plugin.
 log "configuring (log: $work/configure.log)"
 mkdir -p "$work/build"
 (cd "$work/build" && "$src/configure" --target-list=arm-softmmu \
    --without-default-features --without-default-devices --with-devices-arm=hilbench \
    --meson=/usr/bin/meson --disable-docs --disable-werror --enable-tcg \
-   --disable-pie --extra-ldflags=-no-pie --enable-qom-cast-debug --enable-lto \
+   --disable-pie --extra-ldflags=-no-pie --enable-qom-cast-debug --enable-lto --enable-plugins \
    >"$work/configure.log" 2>&1) || { tail -n 30 "$work/configure.log" >&2; exit 1; }
 log "building qemu-system-arm (about 6 minutes on 2 cores; log: $work/build.log)"
 ninja -C "$work/build" -j"$(nproc)" qemu-system-arm >"$work/build.log" 2>&1 || { tail -n 40 "$work/build.log" >&2; exit 1; }
 mkdir -p "$out/bin"
 cp "$work/build/qemu-system-arm" "$out/bin/qemu-system-arm"
+mkdir -p "$out/include"
+cp "$src/include/qemu/qemu-plugin.h" "$out/include/qemu-plugin.h"
 echo "$version" > "$out/VERSION"
 rm -rf "$work"
 log "built $out/bin/qemu-system-arm"

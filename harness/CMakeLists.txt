@@ -13,9 +13,12 @@ set_target_properties(hilrig PROPERTIES CXX_VISIBILITY_PRESET hidden)
 # The harness: cases, images, emulator runs, evaluation; and its CLI.
 add_library(hil_core STATIC src/yaml_reader.cpp src/board_file.cpp src/board_header.cpp src/case_file.cpp src/case_inputs.cpp src/image.cpp src/evaluate.cpp src/bundle_report.cpp src/export.cpp src/report.cpp src/identify.cpp src/plot.cpp src/runner.cpp src/pattern.cpp src/children.cpp src/shards.cpp)
 target_sources(hil_core PRIVATE src/image_trailer.cpp)  # the gate's image trailer check
+# Firmware coverage (hil run --coverage): the plugin's counts on the ELF's DWARF through libdw.
+target_sources(hil_core PRIVATE src/coverage.cpp src/coverage_image.cpp src/coverage_report.cpp src/coverage_criteria.cpp)
+pkg_check_modules(LIBDW REQUIRED IMPORTED_TARGET libdw)
 target_include_directories(hil_core PUBLIC src ${CMAKE_SOURCE_DIR}/firmware/link)
 pkg_check_modules(RE2 REQUIRED IMPORTED_TARGET re2)
-target_link_libraries(hil_core PUBLIC hil_runconfig yaml-cpp Eigen3::Eigen PRIVATE PkgConfig::RE2)
+target_link_libraries(hil_core PUBLIC hil_runconfig yaml-cpp Eigen3::Eigen PRIVATE PkgConfig::RE2 PkgConfig::LIBDW)
 target_compile_definitions(hil_core PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 find_package(CLI11 2.1 CONFIG REQUIRED)  # the command line's parser (header-only, Debian's libcli11-dev)
 add_executable(hil src/hil_main.cpp src/cli_suite.cpp src/cli_options.cpp)

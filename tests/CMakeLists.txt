@@ -398,3 +398,32 @@ set_tests_properties(harness.image_outside_flash_exits_2 PROPERTIES LABELS harne
 add_test(NAME harness.hostile_inputs_fail_closed
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/hostile/hostile.py ${HIL} ${TEST_OUT}/hostile)
 set_tests_properties(harness.hostile_inputs_fail_closed PROPERTIES LABELS "harness;hostile" TIMEOUT 600)
+
+# Firmware coverage (issue 19): the TCG plugin leaves a run byte-identical, on the headline
+# case and on a test image; counts on the probe image match its source; lcov parses the
+# tracefiles; the coverage criteria name what is uncovered; the gate fails on a coverage limit.
+add_test(NAME coverage.bundle_identical_fig7_cnf
+  COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_SOURCE_DIR}/cases/paper/fig7_cnf.yaml -DOUT=${TEST_OUT}/coverage_identical_fig7
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/coverage_identical.cmake)
+set_tests_properties(coverage.bundle_identical_fig7_cnf PROPERTIES LABELS "coverage;determinism" TIMEOUT 600)
+add_test(NAME coverage.bundle_identical_gpio_inputs
+  COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_CURRENT_SOURCE_DIR}/emulator/gpio_inputs.yaml -DOUT=${TEST_OUT}/coverage_identical_inputs
+          "-DEXTRA=--image;${IMAGES}/gpio_inputs.elf" -P ${CMAKE_CURRENT_SOURCE_DIR}/coverage_identical.cmake)
+set_tests_properties(coverage.bundle_identical_gpio_inputs PROPERTIES LABELS "coverage;determinism" TIMEOUT 300)
+add_test(NAME coverage.counts_match_the_source
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/coverage_check.py ${HIL} ${CMAKE_CURRENT_SOURCE_DIR}/emulator/coverage_probe.yaml
+          ${IMAGES}/coverage_probe.elf ${CMAKE_CURRENT_SOURCE_DIR}/firmware/coverage_probe.c ${TEST_OUT}/coverage_check)
+set_tests_properties(coverage.counts_match_the_source PROPERTIES LABELS coverage TIMEOUT 120)
+add_test(NAME coverage.probe_names_the_uncovered
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/coverage_probe.yaml;--image;${IMAGES}/coverage_probe.elf;--out;${TEST_OUT}/coverage_probe"
+          -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL coverage of function main: branches [0-9.]+ % .*coverage_probe.c:[0-9]+: branch (always|never) taken.*FAIL coverage of function never_called: lines 0.0 % .*coverage_probe.c: lines [0-9, -]+ never executed.*PASS coverage of function counted: lines 100.0 %"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(coverage.probe_names_the_uncovered PROPERTIES LABELS coverage TIMEOUT 120)
+add_test(NAME coverage.gate_fails_on_a_coverage_limit
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/coverage_gate.py ${HIL} ${FLIGHT} ${CMAKE_SOURCE_DIR}/cases/firmware
+          ${CMAKE_CURRENT_SOURCE_DIR}/cases/coverage_gate.yaml ${TEST_OUT}/coverage_gate)
+set_tests_properties(coverage.gate_fails_on_a_coverage_limit PROPERTIES LABELS "coverage;gate" TIMEOUT 900)
+add_test(NAME coverage.needs_an_elf
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/coverage_probe.yaml;--image;${CMAKE_BINARY_DIR}/firmware/flight.bin;--out;${TEST_OUT}/coverage_bin"
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=coverage needs the ELF image .*not bin" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(coverage.needs_an_elf PROPERTIES LABELS coverage)

@@ -93,6 +93,45 @@ void write_plots(const std::string &dir, const Case &c, const Evaluation &e) {
                                                    e.latencies_us, 50, kLoopPeriodS * 1e6));
 }
 
+// With --coverage: the shares, the link to genhtml's report, the profile's flame graph and
+// the deepest stack measured beside the firmware's own watermark. Nothing without it.
+std::string coverage_section(const std::string &dir, const json &m) {
+    std::ifstream in(dir + "/coverage.json");
+    if (!in) return "";
+    const json cov = json::parse(in, nullptr, false);
+    if (!cov.is_object() || !cov.contains("lines")) return "";
+    std::ostringstream h;
+    const auto share = [&](const char *k) {
+        const json &x = cov[k];
+        char b[96];
+        std::snprintf(b, sizeof b, "%.1f %% (%llu of %llu)", x.value("pct", 0.0), x.value("hit", 0ull), x.value("found", 0ull));
+        return std::string(b);
+    };
+    h << "<h2>Firmware coverage</h2>\n<table><tr><td>lines</td><td>" << share("lines") << "</td></tr><tr><td>branches (each way)</td><td>"
+      << share("branches") << "</td></tr><tr><td>functions</td><td>" << share("functions") << "</td></tr>"
+      << "<tr><td>instructions executed</td><td>" << cov.value("instructions", 0ull) << "</td></tr>";
+    const json st = cov.value("stack", json::object());
+    const long long deepest = st.value("deepest_bytes", -1ll);
+    h << "<tr><td>deepest stack (SP-relative stores)</td><td>"
+      << (deepest < 0 ? std::string("-") : std::to_string(deepest) + " bytes below the top, in " + xml_escape(st.value("deepest_in", std::string())))
+      << "</td></tr>";
+    const unsigned long long top = st.value("top", 0ull), bottom = st.value("bottom", 0ull);
+    if (deepest >= 0 && bottom && top > bottom)
+        h << "<tr><td>stack never touched (measured)</td><td>" << (static_cast<long long>(top - bottom) - deepest)
+          << " bytes above _sstack</td></tr>";
+    const json fw = m.value("firmware", json::object());
+    if (fw.is_object() && fw.contains("min_stack_free_bytes"))
+        h << "<tr><td>the firmware's own watermark</td><td>" << xml_escape(shown(fw["min_stack_free_bytes"])) << " bytes never touched</td></tr>";
+    h << "</table>\n<p><a href='coverage_html/index.html'>Line, branch and function coverage (genhtml)</a> &middot; "
+      << "<a href='coverage.info'>coverage.info</a> (lcov) &middot; <a href='profile.folded'>profile.folded</a> (collapsed stacks)</p>\n"
+      << "<h3>Profile: instructions per function</h3>\n";
+    std::ifstream svg(dir + "/profile.svg");
+    std::stringstream ss;
+    ss << svg.rdbuf();
+    h << ss.str() << "\n";
+    return h.str();
+}
+
 // One self-contained page: verdict, criteria, metrics, and the plots inline.
 void write_report(const std::string &dir, const Case &c, const json &m, const Verdict &v) {
     const auto slurp = [&](const std::string &f) {
@@ -124,7 +163,7 @@ void write_report(const std::string &dir, const Case &c, const json &m, const Ve
         }
     }
     h << "</table>\n<h2>Response</h2>\n" << slurp("response.svg") << "\n<h2>Timing at the pins</h2>\n"
-      << slurp("latency.svg") << "\n<p>Bundle: " << xml_escape(dir) << "</p>\n</body></html>\n";
+      << slurp("latency.svg") << "\n" << coverage_section(dir, m) << "<p>Bundle: " << xml_escape(dir) << "</p>\n</body></html>\n";
     write_file(dir + "/report.html", h.str());
 }
 

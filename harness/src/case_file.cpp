@@ -16,6 +16,7 @@
 #include "link_protocol.hpp"
 #include "board_file.hpp"
 #include "case_inputs.hpp"
+#include "coverage_criteria.hpp"
 #include "hil/stm32f072.hpp"
 #include "pattern.hpp"
 #include "yaml_reader.hpp"
@@ -502,7 +503,7 @@ const std::vector<std::string> &criterion_metrics() {
         "peak_command", "tracking_iae_rad_s", "max_tracking_error_rad", "deadline.missed_periods", "deadline.worst_latency_us",
         "deadline.unsampled_periods", "deadline.p99_latency_us", "deadline.latency_jitter_us", "deadline.margin_us",
         "deadline.periods", "guest_errors", "unmodelled_accesses", "resets", "watchdog_resets", "max_esc_us", "min_esc_us", "model_fit_pct", "console", "events",
-        "failsafe_latency_ms", "recovery_ms",
+        "coverage", "failsafe_latency_ms", "recovery_ms",
         // The frames the ESCs decoded and those they rejected (esc_frame, esc_frame_error events).
         "esc.frames", "esc.frame_errors",
         // What the firmware reports over the link (status.json "firmware"); firmware.param.NAME
@@ -572,6 +573,7 @@ std::string case_schema_markdown() {
          "parameter read back, `console: {match: RE, never: RE, from_s: S, to_s: S}` on the console USART (the link's unless the board names one), and `events: {...}` "
          "the same on the event log, one line `kind detail` an event (events.tsv without its times):\n\n";
     for (const auto &m : criterion_metrics()) o << "- `" << m << "`\n";
+    o << "\n" << coverage_criteria_doc() << ".\n";
     return o.str();
 }
 
@@ -742,6 +744,11 @@ void load_criteria(const Reader &r, const YAML::Node &cr, Case &c) {
     const std::set<std::string> known(criterion_metrics().begin(), criterion_metrics().end());
     for (const auto &kv : cr) {
         const std::string k = kv.first.Scalar();
+        if (k == "coverage") {
+            c.coverage_limits = load_coverage_limits(r, kv.second);
+            c.coverage = true;
+            continue;
+        }
         if (k == "console" || k == "events") {
             r.only(kv.second, "criterion " + k, {"match", "never", "from_s", "to_s"});
             Criterion c1{k, std::nullopt, std::nullopt, std::nullopt, std::nullopt, 0, 1e300, kv.first.Mark().line + 1};

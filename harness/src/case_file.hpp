@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "coverage.hpp"
 #include "hil/run_config.hpp"
 #include "signals.hpp"
 #include "yaml_reader.hpp"
@@ -78,12 +79,15 @@ struct Case {
     std::vector<FaultSpec> faults;
     RunInputs inputs;                         // levels, presses, signals, serial bytes (case_inputs.hpp)
     std::vector<Criterion> criteria;
+    std::vector<CoverageLimit> coverage_limits;  // criteria: coverage: (coverage_criteria.hpp)
     // Caps on what the run records: each bundle file, and the bundle as a whole (bytes).
     uint64_t max_file_bytes;
     uint64_t max_bundle_bytes;
     // Benchmark baselines, set from the command line only.
     bool record = true;
     bool null_plant = false;
+    // Record firmware coverage (hil run --coverage; a case with coverage criteria asks for it too).
+    bool coverage = false;
 };
 
 // How far a case's file references (image, params_file) may reach. By default a file a

@@ -22,6 +22,8 @@
 #include "case_file.hpp"
 #include "children.hpp"
 #include "cli.hpp"
+#include "coverage.hpp"
+#include "coverage_criteria.hpp"
 #include "cli_options.hpp"
 #include "evaluate.hpp"
 #include "image.hpp"
@@ -176,11 +178,114 @@ struct SuiteOptions {
     std::string image;  // gate: the image every case runs
     std::string board;  // --board: the board every case runs on ("": each case's own)
     bool allow_unsealed = false;
+    bool coverage = false;          // --coverage: every run records it; merged into OUT
+    std::string coverage_criteria;  // gate --coverage-criteria FILE (implies --coverage)
 };
+
+// The suite's coverage: every bundle's coverage.json merged into OUT (coverage.info,
+// coverage.json, coverage_html/, profile.*), and the gate's criteria judged on it.
+struct SuiteCoverage {
+    bool recorded = false;
+    size_t runs = 0;
+    std::vector<std::string> missing;  // bundles without coverage (their run failed)
+    Coverage merged;
+    CoverageSummary summary;
+    nlohmann::json rows = nlohmann::json::array();  // the criteria's
+    bool pass = true;
+    std::string html_error;
+};
+
+SuiteCoverage merge_suite_coverage(const std::string &out, const std::vector<CaseResult> &results,
+                                   const std::vector<CoverageLimit> &limits, const std::string &title) {
+    SuiteCoverage sc;
+    std::vector<Coverage> runs;
+    for (const auto &r : results) {
+        std::ifstream in(r.bundle + "/coverage.json");
+        try {
+            if (!in) throw InputError("no coverage.json");
+            runs.push_back(coverage_from_json(nlohmann::json::parse(in, nullptr, false)));
+        } catch (const InputError &) {
+            sc.missing.push_back(r.rel);
+        }
+    }
+    sc.runs = runs.size();
+    sc.recorded = !runs.empty();
+    if (!sc.recorded) {
+        sc.pass = limits.empty();
+        for (const auto &l : limits)
+            sc.rows.push_back({{"name", "coverage." + l.share}, {"pass", false}, {"message", "no case recorded coverage"}});
+        return sc;
+    }
+    sc.merged = merge_coverage(runs);
+    coverage_summary(sc.merged, "", "", sc.summary);
+    sc.rows = judge_coverage(sc.merged, limits);
+    for (const auto &row : sc.rows) sc.pass = sc.pass && row["pass"].get<bool>();
+    sc.html_error = write_coverage_files(out, sc.merged, title, kInstructionNs.front());
+    return sc;
+}
+
+std::string coverage_line(const SuiteCoverage &sc) {
+    char b[320];
+    const CoverageSummary &s = sc.summary;
+    std::snprintf(b, sizeof b, "lines %.1f %% (%llu of %llu), branches %.1f %% (%llu of %llu), functions %.1f %% (%llu of %llu) over %zu runs",
+                  s.lines.pct(), static_cast<unsigned long long>(s.lines.hit), static_cast<unsigned long long>(s.lines.found),
+                  s.branches.pct(), static_cast<unsigned long long>(s.branches.hit), static_cast<unsigned long long>(s.branches.found),
+                  s.functions.pct(), static_cast<unsigned long long>(s.functions.hit), static_cast<unsigned long long>(s.functions.found),
+                  sc.runs);
+    return b;
+}
+
+// gate.md's coverage section and gate.json's "coverage".
+void append_gate_coverage(const std::string &out, const SuiteCoverage &sc) {
+    nlohmann::json gate = nlohmann::json::object();
+    if (std::ifstream in(out + "/gate.json"); in) gate = nlohmann::json::parse(in, nullptr, false);
+    std::ofstream md(out + "/gate.md", std::ios::app);
+    md << "\n## Firmware coverage\n\n";
+    if (!sc.recorded) {
+        md << "No case recorded coverage.\n";
+    } else {
+        md << "- " << coverage_line(sc) << "\n- report: [coverage_html/index.html](coverage_html/index.html)"
+           << (sc.html_error.empty() ? "" : " (" + sc.html_error + ")") << "; lcov tracefile `coverage.info`; profile `profile.folded`, `profile.svg`\n";
+        if (sc.merged.stack_deepest_bytes >= 0)
+            md << "- deepest stack (SP-relative stores): " << sc.merged.stack_deepest_bytes << " bytes, in `" << sc.merged.stack_deepest_in << "`\n";
+        if (!sc.missing.empty()) {
+            md << "- without coverage (their run failed):";
+            for (const auto &m : sc.missing) md << " `" << m << "`";
+            md << "\n";
+        }
+    }
+    if (!sc.rows.empty()) {
+        md << "\n| coverage criterion | verdict | detail |\n|---|---|---|\n";
+        for (const auto &row : sc.rows) {
+            std::string msg = row.value("message", std::string());
+            for (char &ch : msg)
+                if (ch == '|' || ch == '\n') ch = ' ';
+            md << "| " << row.value("name", std::string()) << " | " << (row.value("pass", false) ? "PASS" : "FAIL") << " | " << msg << " |\n";
+        }
+    }
+    if (sc.recorded) {
+        md << "\nFunctions no case entered:";
+        size_t n = 0;
+        for (const auto &f : sc.merged.functions)
+            if (!f.entries) md << (n++ ? ", " : " ") << "`" << f.name << "`";
+        md << (n ? "" : " none") << "\n";
+    }
+    if (gate.is_object()) {
+        nlohmann::json cov = {{"recorded", sc.recorded}, {"runs", sc.runs}, {"missing", sc.missing}, {"criteria", sc.rows}, {"pass", sc.pass}};
+        if (sc.recorded)
+            cov.update({{"lines_pct", sc.summary.lines.pct()}, {"branches_pct", sc.summary.branches.pct()},
+                        {"functions_pct", sc.summary.functions.pct()}, {"report", "coverage_html/index.html"}});
+        gate["coverage"] = cov;
+        std::ofstream(out + "/gate.json") << gate.dump(2) << "\n";
+    }
+}
 
 // The options suite and gate share. A board file becomes an absolute path: each run starts elsewhere.
 void add_suite_options(CLI::App &cmd, SuiteOptions &o, const char *default_out) {
     add_out(cmd, o.out, "DIR", std::string("the bundles' folder, and the results' (default ") + default_out + ")");
+    cmd.add_flag("--coverage", o.coverage,
+                 "every run records firmware coverage (hil run --coverage); merged into\n"
+                 "OUT/coverage.info, OUT/coverage.json and OUT/coverage_html/");
     o.out = default_out;
     add_jobs(cmd, o.jobs);
     add_shard(cmd, o.shard);
@@ -312,8 +417,14 @@ int cmd_suite(const SuiteOptions &o) {
     if (!plan_shard("suite", o, info, cases)) return kHarnessError;
     const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, board_args(o));
+    std::vector<std::string> extra = board_args(o);
+    if (o.coverage) extra.push_back("--coverage");
+    const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, extra);
     const int code = write_suite_files(o.out, info, results, shard);
+    if (o.coverage) {
+        const SuiteCoverage sc = merge_suite_coverage(o.out, results, {}, "suite " + o.dir);
+        std::printf("coverage: %s; %s/coverage_html/index.html\n", sc.recorded ? coverage_line(sc).c_str() : "none recorded", o.out.c_str());
+    }
     int passed = 0;
     for (const auto &r : results) passed += r.code == kPass;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -346,15 +457,36 @@ int cmd_gate(const SuiteOptions &o) {
     info.allow_unsealed = o.allow_unsealed;
     if (!check_image_trailer(image, info.trailer) && info.trailer.empty()) info.trailer = "trailer check failed";
     std::printf("gate: image trailer: %s\n", info.trailer.empty() ? "CRC-32 matches the image" : info.trailer.c_str());
+    std::vector<CoverageLimit> coverage_limits;
+    if (!o.coverage_criteria.empty()) {
+        try {
+            coverage_limits = load_coverage_limits_file(o.coverage_criteria);
+        } catch (const InputError &e) {
+            return refuse(std::string("bad coverage criteria: ") + e.what());
+        }
+    }
+    const bool coverage = o.coverage || !coverage_limits.empty();
     std::vector<SuiteCase> cases;
     if (!plan_shard("gate", o, info, cases)) return refuse("no case to run under " + o.dir + " (see above)");
     const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
     std::printf("gate: %s (sha256 %s) on %zu cases of %s\n", o.image.c_str(), image.sha256.c_str(), cases.size(), o.dir.c_str());
     std::vector<std::string> extra = {"--image", o.image};
     for (const auto &a : board_args(o)) extra.push_back(a);
+    if (coverage) extra.push_back("--coverage");
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, extra);
-    const int code = write_suite_files(o.out, info, results, shard);
+    int code = write_suite_files(o.out, info, results, shard);
+    SuiteCoverage sc;
+    if (coverage) {
+        sc = merge_suite_coverage(o.out, results, coverage_limits, "gate " + fs::path(o.image).filename().string());
+        if (!sc.pass && code == kPass) code = kFail;  // a coverage criterion failed: not releasable
+    }
     write_gate_report(o.out, info, image.format, image.flash.size(), results, shard, code);
+    if (coverage) {
+        append_gate_coverage(o.out, sc);
+        std::printf("gate: coverage: %s\n", sc.recorded ? coverage_line(sc).c_str() : "none recorded");
+        for (const auto &row : sc.rows)
+            std::printf("  %s %s\n", row.value("pass", false) ? "PASS" : "FAIL", row.value("message", std::string()).c_str());
+    }
     int passed = 0;
     for (const auto &r : results) passed += r.code == kPass;
     std::printf("GATE: %s: %d of %zu cases passed; report %s/gate.md\n", code == kPass ? "RELEASABLE" : "NOT RELEASABLE", passed,
@@ -504,6 +636,12 @@ void add_suite_commands(CLI::App &hil, Action &chosen) {
     cmd->add_option("--suite", gate->dir, "the folder of cases")->type_name("DIR")->required()->check(folder_of_cases());
     add_suite_options(*cmd, *gate, "out/gate");
     cmd->add_flag("--allow-unsealed", gate->allow_unsealed, "an image without a trailer is reported, not failed");
+    cmd->add_option("--coverage-criteria", gate->coverage_criteria,
+                    "coverage limits on the suite's merged coverage (a YAML file holding\n"
+                    "coverage: {lines_pct: {min: P}, files: ..., functions: ...}, as a case's\n"
+                    "criterion); implies --coverage; a limit not met fails the gate")
+        ->type_name("FILE")
+        ->check(CLI::ExistingFile);
     when_chosen(cmd, chosen, [gate] { return cmd_gate(*gate); });
 
     auto merge = std::make_shared<std::pair<std::string, std::vector<std::string>>>();

@@ -504,7 +504,28 @@ Evaluation evaluate(const std::string &dir, const Case &c) {
     if (wants("console") || !e.has_console_text) e.console = read_uart(dir + "/" + link_tx_file(c.board));
     const std::vector<Event> events = wants("events") ? read_events(dir + "/events.tsv") : std::vector<Event>{};
     e.verdict = judge(e.metrics, e.console, events, c);
+    if (!c.coverage_limits.empty()) judge_recorded_coverage(dir, c, e.verdict);
     return e;
+}
+
+void judge_recorded_coverage(const std::string &dir, const Case &c, Verdict &v) {
+    json rows;
+    try {
+        std::ifstream in(dir + "/coverage.json");
+        if (!in) throw InputError("coverage.json is missing: the run recorded no coverage");
+        rows = judge_coverage(coverage_from_json(json::parse(in, nullptr, false)), c.coverage_limits);
+    } catch (const InputError &e) {
+        rows = json::array();
+        for (const auto &l : c.coverage_limits)
+            rows.push_back({{"name", "coverage." + l.share}, {"min", l.min}, {"max", nullptr}, {"measured", nullptr},
+                            {"limit", ">= " + number_text(l.min) + " %"}, {"pass", false},
+                            {"message", std::string("coverage could not be judged: ") + e.what()}});
+    }
+    for (const auto &row : rows) {
+        v.pass = v.pass && row["pass"].get<bool>();
+        v.json["criteria"].push_back(row);
+    }
+    v.json["pass"] = v.pass;
 }
 
 // The event log as the events criterion matches it: a line "kind detail" an event in the window.

@@ -72,6 +72,8 @@ Evaluation evaluate(const std::string &bundle_dir, const Case &c);
 // Each criterion against the metrics, the console USART's text (console) and the event log (events).
 Verdict judge(const nlohmann::json &metrics, const std::vector<UartByte> &console, const std::vector<Event> &events,
               const Case &c);
+// The case's coverage criteria against the bundle's coverage.json, appended to the verdict.
+void judge_recorded_coverage(const std::string &bundle_dir, const Case &c, Verdict &v);
 // Sorted by time; empty if missing. With `kinds`, only events of those kinds (the timing
 // metrics need three of dozens, and the log has tens of thousands of lines a run).
 std::vector<Event> read_events(const std::string &path, const std::vector<std::string> &kinds = {});

@@ -35,6 +35,7 @@
 #include "identify.hpp"
 #include "plot.hpp"
 #include "image.hpp"
+#include "coverage.hpp"
 #include "runner.hpp"
 
 namespace fs = std::filesystem;
@@ -119,7 +120,7 @@ std::string parse_param(const std::string &text, std::string &name, double &valu
 
 struct RunOptions {
     std::string case_path, out, image_override;
-    bool quiet = false, null_plant = false, no_record = false;
+    bool quiet = false, null_plant = false, no_record = false, coverage = false;
     CaseOptions case_options;
     unsigned gdb_port = 0, instruction_ns = 0;
     std::vector<std::string> params;  // NAME=VALUE, each checked by parse_param
@@ -141,6 +142,7 @@ int cmd_run(const RunOptions &o) {
     c.null_plant = o.null_plant;
     c.record = !o.no_record;
     c.gdb_port = o.gdb_port;
+    c.coverage = c.coverage || o.coverage;
     for (const std::string &text : o.params) {
         std::string name;
         double value = 0;
@@ -162,7 +164,10 @@ int cmd_run(const RunOptions &o) {
         if (named) fs::remove(out + "/" + copy, ec);
         else fs::copy_file(file, out + "/" + copy, fs::copy_options::overwrite_existing, ec);
     }
-    for (const char *f : {"metrics.json", "verdict.json", "junit.xml", "status.json"}) fs::remove(out + "/" + f, ec);
+    for (const char *f : {"metrics.json", "verdict.json", "junit.xml", "status.json", "coverage.raw", "coverage.info", "coverage.json",
+                          "profile.folded", "profile.svg", "coverage_html.log"})
+        fs::remove(out + "/" + f, ec);
+    fs::remove_all(out + "/coverage_html", ec);
     const std::string image_path = !o.image_override.empty() ? o.image_override : (!c.image.empty() ? c.image : inst.firmware);
     FlashImage image;
     try {
@@ -174,6 +179,12 @@ int cmd_run(const RunOptions &o) {
     }
     if (!o.quiet) std::printf("case %s: image %s (%s, %zu bytes, sha256 %.16s...)\n", c.name.c_str(), image_path.c_str(),
                             image.format.c_str(), image.flash.size(), image.sha256.c_str());
+    if (c.coverage && image.format != "elf") {
+        const std::string why = "coverage needs the ELF image (its symbols and DWARF lines), not " + image.format + ": " + image_path;
+        std::fprintf(stderr, "hil: %s\n", why.c_str());
+        write_error_verdict(out, c, why);
+        return kHarnessError;
+    }
     c.image = image_path;  // what ran (and what gdb should load for --gdb)
     RunOutcome run = run_emulator(inst, c, image, out);
     if (run.ok && c.record) {
@@ -183,6 +194,24 @@ int cmd_run(const RunOptions &o) {
         std::fprintf(stderr, "hil: %s\n", run.error.c_str());
         write_error_verdict(out, c, run.error);
         return kHarnessError;
+    }
+    if (c.coverage) {
+        try {
+            const Coverage cov = map_coverage(image_path, read_raw_coverage(out + "/coverage.raw"));
+            const std::string html = write_coverage_files(out, cov, c.name, c.instruction_ns);
+            CoverageSummary s;
+            coverage_summary(cov, "", "", s);
+            if (!o.quiet)
+                std::printf("coverage: lines %.1f %% (%llu of %llu), branches %.1f %% (%llu of %llu), functions %.1f %% (%llu of %llu); %s\n",
+                            s.lines.pct(), static_cast<unsigned long long>(s.lines.hit), static_cast<unsigned long long>(s.lines.found),
+                            s.branches.pct(), static_cast<unsigned long long>(s.branches.hit), static_cast<unsigned long long>(s.branches.found),
+                            s.functions.pct(), static_cast<unsigned long long>(s.functions.hit), static_cast<unsigned long long>(s.functions.found),
+                            html.empty() ? (out + "/coverage_html/index.html").c_str() : html.c_str());
+        } catch (const InputError &e) {
+            std::fprintf(stderr, "hil: coverage: %s\n", e.what());
+            write_error_verdict(out, c, std::string("coverage: ") + e.what());
+            return kHarnessError;
+        }
     }
     if (!c.record) {
         std::printf("run: %.3f s virtual in %.3f s wall (%.1fx real time), not recorded\n", c.duration_s, run.wall_s,
@@ -410,6 +439,10 @@ void add_commands(CLI::App &hil, Action &chosen) {
     cmd->add_flag("--quiet", run->quiet, "print only the verdict line");
     cmd->add_flag("--null-plant", run->null_plant, "benchmark baseline: no rig dynamics (sensors at rest)");
     cmd->add_flag("--no-record", run->no_record, "benchmark baseline: write no trace or event log (no verdict)");
+    cmd->add_flag("--coverage", run->coverage,
+                  "record which instructions and branches of the image ran (a QEMU TCG plugin;\n"
+                  "the run is unchanged): coverage.info (lcov), coverage.json, coverage_html/,\n"
+                  "profile.folded and profile.svg in the bundle; needs the ELF");
     cmd->add_option("--instruction-ns", run->instruction_ns, "cost of one guest instruction: 32 (nominal 48 MHz), 64, 128, 256")
         ->type_name("N")
         ->check(integer_one_of({kInstructionNs.begin(), kInstructionNs.end()}));

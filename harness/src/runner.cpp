@@ -39,6 +39,7 @@ Installation Installation::locate() {
     i.rig_library = env("HIL_RIG_LIB", (build / "lib" / "libhilrig.so").string());
     i.firmware = env("HIL_FIRMWARE", (build / "firmware" / "flight.elf").string());
     i.rigs_dir = env("HIL_RIGS_DIR", std::string(HIL_SOURCE_DIR) + "/cases/rigs");
+    i.coverage_plugin = env("HIL_COVERAGE_PLUGIN", (build / "lib" / "libhil_coverage.so").string());
     return i;
 }
 
@@ -132,7 +133,8 @@ int icount_shift(unsigned instruction_ns) {
 
 RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImage &image, const std::string &dir) {
     RunOutcome out;
-    for (const auto &[what, path] : {std::pair{"emulator", inst.qemu}, std::pair{"rig library", inst.rig_library}}) {
+    for (const auto &[what, path] : {std::pair{"emulator", inst.qemu}, std::pair{"rig library", inst.rig_library},
+                                     std::pair{"coverage plugin", c.coverage ? inst.coverage_plugin : inst.qemu}}) {
         if (!fs::exists(path)) {
             out.error = std::string(what) + " not found at " + path + " (build the project first: see README)";
             return out;
@@ -150,6 +152,7 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
         }
     }
     fs::remove(dir + "/status.json");
+    fs::remove(dir + "/coverage.raw");
     // Option values escaped as QEMU's option parser reads them (a ',' doubled): nothing in a
     // path, whatever a case or a folder is called, can add an option of its own (lib=...).
     const std::string machine = "stm32f072-rig,lib=" + qemu_opt_value(inst.rig_library) +
@@ -157,6 +160,9 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
     const std::string icount = "shift=" + std::to_string(icount_shift(c.instruction_ns)) + ",sleep=off";
     std::vector<std::string> args = {inst.qemu, "-M", machine, "-kernel", image_path, "-icount", icount,
                                      "-nographic", "-nodefaults", "-monitor", "none", "-serial", "none"};
+    // The coverage plugin only counts (emulator/plugins/hil_coverage.c): the run is the same run.
+    if (c.coverage)
+        args.insert(args.end(), {"-plugin", qemu_opt_value(inst.coverage_plugin) + ",out=" + qemu_opt_value(dir + "/coverage.raw")});
     if (c.gdb_port) {  // loopback only: nothing the bench opens listens beyond this machine
         args.insert(args.end(), {"-gdb", "tcp:127.0.0.1:" + std::to_string(c.gdb_port), "-S"});
         std::printf("hil: QEMU waits for gdb: gdb-multiarch %s -ex 'target remote 127.0.0.1:%u'\n",

@@ -15,6 +15,7 @@ struct Installation {
     std::string rig_library;  // libhilrig.so
     std::string firmware;     // the project's flight firmware ELF
     std::string rigs_dir;     // rig presets
+    std::string coverage_plugin;  // libhil_coverage.so, the TCG plugin of --coverage
     static Installation locate();
 };
 

@@ -29,6 +29,10 @@ target_link_options(rtc_pwr PRIVATE ${link_flags})
 add_executable(esc_frames esc_frames.c testlib.c)
 target_compile_options(esc_frames PRIVATE ${common_flags})
 target_link_options(esc_frames PRIVATE ${link_flags})
+# Known call and branch counts for the coverage plugin (hil run --coverage).
+add_executable(coverage_probe coverage_probe.c testlib.c)
+target_compile_options(coverage_probe PRIVATE ${common_flags})
+target_link_options(coverage_probe PRIVATE ${link_flags})
 # The clock walks switch SYSCLK through the shared walk (clocks.c).
 foreach(image clock_walk clock_walk2)
   target_sources(${image} PRIVATE clocks.c)

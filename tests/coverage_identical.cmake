@@ -1,0 +1,37 @@
+# SPDX-License-Identifier: MIT
+# The coverage plugin only counts: a run with --coverage leaves every file a plain run
+# leaves byte-identical (issue 19), besides its own coverage files; report.html differs
+# only by its coverage section. Both runs write the same folder (run.json holds its path),
+# moved aside after each.
+#   cmake -DHIL=path -DCASE=file -DOUT=dir [-DEXTRA="--image;F"] -P coverage_identical.cmake
+file(REMOVE_RECURSE ${OUT})
+foreach(run plain coverage)
+  set(flags)
+  if(run STREQUAL "coverage")
+    set(flags --coverage)
+  endif()
+  execute_process(COMMAND ${HIL} run ${CASE} ${EXTRA} ${flags} --out ${OUT}/run --quiet RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  if(rc GREATER 1)
+    message(FATAL_ERROR "run ${run} failed (exit ${rc}): ${HIL} run ${CASE} ${EXTRA} ${flags} --out ${OUT}/run\n${o}${e}")
+  endif()
+  file(RENAME ${OUT}/run ${OUT}/${run})
+endforeach()
+if(NOT EXISTS ${OUT}/coverage/coverage.info)
+  message(FATAL_ERROR "the --coverage run wrote no coverage.info: ${OUT}/coverage")
+endif()
+file(GLOB_RECURSE files RELATIVE ${OUT}/plain ${OUT}/plain/*)
+set(compared 0)
+foreach(f ${files})
+  if(f STREQUAL "report.html")
+    continue()
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/plain/${f} ${OUT}/coverage/${f} RESULT_VARIABLE diff)
+  if(diff)
+    message(FATAL_ERROR "${f} differs with --coverage: compare ${OUT}/plain/${f} and ${OUT}/coverage/${f}")
+  endif()
+  math(EXPR compared "${compared} + 1")
+endforeach()
+if(compared LESS 8)
+  message(FATAL_ERROR "only ${compared} files compared in ${OUT}/plain: not a whole bundle")
+endif()
+message(STATUS "identical with and without --coverage: ${compared} files (${files})")
