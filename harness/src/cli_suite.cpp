@@ -267,7 +267,7 @@ void append_gate_coverage(const std::string &out, const SuiteCoverage &sc) {
         md << "\nFunctions no case entered:";
         size_t n = 0;
         for (const auto &f : sc.merged.functions)
-            if (!f.entries) md << (n++ ? ", " : " ") << "`" << f.name << "`";
+            if (!f.entries && !f.file.empty()) md << (n++ ? ", " : " ") << "`" << f.name << "`";
         md << (n ? "" : " none") << "\n";
     }
     if (gate.is_object()) {

@@ -315,7 +315,8 @@ bool coverage_summary(const Coverage &c, const std::string &kind, const std::str
         else out.uncovered.push_back(f.file + ":" + std::to_string(f.line) + ": function " + f.name + " never called");
     };
     if (kind.empty()) {
-        for (const auto &f : c.functions) count_function(f);
+        for (const auto &f : c.functions)
+            if (!f.file.empty()) count_function(f);
         for (const auto &[file, lines] : c.files) count_lines(lines);
         for (const auto &[file, br] : c.file_branches) count_branches(br);
         return true;
@@ -333,7 +334,7 @@ bool coverage_summary(const Coverage &c, const std::string &kind, const std::str
         return any;
     }
     for (const auto &f : c.functions)
-        if (function_matches(f, scope)) {
+        if (!f.file.empty() && function_matches(f, scope)) {
             any = true;
             count_function(f);
             count_lines(f.lines);

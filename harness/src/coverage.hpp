@@ -45,7 +45,7 @@ struct CovFunction {
     std::string symbol;  // as linked (mangled): lcov's FN name
     std::string name;    // demangled, without parameters (FailsafeMonitor::check)
     std::string pretty;  // demangled with parameters
-    std::string file;    // of its entry instruction
+    std::string file;    // of its entry instruction ("" if it has no source line: newlib, libgcc)
     unsigned line = 0;
     uint64_t addr = 0, size = 0;
     uint64_t entries = 0;       // executions of its entry instruction
@@ -63,7 +63,7 @@ struct Coverage {
     uint64_t stack_bottom = 0;          // _sstack, the lowest address the stack may reach; 0 if none
     int64_t stack_deepest_bytes = -1;   // _estack - the lowest SP-relative store
     std::string stack_deepest_in;       // the function that made it
-    std::vector<CovFunction> functions;           // by address
+    std::vector<CovFunction> functions;           // by address; those with no file are in the profile, not the shares
     std::map<std::string, std::vector<CovLine>> files;      // every line with code, by file
     std::map<std::string, std::vector<CovBranch>> file_branches;
 };

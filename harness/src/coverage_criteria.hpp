@@ -6,7 +6,7 @@
 //     branches_pct: {min: 60}
 //     functions_pct: {min: 90}
 //     files: {firmware/src/param_store.cpp: {lines_pct: {min: 100}}}   # a path ending so
-//     functions: {"FailsafeMonitor::check": {lines_pct: {min: 100}, branches_pct: {min: 100}}}
+//     functions: {"param_store::decode": {lines_pct: {min: 100}, branches_pct: {min: 100}}}
 #pragma once
 #include <string>
 #include <vector>

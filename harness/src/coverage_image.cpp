@@ -136,6 +136,7 @@ void decode_code(Elf *elf, ImageCode &code, std::map<size_t, std::vector<std::pa
 
 void read_lines(Dwarf *dw, ImageCode &code) {
     std::map<std::string, unsigned> file_index;
+    std::map<std::string, bool> readable;
     Dwarf_CU *cu = nullptr;
     Dwarf_Die cudie;
     Dwarf_Half version = 0;
@@ -155,6 +156,11 @@ void read_lines(Dwarf *dw, ImageCode &code) {
             const char *src = dwarf_linesrc(l, nullptr, nullptr);
             if (!src) continue;
             const std::string path = fs::path(src).lexically_normal().string();
+            // A source this machine does not hold (a relative path of a library built elsewhere:
+            // newlib, libgcc) is left out: no report can show it.
+            const auto kept = readable.find(path);
+            const bool keep = kept != readable.end() ? kept->second : (readable[path] = fs::path(path).is_absolute() && fs::is_regular_file(path));
+            if (!keep) continue;
             auto [it, added] = file_index.emplace(path, static_cast<unsigned>(code.file_names.size()));
             if (added) code.file_names.push_back(path);
             code.ranges.push_back({flash_address(a), flash_address(b), it->second, static_cast<unsigned>(line)});
@@ -190,6 +196,11 @@ std::pair<std::string, std::string> demangled(const std::string &symbol) {
     std::string bare = pretty;
     int depth = 0;
     for (size_t i = 0; i < bare.size(); ++i) {
+        static const std::string anonymous = "(anonymous namespace)";
+        if (bare.compare(i, anonymous.size(), anonymous) == 0) {
+            i += anonymous.size() - 1;
+            continue;
+        }
         if (bare[i] == '<') ++depth;
         else if (bare[i] == '>') --depth;
         else if (bare[i] == '(' && depth == 0 && i > 0 && bare.compare(0, i, "operator") != 0 &&
@@ -271,12 +282,13 @@ Coverage map_coverage(const std::string &elf_path, const RawCoverage &raw) {
         auto first = insn_at(fn.addr);
         if (first == code.insns.end() || first->addr != fn.addr) continue;  // not code the decoder walked
         const LineRange *entry = insn_line[first - code.insns.begin()];
-        if (!entry) continue;  // no source line: a library without debug information
         CovFunction f;
         f.symbol = fn.name;
         std::tie(f.pretty, f.name) = demangled(fn.name);
-        f.file = code.file_names[entry->file];
-        f.line = entry->line;
+        if (entry) {  // else no source line: a library without debug information, in the profile only
+            f.file = code.file_names[entry->file];
+            f.line = entry->line;
+        }
         f.addr = fn.addr;
         f.size = fn.size;
         f.entries = count[first - code.insns.begin()];

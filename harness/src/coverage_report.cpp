@@ -46,7 +46,7 @@ std::string folded_profile(const Coverage &c, const std::string &root) {
         o << root << ";" << frame << " " << f->instructions << "\n";
         named += f->instructions;
     }
-    if (c.instructions > named) o << root << ";[no_source_line] " << (c.instructions - named) << "\n";
+    if (c.instructions > named) o << root << ";[no_symbol] " << (c.instructions - named) << "\n";
     return o.str();
 }
 
