@@ -6,7 +6,8 @@ usage: coverage_gate.py HIL IMAGE SUITE CRITERIA OUT
 
 The gate must fail (exit 1) on a coverage limit the suite does not meet and list what is
 uncovered; gate.md links the merged HTML report; the merged tracefile passes lcov's parser,
-and lcov's own merge of the cases' tracefiles (lcov -a) gives the same summary as the gate's.
+and lcov's own merge of the cases' tracefiles (lcov -a) gives the same summary as the gate's;
+each case's deepest stack agrees with the firmware's own stack watermark.
 """
 import glob
 import os
@@ -67,6 +68,20 @@ def main():
     ours, theirs = summary(os.path.join(out, "coverage.info")), summary(merged_by_lcov)
     if ours != theirs:
         fail(f"the gate's merge {ours} differs from lcov -a's {theirs}")
+    # The deepest stack the plugin measured against the firmware's own painted watermark
+    # (stack_watermark.cpp, reported over the link): a second instrument of the same quantity.
+    # The firmware scans a slice per call, so its figure may lag (more free), never lead.
+    import json
+    for c in cases:
+        bundle = os.path.dirname(c)
+        with open(os.path.join(bundle, "coverage.json")) as f:
+            st = json.load(f)["stack"]
+        with open(os.path.join(bundle, "metrics.json")) as f:
+            fw = json.load(f)["firmware"].get("min_stack_free_bytes")
+        measured = st["top"] - st["bottom"] - st["deepest_bytes"]
+        if fw is None or not 0 <= fw - measured <= 64:
+            fail(f"{bundle}: the plugin measured {measured} stack bytes never touched, the firmware's watermark says {fw}")
+        print(f"  {os.path.basename(bundle)}: stack never touched {measured} bytes measured, {fw} by the firmware's watermark")
     print(f"ok: {len(cases)} cases merged; hit/found {ours} as lcov -a merges them")
 
 

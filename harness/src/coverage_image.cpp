@@ -51,6 +51,7 @@ struct ElfSymbol {
 };
 
 struct ImageCode {
+    std::map<uint64_t, std::pair<std::string, unsigned>> declared;  // a function's address -> its DW_AT_decl_file, decl_line
     std::vector<Insn> insns;  // by address
     std::vector<LineRange> ranges;  // by start
     std::vector<std::string> file_names;
@@ -169,6 +170,29 @@ void read_lines(Dwarf *dw, ImageCode &code) {
     std::sort(code.ranges.begin(), code.ranges.end(), [](const LineRange &x, const LineRange &y) { return x.start < y.start; });
 }
 
+// Where each function with code is declared (DW_TAG_subprogram with DW_AT_low_pc): the line
+// lcov's FN names, which the entry instruction's line is not when an inlined header comes first.
+void read_declarations(Dwarf *dw, ImageCode &code) {
+    Dwarf_CU *cu = nullptr;
+    Dwarf_Die cudie;
+    Dwarf_Half version = 0;
+    uint8_t unit_type = 0;
+    while (dwarf_get_units(dw, cu, &cu, &version, &unit_type, &cudie, nullptr) == 0) {
+        dwarf_getfuncs(
+            &cudie,
+            [](Dwarf_Die *fn, void *arg) {
+                auto &declared = *static_cast<std::map<uint64_t, std::pair<std::string, unsigned>> *>(arg);
+                Dwarf_Addr low = 0;
+                int line = 0;
+                const char *file = dwarf_decl_file(fn);
+                if (dwarf_lowpc(fn, &low) == 0 && file && dwarf_decl_line(fn, &line) == 0 && line > 0)
+                    declared.emplace(flash_address(low), std::make_pair(fs::path(file).lexically_normal().string(), static_cast<unsigned>(line)));
+                return static_cast<int>(DWARF_CB_OK);
+            },
+            &code.declared, 0);
+    }
+}
+
 ImageCode read_image(const std::string &path) {
     ImageCode code;
     ElfFile f;
@@ -184,6 +208,7 @@ ImageCode read_image(const std::string &path) {
     f.dwarf = dwarf_begin_elf(f.elf, DWARF_C_READ, nullptr);
     if (!f.dwarf) throw InputError(path + ": no DWARF debug information (build the image with -g): " + dwarf_errmsg(-1));
     read_lines(f.dwarf, code);
+    read_declarations(f.dwarf, code);
     if (code.ranges.empty()) throw InputError(path + ": its DWARF has no line table (build the image with -g)");
     return code;
 }
@@ -288,6 +313,10 @@ Coverage map_coverage(const std::string &elf_path, const RawCoverage &raw) {
         if (entry) {  // else no source line: a library without debug information, in the profile only
             f.file = code.file_names[entry->file];
             f.line = entry->line;
+            // Its declaration, if that file has code (lcov puts FN in an SF record of lines).
+            if (const auto d = code.declared.find(fn.addr); d != code.declared.end() &&
+                std::find(code.file_names.begin(), code.file_names.end(), d->second.first) != code.file_names.end())
+                std::tie(f.file, f.line) = d->second;
         }
         f.addr = fn.addr;
         f.size = fn.size;
