@@ -9,6 +9,7 @@ Runs the case with --coverage, then checks coverage.info through lcov's own pars
 source: counted() entered 37 times, its body line executed 37 times, never_called() 0 times,
 the i % 3 branch 10 one way and 20 the other, the `armed` branch once one way and never the
 other. The lines are found by their cov:NAME markers in the source, not through the DWARF.
+A second run must give byte-identical coverage files (tracefile, JSON, profile, HTML).
 """
 import json
 import os
@@ -88,7 +89,23 @@ def main():
     with open(os.path.join(bundle, "report.html")) as f:
         if "coverage_html/index.html" not in f.read():
             fail("report.html does not link coverage_html/index.html")
-    print("ok: " + "; ".join(f"{w} = {g}" for w, g, _ in checks))
+    # The same image and case give the same coverage files, the HTML report included
+    # (genhtml dates its pages from SOURCE_DATE_EPOCH).
+    again = os.path.join(out, "again")
+    run2 = subprocess.run([hil, "run", case, "--image", image, "--coverage", "--out", again], capture_output=True, text=True)
+    if run2.returncode != 1:
+        fail(f"second run exited {run2.returncode}")
+    compared = 0
+    for root, _, files in os.walk(bundle):
+        for name in files:
+            rel = os.path.relpath(os.path.join(root, name), bundle)
+            if not (rel.startswith("coverage") or rel.startswith("profile")):
+                continue
+            with open(os.path.join(bundle, rel), "rb") as a, open(os.path.join(again, rel), "rb") as b:
+                if a.read() != b.read():
+                    fail(f"{rel} differs between two runs: {bundle} and {again}")
+            compared += 1
+    print(f"ok: {compared} coverage files identical in two runs; " + "; ".join(f"{w} = {g}" for w, g, _ in checks))
 
 
 main()
