@@ -17,8 +17,8 @@ import subprocess
 import time
 
 
-def one(hil, case, out, coverage):
-    cmd = [hil, "run", case, "--out", out] + (["--coverage"] if coverage else [])
+def one(hil, case, out, coverage, html):
+    cmd = [hil, "run", case, "--out", out] + (["--coverage"] + ([] if html else ["--no-coverage-html"]) if coverage else [])
     t0 = time.monotonic()
     r = subprocess.run(cmd, capture_output=True, text=True)
     wall = time.monotonic() - t0
@@ -34,11 +34,12 @@ def main():
     ap.add_argument("--case", default="cases/paper/fig7_cnf.yaml")
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--out", default="out/coverage_cost")
+    ap.add_argument("--no-html", action="store_true", help="--coverage without genhtml's report (as suite and gate run each case)")
     a = ap.parse_args()
     runs = {False: [], True: []}
     for k in range(a.repeats):
         for coverage in (False, True):
-            wall, qemu = one(a.hil, a.case, f"{a.out}/{'coverage' if coverage else 'plain'}", coverage)
+            wall, qemu = one(a.hil, a.case, f"{a.out}/{'coverage' if coverage else 'plain'}", coverage, not a.no_html)
             runs[coverage].append((wall, qemu))
             print(f"  {k + 1}/{a.repeats} {'--coverage' if coverage else 'plain     '}  {wall:7.3f} s end to end, {qemu:7.3f} s in QEMU", flush=True)
     med = {c: (statistics.median(w for w, _ in r), statistics.median(q for _, q in r)) for c, r in runs.items()}

@@ -122,7 +122,7 @@ std::string coverage_section(const std::string &dir, const json &m) {
     const json fw = m.value("firmware", json::object());
     if (fw.is_object() && fw.contains("min_stack_free_bytes"))
         h << "<tr><td>the firmware's own watermark</td><td>" << xml_escape(shown(fw["min_stack_free_bytes"])) << " bytes never touched</td></tr>";
-    h << "</table>\n<p><a href='coverage_html/index.html'>Line, branch and function coverage (genhtml)</a> &middot; "
+    h << "</table>\n<p>" << (std::ifstream(dir + "/coverage_html/index.html") ? "<a href='coverage_html/index.html'>Line, branch and function coverage (genhtml)</a> &middot; " : "")
       << "<a href='coverage.info'>coverage.info</a> (lcov) &middot; <a href='profile.folded'>profile.folded</a> (collapsed stacks)</p>\n"
       << "<h3>Profile: instructions per function</h3>\n";
     std::ifstream svg(dir + "/profile.svg");

@@ -418,7 +418,7 @@ int cmd_suite(const SuiteOptions &o) {
     const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::string> extra = board_args(o);
-    if (o.coverage) extra.push_back("--coverage");
+    if (o.coverage) extra.insert(extra.end(), {"--coverage", "--no-coverage-html"});  // one merged report
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, extra);
     const int code = write_suite_files(o.out, info, results, shard);
     if (o.coverage) {
@@ -472,7 +472,7 @@ int cmd_gate(const SuiteOptions &o) {
     std::printf("gate: %s (sha256 %s) on %zu cases of %s\n", o.image.c_str(), image.sha256.c_str(), cases.size(), o.dir.c_str());
     std::vector<std::string> extra = {"--image", o.image};
     for (const auto &a : board_args(o)) extra.push_back(a);
-    if (coverage) extra.push_back("--coverage");
+    if (coverage) extra.insert(extra.end(), {"--coverage", "--no-coverage-html"});  // one merged report
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, extra);
     int code = write_suite_files(o.out, info, results, shard);
     SuiteCoverage sc;

@@ -106,7 +106,7 @@ nlohmann::json judge_coverage(const Coverage &c, const std::vector<CoverageLimit
 // Writes coverage.info, coverage.json, profile.folded and profile.svg into `dir`, and the
 // HTML report (genhtml) into dir/coverage_html; returns genhtml's complaint, "" if it ran.
 std::string write_coverage_files(const std::string &dir, const Coverage &c, const std::string &test_name,
-                                 unsigned instruction_ns);
+                                 unsigned instruction_ns, bool html = true);
 // genhtml over dir/coverage.info into dir/coverage_html; "" or why not.
 std::string run_genhtml(const std::string &dir, const std::string &title);
 

@@ -126,13 +126,14 @@ std::string run_genhtml(const std::string &dir, const std::string &title) {
     return "";
 }
 
-std::string write_coverage_files(const std::string &dir, const Coverage &c, const std::string &test_name, unsigned instruction_ns) {
+std::string write_coverage_files(const std::string &dir, const Coverage &c, const std::string &test_name, unsigned instruction_ns,
+                                 bool html) {
     write_text(dir + "/coverage.info", lcov_tracefile(c, test_name));
     write_text(dir + "/coverage.json", coverage_json(c).dump(1) + "\n");
     const std::string root = fs::path(c.image.substr(0, c.image.find(' '))).filename().string();
     write_text(dir + "/profile.folded", folded_profile(c, root));
     write_text(dir + "/profile.svg", flame_svg(c, root, instruction_ns));
-    return run_genhtml(dir, test_name);
+    return html ? run_genhtml(dir, test_name) : std::string();
 }
 
 }  // namespace hil

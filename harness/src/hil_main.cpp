@@ -120,7 +120,7 @@ std::string parse_param(const std::string &text, std::string &name, double &valu
 
 struct RunOptions {
     std::string case_path, out, image_override;
-    bool quiet = false, null_plant = false, no_record = false, coverage = false;
+    bool quiet = false, null_plant = false, no_record = false, coverage = false, no_coverage_html = false;
     CaseOptions case_options;
     unsigned gdb_port = 0, instruction_ns = 0;
     std::vector<std::string> params;  // NAME=VALUE, each checked by parse_param
@@ -198,7 +198,7 @@ int cmd_run(const RunOptions &o) {
     if (c.coverage) {
         try {
             const Coverage cov = map_coverage(image_path, read_raw_coverage(out + "/coverage.raw"));
-            const std::string html = write_coverage_files(out, cov, c.name, c.instruction_ns);
+            const std::string html = write_coverage_files(out, cov, c.name, c.instruction_ns, !o.no_coverage_html);
             CoverageSummary s;
             coverage_summary(cov, "", "", s);
             if (!o.quiet)
@@ -206,7 +206,8 @@ int cmd_run(const RunOptions &o) {
                             s.lines.pct(), static_cast<unsigned long long>(s.lines.hit), static_cast<unsigned long long>(s.lines.found),
                             s.branches.pct(), static_cast<unsigned long long>(s.branches.hit), static_cast<unsigned long long>(s.branches.found),
                             s.functions.pct(), static_cast<unsigned long long>(s.functions.hit), static_cast<unsigned long long>(s.functions.found),
-                            html.empty() ? (out + "/coverage_html/index.html").c_str() : html.c_str());
+                            !html.empty() ? html.c_str() : o.no_coverage_html ? "no HTML report (--no-coverage-html)"
+                                                                              : (out + "/coverage_html/index.html").c_str());
         } catch (const InputError &e) {
             std::fprintf(stderr, "hil: coverage: %s\n", e.what());
             write_error_verdict(out, c, std::string("coverage: ") + e.what());
@@ -443,6 +444,8 @@ void add_commands(CLI::App &hil, Action &chosen) {
                   "record which instructions and branches of the image ran (a QEMU TCG plugin;\n"
                   "the run is unchanged): coverage.info (lcov), coverage.json, coverage_html/,\n"
                   "profile.folded and profile.svg in the bundle; needs the ELF");
+    cmd->add_flag("--no-coverage-html", run->no_coverage_html,
+                  "with coverage, no genhtml report (suite and gate make one merged report)");
     cmd->add_option("--instruction-ns", run->instruction_ns, "cost of one guest instruction: 32 (nominal 48 MHz), 64, 128, 256")
         ->type_name("N")
         ->check(integer_one_of({kInstructionNs.begin(), kInstructionNs.end()}));
