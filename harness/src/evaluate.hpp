@@ -73,6 +73,8 @@ Evaluation evaluate(const std::string &bundle_dir, const Case &c);
 // (events) and, for a console criterion naming a USART, that USART's bytes (ports, by number).
 Verdict judge(const nlohmann::json &metrics, const std::vector<UartByte> &console, const std::vector<Event> &events,
               const Case &c, const std::map<unsigned, std::vector<UartByte>> &ports = {});
+// The case's coverage criteria against the bundle's coverage.json, appended to the verdict.
+void judge_recorded_coverage(const std::string &bundle_dir, const Case &c, Verdict &v);
 // Sorted by time; empty if missing. With `kinds`, only events of those kinds (the timing
 // metrics need three of dozens, and the log has tens of thousands of lines a run), and then
 // without their details unless asked.
