@@ -34,6 +34,16 @@ PinSegment parse_pin_event(const Event &e, std::string &pin) {
     } else if (w.rfind("af", 0) == 0) {
         s.kind = PinSegment::Kind::peripheral;
         s.source = w;
+    } else if (w == "clock") {  // the chip's clock output (MCO on PA8): "PA8 clock 8000000 Hz", duty 1/2
+        unsigned long long hz = 0;
+        if (std::sscanf(e.detail.c_str() + std::strlen(name) + 7, "%llu Hz", &hz) != 1 || hz > 1000000000ull)
+            throw InputError("events.tsv: malformed pin clock '" + e.detail + "'");
+        s.kind = hz ? PinSegment::Kind::wave : PinSegment::Kind::undriven;
+        s.source = "MCO";
+        if (hz) {
+            s.period_ns = 1e9 / static_cast<double>(hz);
+            s.high_ns = s.period_ns / 2;
+        }
     } else if (w.rfind("TIM", 0) == 0) {
         s.source = w;
         const char *rest = e.detail.c_str() + std::strlen(name) + 1 + w.size();
@@ -198,7 +208,17 @@ std::map<std::string, PinHistory> pin_histories(const std::vector<Event> &events
         if (e.kind != "pin") continue;
         std::string pin;
         PinSegment s = parse_pin_event(e, pin);
-        h[pin].push_back(std::move(s));
+        PinHistory &hist = h[pin];
+        // The clock output and the pin's own state may come as two events at one moment: the
+        // pin's new state wins over a clock that stops with it; a pin that goes to AF0 keeps the
+        // clock it carries. A clock that stops on a pin still in AF0 leaves it to the peripheral.
+        const bool same_moment = !hist.empty() && hist.back().t_ns == s.t_ns;
+        if (s.source == "MCO" && s.kind == PinSegment::Kind::undriven) {
+            if (same_moment && hist.back().source != "MCO") continue;
+            s.kind = PinSegment::Kind::peripheral;
+        }
+        if (same_moment && hist.back().source == "MCO" && hist.back().kind == PinSegment::Kind::wave && s.kind == PinSegment::Kind::peripheral) continue;
+        hist.push_back(std::move(s));
     }
     return h;
 }

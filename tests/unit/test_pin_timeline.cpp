@@ -176,3 +176,15 @@ TEST(PinObserver, ComplementaryOutputsWithDeadTimeAtThePins) {
     ASSERT_NE(next, rises.end());
     EXPECT_NEAR(static_cast<double>(*next - falls.front()), 2'000, 1);
 }
+
+TEST(PinTimeline, TheMcoClockOnPa8IsAWave) {
+    // The chip logs MCO as a clock (stm32f072.cpp); the pin observer logs PA8's AF0 at the same moment.
+    const auto h = pin_histories({{1000, "pin", "PA8 af0"}, {1000, "pin", "PA8 clock 8000000 Hz"},
+                                  {11000, "pin", "PA8 clock 0 Hz"}, {11000, "pin", "PA8 1"}});
+    ASSERT_TRUE(h.count("PA8"));
+    const PinStats s = pin_stats(h.at("PA8"), 1000, 10999);
+    EXPECT_EQ(s.rising, 79u);  // 8 MHz for 10 us: 80 periods, the first already high at the window start
+    EXPECT_NEAR(s.period.min, 125, 1e-6);
+    EXPECT_EQ(level_at(h.at("PA8"), 12000), 1);
+    EXPECT_THROW(pin_histories({{0, "pin", "PA8 clock fast Hz"}}), InputError);
+}

@@ -6,7 +6,8 @@
 // (its block's own record says what it sent: uartN_tx.tsv, the I2C segments); or undriven.
 //   pin PA5 1 | pin PA5 0 | pin PA5 z | pin PA9 af1
 //   pin PA8 TIM1_CH1 high 1000.000000 us period 2500.000000 us rise 0.000000 us
-// (the wave rises `rise` after the event's time, then every period). Read back by
+// (the wave rises `rise` after the event's time, then every period). The chip itself logs
+// its clock output, MCO on PA8, as `pin PA8 clock 8000000 Hz`. Read back by
 // harness/src/pin_timeline.hpp.
 #pragma once
 #include "hil/stm32f072.hpp"
