@@ -109,41 +109,46 @@ TEST(PinTimeline, MalformedPinEventsAreInputErrors) {
 
 // ---- the chip's pins: GPIO and timers as RM0091 gives them, into the pin log ----
 
-TEST(PinObserver, GpioOutputsOpenDrainAndAlternateFunctions) {
+namespace {
+// A chip with the pin observer on it; clock() sets an RCC enable bit (RM0091 6.4.6, 6.4.7).
+struct ObservedChip {
     PinLog log;
     Scheduler sched;
     I2cBus bus;
-    Stm32f072 chip(log, sched, bus, test_host());
-    PinObserver obs(chip, log);
-    obs.wire();
-    constexpr uint32_t gpioc = 0x48000800u, rcc_ahbenr = 0x40021014u;
-    uint32_t v = 0;
-    chip.read(rcc_ahbenr, 4, 0, v);
-    chip.write(rcc_ahbenr, 4, v | (1u << 19), 0);  // IOPCEN
+    Stm32f072 chip{log, sched, bus, test_host()};
+    PinObserver obs{chip, log};
+    ObservedChip() { obs.wire(); }
+    void clock(uint32_t enr, unsigned bit) {
+        uint32_t v = 0;
+        chip.read(enr, 4, 0, v);
+        chip.write(enr, 4, v | (1u << bit), 0);
+    }
+};
+constexpr uint32_t kAhbEnr = 0x40021014u, kApb2Enr = 0x40021018u;
+}  // namespace
+
+TEST(PinObserver, GpioOutputsOpenDrainAndAlternateFunctions) {
+    ObservedChip c;
+    Stm32f072 &chip = c.chip;
+    constexpr uint32_t gpioc = 0x48000800u;
+    c.clock(kAhbEnr, 19);  // IOPCEN
     chip.write(gpioc + gpio::MODER, 4, 1u << 12, 1000);    // PC6 output: ODR 0 drives it low
     chip.write(gpioc + gpio::BSRR, 4, 1u << 6, 2000);      // BS6
     chip.write(gpioc + gpio::OTYPER, 4, 1u << 6, 3000);    // open drain at 1: released (8.3.10)
     chip.write(gpioc + gpio::BRR, 4, 1u << 6, 4000);       // open drain at 0: low again
     chip.write(gpioc + gpio::MODER, 4, 2u << 12, 5000);    // AF0: TIM3_CH1 (off: TIM3 not running)
     std::vector<std::string> got;
-    for (const Event &e : log.events)
+    for (const Event &e : c.log.events)
         if (e.kind == "pin" && e.detail.rfind("PC6", 0) == 0) got.push_back(std::to_string(e.t_ns) + " " + e.detail);
     EXPECT_EQ(got, (std::vector<std::string>{"1000 PC6 0", "2000 PC6 1", "3000 PC6 z", "4000 PC6 0", "5000 PC6 TIM3_CH1 off"}));
 }
 
 TEST(PinObserver, ComplementaryOutputsWithDeadTimeAtThePins) {
-    PinLog log;
-    Scheduler sched;
-    I2cBus bus;
-    Stm32f072 chip(log, sched, bus, test_host());
-    PinObserver obs(chip, log);
-    obs.wire();
-    constexpr uint32_t gpioa = 0x48000000u, rcc = 0x40021000u, tim1 = 0x40012C00u;
-    uint32_t v = 0;
-    chip.read(rcc + 0x14, 4, 0, v);
-    chip.write(rcc + 0x14, 4, v | (1u << 17), 0);  // IOPAEN
-    chip.read(rcc + 0x18, 4, 0, v);
-    chip.write(rcc + 0x18, 4, v | (1u << 11), 0);  // TIM1EN
+    ObservedChip c;
+    Stm32f072 &chip = c.chip;
+    constexpr uint32_t gpioa = 0x48000000u, tim1 = 0x40012C00u;
+    c.clock(kAhbEnr, 17);   // IOPAEN
+    c.clock(kApb2Enr, 11);  // TIM1EN
     // PA8 TIM1_CH1 and PA7 TIM1_CH1N, both AF2 (DS9826 table 14).
     chip.write(gpioa + gpio::AFRL, 4, 2u << 28, 0);
     chip.write(gpioa + gpio::AFRH, 4, 2u, 0);
@@ -156,7 +161,7 @@ TEST(PinObserver, ComplementaryOutputsWithDeadTimeAtThePins) {
     chip.write(tim1 + tim::CCER, 4, 1u | 4u, 0);
     chip.write(tim1 + tim::EGR, 4, 1, 0);
     chip.write(tim1 + tim::CR1, 4, 1, 10'000);
-    const auto h = pin_histories(log.events);
+    const auto h = pin_histories(c.log.events);
     ASSERT_TRUE(h.count("PA8") && h.count("PA7"));
     const int64_t from = 100'000, to = 1'100'000;  // 20 periods
     const PinStats ch = pin_stats(h.at("PA8"), from, to), chn = pin_stats(h.at("PA7"), from, to);
