@@ -19,6 +19,7 @@ add_executable(unit_tests
   unit/test_stm32f0_comp.cpp
   unit/test_stm32f0_i2c_slave.cpp
   unit/test_i2c_master_inputs.cpp
+  unit/test_stm32f0_lowpower.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp
@@ -104,6 +105,8 @@ hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/usart_frames.yaml IMAGE ${IMAG
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/esc_frames.yaml IMAGE ${IMAGES}/esc_frames.elf NAME emulator.esc_frames)
 # PWR and the RTC (RM0091 5, 22): calendar on the LSI, its second against TIM3, alarm A on NVIC line 2.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/rtc_pwr.yaml IMAGE ${IMAGES}/rtc_pwr.elf NAME emulator.rtc_pwr)
+# The low-power modes (RM0091 5.3): Stop until the RTC wakeup timer, Standby left by WKUP1, sleep-on-exit.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/lowpower.yaml IMAGE ${IMAGES}/lowpower.elf NAME emulator.lowpower)
 
 # The comparators (RM0091 15): thresholds with hysteresis against the DAC, EXTI 21, tD on TIM2 IC4.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/comp.yaml IMAGE ${IMAGES}/comp.elf NAME emulator.comp)

@@ -55,9 +55,10 @@ int write(void *inst, uint32_t addr, unsigned size, uint32_t value, int64_t now)
 
 void on_timer(void *inst, int64_t now) { static_cast<hil::Session *>(inst)->on_timer(now); }
 void on_reset(void *inst, int64_t now) { static_cast<hil::Session *>(inst)->on_reset(now); }
+void on_sleep(void *inst, int64_t now, unsigned how) { static_cast<hil::Session *>(inst)->on_sleep(now, how); }
 void destroy(void *inst) { delete static_cast<hil::Session *>(inst); }
 
-const hil_library kLibrary = {HIL_BRIDGE_ABI_VERSION, create, read, write, on_timer, on_reset, destroy};
+const hil_library kLibrary = {HIL_BRIDGE_ABI_VERSION, create, read, write, on_timer, on_reset, on_sleep, destroy};
 
 }  // namespace
 

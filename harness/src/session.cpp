@@ -82,6 +82,7 @@ Stm32f072::Host Session::chip_host() {
         [this](uint32_t a, void *buf, unsigned n) { return host_.mem_read(host_.ctx, a, buf, n) == 0; },
         [this](uint32_t a, const void *buf, unsigned n) { return host_.mem_write(host_.ctx, a, buf, n) == 0; },
         [this](uint32_t off, const void *buf, unsigned n) { return host_.flash_store(host_.ctx, off, buf, n) == 0; },
+        [this](unsigned line) { return host_.irq_enabled(host_.ctx, line) != 0; },
     };
 }
 
@@ -209,6 +210,14 @@ void Session::on_timer(Time now) {
     after_activity();
 }
 
+void Session::on_sleep(Time now, unsigned how) {
+    if (!(how & HIL_SLEEP_DEEP)) return;  // Sleep mode: QEMU halts the core, the chip's clocks run on
+    access_t_ = now;
+    chip_->core_sleep(now, true, (how & HIL_SLEEP_WFE) != 0);
+    chip_->service_dma(now);
+    after_activity();
+}
+
 void Session::on_reset(Time now) {
     access_t_ = now;
     plant_.advance_to(now);  // the reset changes the pins: the plant first reaches this moment
@@ -218,9 +227,16 @@ void Session::on_reset(Time now) {
                           : pending_reset_ == Stm32f0Rcc::ResetCause::Wwdg ? "system reset by the window watchdog"
                           : pending_reset_ == Stm32f0Rcc::ResetCause::Pin ? "system reset by the NRST pin (fault)"
                           : pending_reset_ == Stm32f0Rcc::ResetCause::PowerOn ? "power-on reset after a brown-out (fault)"
+                          : pending_reset_ == Stm32f0Rcc::ResetCause::Standby ? "power reset: wake-up from Standby"
                                                                            : "system reset (SYSRESETREQ)";
         if (pending_reset_ == Stm32f0Rcc::ResetCause::Iwdg || pending_reset_ == Stm32f0Rcc::ResetCause::Wwdg) ++watchdog_resets_;
-        event(now, "reset", why);
+        if (chip_->low_power() == Stm32f072::LowPower::standby) {
+            // RM0091 5.3.6: in Standby the 1.8 V domain was off; SRAM content is lost.
+            lose_sram();
+            event(now, "reset", std::string(why) + " (out of Standby: SRAM lost, PWR_CSR.SBF set)");
+        } else {
+            event(now, "reset", why);
+        }
         chip_->system_reset(now, pending_reset_);
         if (inputs_) inputs_->after_reset(now);
         pending_reset_ = Stm32f0Rcc::ResetCause::Software;
@@ -251,11 +267,15 @@ void Session::stop_crystal(Time t) { chip_->rcc.crystal_stopped(t); }
 
 void Session::reset_mcu(Stm32f0Rcc::ResetCause cause, bool sram_lost) {
     pending_reset_ = cause;
-    if (sram_lost) {
-        const std::vector<uint8_t> zeros(kSramBytes, 0);
-        host_.mem_write(host_.ctx, kSramBase, zeros.data(), static_cast<unsigned>(zeros.size()));
-    }
+    if (sram_lost) lose_sram();
     host_.request_reset(host_.ctx);
+}
+
+// SRAM after its supply was lost (a brown-out, Standby): the bench's fixed pattern, all zeros
+// (silicon's content is random; a fixed one keeps runs repeatable).
+void Session::lose_sram() {
+    const std::vector<uint8_t> zeros(kSramBytes, 0);
+    host_.mem_write(host_.ctx, kSramBase, zeros.data(), static_cast<unsigned>(zeros.size()));
 }
 
 void Session::flip_flash_bits(uint32_t offset, uint8_t bits) {

@@ -34,6 +34,8 @@ public:
     int write(uint32_t addr, unsigned size, uint32_t value, Time now);
     void on_timer(Time now);
     void on_reset(Time now);
+    // The core goes to sleep (HIL_SLEEP_* bits): Stop or Standby with SLEEPDEEP.
+    void on_sleep(Time now, unsigned how);
 
     void event(Time t, const char *kind, const std::string &text) override { recorder_.event(t, kind, text); }
     void guest_error(Time t, uint32_t addr, const std::string &what) override;
@@ -56,6 +58,7 @@ private:
     void stop_crystal(Time t) override;
     void reset_mcu(Stm32f0Rcc::ResetCause cause, bool sram_lost) override;
     void flip_flash_bits(uint32_t offset, uint8_t bits) override;
+    void lose_sram();
     void refresh_irq(unsigned line, Time t) override { drive_irq(line, t); }
 
     hil_host host_;

@@ -262,7 +262,7 @@ EventSink &Stm32f072::sink_at(uint32_t base) {
 }
 
 Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host host, RccTiming rcc_timing,
-                     FlashTiming flash_timing)
+                     FlashTiming flash_timing, LowPowerTiming low_power_timing)
     : sink_(sink),
       host_(std::move(host)),
       rcc(sink_at(base("RCC")), sched,
@@ -350,9 +350,10 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
               const auto c = rcc.rtc_clock();
               return Stm32f0Rtc::Clock{c.hz, c.since};
           },
-          [this] { return pwr.backup_writable(); }, [this](unsigned line, bool level, Time t) { exti.input(line, level, t); }),
+          [this] { return pwr.backup_writable(); }, [this](unsigned line, bool level, Time t) { rtc_output(line, level, t); }),
       comp(sink_at(base("SYSCFG")), sched,
-           CompInputs{[this](unsigned pin, Time t) { return pin_voltage(0, pin, t); }, [this] { return adc.vrefint_v(); }}) {
+           CompInputs{[this](unsigned pin, Time t) { return pin_voltage(0, pin, t); }, [this] { return adc.vrefint_v(); }}),
+      lp_timing_(low_power_timing) {
     sched_ = &sched;
     // The comparators (RM0091 15): COMP_CSR in SYSCFG's page; each output on its EXTI line
     // (21, 22: NVIC line 12 with the ADC), its COMPx_OUT pins and the OUTSEL timer input. They
@@ -370,6 +371,16 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
     };
     dac.on_output = [this](Time t, unsigned, double) { comp.inputs_changed(t); };
     mco_event_ = sched.add([this](Time t) { update_mco(t); });
+    // Every NVIC line goes through set_line, which holds them back while the chip is in Stop
+    // or Standby (the blocks' lambdas call host_.set_irq when they drive a line).
+    forward_irq_ = std::move(host_.set_irq);
+    host_.set_irq = [this](unsigned line, bool level) { set_line(line, level); };
+    lp_sched_ = &sched;
+    wake_event_ = sched.add([this](Time t) { wake(t); });
+    exti.on_interrupt_request = [this](uint32_t lines, Time t) { exti_requested(lines, t); };
+    pwr.on_wkup_edge = [this](unsigned x, Time t) {  // table 19: a WKUP pin leaves Standby (not Stop)
+        if (low_power_ == LowPower::standby) wake_source(t, ("WKUP" + std::to_string(x) + " rising edge").c_str());
+    };
     // The backup domain (RM0091 5.1.4, 6.1.3): RCC_BDCR and the RTC take writes with DBP set;
     // BDRST resets the RTC; a change of RTCCLK lets the RTC count up to it on the old clock.
     rcc.backup_writable = [this] { return pwr.backup_writable(); };
@@ -483,6 +494,7 @@ Stm32f072::Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host h
         const char name[] = {'G', 'P', 'I', 'O', static_cast<char>('A' + p), 0};
         gpio[p] = std::make_unique<Stm32f0Gpio>(sink_at(info(name).base), static_cast<char>('A' + p));
         gpio[p]->on_input_change = [this, p](Time t, uint32_t) {
+            update_wkup_pins(t);
             route_exti(t);
             update_chip_selects(t);
             route_timer_inputs(static_cast<unsigned>(p), t);
@@ -640,6 +652,11 @@ const Stm32f072::Mapping *Stm32f072::find(uint32_t addr) const {
 }
 
 void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
+    const bool from_standby = low_power_ == LowPower::standby;
+    if (low_power_ != LowPower::run) sink_.event(now, "low_power", from_standby ? "Standby ends in a reset" : "Stop ends in a reset");
+    low_power_ = LowPower::run;
+    wake_at_ = kNever;
+    lp_sched_->cancel(wake_event_);
     flash.reset(now);
     for (auto &g : gpio) g->reset(now);
     i2c1.reset(now);
@@ -658,12 +675,127 @@ void Stm32f072::system_reset(Time now, Stm32f0Rcc::ResetCause cause) {
     syscfg.reset(now);
     exti.reset(now);
     route_exti(now);
-    pwr.reset(now);  // the RTC and its backup registers are in the backup domain: a system reset keeps them
+    // The RTC and its backup registers are in the backup domain: a reset keeps them. A reset
+    // out of Standby (its wake-up, the IWDG or NRST) sets SBF (RM0091 5.4.2).
+    if (cause == Stm32f0Rcc::ResetCause::PowerOn) pwr.power_on_reset(now);
+    else if (from_standby) pwr.standby_reset(now);
+    else pwr.reset(now);
     rcc.system_reset(now, cause);
     rtc.system_reset(now);
     comp.reset(now);
     route_comp_outputs(now);
     update_mco(now);
+    release_lines();
+    update_wkup_pins(now);
+}
+
+// ---- low-power modes (RM0091 5.3) ----
+
+void Stm32f072::set_line(unsigned line, bool level) {
+    if (line >= line_level_.size()) return;
+    line_level_[line] = level;
+    if (low_power_ != LowPower::run) return;  // held until the wake-up (or a reset)
+    line_forwarded_[line] = level;
+    forward_irq_(line, level);
+}
+
+void Stm32f072::release_lines() {
+    for (unsigned line = 0; line < line_level_.size(); ++line) {
+        if (line_level_[line] == line_forwarded_[line]) continue;
+        line_forwarded_[line] = line_level_[line];
+        forward_irq_(line, line_level_[line]);
+    }
+}
+
+void Stm32f072::core_sleep(Time now, bool deep, bool wfe) {
+    if (!deep || low_power_ != LowPower::run) return;  // 5.3.3: Sleep mode stops the core's clock only
+    if (wfe) {
+        if (!wfe_reported_)
+            sink_.unmodelled(now, 0xE000ED10u, "WFE with SCB_SCR.SLEEPDEEP: Stop/Standby entry on WFE not modelled "
+                                               "(QEMU 7.2's WFE does not halt the core, it runs on with every clock)");
+        wfe_reported_ = true;
+        return;
+    }
+    const pwr::DeepSleep mode = pwr.deep_sleep(now);
+    if (mode == pwr::DeepSleep::standby_refused) return;
+    sleep_at_ = now;
+    if (mode == pwr::DeepSleep::standby) {
+        // 5.3.6: the 1.8 V domain is powered off (SRAM and registers lost, which the reset at
+        // the wake-up models), the LSI/LSE, RTC and IWDG run on.
+        low_power_ = LowPower::standby;
+        wake_delay_ = lp_timing_.standby;
+        sink_.event(now, "low_power", "Standby entered");
+    } else {
+        // 5.3.5: the 1.8 V domain's clocks stop; SRAM and registers are kept.
+        low_power_ = LowPower::stop;
+        const bool lp_regulator = mode == pwr::DeepSleep::stop_low_power_regulator;
+        wake_delay_ = lp_regulator ? lp_timing_.stop_regulator_low_power : lp_timing_.stop_regulator_run;
+        sink_.event(now, "low_power", lp_regulator ? "Stop entered, regulator in low-power mode" : "Stop entered, regulator in run mode");
+    }
+    rcc.enter_stop(now);
+    rtc.clock_changed(now);
+    tim14.remap_source_changed(now);
+}
+
+// Table 18 (Stop mode exit, entered by WFI): any EXTI line in interrupt mode whose NVIC vector
+// is enabled. The lines the models raise: GPIO 0-15, PVD 16, RTC alarm 17, RTC wakeup 20,
+// COMP1/COMP2 21-22 and the software triggers; RTC tamper/time-stamp 19, VDDIO2 31 and the
+// wake-ups of I2C1 (23), USART1 (25), USART2 (26) and CEC (27) are lines of blocks or features
+// not modelled here, so they never fire.
+void Stm32f072::exti_requested(uint32_t lines, Time t) {
+    if (low_power_ != LowPower::stop) return;
+    for (const exti::IrqGroup &g : exti::kIrqGroups) {
+        if (!(lines & g.lines)) continue;
+        if (host_.irq_enabled && !host_.irq_enabled(g.nvic)) continue;  // pending, but it does not wake the core
+        wake_source(t, "EXTI interrupt");
+        return;
+    }
+}
+
+// The RTC's alarm A, tamper/time-stamp and wakeup outputs (EXTI lines 17, 19, 20): a rising
+// one is a wake-up event (5.4.2 WUF) and leaves Standby (table 19).
+void Stm32f072::rtc_output(unsigned line, bool level, Time t) {
+    if (level) {
+        pwr.wakeup_event(t);
+        if (low_power_ == LowPower::standby) wake_source(t, line == 17 ? "RTC alarm A" : line == 20 ? "RTC wakeup timer" : "RTC tamper/time-stamp");
+    }
+    exti.input(line, level, t);
+}
+
+// The bonded WKUPx pins' input levels to PWR (5.3.6: a rising edge wakes from Standby).
+void Stm32f072::update_wkup_pins(Time t) {
+    uint32_t levels = 0;
+    for (unsigned x = 0; x < 8; ++x) {
+        const pwr::WkupPin &w = pwr::kWkupPins[x];
+        if (w.bonded && gpio[w.port]->pin_level(w.pin) == 1) levels |= 1u << x;  // the pin itself, whatever its mode
+    }
+    pwr.wkup_levels(levels, t);
+}
+
+void Stm32f072::wake_source(Time t, const char *what) {
+    if (low_power_ == LowPower::run || wake_at_ != kNever) return;
+    wake_at_ = t + wake_delay_;
+    sink_.event(t, "low_power", std::string("wake-up: ") + what);
+    lp_sched_->at(wake_event_, wake_at_);
+}
+
+void Stm32f072::wake(Time t) {
+    wake_at_ = kNever;
+    if (low_power_ == LowPower::standby) {
+        // 5.3.6: leaving Standby is a power reset: everything but the backup domain and PWR_CSR
+        // resets (system_reset, with SBF set); the host loses SRAM.
+        host_.request_reset(t, Stm32f0Rcc::ResetCause::Standby, "wake-up from Standby");
+        return;
+    }
+    if (low_power_ != LowPower::stop) return;
+    low_power_ = LowPower::run;
+    char b[96];
+    std::snprintf(b, sizeof b, "Stop exit after %lld ns asleep, SYSCLK on HSI", static_cast<long long>(t - sleep_at_));
+    sink_.event(t, "low_power", b);
+    rcc.exit_stop(t);
+    rtc.clock_changed(t);
+    tim14.remap_source_changed(t);
+    release_lines();
 }
 
 bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &value) {

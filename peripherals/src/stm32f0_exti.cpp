@@ -34,6 +34,7 @@ void Stm32f0Exti::trigger(uint32_t lines, Time now) {
     }
     pr_ |= lines & imr_;
     update_irq();
+    if ((lines & imr_) && on_interrupt_request) on_interrupt_request(lines & imr_, now);
 }
 
 void Stm32f0Exti::update_irq() {

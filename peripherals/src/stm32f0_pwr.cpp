@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // STM32F0 PWR: the backup domain's write protection (DBP), the PVD with the datasheet's
-// rising and falling thresholds, the voltage reference's ready flag, and the wake-up pin
-// enables. Stop and Standby need the core to stop: their configuration is reported as
-// not modelled. RM0091 section 5 (5.1.4 backup domain access, 5.2.3 PVD, 5.3 low-power
-// modes, 5.4 registers).
+// rising and falling thresholds, the voltage reference's ready flag, the mode a deep sleep
+// enters (LPDS, PDDS), the wake-up flag with the WKUP pins and the standby flag. The chip
+// (stm32f072.cpp) stops the clocks and wakes the core. RM0091 section 5 (5.1.4 backup domain
+// access, 5.2.3 PVD, 5.3 low-power modes, 5.4 registers).
 #include "hil/stm32f0_pwr.hpp"
 
 #include <cstdio>
@@ -16,12 +16,47 @@ Stm32f0Pwr::Stm32f0Pwr(EventSink &sink, std::function<void(bool, Time)> pvd_outp
     reset(0);
 }
 
-// 5.4: PWR_CR and PWR_CSR reset to 0 on a system reset (WUF and SBF only on power-on: the
-// bench has no Standby, so they are never set).
+// 5.4: PWR_CR and PWR_CSR's enables reset to 0 on a system reset; WUF and SBF only on a
+// power-on reset (CWUF and CSBF clear them).
 void Stm32f0Pwr::reset(Time now) {
     cr_ = 0;
     ewup_ = 0;
     update_pvd(now);
+}
+
+void Stm32f0Pwr::power_on_reset(Time now) {
+    reset(now);
+    wuf_ = sbf_ = false;
+}
+
+void Stm32f0Pwr::standby_reset(Time now) {
+    cr_ = 0;
+    sbf_ = true;
+    update_pvd(now);
+}
+
+DeepSleep Stm32f0Pwr::deep_sleep(Time now) {
+    if (!PDDS.on(cr_)) return LPDS.on(cr_) ? DeepSleep::stop_low_power_regulator : DeepSleep::stop;
+    if (wuf_) {
+        // 5.3.6, table 19 (Standby mode entry): SLEEPDEEP, PDDS, and WUF cleared (CWUF) first.
+        sink_.guest_error(now, CSR, "Standby entry (WFI with SLEEPDEEP and PDDS) while PWR_CSR.WUF is set: WUF must be "
+                                    "cleared first (RM0091 5.3.6, table 19); the core sleeps as in Sleep mode");
+        return DeepSleep::standby_refused;
+    }
+    return DeepSleep::standby;
+}
+
+void Stm32f0Pwr::wakeup_event(Time) { wuf_ = true; }
+
+// 5.3.6: a rising edge on an enabled WKUP pin is a wake-up event.
+void Stm32f0Pwr::wkup_levels(uint32_t levels, Time now) {
+    const uint32_t rising = levels & ~wkup_levels_ & ewup_;
+    wkup_levels_ = levels;
+    for (unsigned x = 0; x < 8; ++x) {
+        if (!((rising >> x) & 1u)) continue;
+        wakeup_event(now);
+        if (on_wkup_edge) on_wkup_edge(x + 1, now);
+    }
 }
 
 void Stm32f0Pwr::set_vdd(double volts, Time now) {
@@ -49,6 +84,8 @@ uint32_t Stm32f0Pwr::read(uint32_t offset, unsigned, Time now) {
     case CSR: {
         uint32_t v = EWUP.put(0, ewup_) | VREFINTRDY.bit();  // 5.4.2: the regulator is up once code runs
         if (pvdo_) v |= PVDO.bit();
+        if (wuf_) v |= WUF.bit();
+        if (sbf_) v |= SBF.bit();
         return v;
     }
     default: break;
@@ -61,14 +98,11 @@ void Stm32f0Pwr::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     char b[160];
     switch (offset) {
     case CR:
-        // 5.3.5, 5.3.6: Stop (LPDS, PDDS = 0) and Standby (PDDS = 1) are entered on WFI with
-        // SLEEPDEEP; the bench's core does not stop, so the configuration is the bench's gap.
-        if ((LPDS.on(v) && !LPDS.on(cr_)) || (PDDS.on(v) && !PDDS.on(cr_))) {
-            std::snprintf(b, sizeof b, "PWR_CR = 0x%08X: %s (Stop/Standby entry on SLEEPDEEP + WFI) not modelled", v,
-                          PDDS.on(v) ? "PDDS, Standby" : "LPDS, Stop with the regulator in low-power mode");
-            sink_.unmodelled(now, offset, b);
-        }
-        cr_ = v & kCrWritable;  // CWUF and CSBF read 0; WUF and SBF are never set here
+        // 5.4.1: CWUF clears WUF (after two system clock cycles: before the core can read it
+        // back), CSBF clears SBF; both read 0. LPDS and PDDS choose what a deep sleep enters.
+        if (CWUF.on(v)) wuf_ = false;
+        if (CSBF.on(v)) sbf_ = false;
+        cr_ = v & kCrWritable;
         update_pvd(now);
         return;
     case CSR:
@@ -76,9 +110,19 @@ void Stm32f0Pwr::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             std::snprintf(b, sizeof b, "PWR_CSR = 0x%08X: WUF, SBF, PVDO, VREFINTRDY are read-only", v);
             sink_.guest_error(now, offset, b);
         }
+    {
+        const uint32_t enabled = EWUP.get(v) & ~ewup_;
         ewup_ = EWUP.get(v);
-        if (ewup_) sink_.unmodelled(now, offset, "PWR_CSR.EWUPx: the WKUP pins wake from Standby, which is not modelled");
+        for (unsigned x = 0; x < 8; ++x)
+            if (((enabled >> x) & 1u) && !kWkupPins[x].bonded) {
+                std::snprintf(b, sizeof b, "PWR_CSR.EWUP%u: WKUP%u has no pin on the LQFP64 package (DS9826 table 13)", x + 1, x + 1);
+                sink_.guest_error(now, offset, b);
+            }
+        // 5.4.2, WUF: "an additional wakeup event is detected if the WKUP pin is enabled when
+        // the WKUP pin level is already high".
+        if (enabled & wkup_levels_) wakeup_event(now);
         return;
+    }
     default: break;
     }
     sink_.guest_error(now, offset, "PWR write of reserved offset");

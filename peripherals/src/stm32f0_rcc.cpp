@@ -58,6 +58,7 @@ void Stm32f0Rcc::reset(Time now) {
     run_lsi(now);
     ready_seen_ = 0;
     sws_ = kHsi;
+    stopped_ = false;
     sched_.cancel(switch_event_);
     sched_.cancel(ready_event_);
     update_irq();
@@ -74,6 +75,9 @@ void Stm32f0Rcc::system_reset(Time now, ResetCause cause) {
     case ResetCause::Iwdg: csr_flags_ |= IWDGRSTF.bit() | PINRSTF.bit(); break;
     case ResetCause::Wwdg: csr_flags_ |= WWDGRSTF.bit() | PINRSTF.bit(); break;
     case ResetCause::LowPower: csr_flags_ |= LPWRRSTF.bit() | PINRSTF.bit(); break;
+    // 6.1.2: leaving Standby is a power reset, which resets the flags to CSR's reset value
+    // (6.4.10: 0x0C00 0000, PORRSTF and PINRSTF); the firmware tells it apart by PWR_CSR.SBF.
+    case ResetCause::Standby: csr_flags_ = PORRSTF.bit() | PINRSTF.bit(); break;
     }
     clocks_changed_(now);
 }
@@ -110,24 +114,46 @@ uint64_t Stm32f0Rcc::source_hz(uint32_t sws) const {
     }
 }
 
-uint64_t Stm32f0Rcc::sysclk_hz() const { return source_hz(sws_); }
+uint64_t Stm32f0Rcc::sysclk_hz() const { return stopped_ ? 0 : source_hz(sws_); }
+
+void Stm32f0Rcc::enter_stop(Time now) {
+    if (stopped_) return;
+    if (rtc_clock_changing) rtc_clock_changing(now);  // HSE/32 may clock the RTC
+    stopped_ = true;
+    hsi_on_ = hse_on_ = pll_on_ = hsi48_on_ = hsi14_on_ = kNever;
+    sched_.cancel(switch_event_);
+    sink_.event(now, "clock", "Stop: HSI, HSE, PLL, HSI14, HSI48 off; SYSCLK stopped");
+    clocks_changed_(now);
+    check_ready(now);
+}
+
+void Stm32f0Rcc::exit_stop(Time now) {
+    if (!stopped_) return;
+    stopped_ = false;
+    hsi_on_ = now - timing_.hsi_startup;  // the wake-up time (DS9826 tWUSTOP) includes the HSI's start-up
+    sws_ = kHsi;
+    cfgr_ = SW.put(cfgr_, kHsi);
+    sink_.event(now, "clock", "Stop exit: SYSCLK source 0 at " + std::to_string(sysclk_hz()) + " Hz");
+    clocks_changed_(now);
+    check_ready(now);
+}
 uint64_t Stm32f0Rcc::hclk_hz() const { return sysclk_hz() / hpre_divider(HPRE.get(cfgr_)); }
 uint64_t Stm32f0Rcc::pclk_hz() const { return hclk_hz() / ppre_divider(PPRE.get(cfgr_)); }
 uint64_t Stm32f0Rcc::timclk_hz() const { return ppre_divider(PPRE.get(cfgr_)) == 1 ? pclk_hz() : 2 * pclk_hz(); }
-uint64_t Stm32f0Rcc::i2c1_clk_hz() const { return I2C1SW.on(cfgr3_) ? sysclk_hz() : kHsiHz; }
+uint64_t Stm32f0Rcc::i2c1_clk_hz() const { return I2C1SW.on(cfgr3_) ? sysclk_hz() : stopped_ ? 0 : kHsiHz; }
 uint64_t Stm32f0Rcc::usart2_clk_hz() const {
     switch (USART2SW.get(cfgr3_)) {  // RM0091 6.4.13: same encoding as USART1SW
     case 0: return pclk_hz();
     case 1: return sysclk_hz();
     case 2: return 32'768;  // LSE
-    default: return kHsiHz;
+    default: return stopped_ ? 0 : kHsiHz;
     }
 }
 
 uint64_t Stm32f0Rcc::adc_clk_hz(uint32_t ckmode) const {
     constexpr uint64_t kHsi14Hz = 14'000'000;
     switch (ckmode) {
-    case 0: return hsi14_on_ != kNever || !HSI14DIS.on(cr2_bits_) ? kHsi14Hz : 0;
+    case 0: return !stopped_ && (hsi14_on_ != kNever || !HSI14DIS.on(cr2_bits_)) ? kHsi14Hz : 0;
     case 1: return pclk_hz() / 2;
     case 2: return pclk_hz() / 4;
     default: return 0;  // reserved
@@ -139,7 +165,7 @@ uint64_t Stm32f0Rcc::usart1_clk_hz() const {
     case 0: return pclk_hz();
     case 1: return sysclk_hz();
     case 2: return 32'768;  // LSE
-    default: return kHsiHz;
+    default: return stopped_ ? 0 : kHsiHz;
     }
 }
 

@@ -37,6 +37,10 @@ target_link_options(comp PRIVATE ${link_flags})
 add_executable(i2c_slave i2c_slave.c testlib.c)
 target_compile_options(i2c_slave PRIVATE ${common_flags})
 target_link_options(i2c_slave PRIVATE ${link_flags})
+# Stop, Standby and sleep-on-exit (RM0091 5.3), timed by the RTC on the LSI.
+add_executable(lowpower lowpower.c testlib.c)
+target_compile_options(lowpower PRIVATE ${common_flags})
+target_link_options(lowpower PRIVATE ${link_flags})
 # The clock walks switch SYSCLK through the shared walk (clocks.c).
 foreach(image clock_walk clock_walk2)
   target_sources(${image} PRIVATE clocks.c)

@@ -12,10 +12,12 @@ void USART1_IRQHandler(void) __attribute__((weak, alias("default_handler")));
 void HardFault_Handler(void) __attribute__((weak, alias("default_handler")));
 void NMI_Handler(void) __attribute__((weak, alias("default_handler")));
 void EXTI0_1_IRQHandler(void) __attribute__((weak, alias("default_handler")));
+void RTC_IRQHandler(void) __attribute__((weak, alias("default_handler")));
 
 __attribute__((section(".vectors"), used)) static void (*const vectors[16 + 32])(void) = {
     (void (*)(void))&_estack, reset_handler, NMI_Handler, HardFault_Handler,
     [11] = default_handler, [14] = default_handler, [15] = SysTick_Handler,
+    [16 + 2] = RTC_IRQHandler,
     [16 + 5] = EXTI0_1_IRQHandler, [16 + 16] = TIM3_IRQHandler, [16 + 23] = I2C1_IRQHandler, [16 + 27] = USART1_IRQHandler,
 };
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // PWR per RM0091 section 5: registers, the backup domain's DBP (5.1.4), the PVD against the
 // thresholds of DS9826 table 23 with their hysteresis and EXTI line 16 (5.2.3), and
-// Stop/Standby reported as the bench's gap (5.3).
+// the low-power configuration bits (5.3, 5.4).
 #include <gtest/gtest.h>
 
 #include "chip_host.hpp"
@@ -58,15 +58,18 @@ TEST_F(Pwr, PvdLevel7AndDisabled) {
     EXPECT_EQ(p.read(CSR, 4, 0) & PVDO.bit(), 0u) << "PVDE = 0";
 }
 
-// 5.3.5, 5.3.6: Stop and Standby are not modelled; configuring them says so.
-TEST_F(Pwr, StopAndStandbyReportedUnmodelled) {
-    p.write(CR, 4, DBP.bit(), 0);
+// 5.4.1: LPDS and PDDS are stored (what a deep sleep enters, test_stm32f0_lowpower.cpp), not
+// a gap any more; CWUF and CSBF read 0; PVDO is read-only.
+TEST_F(Pwr, LowPowerBitsStoredAndFlagsReadOnly) {
+    p.write(CR, 4, DBP.bit() | PDDS.bit() | LPDS.bit() | CWUF.bit() | CSBF.bit(), 0);
+    EXPECT_EQ(p.read(CR, 4, 0), DBP.bit() | PDDS.bit() | LPDS.bit());
     EXPECT_TRUE(sink.gaps.empty());
-    p.write(CR, 4, PDDS.bit(), 0);
+    EXPECT_EQ(p.deep_sleep(0), DeepSleep::standby);
     p.write(CR, 4, LPDS.bit(), 0);
-    EXPECT_EQ(sink.gaps.size(), 2u);
-    p.write(CSR, 4, PVDO.bit(), 0);
-    EXPECT_EQ(sink.errors.size(), 1u) << "PVDO is read-only";
+    EXPECT_EQ(p.deep_sleep(0), DeepSleep::stop_low_power_regulator);
+    p.write(CSR, 4, PVDO.bit() | SBF.bit(), 0);
+    EXPECT_EQ(sink.errors.size(), 1u) << "PVDO and SBF are read-only";
+    EXPECT_EQ(p.read(CSR, 4, 0) & (SBF.bit() | WUF.bit()), 0u);
 }
 
 // On the chip: PWR behind APB1ENR.PWREN (bit 28); the PVD rising edge on EXTI line 16 reaches

@@ -20,10 +20,16 @@
 extern "C" {
 #endif
 
-#define HIL_BRIDGE_ABI_VERSION 5u  /* 2: guest memory (DMA); 3: flash programming; 4: CPU counters; 5: NMI */
+#define HIL_BRIDGE_ABI_VERSION 6u  /* 2: guest memory (DMA); 3: flash programming; 4: CPU counters; 5: NMI;
+                                      6: the core's sleep (on_sleep) and the NVIC's enables (irq_enabled) */
 #define HIL_BRIDGE_NUM_IRQS 33u    /* NVIC inputs 0..31, then the NMI */
 #define HIL_BRIDGE_IRQ_NMI 32u     /* the Cortex-M0 NMI input (RM0091: the RCC's clock security system) */
 #define HIL_BRIDGE_ENTRY "hil_bridge_entry"
+
+/* How the core went to sleep, the `how` bits of on_sleep (PM0215 2.5, ARMv6-M B3.2.7 SCR). */
+#define HIL_SLEEP_DEEP 1u     /* SCB_SCR.SLEEPDEEP was set: the chip's deep sleep (Stop, Standby) */
+#define HIL_SLEEP_ON_EXIT 2u  /* SCR.SLEEPONEXIT: an exception return to Thread mode, not a WFI */
+#define HIL_SLEEP_WFE 4u      /* a WFE: QEMU 7.2 does not halt for it (no event register), the core runs on */
 
 /* Result of a bus access, mapped to MemTxResult by the bridge. */
 enum hil_bus_result { HIL_BUS_OK = 0, HIL_BUS_ERROR = 1 };
@@ -54,6 +60,9 @@ typedef struct hil_host {
     /* Guest instructions executed so far (icount) and how often the guest slept
      * (every vCPU idle, the clock moved to the next deadline). */
     void (*cpu_stats)(void *ctx, uint64_t *instructions, uint64_t *sleeps);
+    /* Whether the NVIC has interrupt `line` (0..31) enabled (NVIC_ISER): a pending line wakes
+     * the core from WFI only then.  1 for the NMI. */
+    int (*irq_enabled)(void *ctx, unsigned line);
 } hil_host;
 
 /* What the library offers the bridge. */
@@ -67,6 +76,10 @@ typedef struct hil_library {
     void (*on_timer)(void *inst, int64_t now_ns);
     /* System reset (power-on at start, then every SYSRESETREQ or watchdog). */
     void (*on_reset)(void *inst, int64_t now_ns);
+    /* The core goes to sleep at now_ns: a WFI (or WFE) with nothing pending, or an exception
+     * return with SLEEPONEXIT; `how` is HIL_SLEEP_* bits.  The vCPU halts once this returns
+     * (except for HIL_SLEEP_WFE); an interrupt line the NVIC takes wakes it. */
+    void (*on_sleep)(void *inst, int64_t now_ns, unsigned how);
     void (*destroy)(void *inst);
 } hil_library;
 

@@ -30,6 +30,14 @@
 
 namespace hil {
 
+// Wake-up times from the low-power modes, DS9826 "Low-power mode wakeup timings" (typical
+// values; the time from the wake-up event to the first instruction, HSI start-up included).
+struct LowPowerTiming {
+    Time stop_regulator_run = 3'200;        // tWUSTOP, regulator in run mode (LPDS = 0)
+    Time stop_regulator_low_power = 7'000;  // tWUSTOP, regulator in low-power mode (LPDS = 1)
+    Time standby = 60'000;                  // tWUSTANDBY
+};
+
 // NVIC lines of the blocks modelled here (RM0091 table 37).
 enum Stm32f072Irq : unsigned {
     kIrqWwdg = 0, kIrqRccCrs = 4, kIrqFlash = 3, kIrqAdcComp = 12, kIrqDma1Ch1 = 9, kIrqDma1Ch2_3 = 10, kIrqDma1Ch4_7 = 11, kIrqTim1BrkUp = 13,
@@ -50,9 +58,19 @@ public:
         std::function<bool(uint32_t addr, const void *buf, unsigned len)> mem_write;
         // Replaces main-flash bytes (offset from flash::kBase): programming and erase.
         std::function<bool(uint32_t offset, const void *buf, unsigned len)> flash_store;
+        // Whether the NVIC has interrupt `line` enabled (a pending line wakes the core from WFI
+        // only then); unset: every line is.
+        std::function<bool(unsigned line)> irq_enabled = {};
     };
     Stm32f072(EventSink &sink, Scheduler &sched, I2cBus &i2c1_bus, Host host, RccTiming rcc_timing = {},
-              FlashTiming flash_timing = {});
+              FlashTiming flash_timing = {}, LowPowerTiming low_power_timing = {});
+    // The core went to sleep at `now` (a WFI, or an exception return with SLEEPONEXIT; `wfe`:
+    // a WFE, on which QEMU's core does not halt). With SLEEPDEEP (`deep`) the chip enters what
+    // PWR_CR selects (RM0091 5.3, table 16): Stop or Standby; without it, Sleep mode, in which
+    // every clock runs and nothing here changes.
+    void core_sleep(Time now, bool deep, bool wfe);
+    enum class LowPower { run, stop, standby };
+    LowPower low_power() const { return low_power_; }
     // Bus entry point: false means a bus error (the core takes a HardFault).
     bool read(uint32_t addr, unsigned size, Time now, uint32_t &value);
     bool write(uint32_t addr, unsigned size, uint32_t value, Time now);
@@ -189,6 +207,23 @@ public:
 
 private:
     void route_exti(Time now);  // GPIO pins to EXTI lines 0-15 through SYSCFG's multiplexers
+    // Low-power modes: while the chip is in Stop or Standby the NVIC lines are held back (the
+    // core is halted and the lines keep their levels), then given to the NVIC when it wakes.
+    void set_line(unsigned line, bool level);
+    void release_lines();
+    void wake_source(Time t, const char *what);  // a wake-up event of the mode the chip is in
+    void wake(Time t);                           // the wake-up time has passed
+    void exti_requested(uint32_t lines, Time t); // EXTI lines in interrupt mode fired
+    void rtc_output(unsigned line, bool level, Time t);
+    void update_wkup_pins(Time t);
+    std::function<void(unsigned, bool)> forward_irq_;
+    std::array<bool, 33> line_level_{}, line_forwarded_{};
+    LowPowerTiming lp_timing_;
+    LowPower low_power_ = LowPower::run;
+    Time wake_delay_ = 0, sleep_at_ = 0, wake_at_ = kNever;
+    Scheduler::Id wake_event_ = 0;
+    Scheduler *lp_sched_ = nullptr;
+    bool wfe_reported_ = false;
     void wire_conversion_triggers();  // timers' TRGO and TIM1 CC4 to the ADC and DAC
     void route_timer_inputs(unsigned port, Time now);  // pins in a timer's AF to its CHx, ETR, BKIN inputs
     uint64_t tim14_ti1_hz(tim::Ti1Remap source, Time now);  // TIM14_OR TI1_RMP's clocks

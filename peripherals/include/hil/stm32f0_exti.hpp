@@ -40,6 +40,10 @@ public:
     void reset(Time now) override;
     // The level of line `line`'s input (a GPIO pin through SYSCFG): edges trigger it.
     void input(unsigned line, bool level, Time now);
+    // Lines triggered in interrupt mode (IMR) at `now`: what wakes the core from Stop
+    // (RM0091 5.3.5, table 18).
+    std::function<void(uint32_t lines, Time now)> on_interrupt_request;
+    uint32_t imr() const { return imr_; }
 
 private:
     void trigger(uint32_t lines, Time now);

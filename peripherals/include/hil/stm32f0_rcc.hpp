@@ -71,7 +71,8 @@ public:
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
     // Why the last reset happened, for CSR (RM0091 6.4.10).
-    enum class ResetCause { PowerOn, Pin, Software, Iwdg, Wwdg, LowPower };
+    // Standby: the power reset of a wake-up from Standby (RM0091 6.1.2).
+    enum class ResetCause { PowerOn, Pin, Software, Iwdg, Wwdg, LowPower, Standby };
     void system_reset(Time now, ResetCause cause);
 
     uint64_t sysclk_hz() const;
@@ -116,6 +117,13 @@ public:
         Time changes_at;
     };
     McoClock mco_clock(Time now) const;
+    // Stop and Standby (RM0091 5.3.5, 5.3.6): every clock of the 1.8 V domain stops, the PLL,
+    // HSI, HSI14, HSI48 and HSE are switched off (their ready bits drop); the LSI and LSE run
+    // on. SYSCLK, HCLK and PCLK read 0 Hz until exit_stop. exit_stop (the wake-up from Stop,
+    // 5.3.5, 6.2.6): HSI on and SYSCLK, SW = SWS = HSI; the prescalers keep their settings.
+    void enter_stop(Time now);
+    void exit_stop(Time now);
+    bool stopped() const { return stopped_; }
     // Whether the backup domain takes writes (PWR_CR.DBP, RM0091 5.1.4); unset: it does not.
     std::function<bool()> backup_writable;
     // Called before anything that may change the RTC clock (BDCR, LSI, HSE, a system reset),
@@ -160,6 +168,7 @@ private:
     bool lsi_forced_ = false;  // a started IWDG holds the LSI on (force_lsi_on)
     uint32_t ready_seen_ = 0;  // CIR flag bits whose oscillator's start-up has been looked at
     bool irq_level_ = false, nmi_level_ = false;
+    bool stopped_ = false;  // in Stop or Standby: no 1.8 V domain clock
 };
 
 }  // namespace hil

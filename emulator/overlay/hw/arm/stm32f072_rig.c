@@ -121,6 +121,7 @@ static void stm32f072_rig_init(MachineState *machine)
 
     HIL_BRIDGE(bridge)->cpuclk = s->hclk;
     HIL_BRIDGE(bridge)->flash = &s->flash;
+    HIL_BRIDGE(bridge)->nvic = &s->armv7m.nvic;
     qdev_prop_set_string(bridge, "lib", s->periph_lib ? s->periph_lib : "");
     qdev_prop_set_string(bridge, "config", s->periph_config ? s->periph_config : "");
     sysbus_realize_and_unref(SYS_BUS_DEVICE(bridge), &error_fatal);

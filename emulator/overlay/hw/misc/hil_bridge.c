@@ -2,8 +2,9 @@
 /*
  * hil-bridge: forwards a bus window to a dlopen()ed peripherals library
  * (hilbench, peripherals/include/hil/bridge_abi.h) and gives that library
- * NVIC lines, a virtual-clock timer and the guest PC.  It models nothing
- * itself: every register lives in the library.
+ * NVIC lines, a virtual-clock timer, the guest PC and the core's sleeps
+ * (WFI, sleep-on-exit, with SCR.SLEEPDEEP).  It models nothing itself:
+ * every register lives in the library.
  */
 #include "qemu/osdep.h"
 #include "qapi/error.h"
@@ -22,6 +23,7 @@
 #include "sysemu/cpu-timers.h"
 #include "exec/address-spaces.h"
 #include "hw/misc/hil_bridge.h"
+#include "hw/intc/armv7m_nvic.h"
 #include <dlfcn.h>
 
 /* Bus windows forwarded to the library, absolute guest addresses. */
@@ -149,6 +151,31 @@ static void hil_cpu_stats(void *ctx, uint64_t *instructions, uint64_t *sleeps)
 {
     *instructions = icount_enabled() ? (uint64_t)icount_get_raw() : 0;
     *sleeps = icount_vcpu_warps;  /* emulator/patches/0002 */
+}
+
+/* NVIC_ISER's bit for the line (ARMv6-M B3.4.3); the NMI cannot be disabled. */
+static int hil_irq_enabled(void *ctx, unsigned line)
+{
+    HilBridgeState *s = ctx;
+    if (line == HIL_BRIDGE_IRQ_NMI || !s->nvic) {
+        return 1;
+    }
+    return line < HIL_BRIDGE_IRQ_NMI && s->nvic->vectors[NVIC_INTERNAL_VECTORS + line].enabled;
+}
+
+/*
+ * The core goes to sleep (target/arm's sleep hook, patches/0009): a WFI with nothing
+ * pending, a WFE, or sleep-on-exit.  Called from the vCPU thread with the instruction
+ * counter at the sleeping instruction, so the virtual clock reads its time.
+ */
+static void hil_on_sleep(void *opaque, bool deep, bool on_exit, bool wfe)
+{
+    HilBridgeState *s = opaque;
+    unsigned how = (deep ? HIL_SLEEP_DEEP : 0u) | (on_exit ? HIL_SLEEP_ON_EXIT : 0u) |
+                   (wfe ? HIL_SLEEP_WFE : 0u);
+    if (s->inst) {
+        s->lib->on_sleep(s->inst, qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL), how);
+    }
 }
 
 static MemTxResult hil_read(void *opaque, hwaddr offset, uint64_t *data,
@@ -287,6 +314,7 @@ static void hil_bridge_realize(DeviceState *dev, Error **errp)
         .mem_write = hil_mem_write,
         .flash_store = hil_flash_store,
         .cpu_stats = hil_cpu_stats,
+        .irq_enabled = hil_irq_enabled,
     };
     s->timer = timer_new_ns(QEMU_CLOCK_VIRTUAL, hil_timer_cb, s);
     s->inst = s->lib->create(&s->host, s->config ? s->config : "", err, sizeof(err));
@@ -294,6 +322,7 @@ static void hil_bridge_realize(DeviceState *dev, Error **errp)
         error_setg(errp, "hil-bridge: %s", err[0] ? err : "library refused to start");
         return;
     }
+    arm_m_set_sleep_hook(hil_on_sleep, s);
 }
 
 static void hil_bridge_init(Object *obj)
@@ -323,6 +352,7 @@ static void hil_bridge_finalize(Object *obj)
 {
     HilBridgeState *s = HIL_BRIDGE(obj);
     if (s->inst) {
+        arm_m_set_sleep_hook(NULL, NULL);
         s->lib->destroy(s->inst);
         s->inst = NULL;
     }

@@ -27,6 +27,7 @@ struct HilBridgeState {
     int64_t next_ns;        /* the library's next event asked in the callback, -1: none */
     Clock *cpuclk;          /* set by the board: the clock SysTick counts */
     MemoryRegion *flash;    /* set by the board: main flash, a ROM device */
+    struct NVICState *nvic; /* set by the board: whose enables say which lines wake the core */
     char *lib_path;
     char *config;
     void *dl;
