@@ -106,7 +106,10 @@ void Stm32f0Pwr::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         update_pvd(now);
         return;
     case CSR:
-        if (v & ~EWUP.mask()) {
+        // WUF, SBF, PVDO and VREFINTRDY are read-only: writing back what they read (HAL's
+        // read-modify-write of EWUPx) changes nothing; writing 1 where one reads 0 expects
+        // an effect that never comes.
+        if (v & ~EWUP.mask() & ~read(CSR, 4, now)) {
             std::snprintf(b, sizeof b, "PWR_CSR = 0x%08X: WUF, SBF, PVDO, VREFINTRDY are read-only", v);
             sink_.guest_error(now, offset, b);
         }

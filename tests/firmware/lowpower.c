@@ -249,6 +249,10 @@ static void after_standby(void) {
     report(kept == 0, "standby_sram_lost", "SRAM kept its content through Standby");
     PWR_CR = PWR_CR_DBP | PWR_CR_CSBF | PWR_CR_CWUF;
     report((PWR_CSR & (PWR_CSR_SBF | PWR_CSR_WUF)) == 0, "csbf_cwuf", "SBF or WUF still set");
+    /* RCC_CSR.LSION is reset by the system reset (RM0091 6.4.10): the RTC on the LSI counts
+     * again once the LSI runs again. */
+    RCC_CSR |= RCC_CSR_LSION;
+    wait_flag(&RCC_CSR, RCC_CSR_LSIRDY, RCC_CSR_LSIRDY);
     const int synced = rtc_resync();
     report(synced && (RTC_ISR & RTC_ISR_INITS) && rtc_now() > 12u * 3600u * SUBSECOND_HZ, "rtc_ran_through_standby",
            "the backup domain's calendar was lost");

@@ -70,6 +70,9 @@ TEST_F(Pwr, LowPowerBitsStoredAndFlagsReadOnly) {
     p.write(CSR, 4, PVDO.bit() | SBF.bit(), 0);
     EXPECT_EQ(sink.errors.size(), 1u) << "PVDO and SBF are read-only";
     EXPECT_EQ(p.read(CSR, 4, 0) & (SBF.bit() | WUF.bit()), 0u);
+    p.write(CSR, 4, p.read(CSR, 4, 0) | EWUP.put(0, 1), 0);  // HAL_PWR_EnableWakeUpPin: VREFINTRDY written back
+    EXPECT_EQ(sink.errors.size(), 1u) << "writing back what the read-only bits read is no mistake";
+    EXPECT_EQ(p.read(CSR, 4, 0) & EWUP.mask(), EWUP.put(0, 1));
 }
 
 // On the chip: PWR behind APB1ENR.PWREN (bit 28); the PVD rising edge on EXTI line 16 reaches
