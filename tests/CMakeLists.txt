@@ -247,6 +247,10 @@ add_test(NAME determinism.gpio_inputs  # the case's pin signals, button and USAR
   COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_CURRENT_SOURCE_DIR}/emulator/gpio_inputs.yaml -DOUT=${TEST_OUT}/determinism_inputs
           "-DEXTRA=--image;${IMAGES}/gpio_inputs.elf" -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
 set_tests_properties(determinism.gpio_inputs PROPERTIES LABELS "determinism;emulator" TIMEOUT 120)
+add_test(NAME determinism.lowpower  # Stop, Standby and sleep-on-exit: the same wake-ups, reset and bytes every run
+  COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_CURRENT_SOURCE_DIR}/emulator/lowpower.yaml -DOUT=${TEST_OUT}/determinism_lowpower
+          "-DEXTRA=--image;${IMAGES}/lowpower.elf" -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
+set_tests_properties(determinism.lowpower PROPERTIES LABELS "determinism;emulator" TIMEOUT 120)
 
 # Boards as data (issue 15): each board's image, built from the one firmware source with the
 # board file's header, passes the paper's cases on that board; an image built for another

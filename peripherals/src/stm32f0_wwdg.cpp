@@ -72,6 +72,10 @@ void Stm32f0Wwdg::schedule(Time now) {
         return;
     }
     const Time dt = tick();
+    if (dt == kNever) {  // no PCLK (Stop mode, RM0091 5.3.5): the counter stands still
+        sched_.cancel(event_);
+        return;
+    }
     const Time at40 = loaded_at_ + static_cast<Time>(loaded_ - kT6) * dt;
     sched_.at(event_, at40 > now ? at40 : loaded_at_ + static_cast<Time>(loaded_ - kT6 + 1) * dt);
 }
