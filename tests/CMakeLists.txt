@@ -98,6 +98,9 @@ endforeach()
 # The ADC (RM0091 13) with the temperature sensor, VREFINT and a pin the board drives.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/adc.yaml IMAGE ${IMAGES}/adc.elf NAME emulator.adc)
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/pins.yaml IMAGE ${IMAGES}/pins.elf NAME emulator.pins)
+# Its trace_pins columns against the image's own timing (LD3 toggles every 100 ms; PA8 is TIM1_CH1).
+add_test(NAME emulator.pins_trace_columns COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_trace_pins.py ${TEST_OUT}/emulator.pins/trace.csv)
+set_tests_properties(emulator.pins_trace_columns PROPERTIES LABELS emulator DEPENDS emulator.pins)
 # USART2 frame formats (RM0091 27): parity, 9 bits, half-duplex, CMF, RTOF, PE from the bench.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/usart_frames.yaml IMAGE ${IMAGES}/usart_frames.elf NAME emulator.usart_frames)
 # ESC protocols at the pins: DShot frames from TIM3's DMA burst (good, wrong CRC, 15 bits,

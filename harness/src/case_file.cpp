@@ -445,6 +445,8 @@ const std::vector<CaseKeySpec> &case_key_specs() {
             "what the bench applies to the board, in virtual time: pin levels, button presses, signals, bytes into a USART"),
         own_code("serial_ports", "mapping usartN: {rx, tx, baud}", "inputs below", "the board's link",
             "a USART's pins and baud for the inputs, where the board does not give them"),
+        own_code("trace_pins", "list of pin names", "a board's pin name or PA0-PF15; at most 16", "[]",
+            "each pin's level at every trace.csv row, as a column pin_NAME (1, 0, or empty where undriven)"),
         number("max_file_mb", &Case::max_file_bytes, "MiB", 1.0, 65536.0, 256.0,
                "cap on each recorded bundle file; past it the file ends with a line saying what was dropped, and what needs the whole file fails")
             .scaled(1u << 20),
@@ -864,6 +866,7 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     c.first_reference_is_step = !c.reference_shape.empty() && c.reference_shape.front().type == "step";
     if (const YAML::Node fl = root["faults"]) load_faults(r, fl, c);
     load_inputs(r, root, options.boards_dir, c);
+    if (const YAML::Node tp = root["trace_pins"]) load_trace_pins(r, tp, c);
     if (const YAML::Node cr = root["criteria"]) load_criteria(r, cr, c);
     return c;
 }

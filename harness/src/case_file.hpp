@@ -101,6 +101,7 @@ struct Case {
     std::vector<Criterion> criteria;
     std::vector<PinCriterion> pin_criteria;         // what the pins.* criteria measure
     std::vector<LatencyCriterion> latency_criteria; // what the latency.* criteria measure
+    std::vector<NamedPin> trace_pins;               // trace_pins: extra trace.csv columns pin_NAME
     std::vector<CoverageLimit> coverage_limits;  // criteria: coverage: (coverage_criteria.hpp)
     // Caps on what the run records: each bundle file, and the bundle as a whole (bytes).
     uint64_t max_file_bytes;

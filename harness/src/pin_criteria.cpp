@@ -107,6 +107,18 @@ void load_pin_criteria(const Reader &r, const YAML::Node &pins, Case &c) {
     }
 }
 
+void load_trace_pins(const Reader &r, const YAML::Node &list, Case &c) {
+    constexpr size_t kMaxTracePins = 16;
+    if (!list.IsSequence() || list.size() > kMaxTracePins) r.fail(list, "'trace_pins' is a list of at most 16 pin names");
+    for (const auto &n : list) {
+        const std::string name = r.text(n, "trace_pins", 64);
+        NamedPin p{metric_key(name), read_pin(r, n, name, c), true};
+        for (const NamedPin &o : c.trace_pins)
+            if (o.name == p.name) r.fail(n, "trace_pins names '" + name + "' twice");
+        c.trace_pins.push_back(p);
+    }
+}
+
 void load_latency_criteria(const Reader &r, const YAML::Node &latency, Case &c) {
     if (!latency.IsMap()) r.fail(latency, "'latency' must be a mapping of name: {from, to, latency_us: {min, max}}");
     for (const auto &kv : latency) {

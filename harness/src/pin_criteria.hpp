@@ -22,6 +22,8 @@ namespace hil {
 // (after the board and duration_s); errors name the file, line and key.
 void load_pin_criteria(const Reader &r, const YAML::Node &pins, Case &c);
 void load_latency_criteria(const Reader &r, const YAML::Node &latency, Case &c);
+// trace_pins: [NAME, ...] into c.trace_pins (after the board).
+void load_trace_pins(const Reader &r, const YAML::Node &list, Case &c);
 // metrics.json's "pins" (every pin the run drove, over the whole run, by its board name;
 // each pin criterion's key over its window) and "latency" (each latency criterion).
 nlohmann::json pin_metrics(const std::vector<Event> &events, const Case &c);

@@ -228,6 +228,7 @@ std::string to_json(const RunConfig &c) {
         {"parent_pid", c.parent_pid},
     };
     if (!c.inputs.empty()) j["inputs"] = inputs_json(c.inputs);  // absent otherwise: run.json as before inputs existed
+    if (!c.trace_pins.empty()) j["trace_pins"] = named_json(c.trace_pins);
     return j.dump(1);
 }
 
@@ -261,6 +262,7 @@ RunConfig run_config_from_json(const std::string &text) {
             c.faults.push_back({f.at("type").get<std::string>(), f.at("target").get<std::string>(),
                                 f.at("start_s").get<double>(), f.at("end_s").get<double>(), f.at("value").get<double>()});
         if (j.contains("inputs")) c.inputs = inputs_from(j.at("inputs"));
+        if (j.contains("trace_pins")) c.trace_pins = named_from(j.at("trace_pins"));
         c.record = j.at("record").get<bool>();
         c.null_plant = j.at("null_plant").get<bool>();
         c.max_file_bytes = j.at("max_file_bytes").get<uint64_t>();

@@ -76,6 +76,7 @@ RunConfig make_run_config(const Case &c, const std::string &bundle_dir) {
     for (const auto &d : c.disturbance) r.disturbance_N_m.push_back({d.at_s, d.torque_N_m});
     r.faults = c.faults;
     r.inputs = c.inputs;
+    r.trace_pins = c.trace_pins;
     if (!c.link) return r;
     for (const auto &[name, value] : c.params) {
         uint8_t p[5];

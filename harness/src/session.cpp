@@ -111,7 +111,10 @@ void Session::wire_board() {
     if (faults_.any()) plant_.before_step = [this](Time) { wiring_->apply_esc_inputs(); };
     if (recorder_.tracing())
         plant_.after_step = [this](Time t, const RigState &s) {
-            recorder_.trace_row(t, value_at(cfg_.reference_rad, to_seconds(t), 0.0), s, firmware_.telemetry());
+            std::vector<int> pins;
+            for (const NamedPin &p : cfg_.trace_pins)
+                pins.push_back(pins_ ? pins_->level(static_cast<unsigned>(p.pin.port), p.pin.pin, t) : -1);
+            recorder_.trace_row(t, value_at(cfg_.reference_rad, to_seconds(t), 0.0), s, firmware_.telemetry(), pins);
         };
 }
 

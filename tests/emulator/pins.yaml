@@ -9,6 +9,7 @@ mode: off
 arm_at_s: null
 board: stm32f072b-disco
 duration_s: 1
+trace_pins: [ld3_red, PA8]          # trace.csv columns pin_ld3_red, pin_PA8 (tests/check_trace_pins.py)
 criteria:
   console: {match: "pins running", never: "FAIL"}
   pins:

@@ -119,6 +119,7 @@ struct RunConfig {
     std::vector<TimedValue> disturbance_N_m; // torque about the hinge, piecewise constant
     std::vector<FaultSpec> faults;
     RunInputs inputs;             // the case's inputs: pins and serial ports
+    std::vector<NamedPin> trace_pins;  // each one's level is a trace.csv column pin_NAME
     bool record = true;           // write trace.csv, events.tsv, uart1_tx.tsv
     bool null_plant = false;      // benchmark baseline: no rig dynamics, sensors at rest
     // Caps on the recorded files: each one, and all together (bytes).

@@ -2,6 +2,7 @@
 // A logic analyser on every pin of the chip (pin_observer.hpp).
 #include "pin_observer.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -48,6 +49,7 @@ void PinObserver::pin_changed(Time t, unsigned port, unsigned pin) {
     const unsigned state = g.pin_state(pin);
     const std::string name = pin_name(port, pin);
     if (state < Stm32f0Gpio::kPinAlternate) {
+        now_[port][pin] = {t, state == Stm32f0Gpio::kPinUndriven ? -1 : static_cast<int>(state), PwmWave{}};
         log_.event(t, "pin", name + (state == Stm32f0Gpio::kPinUndriven ? " z" : state == Stm32f0Gpio::kPinHigh ? " 1" : " 0"));
         return;
     }
@@ -60,7 +62,19 @@ void PinObserver::pin_changed(Time t, unsigned port, unsigned pin) {
         log_wave(t, port, pin, p, complementary ? tim.complementary_wave(ch) : tim.wave(ch));
         return;
     }
+    now_[port][pin] = {t, -1, PwmWave{}};
     log_.event(t, "pin", name + " af" + std::to_string(af));
+}
+
+int PinObserver::level(unsigned port, unsigned pin, Time t) const {
+    const PinNow &p = now_[port][pin];
+    const PwmWave &w = p.wave;
+    if (w.period_s <= 0) return p.level;
+    if (w.high_s <= 0) return 0;
+    if (w.high_s >= w.period_s) return 1;
+    const double x = to_seconds(t - p.since) - w.rise_s;  // from the first rising edge
+    const double phase = x - w.period_s * std::floor(x / w.period_s);
+    return phase < w.high_s ? 1 : 0;
 }
 
 void PinObserver::wave_changed(Time t, unsigned tim, unsigned ch, bool complementary, const PwmWave &w) {
@@ -73,6 +87,7 @@ void PinObserver::wave_changed(Time t, unsigned tim, unsigned ch, bool complemen
 }
 
 void PinObserver::log_wave(Time t, unsigned port, unsigned pin, const Stm32f072::TimerPin &p, const PwmWave &w) {
+    now_[port][pin] = {t, -1, w};
     char b[160];
     if (w.period_s <= 0)  // output disabled or counter stopped: the channel drives no signal
         std::snprintf(b, sizeof b, "%s TIM%u_%s off", pin_name(port, pin).c_str(), p.tim, p.signal);

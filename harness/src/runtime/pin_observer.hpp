@@ -21,12 +21,22 @@ public:
     PinObserver &operator=(const PinObserver &) = delete;
     // Hooks every port and every timer; a timer's existing wave observers (the ESCs') still run first.
     void wire();
+    // The level on the pin at t (not before the last change): 0, 1, or -1 where the chip does
+    // not drive it or drives it from another alternate function.
+    int level(unsigned port, unsigned pin, Time t) const;
 
 private:
     void pin_changed(Time t, unsigned port, unsigned pin);
     void wave_changed(Time t, unsigned tim, unsigned ch, bool complementary, const PwmWave &w);
     void log_wave(Time t, unsigned port, unsigned pin, const Stm32f072::TimerPin &p, const PwmWave &w);
 
+    // What each pin does since when: a level, or a wave from t (rising rise_s after it).
+    struct PinNow {
+        Time since = 0;
+        int level = -1;
+        PwmWave wave;
+    };
+    PinNow now_[6][16];
     Stm32f072 &chip_;
     EventSink &log_;
 };

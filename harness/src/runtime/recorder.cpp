@@ -34,7 +34,9 @@ Recorder::Recorder(const RunConfig &cfg) {
     std::string columns = "t_s,reference_rad,angle_rad,rate_rad_s,disturbance_N_m,";
     for (unsigned m = 0; m < kRigMotors; ++m) columns += esc_column(m) + ",";
     columns += "fw_reference_rad,fw_angle_rad,fw_rate_rad_s,fw_command,fw_disturbance,fw_mode,fw_status,"
-               "fw_faults,fw_loop,fw_work_us,fw_stack_free\n";
+               "fw_faults,fw_loop,fw_work_us,fw_stack_free";
+    for (const NamedPin &p : cfg.trace_pins) columns += ",pin_" + p.name;
+    columns += "\n";
     header(trace_, columns.c_str());
     header(events_, "t_ns\tkind\tdetail\n");
 }
@@ -44,7 +46,7 @@ void Recorder::event(Time t, const char *kind, const std::string &text) {
     RecordLine().i(t).ch('\t').str(kind, std::strlen(kind)).ch('\t').str(text.data(), text.size()).write(events_);
 }
 
-void Recorder::trace_row(Time t, double reference_rad, const RigState &s, const hlink::Telemetry &fw) {
+void Recorder::trace_row(Time t, double reference_rad, const RigState &s, const hlink::Telemetry &fw, const std::vector<int> &pins) {
     if (!trace_) return;
     RecordLine row;
     row.fixed(to_seconds(t), 6).ch(',').num(reference_rad, 6).ch(',');
@@ -55,6 +57,10 @@ void Recorder::trace_row(Time t, double reference_rad, const RigState &s, const 
     for (uint64_t v : {uint64_t{fw.mode}, uint64_t{fw.status}, uint64_t{fw.faults}, uint64_t{fw.loop_count},
                        uint64_t{fw.work_us}, uint64_t{fw.stack_free}})
         row.ch(',').u(v);
+    for (int level : pins) {  // -1: undriven, an empty cell
+        row.ch(',');
+        if (level >= 0) row.u(static_cast<uint64_t>(level));
+    }
     row.write(trace_);
 }
 

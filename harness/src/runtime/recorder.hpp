@@ -23,7 +23,8 @@ public:
 
     void event(Time t, const char *kind, const std::string &text);
     // One row at t: what the harness commanded, the plant's state, the firmware's last telemetry.
-    void trace_row(Time t, double reference_rad, const RigState &s, const hlink::Telemetry &fw);
+    // pins: the level of each of cfg.trace_pins (-1: undriven).
+    void trace_row(Time t, double reference_rad, const RigState &s, const hlink::Telemetry &fw, const std::vector<int> &pins = {});
     void link_byte(Time t, uint8_t byte) { usart_byte(link_usart_, t, byte); }  // a byte the firmware sent on the link
     void usart_byte(unsigned usart, Time t, uint8_t byte);                        // one it sent on USARTn's TX pin
     void console_byte(uint8_t byte);       // a byte on the console, as console_text() renders it
