@@ -24,6 +24,7 @@ add_library(hil_peripherals STATIC
   src/stm32f0_comp.cpp
   src/stm32f072.cpp
   src/l3gd20.cpp
-  src/lsm303dlhc.cpp)
+  src/lsm303dlhc.cpp
+  src/st_mems_core.cpp)
 target_include_directories(hil_peripherals PUBLIC include)
 target_link_libraries(hil_peripherals PUBLIC hil_signals)

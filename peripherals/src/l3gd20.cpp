@@ -17,10 +17,6 @@ using namespace l3gd20;
 
 namespace {
 constexpr double kRadToDeg = 57.29577951308232;
-bool writable(uint8_t r) {
-    return (r >= CTRL_REG1 && r <= REFERENCE) || r == FIFO_CTRL_REG || r == INT1_CFG ||
-           (r >= INT1_THS_XH && r <= INT1_DURATION);
-}
 // Table 27: high-pass cut-off in Hz by HPCF (rows 0000-1001) and ODR 95/190/380/760 Hz (columns).
 constexpr unsigned kHpcfCodes = 10;
 constexpr double kHpCutoffHz[kHpcfCodes][4] = {
@@ -34,36 +30,26 @@ constexpr int kReferenceLsb = 256;
 }  // namespace
 
 L3gd20::L3gd20(EventSink &sink, TruthFn truth, L3gd20Params params)
-    : sink_(sink), truth_(std::move(truth)), params_(params) {
+    : StMemsCore(sink, std::move(truth), "L3GD20", FM, true), params_(params) {
     power_on_reset(0);
 }
 
 void L3gd20::power_on_reset(Time t) {
-    for (auto &r : regs_) r = 0;
+    reset_core();  // CTRL_REG1 0x07 (table 17), the rest 0
     regs_[WHO_AM_I] = kWhoAmI;
-    regs_[CTRL_REG1] = 0x07;  // datasheet table 17: power-down, X/Y/Z enabled
-    out_.clear();
-    fifo_.clear();
-    for (int a = 0; a < 3; ++a) {
-        data_[a] = 0;
-        hp_slow_[a] = 0.0;
-    }
+    for (double &s : hp_slow_) s = 0.0;
     hp_reset_ = false;
-    shaped_from_ = 0;
-    on_since_ = kNever;
-    last_index_ = -1;
-    expect_sub_ = false;
-    update_drdy(t);
+    update_pin(t);
 }
 
-void L3gd20::attach_drdy(Scheduler &sched, std::function<void(Time, bool)> pin) {
-    drdy_.attach(sched, std::move(pin), [this](Time t) {
-        sample(t);
-        update_drdy(t);
-    });
+bool L3gd20::writable(uint8_t r) const {
+    return (r >= CTRL_REG1 && r <= REFERENCE) || r == FIFO_CTRL_REG || r == INT1_CFG ||
+           (r >= INT1_THS_XH && r <= INT1_DURATION);
 }
 
-void L3gd20::update_drdy(Time t) {
+bool L3gd20::powered() const { return PD.on(regs_[CTRL_REG1]); }
+
+void L3gd20::update_pin(Time t) {
     const uint8_t r3 = regs_[CTRL_REG3];
     // The FIFO's events reach the pin only while the FIFO runs; in bypass it has none to give.
     const bool fifo = fifo_.active();
@@ -72,7 +58,7 @@ void L3gd20::update_drdy(Time t) {
     const bool level = (I2_DRDY.on(r3) && out_.unread()) ||
                        (fifo && ((I2_WTM.on(r3) && watermark()) || (I2_ORUN.on(r3) && fifo_.full()) ||
                                  (I2_EMPTY.on(r3) && fifo_.empty())));
-    drdy_.update(t, enabled && level, enabled ? on_since_ : kNever, odr_hz());
+    pin_.update(t, enabled && level, enabled ? on_since_ : kNever, odr_hz());
 }
 
 double L3gd20::odr_hz() const {
@@ -92,18 +78,9 @@ double L3gd20::hpf_cutoff_hz() const {
 
 // The output path takes the high-pass filter when HPen is set and Out_Sel is not 00, which
 // selects the data straight from LPF1 (7.6).
-bool L3gd20::high_pass_on() const {
+bool L3gd20::filtering() const {
     const uint8_t r5 = regs_[CTRL_REG5];
     return HPEN.on(r5) && OUT_SEL.get(r5) != 0;
-}
-
-StFifo::Mode L3gd20::fifo_mode() const {
-    if (!FIFO_EN.on(regs_[CTRL_REG5])) return StFifo::Mode::bypass;
-    switch (FM.get(regs_[FIFO_CTRL_REG])) {
-    case kFmFifo: return StFifo::Mode::fifo;
-    case kFmStream: return StFifo::Mode::stream;
-    default: return StFifo::Mode::bypass;  // bypass, and the trigger modes refused in write_reg
-    }
 }
 
 // FIFO_SRC_REG WTM (7.17): "FIFO filling is equal or higher than WTM level".
@@ -118,12 +95,6 @@ int16_t L3gd20::high_pass(int axis, int16_t counts) {
     if (hp_reset_) slow = counts;
     slow += (1.0 - std::exp(-2.0 * M_PI * hpf_cutoff_hz() / odr_hz())) * (counts - slow);
     return saturate16(counts - slow);
-}
-
-// The index of the first sample converted after t.
-int64_t L3gd20::next_index(Time t) const {
-    if (on_since_ == kNever || t < on_since_) return 0;
-    return static_cast<int64_t>(to_seconds(t - on_since_) * odr_hz()) + 1;
 }
 
 // One conversion at sample `index` into data_, through the high-pass filter if `filtered`;
@@ -150,77 +121,18 @@ bool L3gd20::convert(int64_t index, bool filtered, Conversion &c) {
     return true;
 }
 
-void L3gd20::sample(Time t) {
-    if (on_since_ == kNever || t < on_since_) return;
-    const double odr = odr_hz();
-    const int64_t index = static_cast<int64_t>(to_seconds(t - on_since_) * odr);
-    if (index <= last_index_) return;
-    const bool fifo = fifo_.active();
-    // BDU: outputs hold until both bytes of every started axis have been read. With the FIFO on,
-    // the outputs change only as sets are read out (4.2.6), so there is nothing to hold.
-    if (!fifo && BDU.on(regs_[CTRL_REG4]) && out_.held()) return;
-    const bool unread = out_.unread();
-    const bool filtered = high_pass_on();
-    // The samples before the newest count only through the filter's state and the FIFO, each in
-    // sample order; without either, the outputs show just the newest.
-    if (filtered || fifo) {
-        const int64_t from = std::max(last_index_ + 1, shaped_from_);
-        const int64_t first = filtered ? from : fifo_.first_useful(from, index);
-        for (int64_t i = first; i < index && (filtered || fifo_.accepting()); ++i) {
-            Conversion c;
-            if (convert(i, filtered, c) && fifo) fifo_.push(StFifo::Sample{{data_[0], data_[1], data_[2]}}, out_);
-        }
-    }
-    const bool shaped = index >= shaped_from_;  // false only for a sample from before they were turned on
-    Conversion c;
-    if (!convert(index, filtered && shaped, c)) {
-        last_index_ = index;
-        return;
-    }
-    if (fifo && shaped) {
-        fifo_.push(StFifo::Sample{{data_[0], data_[1], data_[2]}}, out_);
-    } else {
-        for (int a = 0; a < 3; ++a)
-            if (c.written & (1u << a)) out_.set(a, data_[a]);
-    }
-    out_.publish(c.fresh, unread || index > last_index_ + 1);
-    last_index_ = index;
+void L3gd20::converted(const Conversion &c) {
     regs_[OUT_TEMP] = static_cast<uint8_t>(static_cast<int8_t>(25.0 - c.truth.temperature_c));  // -1 LSB/degC (table 5)
 }
 
-uint8_t L3gd20::read_reg(uint8_t reg, Time t) {
-    sample(t);
-    if (reg >= OUT_X_L && reg <= OUT_Z_H) {
-        const uint8_t v = out_.read(reg - OUT_X_L, BLE.on(regs_[CTRL_REG4]));
-        // With the FIFO on, reading the last output byte retires the oldest set (4.2.6).
-        if (reg == OUT_Z_H && fifo_.active()) fifo_.pop(out_);
-        return v;
-    }
-    if (reg == STATUS_REG) return out_.status();
-    if (reg == FIFO_SRC_REG) return fifo_.src(watermark());  // EMPTY alone in bypass
+uint8_t L3gd20::read_other(uint8_t reg, Time) {
     // Table 26, HPM 00: reading REFERENCE resets the filter to the present input.
-    if (reg == REFERENCE && high_pass_on() && HPM.get(regs_[CTRL_REG2]) == kHpNormalResetOnRead) hp_reset_ = true;
+    if (reg == REFERENCE && filtering() && HPM.get(regs_[CTRL_REG2]) == kHpNormalResetOnRead) hp_reset_ = true;
     if (reg < 0x40) return regs_[reg];
     return 0;
 }
 
-void L3gd20::write_reg(uint8_t reg, uint8_t v, Time t) {
-    if (!writable(reg)) {
-        char msg[96];
-        std::snprintf(msg, sizeof msg, "L3GD20 write 0x%02X to read-only or reserved register 0x%02X", v, reg);
-        sink_.guest_error(t, reg, msg);
-        return;
-    }
-    // Samples converted under the old settings go through the old filter and FIFO first.
-    const bool was_filtered = high_pass_on();
-    const bool was_shaped = was_filtered || fifo_.active();
-    if (was_shaped) sample(t);
-    const bool was_on = PD.on(regs_[CTRL_REG1]);
-    regs_[reg] = v;
-    if (reg == CTRL_REG1) {
-        if (!was_on && PD.on(v)) { on_since_ = t; last_index_ = 0; shaped_from_ = 0; }
-        if (!PD.on(v)) on_since_ = kNever;
-    }
+void L3gd20::stored(uint8_t reg, uint8_t v, bool was_filtered, Time) {
     if (reg == CTRL_REG5 && BOOT.on(v)) {
         const uint8_t keep1 = regs_[CTRL_REG1];
         const uint8_t keep4 = regs_[CTRL_REG4];
@@ -228,15 +140,10 @@ void L3gd20::write_reg(uint8_t reg, uint8_t v, Time t) {
         regs_[CTRL_REG1] = keep1;
         regs_[CTRL_REG4] = keep4;
     }
-    if (!was_filtered && high_pass_on()) {  // the filter starts from rest: a constant input decays from its full value
+    if (!was_filtered && filtering()) {  // the filter starts from rest: a constant input decays from its full value
         for (double &s : hp_slow_) s = 0.0;
         hp_reset_ = false;
     }
-    fifo_.set_mode(fifo_mode());
-    // Turned on, the filter and FIFO take only samples converted after this write.
-    if (!was_shaped && (high_pass_on() || fifo_.active())) shaped_from_ = next_index(t);
-    update_drdy(t);
-    report_unmodelled(reg, v, t);
 }
 
 void L3gd20::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
@@ -274,39 +181,6 @@ void L3gd20::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
     if (firmware_fault) sink_.guest_error(t, reg, msg);
     else sink_.unmodelled(t, reg, msg);
 }
-
-bool L3gd20::start(Time, bool read) {
-    if (!read) expect_sub_ = true;
-    return true;
-}
-
-// Auto-increment; with the FIFO on, a read of OUT_Z_H rolls back to OUT_X_L so one burst reads
-// out successive sets (4.2.6).
-uint8_t L3gd20::next_sub() const {
-    const uint8_t reg = sub_ & 0x7F;
-    if (fifo_.active() && reg == OUT_Z_H) return static_cast<uint8_t>(kAutoIncrement | OUT_X_L);
-    return static_cast<uint8_t>(kAutoIncrement | ((sub_ + 1) & 0x7F));
-}
-
-bool L3gd20::write(Time t, uint8_t byte) {
-    if (expect_sub_) {
-        sub_ = byte;
-        expect_sub_ = false;
-        return true;
-    }
-    write_reg(sub_ & 0x7F, byte, t);
-    if (sub_ & kAutoIncrement) sub_ = static_cast<uint8_t>(kAutoIncrement | ((sub_ + 1) & 0x7F));
-    return true;
-}
-
-uint8_t L3gd20::read(Time t) {
-    const uint8_t v = read_reg(sub_ & 0x7F, t);
-    if (sub_ & kAutoIncrement) sub_ = next_sub();
-    update_drdy(t);  // reading the outputs clears data-ready
-    return v;
-}
-
-void L3gd20::stop(Time) { expect_sub_ = false; }
 
 void L3gd20::select(Time) {
     spi_bit_ = 0;

@@ -18,31 +18,21 @@ constexpr double kStandardGravity = 9.80665;
 }  // namespace
 
 Lsm303Accel::Lsm303Accel(EventSink &sink, TruthFn truth, const Lsm303Params &params)
-    : sink_(sink), truth_(std::move(truth)), params_(params) {
+    : StMemsCore(sink, std::move(truth), "LSM303DLHC-A", FM, false), params_(params) {
     power_on_reset(0);
 }
 
 void Lsm303Accel::power_on_reset(Time t) {
-    for (auto &r : regs_) r = 0;
-    regs_[CTRL_REG1_A] = 0x07;  // table 18: power-down, X/Y/Z enabled
-    out_.clear();
-    fifo_.clear();
-    for (auto &d : data_) d = 0;
-    fifo_from_ = 0;
-    on_since_ = kNever;
-    last_index_ = -1;
-    expect_sub_ = false;
-    update_int1(t);
+    reset_core();  // CTRL_REG1_A 0x07 (table 18), the rest 0
+    update_pin(t);
 }
 
-void Lsm303Accel::attach_int1(Scheduler &sched, std::function<void(Time, bool)> pin) {
-    int1_.attach(sched, std::move(pin), [this](Time t) {
-        sample(t);
-        update_int1(t);
-    });
+bool Lsm303Accel::writable(uint8_t reg) const {
+    return (reg >= CTRL_REG1_A && reg <= REFERENCE_A) || reg == FIFO_CTRL_REG_A ||
+           (reg >= INT1_CFG_A && reg <= TIME_WINDOW_A && reg != 0x31 && reg != 0x35 && reg != 0x39);
 }
 
-void Lsm303Accel::update_int1(Time t) {
+void Lsm303Accel::update_pin(Time t) {
     const uint8_t r3 = regs_[CTRL_REG3_A];
     // The FIFO's events reach the pin only while the FIFO runs; in bypass it has none to give.
     const bool fifo = fifo_.active();
@@ -50,16 +40,7 @@ void Lsm303Accel::update_int1(Time t) {
     const bool enabled = (I1_DRDY1.on(r3) || fifo_routed) && on_since_ != kNever;
     const bool active = enabled && ((I1_DRDY1.on(r3) && out_.unread()) ||
                                     (fifo && ((I1_WTM.on(r3) && watermark()) || (I1_OVERRUN.on(r3) && fifo_.full()))));
-    int1_.update(t, active != H_LACTIVE.on(regs_[CTRL_REG6_A]), enabled ? on_since_ : kNever, odr_hz());
-}
-
-StFifo::Mode Lsm303Accel::fifo_mode() const {
-    if (!FIFO_EN.on(regs_[CTRL_REG5_A])) return StFifo::Mode::bypass;
-    switch (FM.get(regs_[FIFO_CTRL_REG_A])) {
-    case kFmFifo: return StFifo::Mode::fifo;
-    case kFmStream: return StFifo::Mode::stream;
-    default: return StFifo::Mode::bypass;  // bypass, and trigger mode refused in write_reg
-    }
+    pin_.update(t, active != H_LACTIVE.on(regs_[CTRL_REG6_A]), enabled ? on_since_ : kNever, odr_hz());
 }
 
 // FIFO_SRC_REG_A WTM: "set high when FIFO content exceeds watermark level" (FTH).
@@ -86,18 +67,13 @@ double Lsm303Accel::g_per_digit() const {
     return mg12[FS.get(regs_[CTRL_REG4_A])] * 1e-3 * static_cast<double>(1u << (12 - resolution_bits()));
 }
 
-// The index of the first sample converted after t.
-int64_t Lsm303Accel::next_index(Time t) const {
-    const double odr = odr_hz();
-    if (on_since_ == kNever || odr <= 0 || t < on_since_) return 0;
-    return static_cast<int64_t>(to_seconds(t - on_since_) * odr) + 1;
-}
-
-// One conversion at sample `index` into data_; false if the sensor is stalled (no conversion).
-bool Lsm303Accel::convert(int64_t index, Conversion &c) {
+// One conversion at sample `index` into data_ (no filter: `filtered` is never set); false if
+// the sensor is stalled (no conversion).
+bool Lsm303Accel::convert(int64_t index, bool, Conversion &c) {
     const double odr = odr_hz();
     const Time t_sample = on_since_ + static_cast<Time>(static_cast<double>(index) / odr * 1e9);
-    const SensorTruth truth = truth_(t_sample);
+    c.truth = truth_(t_sample);
+    const SensorTruth &truth = c.truth;
     const unsigned bits = resolution_bits();
     const double full = static_cast<double>((1 << (bits - 1)) - 1);
     const uint8_t en[3] = {XEN.bit(), YEN.bit(), ZEN.bit()};
@@ -115,78 +91,6 @@ bool Lsm303Accel::convert(int64_t index, Conversion &c) {
         c.written |= static_cast<uint8_t>(1u << a);
     }
     return true;
-}
-
-void Lsm303Accel::sample(Time t) {
-    const double odr = odr_hz();
-    if (on_since_ == kNever || odr <= 0 || t < on_since_) return;
-    const int64_t index = static_cast<int64_t>(to_seconds(t - on_since_) * odr);
-    if (index <= last_index_) return;
-    const bool fifo = fifo_.active();
-    // BDU holds half-read outputs; with the FIFO on they change only as sets are read out.
-    if (!fifo && BDU.on(regs_[CTRL_REG4_A]) && out_.held()) return;
-    const bool unread = out_.unread();
-    // The samples before the newest count only through the FIFO, in sample order.
-    if (fifo) {
-        const int64_t from = fifo_.first_useful(std::max(last_index_ + 1, fifo_from_), index);
-        for (int64_t i = from; i < index && fifo_.accepting(); ++i) {
-            Conversion c;
-            if (convert(i, c)) fifo_.push(StFifo::Sample{{data_[0], data_[1], data_[2]}}, out_);
-        }
-    }
-    Conversion c;
-    if (!convert(index, c)) {
-        last_index_ = index;
-        return;
-    }
-    if (fifo && index >= fifo_from_) {  // a sample from before the FIFO was turned on goes to the outputs
-        fifo_.push(StFifo::Sample{{data_[0], data_[1], data_[2]}}, out_);
-    } else {
-        for (int a = 0; a < 3; ++a)
-            if (c.written & (1u << a)) out_.set(a, data_[a]);
-    }
-    out_.publish(c.fresh, unread || index > last_index_ + 1);
-    last_index_ = index;
-}
-
-uint8_t Lsm303Accel::read_reg(uint8_t reg, Time t) {
-    sample(t);
-    if (reg >= OUT_X_L_A && reg <= OUT_Z_H_A) {
-        const uint8_t v = out_.read(reg - OUT_X_L_A, BLE.on(regs_[CTRL_REG4_A]));
-        // With the FIFO on, reading the last output byte retires the oldest set, as on the L3GD20
-        // (its 4.2.6). Unlike there, this datasheet names no roll-back of the sub-address, so a
-        // burst carries on to FIFO_CTRL_REG_A.
-        if (reg == OUT_Z_H_A && fifo_.active()) fifo_.pop(out_);
-        return v;
-    }
-    if (reg == STATUS_REG_A) return out_.status();
-    if (reg == FIFO_SRC_REG_A) return fifo_.src(watermark());  // EMPTY alone in bypass
-    return reg < 0x40 ? regs_[reg] : 0;
-}
-
-void Lsm303Accel::write_reg(uint8_t reg, uint8_t v, Time t) {
-    const bool writable = (reg >= CTRL_REG1_A && reg <= REFERENCE_A) || reg == FIFO_CTRL_REG_A ||
-                          (reg >= INT1_CFG_A && reg <= TIME_WINDOW_A && reg != 0x31 && reg != 0x35 && reg != 0x39);
-    if (!writable) {
-        char msg[112];
-        std::snprintf(msg, sizeof msg, "LSM303DLHC-A write 0x%02X to read-only or reserved register 0x%02X", v, reg);
-        sink_.guest_error(t, reg, msg);
-        return;
-    }
-    // Samples converted under the old settings go into the old FIFO mode first.
-    const bool was_fifo = fifo_.active();
-    if (was_fifo) sample(t);
-    const bool was_on = odr_hz() > 0;
-    regs_[reg] = v;
-    if (reg == CTRL_REG1_A) {
-        const bool on = odr_hz() > 0;
-        if (!was_on && on) { on_since_ = t; last_index_ = 0; fifo_from_ = 0; }
-        if (!on) on_since_ = kNever;
-    }
-    fifo_.set_mode(fifo_mode());
-    if (!was_fifo && fifo_.active()) fifo_from_ = next_index(t);  // it takes samples converted from now on
-    update_int1(t);
-    report_unmodelled(reg, v, t);
 }
 
 void Lsm303Accel::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
@@ -219,25 +123,6 @@ void Lsm303Accel::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
     char msg[192];
     std::snprintf(msg, sizeof msg, "LSM303DLHC-A register 0x%02X = 0x%02X: %s", reg, v, what);
     sink_.unmodelled(t, reg, msg);
-}
-
-bool Lsm303Accel::start(Time, bool read) {
-    if (!read) expect_sub_ = true;
-    return true;
-}
-
-bool Lsm303Accel::write(Time t, uint8_t byte) {
-    if (expect_sub_) { sub_ = byte; expect_sub_ = false; return true; }
-    write_reg(sub_ & 0x7F, byte, t);
-    if (sub_ & kAutoIncrement) sub_ = static_cast<uint8_t>(kAutoIncrement | ((sub_ + 1) & 0x7F));
-    return true;
-}
-
-uint8_t Lsm303Accel::read(Time t) {
-    const uint8_t v = read_reg(sub_ & 0x7F, t);
-    if (sub_ & kAutoIncrement) sub_ = static_cast<uint8_t>(kAutoIncrement | ((sub_ + 1) & 0x7F));
-    update_int1(t);  // reading the outputs clears data-ready
-    return v;
 }
 
 Lsm303Mag::Lsm303Mag(EventSink &sink, TruthFn truth, const Lsm303Params &params)

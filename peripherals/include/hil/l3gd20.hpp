@@ -1,12 +1,8 @@
 // SPDX-License-Identifier: MIT
 // ST L3GD20 three-axis gyroscope on I2C or SPI (datasheet DocID022116, sections 4.2 and 5-7).
 #pragma once
-#include "hil/data_ready_pin.hpp"
-#include "hil/i2c_bus.hpp"
-#include "hil/sensor_truth.hpp"
 #include "hil/spi_bus.hpp"
-#include "hil/st_axis_outputs.hpp"
-#include "hil/st_fifo.hpp"
+#include "hil/st_mems_core.hpp"
 
 namespace hil {
 
@@ -41,13 +37,9 @@ struct L3gd20Params {
 };
 
 // One register file behind both interfaces (datasheet 5: CS high selects I2C, low SPI).
-class L3gd20 : public I2cTarget, public SpiTarget {
+class L3gd20 : public StMemsCore, public SpiTarget {
 public:
     L3gd20(EventSink &sink, TruthFn truth, L3gd20Params params);
-    bool start(Time t, bool read) override;
-    bool write(Time t, uint8_t byte) override;
-    uint8_t read(Time t) override;
-    void stop(Time t) override;
     // SPI, 4-wire (5.2): the first byte is RW (bit 7, 1 = read), MS (bit 6, auto-increment)
     // and the address; data follow MSB first. SDI is sampled on SPC rising edges and SDO
     // changes on falling ones, so the controller must clock in mode 0 or 3.
@@ -55,54 +47,32 @@ public:
     void deselect(Time t) override;
     uint32_t exchange(Time t, uint32_t mosi, unsigned bits, unsigned mode) override;
     void power_on_reset(Time t);
-    // Fault insertion: while it holds, new samples repeat the last output (a stuck value).
-    std::function<bool(Time)> output_frozen;
-    // Fault insertion: while it holds, no sample is converted at all (data-ready never set).
-    std::function<bool(Time)> output_stalled;
     // The DRDY/INT2 pin (7.4): high while a sample is unread (I2_DRDY) or, with the FIFO on, at
     // the watermark (I2_WTM), when full (I2_ORun) or when empty (I2_Empty). Once it is attached
     // the chip converts at its ODR ticks on the scheduler, so the pin rises when a sample lands.
-    void attach_drdy(Scheduler &sched, std::function<void(Time, bool level)> pin);
+    void attach_drdy(Scheduler &sched, std::function<void(Time, bool level)> pin) { attach_pin(sched, std::move(pin)); }
     // Output data rate and sensitivity as configured (datasheet tables 4 and 21).
-    double odr_hz() const;
+    double odr_hz() const override;
     double dps_per_digit() const;
     // High-pass cut-off as configured (table 27); 0 for HPCF codes the table does not list.
     double hpf_cutoff_hz() const;
 
 private:
-    struct Conversion {
-        SensorTruth truth;
-        uint8_t fresh = 0;    // axes converted (enabled), a bit each
-        uint8_t written = 0;  // of those, the axes with a new value (not frozen)
-    };
-    void sample(Time t);
-    int64_t next_index(Time t) const;
-    bool convert(int64_t index, bool filtered, Conversion &c);
+    bool powered() const override;
+    bool filtering() const override;  // the high-pass filter is on the output path
+    bool writable(uint8_t reg) const override;
+    bool convert(int64_t index, bool filtered, Conversion &c) override;
+    void converted(const Conversion &c) override;
+    bool watermark() const override;
+    uint8_t read_other(uint8_t reg, Time t) override;
+    void stored(uint8_t reg, uint8_t v, bool was_filtered, Time t) override;
+    void update_pin(Time t) override;
+    void report_unmodelled(uint8_t reg, uint8_t v, Time t) override;
     int16_t high_pass(int axis, int16_t counts);
-    bool high_pass_on() const;
-    StFifo::Mode fifo_mode() const;
-    bool watermark() const;
-    uint8_t read_reg(uint8_t reg, Time t);
-    void write_reg(uint8_t reg, uint8_t v, Time t);
-    void report_unmodelled(uint8_t reg, uint8_t v, Time t);
-    uint8_t next_sub() const;
-    void update_drdy(Time t);
 
-    EventSink &sink_;
-    TruthFn truth_;
     L3gd20Params params_;
-    uint8_t regs_[0x40] = {};
-    StAxisOutputs out_;
-    StFifo fifo_;
-    int16_t data_[3] = {0, 0, 0};        // the data path's newest value per axis, in counts
     double hp_slow_[3] = {0.0, 0.0, 0.0};  // what the high-pass filter removes, per axis, in counts
     bool hp_reset_ = false;              // the next sample seeds the filter (REFERENCE read, HPM 00)
-    int64_t shaped_from_ = 0;            // the first sample index the filter and FIFO take
-    Time on_since_ = kNever;
-    int64_t last_index_ = -1;
-    uint8_t sub_ = 0;
-    bool expect_sub_ = false;
-    DataReadyPin drdy_;
     // SPI transaction state: the byte shifting in and out, its bit count, whether the command
     // byte has come and whether it asked for a read.
     uint8_t spi_in_ = 0, spi_out_ = 0xFF;

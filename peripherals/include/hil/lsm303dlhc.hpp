@@ -2,11 +2,7 @@
 // ST LSM303DLHC: accelerometer (I2C 0x19) and magnetometer (I2C 0x1E),
 // datasheet DocID018771, sections 5-7.
 #pragma once
-#include "hil/data_ready_pin.hpp"
-#include "hil/i2c_bus.hpp"
-#include "hil/sensor_truth.hpp"
-#include "hil/st_axis_outputs.hpp"
-#include "hil/st_fifo.hpp"
+#include "hil/st_mems_core.hpp"
 
 namespace hil {
 
@@ -45,54 +41,28 @@ struct Lsm303Params {
     uint64_t seed = 2;
 };
 
-class Lsm303Accel : public I2cTarget {
+class Lsm303Accel : public StMemsCore {
 public:
     Lsm303Accel(EventSink &sink, TruthFn truth, const Lsm303Params &params);
-    bool start(Time t, bool read) override;
-    bool write(Time t, uint8_t byte) override;
-    uint8_t read(Time t) override;
-    void stop(Time) override { expect_sub_ = false; }
     void power_on_reset(Time t);
-    // Fault insertion: while it holds, new samples repeat the last output (a stuck value).
-    std::function<bool(Time)> output_frozen;
-    // Fault insertion: while it holds, no sample is converted at all (data-ready never set).
-    std::function<bool(Time)> output_stalled;
     // The INT1 pin (7.1.3): active (high, or low with H_LACTIVE) while a sample is unread
     // (I1_DRDY1) or, with the FIFO on, above the watermark (I1_WTM) or full (I1_OVERRUN);
     // attached, the chip converts at its ODR ticks on the scheduler.
-    void attach_int1(Scheduler &sched, std::function<void(Time, bool level)> pin);
-    double odr_hz() const;       // 0 in power-down
+    void attach_int1(Scheduler &sched, std::function<void(Time, bool level)> pin) { attach_pin(sched, std::move(pin)); }
+    double odr_hz() const override;  // 0 in power-down
     unsigned resolution_bits() const;  // 8 low-power, 10 normal, 12 high-resolution
     double g_per_digit() const;  // for a count at that resolution
 
 private:
-    struct Conversion {
-        uint8_t fresh = 0;    // axes converted (enabled), a bit each
-        uint8_t written = 0;  // of those, the axes with a new value (not frozen)
-    };
-    void sample(Time t);
-    int64_t next_index(Time t) const;
-    bool convert(int64_t index, Conversion &c);
-    StFifo::Mode fifo_mode() const;
-    bool watermark() const;
-    uint8_t read_reg(uint8_t reg, Time t);
-    void write_reg(uint8_t reg, uint8_t v, Time t);
-    void report_unmodelled(uint8_t reg, uint8_t v, Time t);
-    void update_int1(Time t);
+    bool powered() const override { return odr_hz() > 0; }
+    bool writable(uint8_t reg) const override;
+    bool convert(int64_t index, bool filtered, Conversion &c) override;  // outputs left-justified
+    bool watermark() const override;
+    void stored(uint8_t, uint8_t, bool, Time) override {}
+    void update_pin(Time t) override;
+    void report_unmodelled(uint8_t reg, uint8_t v, Time t) override;
 
-    EventSink &sink_;
-    TruthFn truth_;
     const Lsm303Params &params_;
-    uint8_t regs_[0x40] = {};
-    StAxisOutputs out_;  // left-justified register values
-    StFifo fifo_;
-    int16_t data_[3] = {0, 0, 0};  // the data path's newest value per axis, left-justified
-    int64_t fifo_from_ = 0;        // the first sample index the FIFO takes
-    Time on_since_ = kNever;
-    int64_t last_index_ = -1;
-    uint8_t sub_ = 0;
-    bool expect_sub_ = false;
-    DataReadyPin int1_;
 };
 
 class Lsm303Mag : public I2cTarget {
