@@ -20,6 +20,7 @@ add_executable(unit_tests
   unit/test_stm32f0_i2c_slave.cpp
   unit/test_i2c_master_inputs.cpp
   unit/test_stm32f0_lowpower.cpp
+  unit/test_case_matrix.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp
@@ -70,6 +71,7 @@ endfunction()
 
 file(GLOB_RECURSE case_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/*.yaml)
 list(FILTER case_files EXCLUDE REGEX "/cases/rigs/")
+list(FILTER case_files EXCLUDE REGEX "/cases/campaigns/")  # matrices of hundreds of runs: hil suite cases/campaigns
 foreach(f ${case_files})
   hil_add_case(${f})
 endforeach()
@@ -207,6 +209,14 @@ hil_cli_test(suite_is_a_folder 64 "^hil suite: DIR: no/such is not a folder of c
 hil_cli_test(gate_needs_an_image 64 "^hil gate: IMAGE is required" gate --suite ${CMAKE_SOURCE_DIR}/cases)
 hil_cli_test(range_is_ordered 64 "^hil search: --range: 0.2 0.02: LO must be below HI"
              search ${no_case} --param kd --metric overshoot_pct --target 5 --range 0.2 0.02)
+# Case matrices (issue 20 item 2): a matrix case runs by instance, a bad matrix names its line.
+set(campaigns ${CMAKE_CURRENT_SOURCE_DIR}/campaign)
+hil_cli_test(matrix_needs_an_instance 64 "^hil run: [^\n]*gyro_absent_matrix.yaml:21: a matrix of 12 instances: --instance K"
+             run ${campaigns}/small/gyro_absent_matrix.yaml)
+hil_cli_test(instance_needs_a_matrix 64 "^hil run: [^\n]*short_step.yaml has no matrix" run ${no_case} --instance 0)
+hil_cli_test(matrix_path_must_exist 2 "bad case: [^\n]*unknown_path.yaml:7: matrix path 'faults.0..start_s': the case has no list 'faults'"
+             run ${campaigns}/bad/unknown_path.yaml --instance 0)
+hil_cli_test(suite_refuses_a_bad_matrix 2 "^hil suite: [^\n]*unknown_path.yaml:7: matrix path" suite ${campaigns}/bad)
 
 # An unmodelled access names its address and the guest PC of the instruction.
 add_test(NAME emulator.unmodelled_access_names_pc
@@ -453,3 +463,12 @@ add_test(NAME coverage.needs_an_elf
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/coverage_probe.yaml;--image;${CMAKE_BINARY_DIR}/firmware/flight.bin;--out;${TEST_OUT}/coverage_bin"
           -DEXPECT_EXIT=2 "-DEXPECT_REGEX=coverage needs the ELF image .*not bin" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(coverage.needs_an_elf PROPERTIES LABELS coverage)
+
+# Campaigns (issue 20 items 3-4): a small campaign's statistics byte-identical unsharded and
+# from 3 merged shards, and equal to nearest-rank percentiles computed apart from the bench;
+# a failed instance written out reproduces its run alone.
+add_test(NAME harness.campaign_shards_match_unsharded
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_check.py shards --hil ${HIL} --cases ${campaigns}/small --out ${TEST_OUT}/campaign_shards)
+add_test(NAME harness.campaign_failed_instance_reproduces
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_check.py failed --hil ${HIL} --cases ${campaigns}/fails --out ${TEST_OUT}/campaign_failed)
+set_tests_properties(harness.campaign_shards_match_unsharded harness.campaign_failed_instance_reproduces PROPERTIES LABELS "harness;campaign" TIMEOUT 600)

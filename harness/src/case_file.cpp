@@ -17,6 +17,7 @@
 #include "link_protocol.hpp"
 #include "board_file.hpp"
 #include "case_inputs.hpp"
+#include "case_matrix.hpp"
 #include "coverage_criteria.hpp"
 #include "hil/stm32f072.hpp"
 #include "pattern.hpp"
@@ -454,6 +455,8 @@ const std::vector<CaseKeySpec> &case_key_specs() {
             .scaled(1u << 20),
         own_code("criteria", "mapping metric: {min, max}", "criteria below", "{}",
             "what the run must show; console / events: {match, never, from_s, to_s}; pins, latency: see Pin criteria"),
+        own_code("matrix", "{draws, seed, vary, metrics, criteria}", "case matrices below", "none",
+            "expands the case into instances NAME@K over values or random draws of its keys, judged together by campaign criteria"),
     };
     return keys;
 }
@@ -560,6 +563,7 @@ std::string case_schema_markdown() {
         }
     }
     o << inputs_schema_markdown();
+    o << matrix_schema_markdown();
     o << "\n## Fault types\n\n";
     head({"type", "target", "value", "what it does"});
     for (const auto &f : fault_type_specs())
@@ -637,8 +641,11 @@ const std::vector<FaultTypeSpec> &fault_type_specs() {
 
 bool valid_case_name(const std::string &name, std::string &why) {
     if (name.empty() || name.size() > 100) why = "must be 1 to 100 characters";
-    else if (name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") != std::string::npos)
-        why = "may hold only letters, digits, '.', '_' and '-'";
+    else if (name.substr(0, name.find('@')).find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") != std::string::npos)
+        why = "may hold only letters, digits, '.', '_' and '-' (and end in @N, a matrix instance)";
+    else if (name.find('@') != std::string::npos &&
+             (name.find('@') + 1 == name.size() || name.find_first_not_of("0123456789", name.find('@') + 1) != std::string::npos))
+        why = "may end in @N (a matrix instance's number) and hold no other '@'";
     else if (name[0] == '.' || name[0] == '-') why = "must not start with '.' or '-'";
     else return true;
     return false;
@@ -826,6 +833,9 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     const YAML::Node root = load_yaml(r, text);
     if (!root.IsMap()) r.fail(root, "a case is a mapping of keys (name, duration_s, reference, criteria, ...)");
     r.only(root, "the case", keys_of(case_key_specs()));
+    if (const CaseMatrix m = read_matrix(r, root); m.present)
+        r.fail(root["matrix"], "the case is a matrix of " + std::to_string(m.instances) +
+                                   " instances: hil run --instance K runs one, hil suite or hil gate all of them");
     Case c;
     c.path = path;
     c.name = root["name"] ? r.text(root["name"], "name", 200) : fs::path(path).stem().string();

@@ -19,7 +19,9 @@
 #include <vector>
 
 #include "board_file.hpp"
+#include "campaign_stats.hpp"
 #include "case_file.hpp"
+#include "case_matrix.hpp"
 #include "children.hpp"
 #include "cli.hpp"
 #include "coverage.hpp"
@@ -28,6 +30,7 @@
 #include "evaluate.hpp"
 #include "image.hpp"
 #include "image_trailer.hpp"
+#include "runner.hpp"
 #include "shards.hpp"
 
 namespace fs = std::filesystem;
@@ -36,15 +39,44 @@ namespace hil {
 namespace {
 
 // One case of a suite: its file, and its path under the suite folder without ".yaml"
-// (which names its bundle folder: unique, since two files cannot share a path).
+// (which names its bundle folder: unique, since two files cannot share a path); a matrix
+// case is one SuiteCase per instance, rel REL@K.
 struct SuiteCase {
     std::string file, rel;
+    long instance = -1;  // hil run --instance K
 };
+
+// A folder of campaigns (cases with a matrix, hundreds of runs each) below the suite's own
+// folder is left out, as the rig presets are: `hil suite DIR/campaigns` runs them.
+bool in_campaigns_folder(const fs::path &rel_file) {
+    for (const auto &part : rel_file.parent_path())
+        if (part == "campaigns") return true;
+    return false;
+}
+
+// A matrix case's instances, each its own SuiteCase; the matrix and its first instance
+// checked here, so a bad path or distribution is one error naming the file and line.
+void add_instances(const SuiteCase &file, const std::string &board, std::vector<SuiteCase> &cases) {
+    const std::string text = read_small_file(file.file);
+    const Reader r(file.file);
+    const YAML::Node root = load_yaml(r, text);
+    const CaseMatrix m = read_matrix(r, root);
+    if (!m.present) {
+        cases.push_back(file);
+        return;
+    }
+    CaseOptions options;
+    options.board_override = board;
+    const Installation inst = Installation::locate();
+    const Case base = parse_case(matrix_base_yaml(root), file.file, inst.rigs_dir, options);
+    parse_case(matrix_instance(r, root, m, 0, base).yaml, file.file, inst.rigs_dir, options);
+    for (size_t k = 0; k < m.instances; ++k) cases.push_back({file.file, file.rel + "@" + std::to_string(k), static_cast<long>(k)});
+}
 
 // The cases under a folder (rig presets excluded), sorted, so every shard sees one order.
 // Refused rather than skipped, since a skipped case would pass the gate untested: a file
 // named *.yml or *.YAML, and a symbolic link (it could point anywhere).
-std::vector<SuiteCase> cases_under(const std::string &dir) {
+std::vector<SuiteCase> cases_under(const std::string &dir, const std::string &board) {
     std::vector<SuiteCase> cases;
     std::error_code ec;
     for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
@@ -52,7 +84,7 @@ std::vector<SuiteCase> cases_under(const std::string &dir) {
         std::string ext = p.extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return std::tolower(ch); });
         if (ext != ".yaml" && ext != ".yml") continue;
-        if (p.parent_path().filename() == "rigs") continue;
+        if (p.parent_path().filename() == "rigs" || in_campaigns_folder(fs::path(p).lexically_relative(dir))) continue;
         if (it->is_symlink()) throw InputError(p.string() + ": a symbolic link; a suite takes case files, not links");
         if (p.extension() != ".yaml")
             throw InputError(p.string() + ": a case file ends in .yaml (rename it; the suite refuses it rather than skip it)");
@@ -61,7 +93,9 @@ std::vector<SuiteCase> cases_under(const std::string &dir) {
     }
     if (ec) throw InputError(dir + ": cannot list it: " + ec.message());
     std::sort(cases.begin(), cases.end(), [](const SuiteCase &a, const SuiteCase &b) { return a.rel < b.rel; });
-    return cases;
+    std::vector<SuiteCase> expanded;
+    for (const auto &c : cases) add_instances(c, board, expanded);
+    return expanded;
 }
 
 // What the suite was: every case's path and text, hashed, so shards can show they ran one suite.
@@ -98,6 +132,7 @@ std::vector<CaseResult> run_cases(const std::vector<SuiteCase> &cases, const std
             const std::string &bundle = results[next].bundle;
             fs::create_directories(bundle);
             std::vector<std::string> argv_s = {self, "run", cases[next].file, "--out", bundle};
+            if (cases[next].instance >= 0) argv_s.insert(argv_s.end(), {"--instance", std::to_string(cases[next].instance)});
             argv_s.insert(argv_s.end(), extra.begin(), extra.end());
             std::fflush(nullptr);
             const pid_t pid = fork();
@@ -154,9 +189,19 @@ int write_suite_files(const std::string &out, const ShardInfo &info, const std::
                       {"trailer", info.trailer}, {"allow_unsealed", info.allow_unsealed}});
     std::string junit = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n";
     int failed = 0, errors = 0;
-    for (const auto &r : results) {
-        failed += r.code == kFail;
-        errors += r.code != kPass && r.code != kFail;
+    // A matrix case's instances count as their campaign's verdict (a shard's by its errors only).
+    const CampaignOutcome campaigns = judge_campaigns(out, results, info.count == 1);
+    for (const auto &[name, code] : campaigns.codes) {
+        failed += code == kFail;
+        errors += code != kPass && code != kFail;
+    }
+    for (const auto &line : campaigns.lines) std::printf("%s\n", line.c_str());
+    for (size_t i = 0; i < results.size(); ++i) {
+        const CaseResult &r = results[i];
+        if (!campaigns.member[i]) {
+            failed += r.code == kFail;
+            errors += r.code != kPass && r.code != kFail;
+        }
         suite["cases"].push_back({{"case", r.file}, {"rel", r.rel}, {"bundle", r.rel}, {"verdict", verdict_word(r.code)},
                                   {"exit", r.code}, {"wall_s", r.wall_s}});
         std::ifstream j(r.bundle + "/junit.xml");
@@ -180,6 +225,7 @@ struct SuiteOptions {
     bool allow_unsealed = false;
     bool coverage = false;          // --coverage: every run records it; merged into OUT
     std::string coverage_criteria;  // gate --coverage-criteria FILE (implies --coverage)
+    std::string profile_function;   // --profile-function NAME (implies --coverage)
 };
 
 // The suite's coverage: every bundle's coverage.json merged into OUT (coverage.info,
@@ -286,6 +332,10 @@ void add_suite_options(CLI::App &cmd, SuiteOptions &o, const char *default_out) 
     cmd.add_flag("--coverage", o.coverage,
                  "every run records firmware coverage (hil run --coverage); merged into\n"
                  "OUT/coverage.info, OUT/coverage.json and OUT/coverage_html/");
+    cmd.add_option("--profile-function", o.profile_function,
+                   "with coverage (implied): every run profiles the worst activation of this\n"
+                   "function apart (hil run --profile-function); the worst of all runs is kept")
+        ->type_name("NAME");
     o.out = default_out;
     add_jobs(cmd, o.jobs);
     add_shard(cmd, o.shard);
@@ -309,7 +359,7 @@ CLI::Validator folder_of_cases() {
 bool plan_shard(const char *cmd, const SuiteOptions &o, ShardInfo &info, std::vector<SuiteCase> &mine) {
     std::vector<SuiteCase> all;
     try {
-        all = cases_under(o.dir);
+        all = cases_under(o.dir, o.board);
     } catch (const InputError &e) {
         std::fprintf(stderr, "hil %s: %s\n", cmd, e.what());
         return false;
@@ -411,6 +461,13 @@ void write_gate_report(const std::string &out, const ShardInfo &info, const std:
     }
 }
 
+// gate.md's campaign section: the statistics and campaign criteria (campaign.md), if the suite had any.
+void append_campaigns_to_gate(const std::string &out) {
+    std::ifstream in(out + "/campaign.md");
+    if (!in) return;
+    std::ofstream(out + "/gate.md", std::ios::app) << "\n" << in.rdbuf();
+}
+
 int cmd_suite(const SuiteOptions &o) {
     ShardInfo info;
     std::vector<SuiteCase> cases;
@@ -418,10 +475,12 @@ int cmd_suite(const SuiteOptions &o) {
     const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::string> extra = board_args(o);
-    if (o.coverage) extra.insert(extra.end(), {"--coverage", "--no-coverage-html"});  // one merged report
+    const bool coverage = o.coverage || !o.profile_function.empty();
+    if (coverage) extra.insert(extra.end(), {"--coverage", "--no-coverage-html"});  // one merged report
+    if (!o.profile_function.empty()) extra.insert(extra.end(), {"--profile-function", o.profile_function});
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, extra);
     const int code = write_suite_files(o.out, info, results, shard);
-    if (o.coverage) {
+    if (coverage) {
         const SuiteCoverage sc = merge_suite_coverage(o.out, results, {}, "suite " + o.dir);
         std::printf("coverage: %s; %s/coverage_html/index.html\n", sc.recorded ? coverage_line(sc).c_str() : "none recorded", o.out.c_str());
     }
@@ -465,7 +524,7 @@ int cmd_gate(const SuiteOptions &o) {
             return refuse(std::string("bad coverage criteria: ") + e.what());
         }
     }
-    const bool coverage = o.coverage || !coverage_limits.empty();
+    const bool coverage = o.coverage || !coverage_limits.empty() || !o.profile_function.empty();
     std::vector<SuiteCase> cases;
     if (!plan_shard("gate", o, info, cases)) return refuse("no case to run under " + o.dir + " (see above)");
     const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
@@ -473,6 +532,7 @@ int cmd_gate(const SuiteOptions &o) {
     std::vector<std::string> extra = {"--image", o.image};
     for (const auto &a : board_args(o)) extra.push_back(a);
     if (coverage) extra.insert(extra.end(), {"--coverage", "--no-coverage-html"});  // one merged report
+    if (!o.profile_function.empty()) extra.insert(extra.end(), {"--profile-function", o.profile_function});
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, extra);
     int code = write_suite_files(o.out, info, results, shard);
     SuiteCoverage sc;
@@ -481,6 +541,7 @@ int cmd_gate(const SuiteOptions &o) {
         if (!sc.pass && code == kPass) code = kFail;  // a coverage criterion failed: not releasable
     }
     write_gate_report(o.out, info, image.format, image.flash.size(), results, shard, code);
+    append_campaigns_to_gate(o.out);
     if (coverage) {
         append_gate_coverage(o.out, sc);
         std::printf("gate: coverage: %s\n", sc.recorded ? coverage_line(sc).c_str() : "none recorded");
@@ -532,8 +593,10 @@ int cmd_merge(const std::string &out, const std::vector<std::string> &dirs) {
         }
     }
     const int code = write_suite_files(out, merged, results, "merged");
-    if (merged.kind == "gate")
+    if (merged.kind == "gate") {
         write_gate_report(out, merged, format, flash_bytes, results, "merged from " + std::to_string(shards.size()), code);
+        append_campaigns_to_gate(out);
+    }
     int passed = 0;
     for (const auto &r : results) passed += r.code == kPass;
     std::printf("merged %zu shards: %d of %zu cases passed; %s/suite.json\n", dirs.size(), passed, results.size(), out.c_str());

@@ -24,7 +24,9 @@
 
 #include "board_file.hpp"
 #include "board_header.hpp"
+#include "campaign_stats.hpp"
 #include "case_file.hpp"
+#include "case_matrix.hpp"
 #include "children.hpp"
 #include "cli.hpp"
 #include "cli_options.hpp"
@@ -124,20 +126,68 @@ struct RunOptions {
     CaseOptions case_options;
     unsigned gdb_port = 0, instruction_ns = 0;
     std::vector<std::string> params;  // NAME=VALUE, each checked by parse_param
+    long instance = -1;               // --instance K: a matrix case's instance K
 };
+
+// The case to run: the file, or instance K of its matrix (its YAML, and its record for
+// the bundle's instance.json). Throws InputError; a matrix without --instance (or the
+// reverse) is a usage error: returns kUsage with the reason in `usage`.
+struct CaseToRun {
+    Case c;
+    std::string text;      // the case file as it ran (case.yaml)
+    nlohmann::json instance;  // instance.json, or null
+};
+int load_case_to_run(const RunOptions &o, const std::string &rigs_dir, CaseToRun &run, std::string &usage) {
+    const std::string &path = o.case_path;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw InputError(path + ": no such case file (or not a regular file)");
+    if (fs::file_size(path, ec) > (1u << 20)) throw InputError(path + ": larger than 1 MiB; not a case file");
+    run.text = read_small_file(path);
+    const Reader r(path);
+    const YAML::Node root = load_yaml(r, run.text);
+    const CaseMatrix m = read_matrix(r, root);
+    if (!m.present) {
+        if (o.instance >= 0) return usage = path + " has no matrix: --instance is for a matrix case", kUsage;
+        run.c = parse_case(run.text, path, rigs_dir, o.case_options);
+        return kPass;
+    }
+    if (o.instance < 0 || static_cast<size_t>(o.instance) >= m.instances)
+        return usage = path + ":" + std::to_string(m.line) + ": a matrix of " + std::to_string(m.instances) + " instances: --instance K with 0 <= K < " +
+                       std::to_string(m.instances) + " runs one of them, hil suite or hil gate all",
+               kUsage;
+    const Case base = parse_case(matrix_base_yaml(root), path, rigs_dir, o.case_options);
+    const MatrixInstance inst = matrix_instance(r, root, m, static_cast<size_t>(o.instance), base);
+    try {
+        run.c = parse_case(inst.yaml, path, rigs_dir, o.case_options);
+    } catch (const InputError &e) {
+        std::string why = e.what();
+        const size_t colon = why.find(": ", path.size());  // "PATH:LINE: why": the line is the instance's own
+        std::string values;
+        for (const auto &[p, v] : inst.values) values += (values.empty() ? "" : ", ") + p + " = " + v;
+        throw InputError(path + ":" + std::to_string(m.line) + ": matrix instance " + inst.name + " (" + values +
+                         "): " + (colon == std::string::npos ? why : why.substr(colon + 2)));
+    }
+    run.text = inst.yaml;
+    run.instance = instance_record(m, inst, run.c);
+    return kPass;
+}
 
 int cmd_run(const RunOptions &o) {
     std::string out = o.out;
-    const std::string &case_path = o.case_path;
     const CaseOptions &case_options = o.case_options;
     const Installation inst = Installation::locate();
-    Case c;
+    CaseToRun to_run;
     try {
-        c = load_case(case_path, inst.rigs_dir, case_options);
+        std::string usage;
+        if (load_case_to_run(o, inst.rigs_dir, to_run, usage) == kUsage) {
+            std::fprintf(stderr, "hil run: %s\n", usage.c_str());
+            return kUsage;
+        }
     } catch (const InputError &e) {
         std::fprintf(stderr, "hil: bad case: %s\n", e.what());
         return kHarnessError;
     }
+    Case &c = to_run.c;
     stop_children_on_signals(SIGKILL);  // Ctrl-C or a CI cancel takes QEMU down with the run
     c.null_plant = o.null_plant;
     c.record = !o.no_record;
@@ -156,7 +206,9 @@ int cmd_run(const RunOptions &o) {
     fs::create_directories(out, ec);
     if (ec) { std::fprintf(stderr, "hil: cannot create bundle folder %s: %s\n", out.c_str(), ec.message().c_str()); return kHarnessError; }
     out = fs::absolute(out).lexically_normal().string();
-    fs::copy_file(case_path, out + "/case.yaml", fs::copy_options::overwrite_existing, ec);
+    std::ofstream(out + "/case.yaml", std::ios::binary) << to_run.text;  // a matrix instance: its own YAML
+    if (to_run.instance.is_null()) fs::remove(out + "/instance.json", ec);
+    else std::ofstream(out + "/instance.json") << to_run.instance.dump(2) << "\n";
     // A rig or board the case names by path travels with it: `hil evaluate` reads the copies.
     const bool board_as_named = is_preset_name(c.board_ref) && case_options.board_override.empty();
     for (const auto &[named, file, copy] : {std::tuple{is_preset_name(c.rig_preset), c.rig_file, "rig.yaml"},
@@ -467,6 +519,11 @@ void add_commands(CLI::App &hil, Action &chosen) {
         ->check(integer_in(1024, 65535));
     add_board(*cmd, run->case_options.board_override,
               "run on this board (boards/NAME.yaml or a board file) whatever the\ncase names; its copy goes into the bundle as board.yaml");
+    cmd->add_option("--instance", run->instance,
+                    "a matrix case's instance K (0 <= K < its number of instances): its\n"
+                    "YAML is the bundle's case.yaml, its values instance.json")
+        ->type_name("K")
+        ->check(integer_in(0, static_cast<long>(kMaxMatrixInstances) - 1));
     cmd->add_flag("--allow-outside-paths", run->case_options.allow_outside_paths,
                   "let the case name files (image, params_file) outside its own\n"
                   "tree (the Git work tree holding it); for a case you trust");
