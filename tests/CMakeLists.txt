@@ -472,3 +472,9 @@ add_test(NAME harness.campaign_shards_match_unsharded
 add_test(NAME harness.campaign_failed_instance_reproduces
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_check.py failed --hil ${HIL} --cases ${campaigns}/fails --out ${TEST_OUT}/campaign_failed)
 set_tests_properties(harness.campaign_shards_match_unsharded harness.campaign_failed_instance_reproduces PROPERTIES LABELS "harness;campaign" TIMEOUT 600)
+# The gate judges a matrix case by its campaign criteria: half the instances passing fails it.
+add_test(NAME harness.campaign_fails_the_gate
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};gate;${FLIGHT};--suite;${campaigns}/fails;--out;${TEST_OUT}/campaign_gate;--jobs;2"
+          -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL pass_fraction = 0.5, limit >= 1.*GATE: NOT RELEASABLE: 1 of 2 cases passed"
+          -DEXPECT_FILE=${TEST_OUT}/campaign_gate/failed_instances/stuck_matrix@0.yaml -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(harness.campaign_fails_the_gate PROPERTIES LABELS "harness;campaign" TIMEOUT 300)
