@@ -175,11 +175,7 @@ void L3gd20::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
         break;
     default: break;
     }
-    if (!what) return;
-    char msg[192];
-    std::snprintf(msg, sizeof msg, "L3GD20 register 0x%02X = 0x%02X: %s", reg, v, what);
-    if (firmware_fault) sink_.guest_error(t, reg, msg);
-    else sink_.unmodelled(t, reg, msg);
+    report_register(reg, v, t, what, firmware_fault);
 }
 
 void L3gd20::select(Time) {

@@ -119,10 +119,7 @@ void Lsm303Accel::report_unmodelled(uint8_t reg, uint8_t v, Time t) {
         break;
     default: break;
     }
-    if (!what) return;
-    char msg[192];
-    std::snprintf(msg, sizeof msg, "LSM303DLHC-A register 0x%02X = 0x%02X: %s", reg, v, what);
-    sink_.unmodelled(t, reg, msg);
+    report_register(reg, v, t, what, false);
 }
 
 Lsm303Mag::Lsm303Mag(EventSink &sink, TruthFn truth, const Lsm303Params &params)

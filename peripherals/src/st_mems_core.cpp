@@ -32,6 +32,14 @@ void StMemsCore::attach_pin(Scheduler &sched, std::function<void(Time, bool)> pi
     });
 }
 
+void StMemsCore::report_register(uint8_t reg, uint8_t v, Time t, const char *what, bool firmware_fault) {
+    if (!what) return;
+    char msg[192];
+    std::snprintf(msg, sizeof msg, "%s register 0x%02X = 0x%02X: %s", chip_, reg, v, what);
+    if (firmware_fault) sink_.guest_error(t, reg, msg);
+    else sink_.unmodelled(t, reg, msg);
+}
+
 StFifo::Mode StMemsCore::fifo_mode() const {
     if (!FIFO_EN.on(regs_[CTRL_REG5])) return StFifo::Mode::bypass;
     switch (fm_.get(regs_[FIFO_CTRL_REG])) {

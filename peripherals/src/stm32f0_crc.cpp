@@ -24,10 +24,11 @@ uint32_t reverse_groups(uint32_t v, unsigned bits, unsigned unit) {
 Stm32f0Crc::Stm32f0Crc(EventSink &sink) : sink_(sink) { reset(0); }
 
 void Stm32f0Crc::reset(Time) {
-    crc_ = kResetInit;
-    idr_ = cr_ = 0;
-    init_ = kResetInit;
-    pol_ = kResetPol;
+    crc_ = kDr.reset();
+    idr_ = kIdr.reset();
+    cr_ = kCr.reset();
+    init_ = kInit.reset();
+    pol_ = kPol.reset();
 }
 
 unsigned Stm32f0Crc::width() const {
@@ -62,8 +63,8 @@ uint32_t Stm32f0Crc::read(uint32_t offset, unsigned, Time now) {
         const uint32_t c = crc_ & low_mask(n);
         return REV_OUT.on(cr_) ? reverse_bits(c, n) : c;
     }
-    case IDR: return idr_;
-    case CR: return cr_ & ~RESET.bit();  // RESET is cleared by hardware at once (7.4.3)
+    case IDR: return kIdr.read(idr_);
+    case CR: return kCr.read(cr_);  // RESET is never stored: hardware clears it at once (7.4.3)
     case INIT: return init_;
     case POL: return pol_;
     default: break;
@@ -82,9 +83,9 @@ void Stm32f0Crc::write(uint32_t offset, unsigned size, uint32_t v, Time now) {
         feed(data, bits);
         return;
     }
-    case IDR: idr_ = v & kIdrMask; return;
+    case IDR: idr_ = kIdr.write(idr_, v); return;
     case CR:
-        cr_ = v & kCrWritable & ~RESET.bit();
+        cr_ = kCr.write(cr_, v) & ~RESET.bit();
         if (RESET.on(v)) crc_ = init_;  // 7.4.3: RESET loads DR with the INIT value
         return;
     case INIT:

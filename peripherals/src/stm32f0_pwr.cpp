@@ -19,7 +19,7 @@ Stm32f0Pwr::Stm32f0Pwr(EventSink &sink, std::function<void(bool, Time)> pvd_outp
 // 5.4: PWR_CR and PWR_CSR's enables reset to 0 on a system reset; WUF and SBF only on a
 // power-on reset (CWUF and CSBF clear them).
 void Stm32f0Pwr::reset(Time now) {
-    cr_ = 0;
+    cr_ = kCr.reset();
     ewup_ = 0;
     update_pvd(now);
 }
@@ -30,7 +30,7 @@ void Stm32f0Pwr::power_on_reset(Time now) {
 }
 
 void Stm32f0Pwr::standby_reset(Time now) {
-    cr_ = 0;
+    cr_ = kCr.reset();
     sbf_ = true;
     update_pvd(now);
 }
@@ -80,7 +80,7 @@ void Stm32f0Pwr::update_pvd(Time now) {
 
 uint32_t Stm32f0Pwr::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
-    case CR: return cr_;
+    case CR: return kCr.read(cr_);
     case CSR: {
         uint32_t v = EWUP.put(0, ewup_) | VREFINTRDY.bit();  // 5.4.2: the regulator is up once code runs
         if (pvdo_) v |= PVDO.bit();
@@ -102,7 +102,7 @@ void Stm32f0Pwr::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         // back), CSBF clears SBF; both read 0. LPDS and PDDS choose what a deep sleep enters.
         if (CWUF.on(v)) wuf_ = false;
         if (CSBF.on(v)) sbf_ = false;
-        cr_ = v & kCrWritable;
+        cr_ = kCr.write(cr_, v) & ~(CWUF.bit() | CSBF.bit());  // kept as they read
         update_pvd(now);
         return;
     case CSR:

@@ -11,16 +11,16 @@ Stm32f0Syscfg::Stm32f0Syscfg(EventSink &sink) : sink_(sink) { reset(0); }
 
 void Stm32f0Syscfg::reset(Time) {
     // 9.1.1: MEM_MODE takes the boot mode; this board boots from main flash (BOOT0 low).
-    cfgr1_ = 0;
-    cfgr2_ = 0;
-    for (auto &r : exticr_) r = 0;
+    cfgr1_ = kCfgr1.reset();
+    cfgr2_ = kCfgr2.reset();
+    for (auto &r : exticr_) r = kExticr.reset();
 }
 
 uint32_t Stm32f0Syscfg::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
-    case CFGR1: return cfgr1_;
-    case EXTICR1: case EXTICR2: case EXTICR3: case EXTICR4: return exticr_[(offset - EXTICR1) / 4];
-    case CFGR2: return cfgr2_;
+    case CFGR1: return kCfgr1.read(cfgr1_);
+    case EXTICR1: case EXTICR2: case EXTICR3: case EXTICR4: return kExticr.read(exticr_[(offset - EXTICR1) / 4]);
+    case CFGR2: return kCfgr2.read(cfgr2_);
     case comp::kCsrOffset:
         if (comp) return comp->read_csr(now);
         break;
@@ -33,8 +33,8 @@ void Stm32f0Syscfg::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     char msg[128];
     switch (offset) {
     case CFGR1:
-        if (v & ~kCfgr1Writable) {
-            std::snprintf(msg, sizeof msg, "SYSCFG_CFGR1 bits 0x%08X are reserved on the STM32F07x; ignored", v & ~kCfgr1Writable);
+        if (kCfgr1.reserved_ones(v)) {
+            std::snprintf(msg, sizeof msg, "SYSCFG_CFGR1 bits 0x%08X are reserved on the STM32F07x; ignored", kCfgr1.reserved_ones(v));
             sink_.guest_error(now, offset, msg);
         }
         if (MEM_MODE.get(v) & 1u) {
@@ -42,11 +42,11 @@ void Stm32f0Syscfg::write(uint32_t offset, unsigned, uint32_t v, Time now) {
                           MEM_MODE.get(v));
             sink_.unmodelled(now, offset, msg);
         }
-        cfgr1_ = v & kCfgr1Writable;
+        cfgr1_ = kCfgr1.write(cfgr1_, v);
         return;
     case EXTICR1: case EXTICR2: case EXTICR3: case EXTICR4: {
         const unsigned reg = (offset - EXTICR1) / 4;
-        uint32_t keep = v & 0xFFFFu;
+        uint32_t keep = kExticr.write(exticr_[reg], v);
         for (unsigned i = 0; i < kLinesPerReg; ++i) {
             const unsigned port = (keep >> (kPortBits * i)) & 0xFu;
             if (port >= kPorts) {  // "other configurations: reserved"
@@ -62,10 +62,9 @@ void Stm32f0Syscfg::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         return;
     }
     case CFGR2: {
-        const uint32_t locks = LOCKUP_LOCK.bit() | SRAM_PARITY_LOCK.bit() | PVD_LOCK.bit();
         // Locks are set-only until a system reset; SRAM_PEF (never set here: no parity errors) is rc_w1.
-        cfgr2_ = (cfgr2_ | (v & locks)) & ~(v & SRAM_PEF.bit());
-        if ((v & ~(locks | SRAM_PEF.bit())) != 0) sink_.guest_error(now, offset, "SYSCFG_CFGR2 reserved bits written");
+        cfgr2_ = kCfgr2.write(cfgr2_, v);
+        if (kCfgr2.reserved_ones(v)) sink_.guest_error(now, offset, "SYSCFG_CFGR2 reserved bits written");
         return;
     }
     case comp::kCsrOffset:

@@ -19,9 +19,9 @@ Stm32f0Wwdg::Stm32f0Wwdg(EventSink &sink, Scheduler &sched, IrqFn irq, std::func
 
 void Stm32f0Wwdg::reset(Time now) {
     // RM0091 24.6: CR 0x7F (WDGA 0), CFR 0x7F, SR 0.
-    loaded_ = 0x7F;
-    cfr_ = 0x7F;
-    sr_ = 0;
+    loaded_ = T.get(kCr.reset());
+    cfr_ = kCfr.reset();
+    sr_ = kSr.reset();
     loaded_at_ = now;
     hz_ = kernel_hz_();
     enabled_ = false;
@@ -99,8 +99,8 @@ void Stm32f0Wwdg::on_event(Time t) {
 uint32_t Stm32f0Wwdg::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
     case CR: return counter(now) | (enabled_ ? WDGA.bit() : 0);
-    case CFR: return cfr_;
-    case SR: return sr_;
+    case CFR: return kCfr.read(cfr_);
+    case SR: return kSr.read(sr_);
     }
     sink_.guest_error(now, offset, "WWDG read of reserved offset");
     return 0;
@@ -121,14 +121,13 @@ void Stm32f0Wwdg::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         return;
     }
     case CFR: {
-        const bool ewi = EWI.on(cfr_) || EWI.on(v);  // set-only
         const uint32_t c = counter(now);
-        cfr_ = (v & (W.mask() | WDGTB.mask())) | (ewi ? EWI.bit() : 0);
+        cfr_ = kCfr.write(cfr_, v);  // EWI is set-only (rs)
         load(c, now);  // the counter keeps its value; only its rate may change
         return;
     }
     case SR:
-        sr_ &= v & EWIF.bit();  // rc_w0
+        sr_ = kSr.write(sr_, v);  // EWIF rc_w0
         drive_irq(EWIF.on(sr_) && EWI.on(cfr_));
         return;
     }

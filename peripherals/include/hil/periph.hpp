@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hil/register_map.hpp"    // Field, Reg
 #include "hil/sensor_signals.hpp"  // Time, kNever, to_seconds
 
 namespace hil {
@@ -24,19 +25,6 @@ constexpr uint32_t reverse_bits(uint32_t v, unsigned bits) {
     for (unsigned i = 0; i < bits; ++i) r |= ((v >> i) & 1u) << (bits - 1 - i);
     return r;
 }
-
-// A register field: bit position and width, so code names fields, not masks. The models'
-// maps are kept apart from the firmware's (firmware/src/regs) and the test images'
-// (tests/firmware/testlib.h) on purpose: three readings of RM0091 check one another.
-struct Field {
-    unsigned shift;
-    unsigned width = 1;
-    constexpr uint32_t mask() const { return (width >= 32 ? 0xFFFFFFFFu : ((1u << width) - 1u)) << shift; }
-    constexpr uint32_t get(uint32_t reg) const { return (reg & mask()) >> shift; }
-    constexpr bool on(uint32_t reg) const { return (reg & mask()) != 0; }
-    constexpr uint32_t put(uint32_t reg, uint32_t v) const { return (reg & ~mask()) | ((v << shift) & mask()); }
-    constexpr uint32_t bit() const { return mask(); }
-};
 
 // How far one report of the bench's gap reaches: the access it was made for, or every
 // access to a block the bench leaves out on purpose (USB, CAN, CEC, TSC), which is then

@@ -60,6 +60,9 @@ protected:
     int64_t next_index(Time t) const;
     StFifo::Mode fifo_mode() const;
     void attach_pin(Scheduler &sched, std::function<void(Time, bool)> pin);
+    // A register value the chip's model does not serve (what: why; nullptr: nothing to say), as
+    // the firmware's fault (a value the datasheet does not allow) or the model's gap.
+    void report_register(uint8_t reg, uint8_t v, Time t, const char *what, bool firmware_fault);
 
     // What each chip adds.
     virtual bool powered() const = 0;   // converting (CTRL_REG1 as written)

@@ -9,15 +9,20 @@ namespace crc {
 constexpr uint32_t kBase = 0x40023000u;  // RM0091 2.2.2, AHB1
 // Register offsets (7.4).
 enum Offset : uint32_t { DR = 0x00, IDR = 0x04, CR = 0x08, INIT = 0x10, POL = 0x14 };
-// CRC_CR (7.4.3). POLYSIZE and POL are the programmable-polynomial feature of the
-// STM32F07x and STM32F09x only; the F072 modelled here has them.
-constexpr Field RESET{0}, POLYSIZE{3, 2}, REV_IN{5, 2}, REV_OUT{7};
-constexpr uint32_t kCrWritable = 0xF9u;  // RESET, POLYSIZE, REV_IN, REV_OUT
+// CRC_CR (7.4.3), reset 0: RESET[0] rs (cleared by hardware at once), POLYSIZE[4:3],
+// REV_IN[6:5], REV_OUT[7] rw. POLYSIZE and POL are the programmable-polynomial feature of
+// the STM32F07x and STM32F09x only; the F072 modelled here has them.
+constexpr Field RESET{0, 1, Access::rs}, POLYSIZE{3, 2}, REV_IN{5, 2}, REV_OUT{7};
 enum PolySize : uint32_t { kPoly32 = 0, kPoly16 = 1, kPoly8 = 2, kPoly7 = 3 };
 enum ReverseIn : uint32_t { kRevNone = 0, kRevByte = 1, kRevHalfWord = 2, kRevWord = 3 };
-// Reset values (7.4.1-7.4.6): DR and INIT 0xFFFFFFFF, POL the CRC-32 (Ethernet) polynomial.
-constexpr uint32_t kResetInit = 0xFFFFFFFFu, kResetPol = 0x04C11DB7u;
-constexpr uint32_t kIdrMask = 0xFFu;  // an 8-bit register on the F0 (7.4.2)
+// Reset values (7.4.1-7.4.6): DR and INIT 0xFFFFFFFF, POL the CRC-32 (Ethernet) polynomial;
+// IDR is an 8-bit register on the F0 (7.4.2).
+constexpr Field DR_ALL{0, 32, Access::rw, 0xFFFFFFFFu}, IDR_ALL{0, 8}, INIT_ALL{0, 32, Access::rw, 0xFFFFFFFFu},
+    POL_ALL{0, 32, Access::rw, 0x04C11DB7u};
+constexpr Field kDrFields[] = {DR_ALL}, kIdrFields[] = {IDR_ALL}, kCrFields[] = {RESET, POLYSIZE, REV_IN, REV_OUT},
+                kInitFields[] = {INIT_ALL}, kPolFields[] = {POL_ALL};
+constexpr Reg kDr = reg("CRC_DR", DR, kDrFields), kIdr = reg("CRC_IDR", IDR, kIdrFields), kCr = reg("CRC_CR", CR, kCrFields),
+              kInit = reg("CRC_INIT", INIT, kInitFields), kPol = reg("CRC_POL", POL, kPolFields);
 }  // namespace crc
 
 class Stm32f0Crc : public BusBlock {
@@ -36,8 +41,8 @@ private:
     void feed(uint32_t data, unsigned bits);
 
     EventSink &sink_;
-    uint32_t crc_ = crc::kResetInit;  // the calculator's register, width() bits of it in use
-    uint32_t idr_ = 0, cr_ = 0, init_ = crc::kResetInit, pol_ = crc::kResetPol;
+    uint32_t crc_ = crc::kDr.reset();  // the calculator's register, width() bits of it in use
+    uint32_t idr_ = crc::kIdr.reset(), cr_ = crc::kCr.reset(), init_ = crc::kInit.reset(), pol_ = crc::kPol.reset();
 };
 
 }  // namespace hil

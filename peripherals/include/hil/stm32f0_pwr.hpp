@@ -12,9 +12,10 @@ namespace pwr {
 constexpr uint32_t kBase = 0x40007000u;  // RM0091 2.2.2, APB1; clock enable APB1ENR.PWREN (bit 28)
 // Register offsets (5.4).
 enum Offset : uint32_t { CR = 0x00, CSR = 0x04 };
-// PWR_CR (5.4.1)
-constexpr Field LPDS{0}, PDDS{1}, CWUF{2}, CSBF{3}, PVDE{4}, PLS{5, 3}, DBP{8};
-constexpr uint32_t kCrWritable = LPDS.mask() | PDDS.mask() | PVDE.mask() | PLS.mask() | DBP.mask();
+// PWR_CR (5.4.1), reset 0: CWUF and CSBF clear WUF and SBF and always read 0 (w)
+constexpr Field LPDS{0}, PDDS{1}, CWUF{2, 1, Access::w}, CSBF{3, 1, Access::w}, PVDE{4}, PLS{5, 3}, DBP{8};
+constexpr Field kCrFields[] = {LPDS, PDDS, CWUF, CSBF, PVDE, PLS, DBP};
+constexpr Reg kCr = reg("PWR_CR", CR, kCrFields);
 // PWR_CSR (5.4.2): EWUP1..EWUP8 are bits 8..15.
 constexpr Field WUF{0}, SBF{1}, PVDO{2}, VREFINTRDY{3}, EWUP{8, 8};
 // The PVD thresholds of DS9826 table 23 (PVD characteristics, typical values), V, by PLS.

@@ -11,9 +11,14 @@ namespace hil {
 
 namespace wwdg {
 enum Offset : uint32_t { CR = 0x00, CFR = 0x04, SR = 0x08 };
-constexpr Field T{0, 7}, WDGA{7};
-constexpr Field W{0, 7}, WDGTB{7, 2}, EWI{9};
-constexpr Field EWIF{0};
+// WWDG_CR (24.4.1), reset 0x7F: T[6:0] rw, WDGA[7] rs
+constexpr Field T{0, 7, Access::rw, 0x7F}, WDGA{7, 1, Access::rs};
+// WWDG_CFR (24.4.2), reset 0x7F: W[6:0] rw, WDGTB[8:7] rw, EWI[9] rs
+constexpr Field W{0, 7, Access::rw, 0x7F}, WDGTB{7, 2}, EWI{9, 1, Access::rs};
+// WWDG_SR (24.4.3), reset 0: EWIF[0] rc_w0
+constexpr Field EWIF{0, 1, Access::rc_w0};
+constexpr Field kCrFields[] = {T, WDGA}, kCfrFields[] = {W, WDGTB, EWI}, kSrFields[] = {EWIF};
+constexpr Reg kCr = reg("WWDG_CR", CR, kCrFields), kCfr = reg("WWDG_CFR", CFR, kCfrFields), kSr = reg("WWDG_SR", SR, kSrFields);
 }  // namespace wwdg
 
 class Stm32f0Wwdg : public TimedBlock {
