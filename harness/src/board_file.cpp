@@ -302,11 +302,7 @@ bool is_preset_name(const std::string &value) {
 Board load_board(const std::string &path, const std::string &boards_dir) {
     const Reader r(path);
     const YAML::Node root = load_yaml(r, read_small_file(path));
-    {
-        std::vector<std::string> keys;
-        for (const auto &k : board_keys()) keys.push_back(k.key);
-        r.only(root, "the board", keys);
-    }
+    r.only_keys(root, "the board", board_keys());
     Board b;
     b.file = path;
     b.name = root["name"] ? r.text(root["name"], "name", 64) : fs::path(path).stem().string();

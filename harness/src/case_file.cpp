@@ -69,16 +69,8 @@ std::string preset_file(const Reader &r, const YAML::Node &n, const std::string 
     return file_ref(r, n, key, case_path, 1u << 20, options.allow_outside_paths);
 }
 
-// The keys a table names, as Reader::only takes them.
-template <class Spec>
-std::vector<std::string> keys_of(const std::vector<Spec> &specs) {
-    std::vector<std::string> keys;
-    for (const auto &s : specs) keys.push_back(s.key);
-    return keys;
-}
-
 void load_sensors(const Reader &r, const YAML::Node &n, Case &c) {
-    r.only(n, "sensors", keys_of(sensor_error_specs()));
+    r.only_keys(n, "sensors", sensor_error_specs());
     for (const auto &s : sensor_error_specs()) {
         const YAML::Node v = n[s.key];
         if (!v) continue;
@@ -832,7 +824,7 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     const Reader r(path);
     const YAML::Node root = load_yaml(r, text);
     if (!root.IsMap()) r.fail(root, "a case is a mapping of keys (name, duration_s, reference, criteria, ...)");
-    r.only(root, "the case", keys_of(case_key_specs()));
+    r.only_keys(root, "the case", case_key_specs());
     if (const CaseMatrix m = read_matrix(r, root); m.present)
         r.fail(root["matrix"], "the case is a matrix of " + std::to_string(m.instances) +
                                    " instances: hil run --instance K runs one, hil suite or hil gate all of them");
@@ -860,7 +852,7 @@ Case parse_case(const std::string &text, const std::string &path, const std::str
     load_rig_and_board(r, root, path, presets_dir, options, c);
     if (root["rig_overrides"]) apply_rig(r, root["rig_overrides"], "rig_overrides", c.rig);
     if (const YAML::Node lm = root["linear_model"]) {
-        r.only(lm, "linear_model", keys_of(linear_model_key_specs()));
+        r.only_keys(lm, "linear_model", linear_model_key_specs());
         for (const auto &k : linear_model_key_specs()) c.linear.*(k.field) = r.number(lm, k.key, k.min, k.max, c.linear.*(k.field));
     }
     if (root["sensors"]) load_sensors(r, root["sensors"], c);

@@ -53,6 +53,15 @@ public:
         }
     }
 
+    // only() with the keys a schema table names (each row's `key`): the table the loader reads
+    // is the list of what a mapping may hold.
+    template <class Spec>
+    void only_keys(const YAML::Node &map, const std::string &where, const std::vector<Spec> &specs) const {
+        std::vector<std::string> keys;
+        for (const auto &s : specs) keys.push_back(s.key);
+        only(map, where, keys);
+    }
+
     double number(const YAML::Node &n, const std::string &key, double min, double max) const {
         if (!n.IsScalar()) fail(n, "'" + key + "' must be a number");
         double v;
