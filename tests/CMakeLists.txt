@@ -20,6 +20,7 @@ add_executable(unit_tests
   unit/test_stm32f0_i2c_slave.cpp
   unit/test_i2c_master_inputs.cpp
   unit/test_stm32f0_lowpower.cpp
+  unit/test_reset_values.cpp
   unit/test_case_matrix.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
@@ -478,3 +479,18 @@ add_test(NAME harness.campaign_fails_the_gate
           -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL pass_fraction = 0.5, limit >= 1.*GATE: NOT RELEASABLE: 1 of 2 cases passed"
           -DEXPECT_FILE=${TEST_OUT}/campaign_gate/failed_instances/stuck_matrix@0.yaml -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(harness.campaign_fails_the_gate PROPERTIES LABELS "harness;campaign" TIMEOUT 300)
+
+# A refactor leaves every bundle byte-identical (issue 16 item 8). compare_bundles.py records
+# every `hil run` test of this build (bundle, exit code, output) and compares two recordings,
+# leaving out only the folders' paths, run.json's parent_pid and the wall time. Here: two
+# recordings of one case agree, and a changed byte or a missing file is found. With
+# -DHIL_BUNDLE_BASELINE=DIR (a recording made before the refactor, `compare_bundles.py record
+# BUILD DIR`), bundles.identical_to_baseline records the whole suite again and compares.
+add_test(NAME bundles.compare_finds_a_changed_byte
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_bundles.py selftest ${CMAKE_BINARY_DIR} ${TEST_OUT}/compare_bundles)
+set_tests_properties(bundles.compare_finds_a_changed_byte PROPERTIES LABELS harness TIMEOUT 600)
+if(HIL_BUNDLE_BASELINE)
+  add_test(NAME bundles.identical_to_baseline
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_bundles.py check ${HIL_BUNDLE_BASELINE} ${CMAKE_BINARY_DIR} ${TEST_OUT}/bundles_now)
+  set_tests_properties(bundles.identical_to_baseline PROPERTIES LABELS harness TIMEOUT 3600 RUN_SERIAL ON)
+endif()
