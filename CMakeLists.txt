@@ -41,6 +41,7 @@ include(ExternalProject)
 find_program(ARM_GCC arm-none-eabi-gcc REQUIRED)
 set(HIL_FIRMWARE_BOARDS paper-rig stm32f072b-disco relocated)
 list(APPEND HIL_FIRMWARE_BOARDS paper-rig-dshot)  # DShot300 ESCs: timer + DMA (firmware/src/esc_dshot.cpp)
+list(APPEND HIL_FIRMWARE_BOARDS paper-rig-rc-sbus)  # the reference from an SBUS receiver (firmware/src/rc_input.cpp)
 foreach(board IN LISTS HIL_FIRMWARE_BOARDS)
   set(header ${CMAKE_BINARY_DIR}/boards/${board}/board_config.hpp)
   add_custom_command(OUTPUT ${header}

@@ -63,6 +63,7 @@ add_executable(flight
     src/l3gd20.cpp
     src/lsm303dlhc.cpp
     src/main.cpp
+    src/rc_input.cpp
     src/spi_master.cpp
     src/startup.cpp
     src/uart_link.cpp

@@ -14,6 +14,7 @@ set_target_properties(hilrig PROPERTIES CXX_VISIBILITY_PRESET hidden)
 add_library(hil_core STATIC src/yaml_reader.cpp src/board_file.cpp src/board_header.cpp src/case_file.cpp src/case_inputs.cpp src/image.cpp src/evaluate.cpp src/pin_timeline.cpp src/pin_criteria.cpp src/bundle_report.cpp src/export.cpp src/report.cpp src/identify.cpp src/plot.cpp src/runner.cpp src/pattern.cpp src/children.cpp src/shards.cpp)
 target_sources(hil_core PRIVATE src/image_trailer.cpp)  # the gate's image trailer check
 target_sources(hil_core PRIVATE src/case_matrix.cpp src/campaign_stats.cpp)  # case matrices and campaign statistics
+target_sources(hil_core PRIVATE src/rc_frames.cpp src/rc_inputs.cpp)  # RC receivers as case inputs (SBUS, CRSF, PPM, PWM)
 # Firmware coverage (hil run --coverage): the plugin's counts on the ELF's DWARF through libdw.
 target_sources(hil_core PRIVATE src/coverage.cpp src/coverage_image.cpp src/coverage_report.cpp src/coverage_criteria.cpp)
 pkg_check_modules(LIBDW REQUIRED IMPORTED_TARGET libdw)

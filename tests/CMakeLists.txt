@@ -22,6 +22,7 @@ add_executable(unit_tests
   unit/test_stm32f0_lowpower.cpp
   unit/test_reset_values.cpp
   unit/test_case_matrix.cpp
+  unit/test_rc_inputs.cpp
   # the firmware's pure control code, compiled for the host
   ${CMAKE_SOURCE_DIR}/firmware/src/control.cpp ${CMAKE_SOURCE_DIR}/firmware/src/observer.cpp
   ${CMAKE_SOURCE_DIR}/firmware/src/param_store.cpp
@@ -83,6 +84,20 @@ hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/cases/image_bitflip.yaml IMAGE ${CMAKE_
 # sends DShot frames by timer and DMA; Fig. 7's criteria and fig7_cnf's response within 2 %.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/cases/fig7_cnf_dshot.yaml IMAGE ${CMAKE_BINARY_DIR}/firmware-paper-rig-dshot/flight.elf
   NAME case.fig7_cnf_dshot)
+# Fig. 7 from an SBUS receiver (board paper-rig-rc-sbus): the flight firmware built for it takes
+# its reference from channel 2 on USART2; Fig. 7's criteria, and (rc.fig7_sbus_within_2pct) its
+# step response within 2 % of fig7_cnf's over the link, both run here. With channel 2 held at
+# 1500 us (0 rad) the same image never steps, whatever the link sends: the reference is the receiver's.
+set(RC_IMAGE ${CMAKE_BINARY_DIR}/firmware-paper-rig-rc-sbus/flight.elf)
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/cases/fig7_cnf_rc_sbus.yaml IMAGE ${RC_IMAGE} NAME case.fig7_cnf_rc_sbus)
+add_test(NAME rc.fig7_sbus_within_2pct
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/rc_within_2pct.py ${HIL} ${TEST_OUT}/rc_within_2pct
+          ${CMAKE_SOURCE_DIR}/cases/paper/fig7_cnf.yaml ${CMAKE_CURRENT_SOURCE_DIR}/cases/fig7_cnf_rc_sbus.yaml ${RC_IMAGE})
+set_tests_properties(rc.fig7_sbus_within_2pct PROPERTIES LABELS "paper;board;rc" TIMEOUT 900)
+add_test(NAME rc.sbus_channel_held_never_steps
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/rc_sbus_channel_held.yaml;--image;${RC_IMAGE};--out;${TEST_OUT}/rc_sbus_channel_held"
+          -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL rise_time_s" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(rc.sbus_channel_held_never_steps PROPERTIES LABELS "board;rc")
 # The crash record of a HardFault (a bus error on I2C1): cause 3 and a stacked PC inside
 # the I2C driver, looked up in the ELF's symbols.
 find_program(ARM_NM arm-none-eabi-nm REQUIRED)
@@ -293,7 +308,7 @@ add_test(NAME board.fault_off_board_exits_2
           -DEXPECT_EXIT=2 "-DEXPECT_REGEX=crystal_failure.yaml:[0-9]+: there is no crystal on board stm32f072b-disco" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 add_test(NAME board.unknown_board_exits_2
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/unknown_board.yaml;--out;${TEST_OUT}/board_unknown"
-          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=unknown_board.yaml:3: unknown board 'paper-rig2' \\(known: paper-rig, paper-rig-dshot, relocated, stm32f072b-disco" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=unknown_board.yaml:3: unknown board 'paper-rig2' \\(known: paper-rig, paper-rig-dshot, paper-rig-rc-sbus, relocated, stm32f072b-disco" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(board.stm32f072b-disco.paper_cases_pass board.relocated.paper_cases_pass board.paper_rig_image_fails_on_relocated
   board.fault_off_board_exits_2 board.unknown_board_exits_2 PROPERTIES LABELS board)
 

@@ -49,6 +49,11 @@ void configure_link_pins() {
     configure_af(kLinkRx, {Otyper::kPushPull, Pupdr::kPullUp, Ospeedr::kLow});
 }
 
+void configure_rc_pin() {
+    // SBUS idles low on the pin (an inverted line): a pull-down keeps an unplugged receiver idle.
+    configure_af(kRcRx, {Otyper::kPushPull, Pupdr::kPullDown, Ospeedr::kLow});
+}
+
 void configure_sensor_and_esc_pins() {
     // I2C needs open-drain (RM0091 §26.4.1). The internal pull-ups only help a board
     // without external ones; 400 kHz relies on the board's external pull-ups.

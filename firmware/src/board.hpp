@@ -26,6 +26,13 @@ constexpr uint32_t kSysclkHz = 48'000'000;   // PLL: HSE / PREDIV x 12, or HSI /
 constexpr uint32_t kPclkHz = kSysclkHz;      // AHB /1, APB /1
 constexpr uint32_t kTimerClockHz = kPclkHz;  // APB prescaler 1: TIMCLK = PCLK (RM0091 §6.2)
 constexpr uint32_t kLinkBaud = board_config::kLinkBaud;
+// The RC receiver the attitude reference comes from (board file rc_input), or none: the link's.
+constexpr bool kRcSbus = board_config::kRcProtocol == board_config::kRcSbus;
+constexpr unsigned kRcUsart = board_config::kRcUsart;
+static_assert(!kRcSbus || ((kRcUsart == 1 || kRcUsart == 2) && kRcUsart != board_config::kLinkUsart),
+              "board file: the RC receiver needs USART1 or USART2, not the link's");
+static_assert(!kRcSbus || (board_config::kRcReferenceChannel >= 1 && board_config::kRcReferenceChannel <= 16),
+              "board file: rc_input's reference_channel is 1-16");
 
 // The blocks in use.
 constexpr unsigned kEscTimer = board_config::kEscTimer;  // TIM1, TIM2 or TIM3: the ESCs and the period clock
@@ -103,12 +110,15 @@ constexpr unsigned kEscTimer = board::kEscTimer == 1 ? kTim1BrkUpTrgCom : board:
 constexpr unsigned kPeriodTimer = kEscDshot ? kTim7 : kEscTimer;  // the 5 ms period clock's update
 constexpr unsigned kSensorI2c = board::kSensorI2c == 1 ? kI2c1 : kI2c2;
 constexpr unsigned kLink = kLinkUsart == 1 ? kUsart1 : kUsart2;
+constexpr unsigned kNoLine = 0xFFu;  // a line this board's firmware does not use
+constexpr unsigned kRcInput = !kRcSbus ? kNoLine : kRcUsart == 1 ? kUsart1 : kUsart2;
 constexpr unsigned kLinkTxDma = dma_channel::kLinkTx <= 3 ? kDma1Ch2_3 : kDma1Ch4_7;
 }  // namespace irq
 
 // Pins, from the board file.
 constexpr Pin kLinkTx = board_config::kLinkTx;
 constexpr Pin kLinkRx = board_config::kLinkRx;
+constexpr Pin kRcRx = board_config::kRcRx;
 constexpr Pin kSensorI2cScl = kSensorI2c == 1 ? board_config::kI2c1Scl : board_config::kI2c2Scl;
 constexpr Pin kSensorI2cSda = kSensorI2c == 1 ? board_config::kI2c1Sda : board_config::kI2c2Sda;
 constexpr Pin kGyroSpiSck = kGyroSpi == 1 ? board_config::kSpi1Sck : board_config::kSpi2Sck;
@@ -152,6 +162,7 @@ constexpr bool all_wired_in(const Pin *pins, unsigned n) {
 static_assert(escs_on_distinct_channels(), "board file: the 4 ESCs on channels 1-4 of their timer, one each");
 static_assert(all_wired_in(kEscPins, kEscCount), "board file: an ESC pin is not wired");
 static_assert(all_wired(kLinkTx, kLinkRx), "board file: the link's USART pins are not wired");
+static_assert(!kRcSbus || all_wired(kRcRx), "board file: the RC receiver's RX pin is not wired");
 static_assert(all_wired(kSensorI2cScl, kSensorI2cSda), "board file: the sensor I2C bus's pins are not wired");
 static_assert(!kGyroOnSpi || all_wired(kGyroSpiSck, kGyroSpiMiso, kGyroSpiMosi, kGyroCs),
               "board file: the gyro's SPI bus or chip select is not wired");
@@ -161,6 +172,7 @@ static_assert(all_wired_in(kLedPins, kLedCount), "board file: an LED pin is not 
 constexpr uint32_t port_bit(Pin pin) { return wired(pin) ? 1u << pin.port : 0u; }
 constexpr uint32_t ports_in_use() {
     uint32_t ports = port_bit(kLinkTx) | port_bit(kLinkRx) | port_bit(kSensorI2cScl) | port_bit(kSensorI2cSda);
+    if (kRcSbus) ports |= port_bit(kRcRx);
     if (kGyroOnSpi)
         ports |= port_bit(kGyroSpiSck) | port_bit(kGyroSpiMiso) | port_bit(kGyroSpiMosi) | port_bit(kGyroCs);
     for (const Pin &pin : kEscPins) ports |= port_bit(pin);
@@ -171,6 +183,8 @@ constexpr uint32_t kPortsInUse = ports_in_use();
 
 // Link pins only (used also when the clock could not be set up).
 void configure_link_pins();
+// The RC receiver's RX pin (rc_input).
+void configure_rc_pin();
 // Sensor bus, gyro chip select, ESC PWM and LED pins.
 void configure_sensor_and_esc_pins();
 // LED `index` (0 = LED 1) on or off; the board has kLedCount of them.

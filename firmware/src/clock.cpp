@@ -124,12 +124,13 @@ constexpr reg::Bits<rcc::Apb1enr> kApb1Enables =
                              : reg::Bits<rcc::Apb1enr>()) |
     (board::kSensorI2c == 1 ? rcc::Apb1enr::I2C1EN : rcc::Apb1enr::I2C2EN) |
     (board::kGyroOnSpi && board::kGyroSpi == 2 ? rcc::Apb1enr::SPI2EN : reg::Bits<rcc::Apb1enr>()) |
-    (board::kLinkUsart == 2 ? rcc::Apb1enr::USART2EN : reg::Bits<rcc::Apb1enr>()) |
+    (board::kLinkUsart == 2 || (board::kRcSbus && board::kRcUsart == 2) ? rcc::Apb1enr::USART2EN : reg::Bits<rcc::Apb1enr>()) |
     (board::kPeriodTimer == 7 ? rcc::Apb1enr::TIM7EN : reg::Bits<rcc::Apb1enr>());
 constexpr reg::Bits<rcc::Apb2enr> kApb2Enables =
     (board::kEscTimer == 1 ? rcc::Apb2enr::TIM1EN : reg::Bits<rcc::Apb2enr>()) |
     (board::kGyroOnSpi && board::kGyroSpi == 1 ? rcc::Apb2enr::SPI1EN : reg::Bits<rcc::Apb2enr>()) |
-    (board::kLinkUsart == 1 ? rcc::Apb2enr::USART1EN : reg::Bits<rcc::Apb2enr>()) | rcc::Apb2enr::SYSCFGCOMPEN;
+    (board::kLinkUsart == 1 || (board::kRcSbus && board::kRcUsart == 1) ? rcc::Apb2enr::USART1EN : reg::Bits<rcc::Apb2enr>()) |
+    rcc::Apb2enr::SYSCFGCOMPEN;
 
 }  // namespace
 

@@ -18,6 +18,7 @@
 #include "link_protocol.hpp"
 #include "lsm303dlhc.hpp"
 #include "param_store.hpp"
+#include "rc_input.hpp"
 #include "regs/nvic.hpp"
 #include "regs/rcc.hpp"
 #include "regs/systick.hpp"
@@ -156,6 +157,8 @@ bool handle_command(const hlink::Frame &frame) {
     using control::CommandError;
     switch (frame.type) {
     case hlink::MsgType::SetReference:
+        // With an RC receiver (board file rc_input) the reference is the receiver's; the link's only keeps the link alive.
+        if constexpr (board::kRcSbus) return frame.len == 4;
         return frame.len == 4 && g_controller.set_reference(payload_f32(frame.payload)) == CommandError::None;
     case hlink::MsgType::SetMode:
         return frame.len == 2 && g_controller.set_mode(frame.payload[0], frame.payload[1]) == CommandError::None;
@@ -412,6 +415,11 @@ int main() {
 
     if (clk.hse_failed) g_persistent_faults |= hlink::FaultHse;  // reported in Boot and every Telemetry frame
     board::configure_sensor_and_esc_pins();
+    if constexpr (board::kRcSbus) {
+        board::configure_rc_pin();
+        rc_input::init(clk.sysclk_hz);
+        nvic::enable_irq(board::irq::kRcInput);
+    }
     esc_pwm::init(control::pulse_from_command(g_controller.params(), 0.0f));  // ESCs see the safe pulse from here on
     nvic::enable_irq(board::irq::kPeriodTimer);
     nvic::enable_irq(board::irq::kSensorI2c);
@@ -441,6 +449,10 @@ int main() {
         cortex::irq_enable();
 
         drain_link();
+        if constexpr (board::kRcSbus) {
+            float reference_rad;
+            if (rc_input::take_reference(reference_rad)) g_controller.set_reference(reference_rad);  // out of range: the last kept
+        }
         if (esc_pwm::period_due()) {
             run_period();
             watchdog::refresh();

@@ -9,6 +9,7 @@
 #include "esc_pwm.hpp"
 #include "fault_record.hpp"
 #include "i2c_master.hpp"
+#include "rc_input.hpp"
 #include "regs/nvic.hpp"
 #include "stack_watermark.hpp"
 #include "uart_link.hpp"
@@ -92,6 +93,7 @@ constexpr Handler irq_table_entry(unsigned irq) {
            : irq == board::irq::kPeriodTimer ? EscTimer_IRQHandler
            : irq == board::irq::kSensorI2c ? SensorI2c_IRQHandler
            : irq == board::irq::kLink      ? Link_IRQHandler
+           : irq == board::irq::kRcInput   ? RcInput_IRQHandler
                                            : Fault_Handler;
 }
 

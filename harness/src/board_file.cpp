@@ -3,6 +3,7 @@
 #include "board_file.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -63,6 +64,11 @@ const std::vector<BoardKey> &board_keys() {
         {"analog", "mapping name: pin or {pin, battery_gain} or {pin, volts}",
          "analog inputs, each on a pin with an ADC input (ADC_INx): floating, the flight battery through a divider "
          "(battery_gain, (0, 1] pin volts per pack volt), or a fixed voltage (volts, [0, 3.6] V)"},
+        {"rc_input", "{protocol, usart, rx, reference_channel, range_rad}",
+         "an RC receiver the flight firmware takes its attitude reference from (the link's SetReference then only keeps the link alive): "
+         "protocol sbus (100000 baud 8E2, inverted line), on usart (usart1/usart2, not the link's) at pin rx, channel "
+         "reference_channel (1-16) mapped linearly from 1000 us to range_rad[0] and 2000 us to range_rad[1]; a case drives "
+         "the line with an rc input (inputs: - {at_s, rc: sbus, usart: ...})"},
         {"debug_pins", "mapping name: pin", "spare pins for a logic analyser, and the debug port: SWD's PA13/PA14 may be used by nothing else, and are listed here"},
     };
     return keys;
@@ -461,6 +467,26 @@ Board load_board(const std::string &path, const std::string &boards_dir) {
     };
     b.link = usart(root["link"], "link", true, nullptr);
     b.console = root["console"] ? usart(root["console"], "console", false, &b.link) : b.link;
+    if (const YAML::Node n = root["rc_input"]) {
+        r.only(n, "rc_input", {"protocol", "usart", "rx", "reference_channel", "range_rad"});
+        for (const char *k : {"protocol", "usart", "rx", "reference_channel", "range_rad"})
+            if (!n[k]) r.fail(n, std::string("rc_input needs '") + k + "'");
+        RcInputWiring &rc = b.rc_input;
+        rc.protocol = r.text(n["protocol"], "protocol", 16);
+        if (rc.protocol != "sbus") r.fail(n["protocol"], "rc_input's protocol is sbus (the flight firmware's decoder), not " + r.quoted(rc.protocol));
+        rc.usart = block_number(r, n["usart"], mcu, "usart", "usart");
+        if (rc.usart == b.link.usart) r.fail(n["usart"], "usart" + std::to_string(rc.usart) + " is the link's; the receiver needs a USART of its own");
+        if (b.console.usart == rc.usart) r.fail(n["usart"], "usart" + std::to_string(rc.usart) + " is the console's");
+        rc.rx = br.pin(n["rx"], "rc_input.rx", "USART" + std::to_string(rc.usart) + "_RX");
+        const double ch = r.number(n["reference_channel"], "reference_channel", 1, 16);
+        if (ch != std::floor(ch)) r.fail(n["reference_channel"], "'reference_channel' is a whole number 1-16");
+        rc.reference_channel = static_cast<unsigned>(ch);
+        const YAML::Node range = n["range_rad"];
+        if (!range.IsSequence() || range.size() != 2) r.fail(range, "'range_rad' is [angle at 1000 us, angle at 2000 us]");
+        rc.range_min_rad = r.number(range[0], "range_rad", -1.5, 1.5);
+        rc.range_max_rad = r.number(range[1], "range_rad", -1.5, 1.5);
+        if (!(rc.range_max_rad > rc.range_min_rad)) r.fail(range, "'range_rad' is [lo, hi] with lo < hi");
+    }
     b.leds = br.named_pins(root["leds"], "leds", true);
     b.buttons = br.named_pins(root["buttons"], "buttons", true);
     b.analog = br.analog_inputs(root["analog"]);

@@ -36,6 +36,15 @@ std::string board_header(const Board &b) {
     std::vector<EscWiring> escs = b.escs;
     std::sort(escs.begin(), escs.end(), [](const EscWiring &x, const EscWiring &y) { return x.motor < y.motor; });
 
+    const RcInputWiring &rc = b.rc_input;
+    if (!rc.protocol.empty() && (rc.usart == b.link.usart || rc.usart == 0)) fail("its RC receiver needs a USART other than the link's");
+    const auto float_text = [](double v) {
+        char s[32];
+        std::snprintf(s, sizeof s, "%.9gf", v);
+        std::string t = s;
+        if (t.find_first_of(".e") == std::string::npos) t.insert(t.size() - 1, ".0");
+        return t;
+    };
     std::ostringstream o;
     const auto pin = [](const BoardPin &p) {
         if (!p.wired()) return std::string("kNoPin");
@@ -91,6 +100,13 @@ std::string board_header(const Board &b) {
     o << "\n// The link to the bench: USARTn, 8N1.\nconstexpr unsigned kLinkUsart = " << b.link.usart << ";\n"
       << "constexpr PinAf kLinkTx = " << pin(b.link.tx) << ", kLinkRx = " << pin(b.link.rx) << ";\n"
       << "constexpr uint32_t kLinkBaud = " << static_cast<uint64_t>(b.link.baud) << ";\n\n"
+      << "// The RC receiver the attitude reference comes from (rc_input); kRcNone: the link's SetReference.\n"
+      << "enum : uint8_t { kRcNone = 0, kRcSbus = 1 };\n"
+      << "constexpr uint8_t kRcProtocol = " << (rc.protocol == "sbus" ? "kRcSbus" : "kRcNone") << ";\n"
+      << "constexpr unsigned kRcUsart = " << rc.usart << ";\nconstexpr PinAf kRcRx = " << pin(rc.rx) << ";\n"
+      << "constexpr unsigned kRcReferenceChannel = " << rc.reference_channel << ";  // 1..16\n"
+      << "constexpr float kRcRangeMinRad = " << float_text(rc.range_min_rad) << ", kRcRangeMaxRad = " << float_text(rc.range_max_rad)
+      << ";  // the angles at 1000 and 2000 us\n\n"
       << "// LEDs (active high, GPIO outputs) and buttons (GPIO inputs, active level 1 = high).\n";
     const auto list = [&](const char *count, const char *array, const std::vector<NamedPin> &pins) {
         o << "constexpr unsigned " << count << " = " << pins.size() << ";\nconstexpr PinAf " << array << "[" << count << " ? " << count

@@ -12,6 +12,8 @@
 
 #include "board_file.hpp"
 #include "hil/input_schedule.hpp"
+#include "hil/rc_frames.hpp"
+#include "rc_inputs.hpp"
 #include "runtime/virtual_time.hpp"
 
 namespace hil {
@@ -54,6 +56,10 @@ const std::vector<InputKey> &input_keys() {
         {"read", "", 0, 256, "i2c_master: bytes read (after a repeated START with R if something was written)"},
         {"bus_hz", "Hz", 1e3, 1e6, "i2c_master: the SCL frequency (default 100000)"},
         {"stretch_timeout_s", "s", 1e-6, 1, "i2c_master: how long the master waits while the slave stretches SCL (default 0.025)"},
+        {"rc", "", 0, 0, "an RC receiver's output: sbus or crsf (on `usart`), ppm (on `pin`), pwm (one pin a channel, `pins`); see RC receivers"},
+        {"pins", "", 0, 0, "rc pwm: the channels' pins, channel 1 first"},
+        {"channels", "", 0, 0, "rc: channel number -> us, {points: [[t_s, us], ...]} or {reference: {range_rad: [lo, hi]}}"},
+        {"frame_interval_ms", "ms", 1, 100, "rc: one frame this often (default sbus 7, crsf 4, ppm 22.5, pwm 20)"},
     };
     return keys;
 }
@@ -80,6 +86,7 @@ const std::vector<EntryKind> &entry_kinds() {
         {"send", {"at_s", "usart"}, {"text", "bytes"}},
         {"expect", {"usart", "expect", "send"}, {"delay_s"}},
         {"i2c_master", {"at_s", "i2c_master", "address"}, {"write", "read", "bus_hz", "address_bits", "stretch_timeout_s"}},
+        {"rc", {"at_s", "rc"}, {"usart", "pin", "pins", "channels", "frame_interval_ms", "until_s"}},
     };
     return kinds;
 }
@@ -161,7 +168,8 @@ public:
                                            std::to_string(kMaxInputEdges) + " a run (a lower frequency or a shorter signal)");
         }
         size_t bytes = 0;
-        for (const auto &s : c_.inputs.sends) bytes += s.bytes.size();
+        for (const auto &s : c_.inputs.sends)
+            if (!rc_usarts_.count(s.usart)) bytes += s.bytes.size();  // an RC receiver's frames: capped by kMaxRcFrames
         for (const auto &e : c_.inputs.expects) bytes += e.send.size();
         if (bytes > kMaxSerialBytes) r_.fail(list, "the inputs send " + std::to_string(bytes) + " bytes, past the cap of " + std::to_string(kMaxSerialBytes));
         // Every port goes to the run: the bench records what the firmware sends on each (uartN_tx.tsv).
@@ -186,6 +194,7 @@ private:
         }
         for (const auto &l : b.leds) taken_.push_back({l.pin, "LED " + l.name + " (an output)"});
         for (const auto &d : b.debug) taken_.push_back({d.pin, "debug pin " + d.name});
+        if (b.rc_input.rx.wired()) taken_.push_back({b.rc_input.rx, "the RC receiver's line (rc_input): drive it with an rc input on usart" + std::to_string(b.rc_input.usart)});
     }
     std::string taken_by(const BoardPin &p) const {
         for (const auto &[pin, what] : taken_)
@@ -242,7 +251,8 @@ private:
     void entry(const YAML::Node &n) {
         if (!n.IsMap()) r_.fail(n, "an input is a mapping ({at_s: 0.1, pin: PC5, level: low}, ...)");
         const EntryKind *kind = nullptr;
-        const char *kind_name = n["level"]        ? "level"
+        const char *kind_name = n["rc"]           ? "rc"
+                                : n["level"]      ? "level"
                                 : n["press_s"]    ? "press"
                                 : n["expect"]     ? "expect"
                                 : n["usart"]      ? "send"
@@ -267,6 +277,7 @@ private:
         const std::string kn = kind->name;
         if (kn == "send" || kn == "expect") return serial_entry(n, kn);
         if (kn == "i2c_master") return i2c_master_entry(n);
+        if (kn == "rc") return rc_entry(n);
         pin_entry(n, kn);
     }
 
@@ -282,6 +293,83 @@ private:
         const double v = r_.number(x, key, min, max);
         if (v != std::floor(v)) r_.fail(x, std::string("'") + key + "' is a whole number");
         return static_cast<unsigned>(v);
+    }
+
+    // An RC receiver (rc_inputs.hpp): SBUS or CRSF frames into a USART's RX, a PPM train on a
+    // pin, or one PWM pulse train a channel pin; one `input` event.
+    void rc_entry(const YAML::Node &n) {
+        const std::string name = r_.text(n["rc"], "rc", 16);
+        const RcProtocolSpec *spec = find_rc_protocol(name);
+        if (!spec) r_.fail(n["rc"], "'rc' is sbus, crsf, ppm or pwm, not " + r_.quoted(name));
+        const std::string where = spec->serial ? "usart" : name == "ppm" ? "pin" : "pins";
+        for (const char *k : {"usart", "pin", "pins"})
+            if (k != where && n[k]) r_.fail(n[k], "rc " + name + " takes '" + where + "', not '" + k + "'");
+        if (!n[where]) r_.fail(n, "rc " + name + " needs '" + where + "'");
+        const double at_s = num(n, "at_s");
+        const double until_s = n["until_s"] ? num(n, "until_s") : c_.duration_s;
+        if (until_s <= at_s) r_.fail(n["until_s"] ? n["until_s"] : n, "'until_s' must come after 'at_s'");
+        const double interval_ms = n["frame_interval_ms"] ? num(n, "frame_interval_ms") : spec->default_interval_ms;
+        if (interval_ms < spec->min_interval_ms)
+            r_.fail(n["frame_interval_ms"], "rc " + name + " needs at least " + seconds_text(spec->min_interval_ms / 1000) + " a frame");
+        const int64_t interval_ns = ns_from_seconds(interval_ms / 1000);
+        const std::vector<int64_t> frames = rc_frame_times(ns_from_seconds(at_s), ns_from_seconds(until_s), interval_ns);
+        if (frames.size() > kMaxRcFrames)
+            r_.fail(n, "rc " + name + " makes " + std::to_string(frames.size()) + " frames, past the cap of " + std::to_string(kMaxRcFrames) +
+                           " (a longer frame_interval_ms or a shorter until_s)");
+        std::ostringstream what;
+        what << "rc " << name << " every " << interval_ms << " ms until " << seconds_text(until_s);
+        if (spec->serial) {
+            const unsigned u = usart_number(n["usart"], true);
+            const std::string un = "usart" + std::to_string(u);
+            if (c_.link && c_.board.link.usart == u)
+                r_.fail(n["usart"], un + " is the board's link, which the bench's link partner drives: set 'link: false' to use it here");
+            if (baud_given_.count(u)) r_.fail(n["usart"], "rc " + name + " sets " + un + "'s baud and format: give no baud for it in serial_ports");
+            if (rc_usarts_.count(u)) r_.fail(n["usart"], un + " already carries the rc input at line " + std::to_string(rc_usarts_[u] + 1));
+            if (serial_users_.count(u)) r_.fail(n["usart"], un + " already takes the input at line " + std::to_string(serial_users_[u] + 1) + "; an RC receiver's line is its own");
+            rc_usarts_[u] = n.Mark().line;
+            SerialPort &p = port(u);
+            if (!p.rx.wired())
+                r_.fail(n["usart"], "board " + c_.board.name + " wires no RX pin to " + un + " (rc_input) : give it in serial_ports (" + un + ": {rx: PIN})");
+            if (name == "sbus") {
+                p.baud = rc::kSbusBaud;
+                p.parity = 1;
+                p.stop_bits = 2;
+                p.inverted = true;
+            } else {
+                p.baud = rc::kCrsfBaud;
+            }
+            const std::vector<RcChannel> ch = load_rc_channels(r_, n["channels"], spec->channels, c_);
+            what << " into " << un << " RX (" << p.rx.name() << ")";
+            for (int64_t t : frames) {
+                SerialSend s;
+                s.usart = u;
+                s.at_ns = t;
+                s.bytes = rc_serial_frame(name, ch, static_cast<double>(t) / 1e9, c_);
+                if (t == frames.front()) s.what = what.str();  // one input event; the driver logs no empty what
+                c_.inputs.sends.push_back(std::move(s));
+            }
+            return;
+        }
+        std::vector<std::pair<YAML::Node, BoardPin>> pins;
+        if (name == "ppm") {
+            pins.push_back({n["pin"], free_pin(n["pin"], "pin", "")});
+        } else {
+            const YAML::Node pl = n["pins"];
+            if (!pl.IsSequence() || pl.size() == 0 || pl.size() > rc::kChannels) r_.fail(pl, "'pins' is a list of 1 to 16 pins, channel 1's first");
+            for (const auto &x : pl) pins.push_back({x, free_pin(x, "pins", "")});
+        }
+        const std::vector<RcChannel> ch = load_rc_channels(r_, n["channels"], name == "ppm" ? kPpmChannels : static_cast<unsigned>(pins.size()), c_);
+        for (size_t i = 0; i < pins.size(); ++i) {
+            PinInput in;
+            in.kind = PinInput::Kind::train;
+            in.pin = pins[i].second;
+            in.edges_ns = name == "ppm" ? rc_ppm_edges(ch, frames, c_) : rc_pwm_edges(ch[i], frames, c_);
+            in.start_ns = in.edges_ns.front();
+            in.stop_ns = in.edges_ns.back();
+            in.label = in.pin.name() + " " + what.str() + (name == "pwm" ? " channel " + std::to_string(i + 1) : "");
+            c_.inputs.pins.push_back(in);
+            pin_nodes_.push_back(pins[i].first);
+        }
     }
 
     // The bench as the bus's master (I2cBenchMaster): the bus as the board wires it, the address
@@ -450,6 +538,7 @@ private:
         } else if (b.console.usart == n) {
             p.tx = b.console.tx;
         }
+        if (b.rc_input.usart == n && b.rc_input.rx.wired()) p.rx = b.rc_input.rx;  // the receiver's line, as the board wires it
         c_.inputs.ports.push_back(p);
         return c_.inputs.ports.back();
     }
@@ -483,6 +572,8 @@ private:
         const std::string name = "usart" + std::to_string(u);
         if (c_.link && c_.board.link.usart == u)
             r_.fail(n["usart"], name + " is the board's link, which the bench's link partner drives: set 'link: false' to use it here");
+        if (rc_usarts_.count(u)) r_.fail(n["usart"], name + " carries the rc input at line " + std::to_string(rc_usarts_[u] + 1) + "; an RC receiver's line is its own");
+        serial_users_.emplace(u, n.Mark().line);
         SerialPort &p = port(u);
         if (!p.rx.wired())
             r_.fail(n["usart"], "board " + c_.board.name + " wires no RX pin to " + name + ": give it in serial_ports (" + name + ": {rx: PIN})");
@@ -518,6 +609,7 @@ private:
     Case &c_;
     std::vector<std::pair<BoardPin, std::string>> taken_, port_pins_;
     std::set<unsigned> baud_given_;
+    std::map<unsigned, int> rc_usarts_, serial_users_;  // a USART's RC input, or other serial input, by its line
     std::vector<YAML::Node> pin_nodes_;
     std::string signal_kind_;
 };
@@ -561,7 +653,8 @@ std::string inputs_schema_markdown() {
          "`serial_ports: {usartN: {rx: PIN, tx: PIN, baud: B}}` gives a USART's pins the board does not "
          "wire (each checked against the MCU's AF table) and the bench's baud (the link's: the board's); bytes go "
          "one 8N1 frame after another, and reach the USART only while its RX pin is routed to it (else `uart_rx_lost`). "
-         "An expect/send list runs in order per USART.\n";
+         "An expect/send list runs in order per USART.\n"
+      << rc_schema_markdown();
     return o.str();
 }
 

@@ -57,6 +57,7 @@ uint64_t edge_count(const PinInput &in) {
         const uint64_t j = sweep_edges(in);
         return j + (j % 2);  // a last high half-cycle ends at stop_ns
     }
+    case PinInput::Kind::train: return in.edges_ns.size();
     }
     return 0;
 }
@@ -80,6 +81,7 @@ PinEdge pin_edge(const PinInput &in, uint64_t k) {
         const int64_t t = sweep_edge_ns(in, k);
         return {t < in.stop_ns ? t : in.stop_ns, k % 2 == 0 ? 1 : 0};
     }
+    case PinInput::Kind::train: return {in.edges_ns[k], k % 2 == 0 ? 1 : 0};
     }
     return {in.start_ns, in.level};
 }

@@ -56,15 +56,21 @@ std::vector<NamedPin> named_from(const json &j) {
     return v;
 }
 
-const char *const kPinKinds[] = {"level", "press", "square", "pwm", "pulses", "sweep"};
+const char *const kPinKinds[] = {"level", "press", "square", "pwm", "pulses", "sweep", "train"};
 
 json inputs_json(const RunInputs &in) {
     json pins = json::array(), ports = json::array(), sends = json::array(), expects = json::array();
-    for (const auto &p : in.pins)
+    for (const auto &p : in.pins) {
         pins.push_back({{"kind", kPinKinds[static_cast<int>(p.kind)]}, {"pin", pin_json(p.pin)}, {"label", p.label},
                         {"start_ns", p.start_ns}, {"stop_ns", p.stop_ns}, {"level", p.level}, {"freq_hz", p.freq_hz},
                         {"to_hz", p.to_hz}, {"duty", p.duty}, {"count", p.count}, {"width_ns", p.width_ns}, {"period_ns", p.period_ns}});
-    for (const auto &p : in.ports) ports.push_back({{"usart", p.usart}, {"rx", pin_json(p.rx)}, {"tx", pin_json(p.tx)}, {"baud", p.baud}});
+        if (p.kind == PinInput::Kind::train) pins.back()["edges_ns"] = p.edges_ns;  // only then: other inputs' run.json as before
+    }
+    for (const auto &p : in.ports) {
+        ports.push_back({{"usart", p.usart}, {"rx", pin_json(p.rx)}, {"tx", pin_json(p.tx)}, {"baud", p.baud}});
+        if (!p.is_8n1())
+            ports.back()["format"] = {{"data_bits", p.data_bits}, {"parity", p.parity}, {"stop_bits", p.stop_bits}, {"inverted", p.inverted}};
+    }
     for (const auto &s : in.sends) sends.push_back({{"usart", s.usart}, {"at_ns", s.at_ns}, {"bytes", s.bytes}, {"what", s.what}});
     for (const auto &e : in.expects)
         expects.push_back({{"usart", e.usart}, {"expect", e.expect}, {"send", e.send}, {"delay_ns", e.delay_ns}, {"what", e.what}});
@@ -99,10 +105,24 @@ RunInputs inputs_from(const json &j) {
         x.count = p.at("count").get<uint64_t>();
         x.width_ns = p.at("width_ns").get<int64_t>();
         x.period_ns = p.at("period_ns").get<int64_t>();
+        if (p.contains("edges_ns")) x.edges_ns = p.at("edges_ns").get<std::vector<int64_t>>();
         in.pins.push_back(x);
     }
-    for (const auto &p : j.at("ports"))
-        in.ports.push_back({p.at("usart").get<unsigned>(), pin_from(p.at("rx")), pin_from(p.at("tx")), p.at("baud").get<double>()});
+    for (const auto &p : j.at("ports")) {
+        SerialPort x;
+        x.usart = p.at("usart").get<unsigned>();
+        x.rx = pin_from(p.at("rx"));
+        x.tx = pin_from(p.at("tx"));
+        x.baud = p.at("baud").get<double>();
+        if (p.contains("format")) {
+            const json &f = p.at("format");
+            x.data_bits = f.at("data_bits").get<unsigned>();
+            x.parity = f.at("parity").get<unsigned>();
+            x.stop_bits = f.at("stop_bits").get<double>();
+            x.inverted = f.at("inverted").get<bool>();
+        }
+        in.ports.push_back(x);
+    }
     for (const auto &s : j.at("sends"))
         in.sends.push_back({s.at("usart").get<unsigned>(), s.at("at_ns").get<int64_t>(), s.at("bytes").get<std::vector<uint8_t>>(),
                             s.at("what").get<std::string>()});

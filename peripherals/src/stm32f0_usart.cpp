@@ -333,7 +333,11 @@ void Stm32f0Usart::receive_on_line(Time t, const UartFrame &frame, double sender
     }
     // 27.8.2 ADD: with the mute mode off, the whole 8-bit character is compared.
     if ((d.word & 0xFFu) == ADD.get(cr2_)) flags_ |= CMF.bit();
-    idle_at_ = frame_time() == kNever ? kNever : t + frame_time();
+    // 27.8.8 IDLE: a whole frame of idle line after this stop bit. A frame sent back to back
+    // starts right at this stop bit's end and is delivered when it ends, one frame time from
+    // now, the instant the idle line would be due: 1 ns past it, that frame cancels it first
+    // (else IDLE rose between the bytes of an SBUS frame, whatever the order of the two events).
+    idle_at_ = frame_time() == kNever ? kNever : t + frame_time() + 1;
     rto_at_ = RTOEN.on(cr2_) ? t + static_cast<Time>(std::llround(RTO.get(rtor_) * bit_time_s() * 1e9)) : kNever;
 }
 

@@ -87,6 +87,13 @@ struct Tdr {
     using DATA8 = reg::Field<Tdr, 0, 8>;
 };
 
+// RM0091 §27.8.2 USART_CR2, reset 0 (written only while UE = 0).
+struct Cr2 {
+    using STOP = reg::Field<Cr2, 12, 2>;  // 00: 1 stop bit, 10: 2 stop bits
+    static constexpr uint32_t kStop2 = 2;
+    static constexpr reg::Bits<Cr2> RXINV = reg::bit<Cr2>(16);  // RX pin active level inverted (idle low)
+};
+
 // RM0091 §27.8.3 USART_CR3, reset 0.
 struct Cr3 {
     static constexpr reg::Bits<Cr3> DMAR = reg::bit<Cr3>(6);
@@ -95,7 +102,7 @@ struct Cr3 {
 
 struct Registers {
     reg::Reg<Cr1> cr1;  // 0x00
-    reg::Unused cr2;    // 0x04
+    reg::Reg<Cr2> cr2;  // 0x04
     reg::Reg<Cr3> cr3;  // 0x08
     reg::Reg<Brr> brr;  // 0x0C
     reg::Unused gtpr;   // 0x10

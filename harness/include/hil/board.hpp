@@ -53,6 +53,17 @@ struct UsartWiring {
     double baud = 230400;
 };
 
+// The RC receiver the flight firmware takes its reference from (board key rc_input): its
+// protocol on a USART's RX, the channel that carries the reference, and the angles at 1000
+// and 2000 us. protocol empty: none (the reference comes over the link).
+struct RcInputWiring {
+    std::string protocol;  // "" | sbus
+    unsigned usart = 0;
+    BoardPin rx;
+    unsigned reference_channel = 0;  // 1..16
+    double range_min_rad = 0, range_max_rad = 0;
+};
+
 struct NamedPin {
     std::string name;
     BoardPin pin;
@@ -80,6 +91,7 @@ struct Board {
     UsartWiring console;     // what console.txt records (default: the link's USART)
     std::vector<NamedPin> leds, buttons, debug;
     std::vector<AnalogInput> analog;
+    RcInputWiring rc_input;  // the harness's only (board header, case inputs): not in run.json
 
     const SensorWiring *sensor(const std::string &role) const {
         for (const auto &s : sensors)

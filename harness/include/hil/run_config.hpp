@@ -38,7 +38,7 @@ struct FaultSpec {
 // What the bench drives onto one pin (a case's `inputs:` by pin or button name), in virtual
 // time: a level, a button press, or a signal. Its edges: input_schedule.hpp.
 struct PinInput {
-    enum class Kind { level, press, square, pwm, pulses, sweep };
+    enum class Kind { level, press, square, pwm, pulses, sweep, train };
     Kind kind = Kind::level;
     BoardPin pin;
     std::string label;      // as the event log names the action ("user (PA0) press 50 ms")
@@ -50,6 +50,7 @@ struct PinInput {
     double duty = 0.5;      // pwm: the high fraction of each period (square: 0.5)
     uint64_t count = 0;     // pulses: how many
     int64_t width_ns = 0, period_ns = 0;  // pulses: each one's high time, and rising edge to rising edge
+    std::vector<int64_t> edges_ns;        // train (an RC receiver's PPM or PWM): rising, falling, rising ... in time order
 };
 
 // A USART the bench talks to as a serial terminal: its RX pin (what the bench sends arrives
@@ -58,6 +59,12 @@ struct SerialPort {
     unsigned usart = 0;
     BoardPin rx, tx;
     double baud = 115200;
+    // The bench's frame format on this port: 8N1 unless an RC protocol sets another (SBUS: 8E2, inverted line).
+    unsigned data_bits = 8;
+    unsigned parity = 0;  // 0 none, 1 even, 2 odd
+    double stop_bits = 1;
+    bool inverted = false;
+    bool is_8n1() const { return data_bits == 8 && parity == 0 && stop_bits == 1 && !inverted; }
 };
 
 // Bytes into a serial port at a time (the first byte's start bit), one frame after another.

@@ -10,8 +10,17 @@
 namespace hil {
 
 namespace {
-constexpr double kBitsPerFrame = 10;  // 8N1: start bit, 8 data bits, stop bit
+// A byte as the port's format puts it on the wire (8N1 unless an RC protocol sets another).
+UartFrame frame_of(const SerialPort &p, uint8_t byte) {
+    UartFrame f;
+    f.data = byte;
+    f.data_bits = p.data_bits;
+    f.parity = p.parity == 1 ? UartFrame::Parity::even : p.parity == 2 ? UartFrame::Parity::odd : UartFrame::Parity::none;
+    f.stop_bits = p.stop_bits;
+    f.inverted = p.inverted;
+    return f;
 }
+}  // namespace
 
 InputDriver::InputDriver(const RunInputs &inputs, Stm32f072 &chip, EventSink &log) : inputs_(inputs), chip_(chip), log_(log) {
     for (auto &port : held_) port.fill(-1);
@@ -26,7 +35,7 @@ InputDriver::InputDriver(const RunInputs &inputs, Stm32f072 &chip, EventSink &lo
     for (const SerialPort &p : inputs_.ports) {
         Line line;
         line.port = &p;
-        line.frame_ns = static_cast<Time>(std::llround(kBitsPerFrame * 1e9 / p.baud));
+        line.frame_ns = static_cast<Time>(std::llround(frame_of(p, 0).bit_times() * 1e9 / p.baud));
         for (const SerialExpect &e : inputs_.expects)
             if (e.usart == p.usart) line.steps.push_back(&e);
         lines_.push_back(std::move(line));
@@ -126,14 +135,14 @@ void InputDriver::service(Line &line, Time t) {
         Stm32f0Usart *u = chip_.usart(p.usart);
         // SWAP or half-duplex (RM0091 27.8.2, 27.5.13): the receiver is not on the RX pin the bench drives.
         if (u->receives_on_tx_pin()) log_.event(when, "uart_rx_lost", p.rx.name() + ": USART" + std::to_string(p.usart) + " receives on its TX pin (SWAP/HDSEL)");
-        else if (chip_.gpio[p.rx.port]->routed(p.rx.pin, p.rx.af)) u->receive(when, value, p.baud);
+        else if (chip_.gpio[p.rx.port]->routed(p.rx.pin, p.rx.af)) u->receive_frame(when, frame_of(p, value), p.baud);
         else log_.event(when, "uart_rx_lost", p.rx.name() + " not routed to USART" + std::to_string(p.usart) + "_RX");
     }
     if (line.queue.empty() && !line.pending.empty() && std::max(line.pending.front().at, line.free) <= t) {
         const Message m = line.pending.front();
         line.pending.pop_front();
         Time at = std::max(m.at, line.free);
-        log_.event(at, "input", *m.what);
+        if (!m.what->empty()) log_.event(at, "input", *m.what);  // an RC receiver's frames after its first: no event each
         for (uint8_t b : *m.bytes) line.queue.emplace_back(at += line.frame_ns, b);
         line.free = at;
     }
