@@ -25,4 +25,9 @@ target_compile_definitions(hil_core PRIVATE HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
 find_package(CLI11 2.1 CONFIG REQUIRED)  # the command line's parser (header-only, Debian's libcli11-dev)
 add_executable(hil src/hil_main.cpp src/cli_suite.cpp src/cli_options.cpp)
 target_link_libraries(hil PRIVATE hil_core CLI11::CLI11)
+# hil tune: derivative-free constrained optimisation (NLopt's COBYLA, Debian's libnlopt-dev)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET GLOBAL nlopt)  # GLOBAL: tests/ links it too
+find_package(Threads REQUIRED)
+target_sources(hil PRIVATE src/cli_tune.cpp)
+target_link_libraries(hil PRIVATE PkgConfig::NLOPT Threads::Threads)
 add_dependencies(hil hilrig qemu)  # the images are built by `all` (top-level CMakeLists.txt)

@@ -198,7 +198,7 @@ function(hil_cli_test name exit regex)
 endfunction()
 # Each command's help exits 0; an unknown option exits 64 and is named; `hil --help` lists
 # every command, one line each, and the exit status.
-set(hil_commands run suite gate merge sweep search report export schema boards board-header faults identify gamma-plot
+set(hil_commands run suite gate merge sweep search tune report export schema boards board-header faults identify gamma-plot
     evaluate help)
 set(listing "commands:")
 foreach(cmd ${hil_commands})
@@ -378,6 +378,24 @@ add_test(NAME paper.fig8_equal_overshoot_pd
           -DPD_CASE=${CMAKE_SOURCE_DIR}/cases/paper/fig7_pd_kd0033.yaml -DOUT=${TEST_OUT}/fig8 -P ${CMAKE_CURRENT_SOURCE_DIR}/fig8.cmake)
 set_tests_properties(paper.fig8_equal_overshoot_pd PROPERTIES LABELS paper FIXTURES_REQUIRED paper_bundles)
 
+# hil tune: its options parsed and checked (no emulator), and a small real case tuned twice
+# (--jobs 2, --jobs 1): identical evaluations.csv, the best beats the start.
+find_package(Threads REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)
+add_executable(tune_unit_tests tune_options_test.cpp ${CMAKE_SOURCE_DIR}/harness/src/cli_tune.cpp
+  ${CMAKE_SOURCE_DIR}/harness/src/cli_options.cpp)
+target_link_libraries(tune_unit_tests PRIVATE hil_core CLI11::CLI11 PkgConfig::NLOPT Threads::Threads GTest::gtest_main)
+gtest_discover_tests(tune_unit_tests TEST_PREFIX tune. PROPERTIES LABELS "unit;harness")
+add_test(NAME harness.tune_small_case
+  COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DCASE=${CMAKE_CURRENT_SOURCE_DIR}/tune_step.yaml -DOUT=${TEST_OUT}/tune_small_case
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/tune_case.cmake)
+set_tests_properties(harness.tune_small_case PROPERTIES LABELS harness TIMEOUT 900)
+add_test(NAME harness.tune_failed_runs_are_infeasible
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};tune;${CMAKE_CURRENT_SOURCE_DIR}/tune_bad_image.yaml;--vary;kp=0..1;--minimize;settling_time_s;--evaluations;3;--starts;1;--out;${TEST_OUT}/tune_bad_image"
+          -DEXPECT_EXIT=2 "-DEXPECT_REGEX=\\[3/3\\] start 0 #2 .*harness error.*every run failed \\(harness error\\)"
+          -DEXPECT_FILE=${TEST_OUT}/tune_bad_image/evaluations.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
+set_tests_properties(harness.tune_failed_runs_are_infeasible PROPERTIES LABELS harness)
+
 # Fuzz targets (image loader, case parser, bundle reader, merge's shard reader) over their seed corpus and deterministic
 # mutants of it; tests/fuzz/run.sh runs the same targets under libFuzzer for a set time.
 add_executable(fuzz_replay fuzz/replay_main.cpp fuzz/fuzz_targets.cpp)
@@ -388,14 +406,15 @@ foreach(t image case bundle merge)
   set_tests_properties(fuzz.${t}_corpus PROPERTIES LABELS "harness;fuzz" TIMEOUT 300)
 endforeach()
 
-# The tuning study (E7, Fig. 8) on the rig and on the paper's model (7): writes
-# test-out/tuning/tuning.md; fails if the retuned CNF does not settle faster than the
+# The tuning study (E7, Fig. 8) on the rig and on the paper's model (7), by hil tune: the
+# CNF's five gains and the PD's two searched for the fastest settling at overshoot <= 5 %;
+# writes test-out/tuning/tuning.md; fails if the tuned CNF does not settle faster than the
 # printed one (E7); the paper's claim is reported there either way.
 add_test(NAME paper.tuning_study
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tuning_study.py ${HIL} ${CMAKE_SOURCE_DIR}/cases/paper/fig7_cnf.yaml
           ${CMAKE_SOURCE_DIR}/cases/paper/fig7_pd_kd0033.yaml ${CMAKE_SOURCE_DIR}/cases/paper/fig7_cnf_model7.yaml
           ${CMAKE_SOURCE_DIR}/cases/paper/fig7_pd_model7.yaml ${TEST_OUT}/tuning)
-set_tests_properties(paper.tuning_study PROPERTIES LABELS paper TIMEOUT 600)
+set_tests_properties(paper.tuning_study PROPERTIES LABELS paper TIMEOUT 1200)
 set_tests_properties(case.fig1_identification case.fig1_validation PROPERTIES FIXTURES_SETUP ident_bundles)
 add_test(NAME paper.identification_validates
   COMMAND ${CMAKE_COMMAND} -DHIL=${HIL} -DFIT_BUNDLE=${TEST_OUT}/case.fig1_identification

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // hil: the bench's command line. `hil run CASE` runs one case on the emulated
 // rig and judges it; `hil evaluate BUNDLE` re-judges a stored bundle. The commands
-// over many runs (suite, gate, merge, sweep, search) are in cli_suite.cpp; the options
+// over many runs (suite, gate, merge, sweep, search) are in cli_suite.cpp, tune in cli_tune.cpp; the options
 // they share, the help layout and usage errors in cli_options.cpp.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -30,6 +30,7 @@
 #include "children.hpp"
 #include "cli.hpp"
 #include "cli_options.hpp"
+#include "cli_tune.hpp"
 #include "link_protocol.hpp"
 #include "bundle_report.hpp"
 #include "export.hpp"
@@ -530,6 +531,7 @@ void add_commands(CLI::App &hil, Action &chosen) {
     when_chosen(cmd, chosen, [run] { return cmd_run(*run); });
 
     add_suite_commands(hil, chosen);
+    add_tune_command(hil, chosen);
 
     auto report = std::make_shared<ReportOptions>();
     cmd = add_command(hil, "report", "one page over several runs: responses overlaid, fault windows, latency, metrics",

@@ -157,4 +157,65 @@ std::string svg_histogram(const std::string &title, const std::string &x_label, 
     return o.str();
 }
 
+namespace {
+// The viridis scale at t in [0, 1], from five of its stops.
+std::string scale_colour(double t) {
+    static const double stops[5][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+    t = std::clamp(t, 0.0, 1.0) * 4;
+    const int k = std::min(3, static_cast<int>(t));
+    const double f = t - k;
+    char b[8];
+    std::snprintf(b, sizeof b, "#%02x%02x%02x", static_cast<int>(std::lround(stops[k][0] + f * (stops[k + 1][0] - stops[k][0]))),
+                  static_cast<int>(std::lround(stops[k][1] + f * (stops[k + 1][1] - stops[k][1]))),
+                  static_cast<int>(std::lround(stops[k][2] + f * (stops[k + 1][2] - stops[k][2]))));
+    return b;
+}
+}  // namespace
+
+std::string svg_heat_map(const HeatMap &m) {
+    constexpr double kSide = 560, kBarX = kLeft + kSide + 30, kBarW = 18;
+    const double height = kTop + kSide + 70;
+    std::ostringstream o;
+    o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << kWidth << "' height='" << height
+      << "' font-family='sans-serif'>\n<rect width='100%' height='100%' fill='#fafafa'/>\n";
+    double lo = INFINITY, hi = -INFINITY;
+    for (double v : m.cells)
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (!(hi > lo)) hi = lo + 1;
+    const Frame f{m.x0, m.x1, m.y0, m.y1, kLeft, kTop, kSide, kSide};
+    axes(o, f, m.title, m.y_label, true);
+    const double cw = kSide / static_cast<double>(std::max<size_t>(1, m.nx)), ch = kSide / static_cast<double>(std::max<size_t>(1, m.ny));
+    for (size_t j = 0; j < m.ny; ++j)
+        for (size_t i = 0; i < m.nx && j * m.nx + i < m.cells.size(); ++i) {
+            const double v = m.cells[j * m.nx + i];
+            o << "<rect x='" << num(f.px + i * cw) << "' y='" << num(f.py + kSide - (j + 1) * ch) << "' width='" << num(cw + 0.5)
+              << "' height='" << num(ch + 0.5) << "' fill='" << (std::isfinite(v) ? scale_colour((v - lo) / (hi - lo)) : "#bbbbbb")
+              << "'/>\n";
+        }
+    o << "<rect x='" << f.px << "' y='" << f.py << "' width='" << f.pw << "' height='" << f.ph << "' fill='none' stroke='#888'/>\n";
+    if (!m.boundary.empty()) {
+        o << "<path fill='none' stroke='#ffffff' stroke-width='2.5' d='";
+        for (const auto &s : m.boundary) o << "M" << num(f.sx(s.xa)) << " " << num(f.sy(s.ya)) << "L" << num(f.sx(s.xb)) << " " << num(f.sy(s.yb));
+        o << "'/>\n<path fill='none' stroke='#cc3311' stroke-width='1.5' stroke-dasharray='5,3' d='";
+        for (const auto &s : m.boundary) o << "M" << num(f.sx(s.xa)) << " " << num(f.sy(s.ya)) << "L" << num(f.sx(s.xb)) << " " << num(f.sy(s.yb));
+        o << "'/>\n";
+    }
+    for (const auto &p : m.marks)
+        o << "<circle cx='" << num(f.sx(p.x)) << "' cy='" << num(f.sy(p.y)) << "' r='" << (p.highlighted ? 7 : 3.5) << "' fill='"
+          << (p.filled ? "#ffffff" : "none") << "' stroke='" << (p.highlighted ? "#cc3311" : "#222222") << "' stroke-width='"
+          << (p.highlighted ? 2.5 : 1) << "'><title>" << xml_escape(p.tip) << "</title></circle>\n";
+    // The colour bar, its ends labelled; then what the boundary and the marks mean.
+    for (int k = 0; k < 50; ++k)
+        o << "<rect x='" << kBarX << "' y='" << num(f.py + kSide - (k + 1) * kSide / 50) << "' width='" << kBarW << "' height='"
+          << num(kSide / 50 + 0.5) << "' fill='" << scale_colour((k + 0.5) / 50) << "'/>\n";
+    o << "<text x='" << kBarX + kBarW + 6 << "' y='" << f.py + 10 << "' font-size='12'>" << num(hi) << "</text>\n<text x='"
+      << kBarX + kBarW + 6 << "' y='" << f.py + kSide << "' font-size='12'>" << num(lo) << "</text>\n<text transform='translate("
+      << kBarX + kBarW + 60 << "," << f.py + kSide / 2 << ") rotate(-90)' font-size='12' text-anchor='middle'>" << xml_escape(m.value_label)
+      << "</text>\n";
+    o << "<text x='" << kLeft << "' y='" << height - 10 << "' font-size='12'>" << xml_escape(m.boundary_label) << "</text>\n";
+    o << "<text x='" << kLeft + kSide / 2 << "' y='" << kTop + kSide + 34 << "' font-size='12' text-anchor='middle'>" << xml_escape(m.x_label)
+      << "</text>\n</svg>\n";
+    return o.str();
+}
+
 }  // namespace hil

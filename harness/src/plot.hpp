@@ -34,4 +34,26 @@ std::string svg_line_panels(const std::string &title, const std::string &x_label
 std::string svg_histogram(const std::string &title, const std::string &x_label, const std::vector<double> &values,
                           int bins, double limit);
 
+// A value over a plane (hil tune's two parameters): cells coloured on a scale from the
+// smallest to the largest finite value (NaN: grey), marked points over them and a boundary
+// drawn as segments between cells, with a colour bar.
+struct HeatMap {
+    std::string title, x_label, y_label, value_label, boundary_label;
+    double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+    size_t nx = 0, ny = 0;
+    std::vector<double> cells;  // row after row from y0 up, each nx from x0 right
+    struct Mark {
+        double x, y;
+        bool filled;      // hollow: a point that fails (an infeasible evaluation)
+        bool highlighted; // drawn larger (the best)
+        std::string tip;
+    };
+    std::vector<Mark> marks;
+    struct Segment {
+        double xa, ya, xb, yb;
+    };
+    std::vector<Segment> boundary;  // in data units
+};
+std::string svg_heat_map(const HeatMap &m);
+
 }  // namespace hil
