@@ -63,6 +63,12 @@ const std::vector<Row> kUngated = {
     {"RTC_ALRMAR", 0x4000281C, 0},
 };
 
+// A register of a block type: its name, offset and reset value.
+struct RegAt {
+    const char *reg;
+    uint32_t off, reset;
+};
+
 std::vector<Row> gated_rows() {
     std::vector<Row> rows = {
         {"SYSCFG_CFGR1", 0x40010000, 0, 0xFFFFFFFC},  // MEM_MODE: the boot mode
@@ -144,41 +150,24 @@ std::vector<Row> gated_rows() {
     }
     // USART (27.8): ISR has TXE and TC set; I2C (26.7): ISR has TXE set; SPI (28.9): CR2 DS
     // 8-bit, SR TXE, CRCPR 7, I2SPR I2SDIV 2.
+    const std::vector<RegAt> usart = {{"CR1", 0x00, 0},  {"CR2", 0x04, 0},     {"CR3", 0x08, 0},
+                                      {"BRR", 0x0C, 0},  {"GTPR", 0x10, 0},    {"RTOR", 0x14, 0},
+                                      {"ISR", 0x1C, 0xC0}, {"RDR", 0x24, 0},   {"TDR", 0x28, 0}};
+    const std::vector<RegAt> i2c = {{"CR1", 0x00, 0},      {"CR2", 0x04, 0},      {"OAR1", 0x08, 0},
+                                    {"OAR2", 0x0C, 0},     {"TIMINGR", 0x10, 0},  {"TIMEOUTR", 0x14, 0},
+                                    {"ISR", 0x18, 0x01},   {"PECR", 0x20, 0},     {"RXDR", 0x24, 0},
+                                    {"TXDR", 0x28, 0}};
+    const std::vector<RegAt> spi = {{"CR1", 0x00, 0},    {"CR2", 0x04, 0x0700}, {"SR", 0x08, 0x0002},
+                                    {"CRCPR", 0x10, 0x0007}, {"RXCRCR", 0x14, 0}, {"TXCRCR", 0x18, 0},
+                                    {"I2SCFGR", 0x1C, 0}, {"I2SPR", 0x20, 0x0002}};
     const struct {
         const char *name;
         uint32_t base;
-    } usarts[] = {{"USART1", 0x40013800}, {"USART2", 0x40004400}}, i2cs[] = {{"I2C1", 0x40005400}, {"I2C2", 0x40005800}},
-      spis[] = {{"SPI1", 0x40013000}, {"SPI2", 0x40003800}};
-    for (const auto &u : usarts) {
-        const struct {
-            const char *reg;
-            uint32_t off, reset;
-        } r[] = {{"CR1", 0x00, 0}, {"CR2", 0x04, 0}, {"CR3", 0x08, 0}, {"BRR", 0x0C, 0}, {"GTPR", 0x10, 0},
-                 {"RTOR", 0x14, 0}, {"ISR", 0x1C, 0xC0}, {"RDR", 0x24, 0}, {"TDR", 0x28, 0}};
-        for (const auto &x : r) {
-            rows.push_back({std::string(u.name) + "_" + x.reg, u.base + x.off, x.reset});
-        }
-    }
-    for (const auto &u : i2cs) {
-        const struct {
-            const char *reg;
-            uint32_t off, reset;
-        } r[] = {{"CR1", 0x00, 0}, {"CR2", 0x04, 0}, {"OAR1", 0x08, 0},  {"OAR2", 0x0C, 0}, {"TIMINGR", 0x10, 0},
-                 {"TIMEOUTR", 0x14, 0}, {"ISR", 0x18, 0x01}, {"PECR", 0x20, 0}, {"RXDR", 0x24, 0}, {"TXDR", 0x28, 0}};
-        for (const auto &x : r) {
-            rows.push_back({std::string(u.name) + "_" + x.reg, u.base + x.off, x.reset});
-        }
-    }
-    for (const auto &u : spis) {
-        const struct {
-            const char *reg;
-            uint32_t off, reset;
-        } r[] = {{"CR1", 0x00, 0},     {"CR2", 0x04, 0x0700}, {"SR", 0x08, 0x0002},     {"CRCPR", 0x10, 0x0007},
-                 {"RXCRCR", 0x14, 0}, {"TXCRCR", 0x18, 0},   {"I2SCFGR", 0x1C, 0},      {"I2SPR", 0x20, 0x0002}};
-        for (const auto &x : r) {
-            rows.push_back({std::string(u.name) + "_" + x.reg, u.base + x.off, x.reset});
-        }
-    }
+        const std::vector<RegAt> &regs;
+    } blocks[] = {{"USART1", 0x40013800, usart}, {"USART2", 0x40004400, usart}, {"I2C1", 0x40005400, i2c},
+                  {"I2C2", 0x40005800, i2c},     {"SPI1", 0x40013000, spi},     {"SPI2", 0x40003800, spi}};
+    for (const auto &blk : blocks)
+        for (const RegAt &x : blk.regs) rows.push_back({std::string(blk.name) + "_" + x.reg, blk.base + x.off, x.reset});
     return rows;
 }
 
