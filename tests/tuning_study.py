@@ -1,85 +1,100 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
-"""The tuning study (controller.md E7, Fig. 8), on both plants: the printed CNF gains
-as they are, then gamma retuned by the paper's criterion (the fastest 2 % settling with
-at most 5 % overshoot, beta 35, over a grid of gamma), each against the PD with the same
-overshoot (kd found by `hil search`). Writes OUT/tuning.md with every number and whether
-the paper's Fig. 8 claim (the equal-overshoot PD takes over twice as long to settle)
-holds. The test asserts what E7 says must be true: the retuned CNF settles faster than
-the printed one. The claim itself is reported, either way.
-usage: tuning_study.py HIL CNF_RIG_CASE PD_RIG_CASE CNF_MODEL_CASE PD_MODEL_CASE OUT"""
+"""The tuning study (controller.md E7, Fig. 8), on both plants, with `hil tune`: the CNF's
+five gains (kp, kdu, kdd, beta, gamma) searched jointly for the fastest 2 % settling with at
+most 5 % overshoot, and the PD's two (kp, kd) searched the same way (the same optimiser,
+bound, budget, starts and seed), beside the printed CNF gains run as they are. Writes
+OUT/tuning.md with the search space, the optimiser, the number of evaluations, every number,
+and whether the paper's Fig. 8 claim (the PD at the same overshoot takes over twice as long
+to settle) holds for the tuned laws. The test asserts what E7 says must be true: the tuned
+CNF settles faster than the printed one. The claim itself is reported, either way.
+usage: tuning_study.py HIL CNF_RIG_CASE PD_RIG_CASE CNF_MODEL_CASE PD_MODEL_CASE OUT [EVALUATIONS]"""
 import json
 import os
-import re
 import subprocess
 import sys
 
 hil, cnf_rig, pd_rig, cnf_model, pd_model, out = sys.argv[1:7]
-os.makedirs(out, exist_ok=True)
-GAMMAS = [0.7853982, 0.7, 0.6, 0.5, 0.45, 0.4]
+EVALUATIONS = int(sys.argv[7]) if len(sys.argv) > 7 else 80  # per law and plant: the ctest's wall-time budget
+STARTS, SEED, OVERSHOOT_PCT = 2, 1, 5.0  # two starts: one per core here
+# The search space: the printed gain inside each range (kp 0.1, kdu 0.01, kdd 0.1, beta 35,
+# gamma pi/4; the PD's kd 0.02 / 0.033 / 0.09), ranges a few times wider than the printed gains.
+CNF_SPACE = [("kp", 0.02, 0.5), ("kdu", 0.0, 0.1), ("kdd", 0.0, 0.3), ("beta", 5.0, 100.0), ("gamma", 0.05, 1.2)]
+PD_SPACE = [("kp", 0.02, 0.5), ("kd", 0.0, 0.3)]
 KEYS = ["overshoot_pct", "rise_time_s", "settling_time_s", "settling_time_5pct_s", "iae_rad_s", "peak_command"]
+os.makedirs(out, exist_ok=True)
 
 
-def run(case, bundle, params):
-    cmd = [hil, "run", case, "--out", bundle, "--quiet"]
-    for k, v in params.items():
-        cmd += ["--param", f"{k}={v:.6g}"]
-    subprocess.run(cmd, check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+def run(case, bundle):
+    subprocess.run([hil, "run", case, "--out", bundle, "--quiet"], check=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(os.path.join(bundle, "metrics.json")) as f:
         return json.load(f)
 
 
-def equal_overshoot_pd(pd_case, target, bundle):
-    target = max(target, 0.5)  # zero overshoot is a boundary, not a target
-    r = subprocess.run([hil, "search", pd_case, "--param", "kd", "--metric", "overshoot_pct", "--target", f"{target}",
-                        "--range", "0.005", "0.3", "--iterations", "9", "--out", bundle],
-                       capture_output=True, text=True)
-    m = re.search(r"found: kd = ([0-9.e-]+)", r.stdout)
-    if not m:
-        return None, None
-    kd = float(m.group(1))
-    return kd, run(pd_case, bundle + "/final", {"kd": kd})
+def tune(case, space, dest):
+    cmd = [hil, "tune", case, "--minimize", "settling_time_s", "--subject-to", f"overshoot_pct<={OVERSHOOT_PCT:g}",
+           "--evaluations", str(EVALUATIONS), "--starts", str(STARTS), "--seed", str(SEED), "--out", dest]
+    for name, lo, hi in space:
+        cmd += ["--vary", f"{name}={lo:g}..{hi:g}"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    print(r.stdout.splitlines()[-1] if r.stdout else r.stderr, flush=True)
+    if r.returncode not in (0, 1):
+        sys.exit(f"tuning_study: {' '.join(cmd)} exited {r.returncode}:\n{r.stdout}{r.stderr}")
+    with open(os.path.join(dest, "tune.json")) as f:
+        summary = json.load(f)
+    best = None
+    if summary["best"] is not None:
+        with open(os.path.join(dest, "best", "metrics.json")) as f:
+            best = json.load(f)
+    return summary, best, " ".join(cmd[2:])
 
 
 def fmt(v):
     return "-" if v is None else f"{v:.3g}"
 
 
-lines = ["# Tuning study: CNF printed and retuned against the equal-overshoot PD", ""]
+def gains(summary):
+    return ", ".join(f"{k} {v:.4g}" for k, v in summary["best"]["params"].items()) if summary["best"] else "none feasible"
+
+
+lines = ["# Tuning study: the CNF and the PD each tuned by `hil tune`, against the printed CNF", "",
+         f"Both laws searched the same way: `hil tune`, NLopt's COBYLA, {STARTS} starts (start 0 at the case's own "
+         f"gains, the others drawn from seed {SEED}), {EVALUATIONS} evaluations per law and plant (each a `hil run` of "
+         f"the unmodified firmware), minimising the 2 % settling time of the 1 rad step subject to overshoot <= "
+         f"{OVERSHOOT_PCT:g} %. Search space (the box; the printed gains lie inside it):", "",
+         "- CNF: " + ", ".join(f"{n} in [{lo:g}, {hi:g}]" for n, lo, hi in CNF_SPACE),
+         "- PD: " + ", ".join(f"{n} in [{lo:g}, {hi:g}]" for n, lo, hi in PD_SPACE), "",
+         "The paper's Fig. 8 claim: the PD with the CNF's overshoot takes over twice as long to settle.", ""]
 ok = True
 for plant, cnf_case, pd_case in [("Bullet rig (paper-450)", cnf_rig, pd_rig), ("paper's model (7)", cnf_model, pd_model)]:
     tag = "rig" if "rig" in plant else "model"
-    grid = [(g, run(cnf_case, f"{out}/{tag}_cnf_gamma{g:.3f}", {"gamma": g, "beta": 35})) for g in GAMMAS]
-    printed = grid[0][1]
-    eligible = [(g, m) for g, m in grid if m["overshoot_pct"] is not None and m["overshoot_pct"] <= 5.0
-                and m["settling_time_s"] is not None]
-    g_best, best = min(eligible, key=lambda gm: gm[1]["settling_time_s"]) if eligible else (None, None)
-    lines += [f"## {plant}", "", "CNF (kp 0.1, kdu 0.01, kdd 0.1, beta 35) over gamma:", "",
-              "| gamma [rad] | " + " | ".join(KEYS) + " |", "|---" * (len(KEYS) + 1) + "|"]
-    for g, m in grid:
-        lines.append(f"| {g:.3f} | " + " | ".join(fmt(m[k]) for k in KEYS) + " |")
-    lines.append("")
-    for label, g, m in [("printed (gamma pi/4)", GAMMAS[0], printed), (f"retuned (gamma {g_best})", g_best, best)]:
-        if m is None:
-            lines.append(f"- {label}: no setting meets the criterion")
-            continue
-        kd, pd = equal_overshoot_pd(pd_case, m["overshoot_pct"], f"{out}/{tag}_pd_for_gamma{g:.3f}")
-        if pd is None:
-            lines.append(f"- {label}: no equal-overshoot PD in kd 0.005..0.3")
-            continue
-        ratio = pd["settling_time_s"] / m["settling_time_s"] if pd["settling_time_s"] and m["settling_time_s"] else None
-        verdict = "holds" if ratio is not None and ratio > 2 else "does not hold"
-        def numbers(x):
-            return (f"overshoot {fmt(x['overshoot_pct'])} %, rise {fmt(x['rise_time_s'])} s, settling 2 % "
-                    f"{fmt(x['settling_time_s'])} s, 5 % {fmt(x['settling_time_5pct_s'])} s, IAE {fmt(x['iae_rad_s'])} rad s, "
-                    f"peak |u| {fmt(x['peak_command'])}")
-        lines.append(f"- CNF {label}: {numbers(m)}")
-        lines.append(f"  - PD kd {kd:.4g}, found for equal overshoot: {numbers(pd)}")
-        lines.append(f"  - PD / CNF 2 % settling = {fmt(ratio)}: the paper's claim (> 2) **{verdict}**")
-    lines.append("")
-    if best is None or printed["settling_time_s"] is not None and best["settling_time_s"] >= printed["settling_time_s"]:
+    printed = run(cnf_case, f"{out}/{tag}_cnf_printed")
+    cnf_summary, cnf, cnf_cmd = tune(cnf_case, CNF_SPACE, f"{out}/{tag}_cnf_tune")
+    pd_summary, pd, pd_cmd = tune(pd_case, PD_SPACE, f"{out}/{tag}_pd_tune")
+    lines += [f"## {plant}", "", "| law | gains | evaluations (feasible) | " + " | ".join(KEYS) + " |",
+              "|---" * (len(KEYS) + 3) + "|"]
+    rows = [("CNF printed", "kp 0.1, kdu 0.01, kdd 0.1, beta 35, gamma 0.785", "1", printed),
+            ("CNF tuned", gains(cnf_summary), f"{cnf_summary['evaluations']} ({cnf_summary['feasible']})", cnf),
+            ("PD tuned", gains(pd_summary), f"{pd_summary['evaluations']} ({pd_summary['feasible']})", pd)]
+    for law, g, n, m in rows:
+        lines.append(f"| {law} | {g} | {n} | " + " | ".join(fmt(m[k]) if m else "-" for k in KEYS) + " |")
+    lines += ["", f"- commands: `hil tune {cnf_cmd}` and `hil tune {pd_cmd}`",
+              f"- tables of every evaluation: `{tag}_cnf_tune/evaluations.csv`, `{tag}_pd_tune/evaluations.csv`; "
+              f"the best as cases: `{tag}_cnf_tune/best.yaml`, `{tag}_pd_tune/best.yaml`"]
+    if cnf and pd and cnf["settling_time_s"] and pd["settling_time_s"]:
+        ratio = pd["settling_time_s"] / cnf["settling_time_s"]
+        verdict = "holds" if ratio > 2 else "does not hold"
+        lines.append(f"- tuned PD / tuned CNF 2 % settling at overshoot <= {OVERSHOOT_PCT:g} %: {ratio:.3g}; "
+                     f"the paper's claim (> 2) **{verdict}** on the {plant}")
+    else:
+        lines.append("- no ratio: a law found no feasible setting")
+    if cnf is None or printed["settling_time_s"] is not None and cnf["settling_time_s"] >= printed["settling_time_s"]:
         ok = False
-        lines.append(f"**E7 not confirmed on the {plant}: the retuned CNF does not settle faster than the printed one**")
+        lines.append(f"- **E7 not confirmed on the {plant}: the tuned CNF does not settle faster than the printed one**")
+    else:
+        lines.append(f"- E7: the tuned CNF settles in {fmt(cnf['settling_time_s'])} s against the printed gains' "
+                     f"{fmt(printed['settling_time_s'])} s")
+    lines.append("")
 with open(os.path.join(out, "tuning.md"), "w") as f:
     f.write("\n".join(lines) + "\n")
 print("\n".join(lines))
