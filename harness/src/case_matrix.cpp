@@ -2,6 +2,7 @@
 // Case matrices: one case expanded over its keys' values, at the YAML level (case_matrix.hpp).
 #include "case_matrix.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -274,13 +275,6 @@ void set_at(const Reader &r, YAML::Node doc, const MatrixAxis &a, const std::vec
 
 }  // namespace
 
-uint64_t splitmix64(uint64_t x) {
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    return x ^ (x >> 31);
-}
-
 const std::vector<std::string> &campaign_stat_names() {
     static const std::vector<std::string> names = {"pass_fraction", "min", "max", "mean", "p50", "p95", "p99", "worst"};
     return names;
@@ -332,7 +326,9 @@ CaseMatrix read_matrix(const Reader &r, const YAML::Node &root) {
         }
     }
     if (const YAML::Node cr = n["criteria"]) read_campaign_criteria(r, cr, m);
-    if (m.criteria.empty()) m.criteria.push_back({"", "pass_fraction", 1.0, std::nullopt, m.line});
+    // Fail-closed: every instance must pass unless the criteria say what share may fail.
+    if (std::none_of(m.criteria.begin(), m.criteria.end(), [](const CampaignCriterion &c) { return c.metric.empty(); }))
+        m.criteria.insert(m.criteria.begin(), {"", "pass_fraction", 1.0, std::nullopt, m.line});
     return m;
 }
 
@@ -439,7 +435,7 @@ std::string matrix_schema_markdown() {
            "any top-level number key; a mapping key is added if missing, a list entry must exist |\n"
            "| metrics | list of metric names | shown in the statistics beyond those the case's criteria judge |\n"
            "| criteria | mapping METRIC: {STAT: {min, max}}, pass_fraction: {min, max} | on the campaign's statistics; "
-           "default `pass_fraction: {min: 1}` (every instance passes) |\n\n"
+           "`pass_fraction: {min: 1}` (every instance passes) unless they give pass_fraction |\n\n"
            "An AXIS is one of `values: [...]` (product only), `choice: [...]`, `uniform: [low, high]`, `normal: [mean, sd]` "
            "(Box-Muller; `clip: [low, high]` clamps), `integers: [low, high]`, and `relative: true` makes the value a factor "
            "on the case's own value there (the rig preset's, the datasheet default). STAT is one of pass_fraction (the share of "

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "hil/sensor_truth.hpp"  // splitmix64
 #include "yaml_reader.hpp"
 
 namespace hil {
@@ -52,7 +53,7 @@ struct CaseMatrix {
     std::vector<MatrixAxis> axes;
     size_t instances = 0;
     std::vector<std::string> metrics;          // metrics the statistics show beyond those judged
-    std::vector<CampaignCriterion> criteria;   // none given: pass_fraction {min: 1}
+    std::vector<CampaignCriterion> criteria;   // pass_fraction {min: 1} first unless given
 };
 
 // The case's `matrix:` key checked (paths, distributions, caps); present false if it has none.
@@ -72,8 +73,8 @@ struct MatrixInstance {
 // Throws InputError naming the axis's line for a path the case does not have.
 MatrixInstance matrix_instance(const Reader &r, const YAML::Node &root, const CaseMatrix &m, size_t k, const Case &base);
 
-// SplitMix64's output for the state `x` (Steele, Lea, Flood 2014): the draws' hash.
-uint64_t splitmix64(uint64_t x);
+// The draws' hash: SplitMix64 (Steele, Lea, Flood 2014), the one the sensor noise uses.
+using hil::splitmix64;
 
 // "pass_fraction", "min", ...: the statistics a campaign criterion may name.
 const std::vector<std::string> &campaign_stat_names();
