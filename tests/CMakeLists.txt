@@ -485,6 +485,12 @@ add_test(NAME coverage.counts_match_the_source
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/coverage_check.py ${HIL} ${CMAKE_CURRENT_SOURCE_DIR}/emulator/coverage_probe.yaml
           ${IMAGES}/coverage_probe.elf ${CMAKE_CURRENT_SOURCE_DIR}/firmware/coverage_probe.c ${TEST_OUT}/coverage_check)
 set_tests_properties(coverage.counts_match_the_source PROPERTIES LABELS coverage TIMEOUT 120)
+# The profile's call paths, worst activation and per-path stack depth against the probe's source
+# and the SP it prints itself.
+add_test(NAME coverage.profile_call_paths
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/profile_check.py ${HIL} ${CMAKE_CURRENT_SOURCE_DIR}/emulator/profile_probe.yaml
+          ${IMAGES}/profile_probe.elf ${TEST_OUT}/profile_check)
+set_tests_properties(coverage.profile_call_paths PROPERTIES LABELS coverage TIMEOUT 120)
 add_test(NAME coverage.probe_names_the_uncovered
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/coverage_probe.yaml;--image;${IMAGES}/coverage_probe.elf;--out;${TEST_OUT}/coverage_probe"
           -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL coverage of function main: branches [0-9.]+ % .*coverage_probe.c:[0-9]+: branch (always|never) taken.*FAIL coverage of function never_called: lines 0.0 % .*coverage_probe.c: lines [0-9, -]+ never executed.*PASS coverage of function counted: lines 100.0 %"

@@ -119,16 +119,29 @@ std::string coverage_section(const std::string &dir, const json &m) {
     if (deepest >= 0 && bottom && top > bottom)
         h << "<tr><td>stack never touched (measured)</td><td>" << (static_cast<long long>(top - bottom) - deepest)
           << " bytes above _sstack</td></tr>";
+    // The deepest call path: the frames that were on the stack when it went deepest.
+    const json paths = cov.value("call_paths", json::array());
+    const json *deep = nullptr;
+    for (const auto &p : paths)
+        if (p.value("stack_bytes", -1ll) >= 0 && (!deep || p.value("stack_bytes", -1ll) > deep->value("stack_bytes", -1ll))) deep = &p;
+    if (deep) {
+        std::string frames;
+        for (const auto &f : deep->value("frames", json::array())) frames += (frames.empty() ? "" : " &rarr; ") + xml_escape(f.get<std::string>());
+        h << "<tr><td>deepest call path (measured)</td><td>" << deep->value("stack_bytes", -1ll) << " bytes: " << frames << "</td></tr>";
+    }
     const json fw = m.value("firmware", json::object());
     if (fw.is_object() && fw.contains("min_stack_free_bytes"))
         h << "<tr><td>the firmware's own watermark</td><td>" << xml_escape(shown(fw["min_stack_free_bytes"])) << " bytes never touched</td></tr>";
     h << "</table>\n<p>" << (std::ifstream(dir + "/coverage_html/index.html") ? "<a href='coverage_html/index.html'>Line, branch and function coverage (genhtml)</a> &middot; " : "")
       << "<a href='coverage.info'>coverage.info</a> (lcov) &middot; <a href='profile.folded'>profile.folded</a> (collapsed stacks)</p>\n"
-      << "<h3>Profile: instructions per function</h3>\n";
-    std::ifstream svg(dir + "/profile.svg");
-    std::stringstream ss;
-    ss << svg.rdbuf();
-    h << ss.str() << "\n";
+      << "<h3>Profile: instructions per call path</h3>\n";
+    for (const char *f : {"profile.svg", "profile_worst.svg"}) {
+        std::ifstream svg(dir + "/" + f);
+        if (!svg) continue;
+        std::stringstream ss;
+        ss << svg.rdbuf();
+        h << ss.str() << "\n";
+    }
     return h.str();
 }
 

@@ -111,6 +111,12 @@ struct Case {
     bool null_plant = false;
     // Record firmware coverage (hil run --coverage; a case with coverage criteria asks for it too).
     bool coverage = false;
+    // With coverage: the function whose worst activation is profiled apart (hil run
+    // --profile-function NAME, or FROM..TO: from FROM's entry to TO's) and the entries in the
+    // image (found from the ELF before the run; profile_until 0: to NAME's return).
+    std::string profile_function;
+    uint64_t profile_entry = 0, profile_until = 0;
+    std::vector<uint64_t> switch_helpers;  // with coverage: the image's __gnu_thumb1_case_* (call paths)
 };
 
 // How far a case's file references (image, params_file) may reach. By default a file a

@@ -33,7 +33,7 @@ RawCoverage read_raw_coverage(const std::string &path) {
             throw InputError(path + ":" + std::to_string(n) + ": not a line the coverage plugin writes: " + line.substr(0, 80));
         };
         if (n == 1) {
-            if (line != "hil-coverage 1") fail();
+            if (line != "hil-coverage 2") fail();
             continue;
         }
         if (ended) fail();
@@ -49,6 +49,24 @@ RawCoverage read_raw_coverage(const std::string &path) {
             RawCoverage::SpStore st{};
             if (!(s >> std::hex >> st.insn >> st.lowest >> std::dec >> st.count)) fail();
             raw.stores.push_back(st);
+        } else if (tag == "cn") {
+            RawCoverage::PathNode d{};
+            std::string lowest;
+            if (!(s >> std::dec >> d.id >> d.parent >> std::hex >> d.entry >> d.kind >> lowest) || d.id != raw.nodes.size() ||
+                d.parent > d.id || (d.kind != 'r' && d.kind != 'c' && d.kind != 'x'))
+                fail();
+            d.lowest = lowest == "-" ? UINT64_MAX : std::stoull(lowest, nullptr, 16);
+            raw.nodes.push_back(d);
+        } else if (tag == "cp") {
+            RawCoverage::PathCount p{};
+            if (!(s >> std::dec >> p.node >> std::hex >> p.start >> p.end >> std::dec >> p.execs >> p.worst) || p.node >= raw.nodes.size() ||
+                p.end <= p.start)
+                fail();
+            raw.path_counts.push_back(p);
+        } else if (tag == "cw") {
+            if (!(s >> std::hex >> raw.focus >> std::dec >> raw.focus_activations >> raw.focus_worst_instructions)) fail();
+        } else if (tag == "cs") {
+            if (!(s >> std::dec >> raw.unmatched_returns >> raw.stack_overflows >> raw.exceptions)) fail();
         } else if (tag == "end") {
             ended = true;
         } else {
@@ -195,11 +213,16 @@ json coverage_json(const Coverage &c) {
     CoverageSummary s;
     coverage_summary(c, "", "", s);
     const auto share = [](const Share &x) { return json{{"found", x.found}, {"hit", x.hit}, {"pct", x.pct()}}; };
-    json j = {{"format", "hil-coverage 1"}, {"image", c.image}, {"instructions", c.instructions},
+    json j = {{"format", "hil-coverage 2"}, {"image", c.image}, {"instructions", c.instructions},
               {"outside_image_instructions", c.outside_image}, {"unresolved_branches", c.unresolved_branches},
               {"lines", share(s.lines)}, {"branches", share(s.branches)}, {"functions", share(s.functions)},
               {"stack", {{"top", c.stack_top}, {"bottom", c.stack_bottom}, {"deepest_bytes", c.stack_deepest_bytes}, {"deepest_in", c.stack_deepest_in}}},
-              {"files", json::object()}, {"function_list", json::array()}};
+              {"files", json::object()}, {"function_list", json::array()},
+              {"call_paths", json::array()}, {"unmatched_returns", c.unmatched_returns},
+              {"focus", {{"function", c.focus}, {"activations", c.focus_activations}, {"worst_instructions", c.focus_worst_instructions}}}};
+    for (const auto &p : c.call_paths)
+        j["call_paths"].push_back({{"frames", p.frames}, {"instructions", p.instructions}, {"worst_instructions", p.worst_instructions},
+                                   {"stack_bytes", p.stack_bytes}});
     for (const auto &[file, lines] : c.files) {
         const auto b = c.file_branches.find(file);
         j["files"][file] = {{"lines", lines_json(lines)},
@@ -215,7 +238,7 @@ json coverage_json(const Coverage &c) {
 
 Coverage coverage_from_json(const json &j) {
     try {
-        if (!j.is_object() || j.value("format", "") != "hil-coverage 1") throw InputError("not a coverage.json the bench wrote");
+        if (!j.is_object() || j.value("format", "") != "hil-coverage 2") throw InputError("not a coverage.json the bench wrote");
         Coverage c;
         c.image = j.at("image").get<std::string>();
         c.instructions = j.at("instructions").get<uint64_t>();
@@ -245,6 +268,18 @@ Coverage coverage_from_json(const json &j) {
             f.branches = branches_of(x.at("branches"));
             c.functions.push_back(std::move(f));
         }
+        for (const auto &x : j.at("call_paths")) {
+            CallPath p;
+            p.frames = x.at("frames").get<std::vector<std::string>>();
+            p.instructions = x.at("instructions").get<uint64_t>();
+            p.worst_instructions = x.at("worst_instructions").get<uint64_t>();
+            p.stack_bytes = x.at("stack_bytes").get<int64_t>();
+            c.call_paths.push_back(std::move(p));
+        }
+        c.unmatched_returns = j.at("unmatched_returns").get<uint64_t>();
+        c.focus = j.at("focus").at("function").get<std::string>();
+        c.focus_activations = j.at("focus").at("activations").get<uint64_t>();
+        c.focus_worst_instructions = j.at("focus").at("worst_instructions").get<uint64_t>();
         return c;
     } catch (const json::exception &e) {
         throw InputError(std::string("coverage.json: ") + e.what());
@@ -282,6 +317,27 @@ Coverage merge_coverage(const std::vector<Coverage> &runs) {
             merge_branches(g.branches, f.branches);
         }
     }
+    // Call paths summed per path; the worst activation is the worst of the runs', kept whole.
+    std::map<std::vector<std::string>, CallPath> paths;
+    const Coverage *worst = nullptr;
+    for (const auto &c : runs) {
+        m.unmatched_returns += c.unmatched_returns;
+        m.focus_activations += c.focus_activations;
+        if (!c.focus.empty() && (!worst || c.focus_worst_instructions > worst->focus_worst_instructions)) worst = &c;
+        for (const auto &p : c.call_paths) {
+            CallPath &q = paths[p.frames];
+            q.frames = p.frames;
+            q.instructions += p.instructions;
+            q.stack_bytes = std::max(q.stack_bytes, p.stack_bytes);
+        }
+    }
+    if (worst) {
+        m.focus = worst->focus;
+        m.focus_worst_instructions = worst->focus_worst_instructions;
+        for (const auto &p : worst->call_paths)
+            if (p.worst_instructions) paths[p.frames].worst_instructions = p.worst_instructions;
+    }
+    for (auto &[frames, p] : paths) m.call_paths.push_back(std::move(p));
     for (const auto &i : images) m.image += (m.image.empty() ? "" : " ") + i;
     return m;
 }

@@ -19,9 +19,19 @@ struct RawCoverage {
     struct Tb { uint64_t start, end, execs; };
     struct Branch { uint64_t addr, target, taken, not_taken, unresolved; };
     struct SpStore { uint64_t insn, lowest, count; };
+    // The call paths of the plugin's shadow call stack: a tree from the reset entry, each
+    // node a call ('c') or an exception entry ('x') with its entry address and the lowest
+    // SP-relative store made while innermost (UINT64_MAX: none); per node and TB the executions,
+    // overall and in the worst activation of the focus function.
+    struct PathNode { uint32_t id, parent; uint64_t entry; char kind; uint64_t lowest; };
+    struct PathCount { uint32_t node; uint64_t start, end, execs, worst; };
     std::vector<Tb> tbs;
     std::vector<Branch> branches;
     std::vector<SpStore> stores;
+    std::vector<PathNode> nodes;
+    std::vector<PathCount> path_counts;
+    uint64_t focus = 0, focus_activations = 0, focus_worst_instructions = 0;  // focus 0: none asked
+    uint64_t unmatched_returns = 0, stack_overflows = 0, exceptions = 0;
 };
 // Throws InputError naming the file and line of anything it does not expect (a run killed
 // before QEMU's exit leaves no "end" line).
@@ -54,6 +64,14 @@ struct CovFunction {
     std::vector<CovLine> lines;  // its instructions' lines (an inlined header's too)
     std::vector<CovBranch> branches;
 };
+// One call path (frames from the reset entry, outermost first, each a function's demangled
+// name; an exception entry's frame is its handler's): instructions executed in its innermost
+// frame, those of the worst focus activation, and the deepest stack its own stores reached.
+struct CallPath {
+    std::vector<std::string> frames;
+    uint64_t instructions = 0, worst_instructions = 0;
+    int64_t stack_bytes = -1;  // _estack - the lowest SP-relative store while innermost; -1: none
+};
 struct Coverage {
     std::string image;  // the ELF mapped
     uint64_t instructions = 0;          // every instruction executed (in the image or not)
@@ -66,10 +84,24 @@ struct Coverage {
     std::vector<CovFunction> functions;           // by address; those with no file are in the profile, not the shares
     std::map<std::string, std::vector<CovLine>> files;      // every line with code, by file
     std::map<std::string, std::vector<CovBranch>> file_branches;
+    std::vector<CallPath> call_paths;    // sorted by frames
+    std::string focus;                   // the function whose worst activation is profiled ("" none)
+    uint64_t focus_activations = 0, focus_worst_instructions = 0;
+    uint64_t unmatched_returns = 0;      // returns the shadow stack could not pair with a call
 };
 
 // Maps the plugin's counts onto the ELF (throws InputError for an ELF without DWARF lines).
-Coverage map_coverage(const std::string &elf_path, const RawCoverage &raw);
+// focus_name: the name the focus address was given by (reported as is).
+Coverage map_coverage(const std::string &elf_path, const RawCoverage &raw, const std::string &focus_name = "");
+
+// What the plugin needs of the image: the exception handlers' entries (the vector table's
+// words 1.. that point into the image's code) and a function's entry by name (demangled
+// without parameters, or as linked); throws InputError naming the functions it knows if none.
+std::vector<uint64_t> exception_entries(const std::vector<uint8_t> &flash);
+uint64_t function_entry(const std::string &elf_path, const std::string &name);
+// GCC's Thumb-1 switch helpers in the image (__gnu_thumb1_case_sqi, _uqi, _shi, _uhi, _si):
+// called by BL, they return to the computed case, not to their return address.
+std::vector<uint64_t> switch_helpers(const std::string &elf_path);
 
 // The lcov tracefile (TN, SF, FN, FNDA, FNF, FNH, DA, LF, LH, BRDA, BRF, BRH, end_of_record).
 std::string lcov_tracefile(const Coverage &c, const std::string &test_name);
@@ -103,7 +135,8 @@ struct CoverageLimit {
 // pass, message with the uncovered lines).
 nlohmann::json judge_coverage(const Coverage &c, const std::vector<CoverageLimit> &limits);
 
-// Writes coverage.info, coverage.json, profile.folded and profile.svg into `dir`, and the
+// Writes coverage.info, coverage.json, profile.folded and profile.svg (and, with a focus,
+// profile_worst.folded and profile_worst.svg) into `dir`, and the
 // HTML report (genhtml) into dir/coverage_html; returns genhtml's complaint, "" if it ran.
 std::string write_coverage_files(const std::string &dir, const Coverage &c, const std::string &test_name,
                                  unsigned instruction_ns, bool html = true);

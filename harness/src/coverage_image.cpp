@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -238,9 +239,53 @@ std::pair<std::string, std::string> demangled(const std::string &symbol) {
     return {pretty, bare};
 }
 
+// The demangled name (without parameters) of the function holding `a`; "[0x...]" if none.
+std::string function_name_at(const ImageCode &code, uint64_t a) {
+    auto it = std::upper_bound(code.functions.begin(), code.functions.end(), a, [](uint64_t x, const ElfSymbol &f) { return x < f.addr; });
+    if (it != code.functions.begin() && a < std::prev(it)->addr + std::prev(it)->size) return demangled(std::prev(it)->name).second;
+    char b[24];
+    std::snprintf(b, sizeof b, "[0x%08llx]", static_cast<unsigned long long>(a));
+    return b;
+}
+
+// The plugin's call-path tree as paths of function names: a node's frames are its ancestors'
+// entries and its own; a TB in another function than its node's entry (a tail call by B, code
+// reached by a computed jump) adds that function as one more frame. Instructions per path
+// from the TBs' decoded lengths; a node's deepest stack from its lowest store.
+void map_call_paths(const ImageCode &code, const RawCoverage &raw, Coverage &cov) {
+    std::vector<std::vector<std::string>> frames(raw.nodes.size());
+    std::map<std::vector<std::string>, CallPath> paths;
+    for (const auto &d : raw.nodes) {
+        if (d.id != d.parent) frames[d.id] = frames[d.parent];
+        frames[d.id].push_back(function_name_at(code, flash_address(d.entry)));
+        if (d.lowest != UINT64_MAX && code.stack_top && d.lowest >= code.ram_start && d.lowest < code.stack_top) {
+            CallPath &p = paths[frames[d.id]];
+            p.stack_bytes = std::max(p.stack_bytes, static_cast<int64_t>(code.stack_top - d.lowest));
+        }
+    }
+    for (const auto &c : raw.path_counts) {
+        const uint64_t start = flash_address(c.start), end = flash_address(c.end);
+        auto it = std::lower_bound(code.insns.begin(), code.insns.end(), start, [](const Insn &i, uint64_t x) { return i.addr < x; });
+        uint64_t n = 0;
+        for (; it != code.insns.end() && it->addr < end; ++it) ++n;
+        if (n == 0) n = std::max<uint64_t>(1, (end - start) / 2);  // as map_coverage counts code outside the ELF
+        std::vector<std::string> f = frames[c.node];
+        const std::string here = function_name_at(code, start);
+        if (f.back() != here) f.push_back(here);
+        CallPath &p = paths[f];
+        p.instructions += c.execs * n;
+        p.worst_instructions += c.worst * n;
+    }
+    for (auto &[f, p] : paths) {
+        p.frames = f;
+        cov.call_paths.push_back(std::move(p));
+    }
+    cov.unmatched_returns = raw.unmatched_returns;
+}
+
 }  // namespace
 
-Coverage map_coverage(const std::string &elf_path, const RawCoverage &raw) {
+Coverage map_coverage(const std::string &elf_path, const RawCoverage &raw, const std::string &focus_name) {
     const ImageCode code = read_image(elf_path);
     Coverage cov;
     cov.image = elf_path;
@@ -342,7 +387,54 @@ Coverage map_coverage(const std::string &elf_path, const RawCoverage &raw) {
         for (const auto &[key, n] : lines) f.lines.push_back({code.file_names[key.first], key.second, n});
         cov.functions.push_back(std::move(f));
     }
+    map_call_paths(code, raw, cov);
+    if (raw.focus) cov.focus = focus_name.empty() ? function_name_at(code, flash_address(raw.focus)) : focus_name;
+    cov.focus_activations = raw.focus_activations;
+    cov.focus_worst_instructions = raw.focus_worst_instructions;
     return cov;
+}
+
+std::vector<uint64_t> exception_entries(const std::vector<uint8_t> &flash) {
+    // The vector table at the start of flash (RM0091 11.1.3; ARMv6-M ARM B1.5.3): word 0 the
+    // initial SP, words 1-15 the system exceptions, 16-47 the STM32F072's 32 IRQs.
+    constexpr size_t kVectors = 48;
+    std::set<uint64_t> entries;
+    for (size_t i = 1; i < kVectors && 4 * i + 4 <= flash.size(); ++i) {
+        const uint64_t w = static_cast<uint64_t>(flash[4 * i]) | static_cast<uint64_t>(flash[4 * i + 1]) << 8 |
+                           static_cast<uint64_t>(flash[4 * i + 2]) << 16 | static_cast<uint64_t>(flash[4 * i + 3]) << 24;
+        const uint64_t a = flash_address(w & ~1ull);
+        if ((w & 1u) && a >= kFlashBase && a < kFlashBase + flash.size()) entries.insert(a);  // a Thumb address in the image
+    }
+    return {entries.begin(), entries.end()};
+}
+
+std::vector<uint64_t> switch_helpers(const std::string &elf_path) {
+    std::vector<uint64_t> out;
+    for (const auto &fn : read_image(elf_path).functions)
+        if (fn.name.rfind("__gnu_thumb1_case_", 0) == 0) out.push_back(fn.addr);
+    return out;
+}
+
+uint64_t function_entry(const std::string &elf_path, const std::string &name) {
+    // Exactly as named, or else the one function whose name ends in ::NAME (a function in an
+    // anonymous namespace or a class: run_period for (anonymous namespace)::run_period).
+    const ImageCode code = read_image(elf_path);
+    std::string known;
+    std::vector<std::pair<std::string, uint64_t>> by_suffix;
+    for (const auto &fn : code.functions) {
+        const auto [pretty, bare] = demangled(fn.name);
+        if (fn.name == name || bare == name || pretty == name) return fn.addr;
+        if (bare.size() > name.size() + 2 && bare.compare(bare.size() - name.size() - 2, std::string::npos, "::" + name) == 0)
+            by_suffix.push_back({bare, fn.addr});
+        if (known.size() < 400) known += (known.empty() ? "" : ", ") + bare;
+    }
+    if (by_suffix.size() == 1) return by_suffix.front().second;
+    if (by_suffix.size() > 1) {
+        std::string which;
+        for (const auto &[n, a] : by_suffix) which += (which.empty() ? "" : ", ") + n;
+        throw InputError(elf_path + ": '" + name + "' names " + std::to_string(by_suffix.size()) + " functions: " + which + " (give the whole name)");
+    }
+    throw InputError(elf_path + ": no function named '" + name + "' (its functions: " + known + (known.size() >= 400 ? ", ..." : "") + ")");
 }
 
 }  // namespace hil

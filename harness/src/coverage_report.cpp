@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "coverage.hpp"
@@ -23,66 +24,99 @@ namespace fs = std::filesystem;
 namespace hil {
 namespace {
 
-std::vector<const CovFunction *> profiled(const Coverage &c) {
-    std::vector<const CovFunction *> fns;
-    for (const auto &f : c.functions)
-        if (f.instructions) fns.push_back(&f);
-    std::sort(fns.begin(), fns.end(), [](const CovFunction *a, const CovFunction *b) {
-        return a->instructions != b->instructions ? a->instructions > b->instructions : a->symbol < b->symbol;
-    });
-    return fns;
+// A frame's name as collapsed stacks may hold it: no ';' (the separator), no ' ' (before the count).
+std::string frame_text(std::string f) {
+    for (char &ch : f)
+        if (ch == ';' || ch == ' ') ch = '_';
+    return f;
 }
 
-// Instructions per function (self), as collapsed stacks (the "frame;frame count" lines of
-// Brendan Gregg's stackcollapse, which flamegraph.pl, speedscope and inferno read). The
-// plugin records no call stacks, so each stack is image;function.
-std::string folded_profile(const Coverage &c, const std::string &root) {
+// The call paths' instructions (all, or those of the worst focus activation) as collapsed
+// stacks: "image;Reset_Handler;main;run_period;I2cMaster::read 1234" lines, the format of
+// Brendan Gregg's stackcollapse that flamegraph.pl, speedscope and inferno read.
+std::string folded_profile(const Coverage &c, const std::string &root, bool worst) {
     std::ostringstream o;
-    uint64_t named = 0;
-    for (const auto *f : profiled(c)) {
-        std::string frame = f->name;
-        for (char &ch : frame)
-            if (ch == ';' || ch == ' ') ch = '_';
-        o << root << ";" << frame << " " << f->instructions << "\n";
-        named += f->instructions;
+    for (const auto &p : c.call_paths) {
+        const uint64_t n = worst ? p.worst_instructions : p.instructions;
+        if (!n) continue;
+        o << frame_text(root);
+        for (const auto &f : p.frames) o << ";" << frame_text(f);
+        o << " " << n << "\n";
     }
-    if (c.instructions > named) o << root << ";[no_symbol] " << (c.instructions - named) << "\n";
     return o.str();
 }
 
-// The same as a flame graph in SVG without script: the image across the bottom, its
-// functions above it, each as wide as its share of the instructions; a frame's title
-// (hover) gives its instructions and their virtual time (icount: instruction_ns each).
-std::string flame_svg(const Coverage &c, const std::string &root, unsigned instruction_ns) {
-    const double width = 1200, row = 18, base_y = 56;
-    const double total = static_cast<double>(std::max<uint64_t>(1, c.instructions));
+// The same paths as a tree: each frame's total (itself and what it called).
+struct FlameNode {
+    std::string name;
+    uint64_t total = 0;
+    std::map<std::string, FlameNode> children;
+};
+
+FlameNode flame_tree(const Coverage &c, const std::string &root, bool worst) {
+    FlameNode top{root, 0, {}};
+    for (const auto &p : c.call_paths) {
+        const uint64_t n = worst ? p.worst_instructions : p.instructions;
+        if (!n) continue;
+        top.total += n;
+        FlameNode *at = &top;
+        for (const auto &f : p.frames) {
+            FlameNode &next = at->children[f];
+            next.name = f;
+            next.total += n;
+            at = &next;
+        }
+    }
+    return top;
+}
+
+unsigned flame_depth(const FlameNode &n) {
+    unsigned d = 0;
+    for (const auto &[k, ch] : n.children) d = std::max(d, flame_depth(ch));
+    return d + 1;
+}
+
+// A flame graph in SVG without script: the image across the bottom, each call path's frames
+// stacked above it, each frame as wide as its share of the instructions (its callees
+// included); a frame's title (hover) gives its instructions and their virtual time at
+// instruction_ns each (icount: the guest's time, sleep excluded).
+std::string flame_svg(const Coverage &c, const std::string &root, unsigned instruction_ns, bool worst) {
+    const FlameNode top = flame_tree(c, root, worst);
+    const double width = 1200, row = 18;
+    const unsigned rows = flame_depth(top);
+    const double base_y = 30 + row * rows;
+    const double total = static_cast<double>(std::max<uint64_t>(1, top.total));
     const auto ms = [&](uint64_t n) { return static_cast<double>(n) * instruction_ns * 1e-6; };
     std::ostringstream o;
     char buf[1024];
+    const std::string what = worst ? "the worst activation of " + c.focus + " (the most instructions, of " +
+                                         std::to_string(c.focus_activations) + ")"
+                                   : std::string("the whole run");
     std::snprintf(buf, sizeof buf,
                   "<svg xmlns='http://www.w3.org/2000/svg' width='%.0f' height='%.0f' font-family='monospace' font-size='11'>\n"
-                  "<text x='4' y='14'>%s: %llu instructions executed, %.3f ms of virtual time at %u ns each (self time per function; hover a frame)</text>\n"
-                  "<g><title>%s: %llu instructions</title><rect x='0' y='%.0f' width='%.0f' height='%.0f' fill='#cc8866'/>"
-                  "<text x='4' y='%.0f'>%s</text></g>\n",
-                  width, base_y + row + 4, xml_escape(root).c_str(), static_cast<unsigned long long>(c.instructions), ms(c.instructions),
-                  instruction_ns, xml_escape(root).c_str(), static_cast<unsigned long long>(c.instructions), base_y, width, row - 1,
-                  base_y + 13, xml_escape(root).c_str());
+                  "<text x='4' y='14'>%s, %s: %llu instructions, %.3f ms of virtual time at %u ns each (frames with their callees; hover a frame)</text>\n",
+                  width, base_y + 4, xml_escape(root).c_str(), xml_escape(what).c_str(), static_cast<unsigned long long>(top.total),
+                  ms(top.total), instruction_ns);
     o << buf;
-    double x = 0;
     unsigned k = 0;
-    for (const auto *f : profiled(c)) {
-        const double w = width * static_cast<double>(f->instructions) / total;
+    const auto draw = [&](const auto &self, const FlameNode &n, double x, unsigned level) -> void {
+        const double w = width * static_cast<double>(n.total) / total;
+        if (w < 0.1) return;
+        const double y = base_y - row * (level + 1);
         std::snprintf(buf, sizeof buf,
                       "<g><title>%s: %llu instructions (%.2f %%), %.3f ms</title><rect x='%.2f' y='%.0f' width='%.2f' height='%.0f' "
                       "fill='hsl(%u,80%%,60%%)' stroke='#ffffff' stroke-width='0.3'/>",
-                      xml_escape(f->pretty).c_str(), static_cast<unsigned long long>(f->instructions),
-                      100.0 * static_cast<double>(f->instructions) / total, ms(f->instructions), x, base_y - row, w, row - 1,
-                      (k++ * 47) % 60);
+                      xml_escape(n.name).c_str(), static_cast<unsigned long long>(n.total), 100.0 * static_cast<double>(n.total) / total,
+                      ms(n.total), x, y, w, row - 1, level == 0 ? 20u : (k++ * 47) % 60);
         o << buf;
-        if (w > 40) o << "<text x='" << x + 2 << "' y='" << base_y - row + 13 << "'>" << xml_escape(f->name.substr(0, static_cast<size_t>(w / 7))) << "</text>";
+        if (w > 40) o << "<text x='" << x + 2 << "' y='" << y + 13 << "'>" << xml_escape(n.name.substr(0, static_cast<size_t>(w / 7))) << "</text>";
         o << "</g>\n";
-        x += w;
-    }
+        for (const auto &[key, ch] : n.children) {
+            self(self, ch, x, level + 1);
+            x += width * static_cast<double>(ch.total) / total;
+        }
+    };
+    draw(draw, top, 0, 0);
     o << "</svg>\n";
     return o.str();
 }
@@ -131,8 +165,14 @@ std::string write_coverage_files(const std::string &dir, const Coverage &c, cons
     write_text(dir + "/coverage.info", lcov_tracefile(c, test_name));
     write_text(dir + "/coverage.json", coverage_json(c).dump(1) + "\n");
     const std::string root = fs::path(c.image.substr(0, c.image.find(' '))).filename().string();
-    write_text(dir + "/profile.folded", folded_profile(c, root));
-    write_text(dir + "/profile.svg", flame_svg(c, root, instruction_ns));
+    write_text(dir + "/profile.folded", folded_profile(c, root, false));
+    write_text(dir + "/profile.svg", flame_svg(c, root, instruction_ns, false));
+    std::error_code ec;
+    for (const char *f : {"profile_worst.folded", "profile_worst.svg"}) fs::remove(dir + "/" + f, ec);
+    if (!c.focus.empty()) {
+        write_text(dir + "/profile_worst.folded", folded_profile(c, root, true));
+        write_text(dir + "/profile_worst.svg", flame_svg(c, root, instruction_ns, true));
+    }
     return html ? run_genhtml(dir, test_name) : std::string();
 }
 

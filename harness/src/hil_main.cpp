@@ -124,6 +124,7 @@ std::string parse_param(const std::string &text, std::string &name, double &valu
 struct RunOptions {
     std::string case_path, out, image_override;
     bool quiet = false, null_plant = false, no_record = false, coverage = false, no_coverage_html = false;
+    std::string profile_function;  // --profile-function (implies --coverage)
     CaseOptions case_options;
     unsigned gdb_port = 0, instruction_ns = 0;
     std::vector<std::string> params;  // NAME=VALUE, each checked by parse_param
@@ -193,7 +194,7 @@ int cmd_run(const RunOptions &o) {
     c.null_plant = o.null_plant;
     c.record = !o.no_record;
     c.gdb_port = o.gdb_port;
-    c.coverage = c.coverage || o.coverage;
+    c.coverage = c.coverage || o.coverage || !o.profile_function.empty();
     for (const std::string &text : o.params) {
         std::string name;
         double value = 0;
@@ -218,7 +219,7 @@ int cmd_run(const RunOptions &o) {
         else fs::copy_file(file, out + "/" + copy, fs::copy_options::overwrite_existing, ec);
     }
     for (const char *f : {"metrics.json", "verdict.json", "junit.xml", "status.json", "coverage.raw", "coverage.info", "coverage.json",
-                          "profile.folded", "profile.svg", "coverage_html.log"})
+                          "profile.folded", "profile.svg", "profile_worst.folded", "profile_worst.svg", "coverage_html.log"})
         fs::remove(out + "/" + f, ec);
     fs::remove_all(out + "/coverage_html", ec);
     const std::string image_path = !o.image_override.empty() ? o.image_override : (!c.image.empty() ? c.image : inst.firmware);
@@ -238,6 +239,28 @@ int cmd_run(const RunOptions &o) {
         write_error_verdict(out, c, why);
         return kHarnessError;
     }
+    if (c.coverage) {
+        try {
+            c.switch_helpers = switch_helpers(image_path);
+        } catch (const InputError &e) {
+            std::fprintf(stderr, "hil: coverage: %s\n", e.what());
+            write_error_verdict(out, c, std::string("coverage: ") + e.what());
+            return kHarnessError;
+        }
+    }
+    if (!o.profile_function.empty()) {
+        try {
+            c.profile_function = o.profile_function;
+            const size_t dots = o.profile_function.find("..");
+            c.profile_entry = function_entry(image_path, o.profile_function.substr(0, dots));
+            if (dots != std::string::npos) c.profile_until = function_entry(image_path, o.profile_function.substr(dots + 2));
+        } catch (const InputError &e) {
+            const std::string why = std::string("--profile-function: ") + e.what();
+            std::fprintf(stderr, "hil: %s\n", why.c_str());
+            write_error_verdict(out, c, why);
+            return kHarnessError;
+        }
+    }
     c.image = image_path;  // what ran (and what gdb should load for --gdb)
     RunOutcome run = run_emulator(inst, c, image, out);
     if (run.ok && c.record) {
@@ -250,7 +273,7 @@ int cmd_run(const RunOptions &o) {
     }
     if (c.coverage) {
         try {
-            const Coverage cov = map_coverage(image_path, read_raw_coverage(out + "/coverage.raw"));
+            const Coverage cov = map_coverage(image_path, read_raw_coverage(out + "/coverage.raw"), c.profile_function);
             const std::string html = write_coverage_files(out, cov, c.name, c.instruction_ns, !o.no_coverage_html);
             CoverageSummary s;
             coverage_summary(cov, "", "", s);
@@ -497,6 +520,12 @@ void add_commands(CLI::App &hil, Action &chosen) {
                   "record which instructions and branches of the image ran (a QEMU TCG plugin;\n"
                   "the run is unchanged): coverage.info (lcov), coverage.json, coverage_html/,\n"
                   "profile.folded and profile.svg in the bundle; needs the ELF");
+    cmd->add_option("--profile-function", run->profile_function,
+                    "with coverage (implied): profile the worst activation of this function apart\n"
+                    "(the one with the most instructions, its callees and interrupts included):\n"
+                    "profile_worst.folded and profile_worst.svg. FROM..TO: from each entry of FROM\n"
+                    "to the next entry of TO (the flight firmware's period: begin_period..end_period)")
+        ->type_name("NAME|FROM..TO");
     cmd->add_flag("--no-coverage-html", run->no_coverage_html,
                   "with coverage, no genhtml report (suite and gate make one merged report)");
     cmd->add_option("--instruction-ns", run->instruction_ns, "cost of one guest instruction: 32 (nominal 48 MHz), 64, 128, 256")

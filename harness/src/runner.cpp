@@ -16,12 +16,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
 #include "children.hpp"
+#include "coverage.hpp"  // exception_entries
 #include "link_protocol.hpp"
 
 namespace hil {
@@ -162,8 +164,32 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
     std::vector<std::string> args = {inst.qemu, "-M", machine, "-kernel", image_path, "-icount", icount,
                                      "-nographic", "-nodefaults", "-monitor", "none", "-serial", "none"};
     // The coverage plugin only counts (emulator/plugins/hil_coverage.c): the run is the same run.
-    if (c.coverage)
-        args.insert(args.end(), {"-plugin", qemu_opt_value(inst.coverage_plugin) + ",out=" + qemu_opt_value(dir + "/coverage.raw")});
+    // Its call paths take an exception entry from the vector table's handlers.
+    if (c.coverage) {
+        std::string plugin = qemu_opt_value(inst.coverage_plugin) + ",out=" + qemu_opt_value(dir + "/coverage.raw");
+        char hex[24];
+        std::string handlers;
+        for (const uint64_t a : exception_entries(image.flash)) {
+            std::snprintf(hex, sizeof hex, "%llx", static_cast<unsigned long long>(a));
+            handlers += (handlers.empty() ? "" : ":") + std::string(hex);
+        }
+        if (!handlers.empty()) plugin += ",handlers=" + handlers;
+        std::string jumps;
+        for (const uint64_t a : c.switch_helpers) {
+            std::snprintf(hex, sizeof hex, "%llx", static_cast<unsigned long long>(a));
+            jumps += (jumps.empty() ? "" : ":") + std::string(hex);
+        }
+        if (!jumps.empty()) plugin += ",jumps=" + jumps;
+        if (c.profile_entry) {
+            std::snprintf(hex, sizeof hex, "%llx", static_cast<unsigned long long>(c.profile_entry));
+            plugin += ",focus=" + std::string(hex);
+        }
+        if (c.profile_until) {
+            std::snprintf(hex, sizeof hex, "%llx", static_cast<unsigned long long>(c.profile_until));
+            plugin += ",until=" + std::string(hex);
+        }
+        args.insert(args.end(), {"-plugin", plugin});
+    }
     if (c.gdb_port) {  // loopback only: nothing the bench opens listens beyond this machine
         args.insert(args.end(), {"-gdb", "tcp:127.0.0.1:" + std::to_string(c.gdb_port), "-S"});
         std::printf("hil: QEMU waits for gdb: gdb-multiarch %s -ex 'target remote 127.0.0.1:%u'\n",
