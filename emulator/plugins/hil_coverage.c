@@ -131,6 +131,16 @@ static int active;                 /* a focus activation is running */
 static unsigned focus_depth;       /* without until: the frames index of the running activation */
 static uint64_t epoch, activations, cur_insns, worst_insns, worst_epoch;
 
+/* calloc that ends the run rather than continue with a lost record */
+static void *zalloc(size_t size)
+{
+    void *p = calloc(1, size);
+    if (!p) {
+        abort();
+    }
+    return p;
+}
+
 static unsigned bucket(uint64_t a) { return (unsigned)((a >> 1) * 2654435761u) % BUCKETS; }
 
 static uint16_t halfword(const void *p)
@@ -152,10 +162,7 @@ static int listed(const uint64_t *list, unsigned n, uint64_t a)
 
 static struct node *node_new(struct node *parent, uint64_t entry, char kind)
 {
-    struct node *n = calloc(1, sizeof *n);
-    if (!n) {
-        abort();
-    }
+    struct node *n = zalloc(sizeof *n);
     n->id = n_nodes++;
     n->parent = parent;
     n->entry = entry;
@@ -305,10 +312,7 @@ static void paths_exec(struct tb_rec *r)
             }
         }
         if (!c) {
-            c = calloc(1, sizeof *c);
-            if (!c) {
-                abort();
-            }
+            c = zalloc(sizeof *c);
             c->node = n;
             c->tb = r;
             c->chain = counts[b];
@@ -371,10 +375,7 @@ static struct tb_rec *tb_record(uint64_t start, uint64_t end)
             return r;
         }
     }
-    r = calloc(1, sizeof *r);
-    if (!r) {
-        abort();
-    }
+    r = zalloc(sizeof *r);
     r->start = start;
     r->end = end;
     r->chain = tbs[b];
@@ -392,10 +393,7 @@ static struct store_rec *store_record(uint64_t insn)
             return s;
         }
     }
-    s = calloc(1, sizeof *s);
-    if (!s) {
-        abort();
-    }
+    s = zalloc(sizeof *s);
     s->insn = insn;
     s->lowest = UINT64_MAX;
     s->chain = stores[b];
