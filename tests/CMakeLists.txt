@@ -98,6 +98,8 @@ add_test(NAME rc.sbus_channel_held_never_steps
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/cases/rc_sbus_channel_held.yaml;--image;${RC_IMAGE};--out;${TEST_OUT}/rc_sbus_channel_held"
           -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL rise_time_s" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
 set_tests_properties(rc.sbus_channel_held_never_steps PROPERTIES LABELS "board;rc")
+# SBUS failsafe flags from 6 s: the firmware flies the stick's centre (0 rad), not the last value.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/cases/rc_sbus_failsafe.yaml IMAGE ${RC_IMAGE} NAME rc.sbus_failsafe_to_centre)
 # The crash record of a HardFault (a bus error on I2C1): cause 3 and a stacked PC inside
 # the I2C driver, looked up in the ELF's symbols.
 find_program(ARM_NM arm-none-eabi-nm REQUIRED)

@@ -60,6 +60,7 @@ const std::vector<InputKey> &input_keys() {
         {"pins", "", 0, 0, "rc pwm: the channels' pins, channel 1 first"},
         {"channels", "", 0, 0, "rc: channel number -> us, {points: [[t_s, us], ...]} or {reference: {range_rad: [lo, hi]}}"},
         {"frame_interval_ms", "ms", 1, 100, "rc: one frame this often (default sbus 7, crsf 4, ppm 22.5, pwm 20)"},
+        {"failsafe_s", "s", 0, 3600, "rc sbus: [from, to]: the frames starting then carry the frame-lost and failsafe flags"},
     };
     return keys;
 }
@@ -86,7 +87,7 @@ const std::vector<EntryKind> &entry_kinds() {
         {"send", {"at_s", "usart"}, {"text", "bytes"}},
         {"expect", {"usart", "expect", "send"}, {"delay_s"}},
         {"i2c_master", {"at_s", "i2c_master", "address"}, {"write", "read", "bus_hz", "address_bits", "stretch_timeout_s"}},
-        {"rc", {"at_s", "rc"}, {"usart", "pin", "pins", "channels", "frame_interval_ms", "until_s"}},
+        {"rc", {"at_s", "rc"}, {"usart", "pin", "pins", "channels", "frame_interval_ms", "until_s", "failsafe_s"}},
     };
     return kinds;
 }
@@ -318,6 +319,15 @@ private:
                            " (a longer frame_interval_ms or a shorter until_s)");
         std::ostringstream what;
         what << "rc " << name << " every " << interval_ms << " ms until " << seconds_text(until_s);
+        int64_t failsafe_from = 0, failsafe_to = 0;  // SBUS: the frames starting in [from, to) flag failsafe
+        if (const YAML::Node fs = n["failsafe_s"]) {
+            if (name != "sbus") r_.fail(fs, "'failsafe_s' is SBUS's (its flags byte)");
+            if (!fs.IsSequence() || fs.size() != 2) r_.fail(fs, "'failsafe_s' is [from, to] in seconds");
+            const double from = r_.number(fs[0], "failsafe_s", 0, c_.duration_s), to = r_.number(fs[1], "failsafe_s", 0, c_.duration_s);
+            if (!(to > from)) r_.fail(fs, "'failsafe_s' is [from, to] with from < to");
+            failsafe_from = ns_from_seconds(from);
+            failsafe_to = ns_from_seconds(to);
+        }
         if (spec->serial) {
             const unsigned u = usart_number(n["usart"], true);
             const std::string un = "usart" + std::to_string(u);
@@ -340,11 +350,15 @@ private:
             }
             const std::vector<RcChannel> ch = load_rc_channels(r_, n["channels"], spec->channels, c_);
             what << " into " << un << " RX (" << p.rx.name() << ")";
+            if (failsafe_to > failsafe_from)
+                what << ", failsafe from " << seconds_text(static_cast<double>(failsafe_from) / 1e9) << " to "
+                     << seconds_text(static_cast<double>(failsafe_to) / 1e9);
             for (int64_t t : frames) {
                 SerialSend s;
                 s.usart = u;
                 s.at_ns = t;
-                s.bytes = rc_serial_frame(name, ch, static_cast<double>(t) / 1e9, c_);
+                const bool failsafe = t >= failsafe_from && t < failsafe_to;
+                s.bytes = rc_serial_frame(name, ch, static_cast<double>(t) / 1e9, c_, failsafe ? rc::kSbusFailsafe | rc::kSbusFrameLost : 0);
                 if (t == frames.front()) s.what = what.str();  // one input event; the driver logs no empty what
                 c_.inputs.sends.push_back(std::move(s));
             }

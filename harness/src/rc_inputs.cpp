@@ -122,11 +122,12 @@ std::vector<int64_t> rc_frame_times(int64_t start_ns, int64_t stop_ns, int64_t i
     return t;
 }
 
-std::vector<uint8_t> rc_serial_frame(const std::string &protocol, const std::vector<RcChannel> &channels, double t_s, const Case &c) {
+std::vector<uint8_t> rc_serial_frame(const std::string &protocol, const std::vector<RcChannel> &channels, double t_s, const Case &c,
+                                     uint8_t sbus_flags) {
     rc::Channels values{};
     for (size_t i = 0; i < rc::kChannels && i < channels.size(); ++i) values[i] = rc::value_from_us(rc_channel_us(channels[i], t_s, c));
     if (protocol == "sbus") {
-        const auto f = rc::sbus_frame(values, 0);
+        const auto f = rc::sbus_frame(values, sbus_flags);
         return {f.begin(), f.end()};
     }
     const auto f = rc::crsf_rc_frame(values);
@@ -173,7 +174,8 @@ std::string rc_schema_markdown() {
       << "), `{points: [[t_s, us], ...]}` (a stick moved linearly between points, held before the first and after the last; "
          "a repeated time is a step), or `{reference: {range_rad: [lo, hi]}}`: the case's reference (the set-points the link "
          "would send) with lo at 1000 us and hi at 2000 us (every set-point within). A channel not given is 1500 us. SBUS and "
-         "CRSF carry 11-bit values, us = 880 + 0.625 v (172 = 988 us, 992 = 1500 us, 1811 = 2012 us). The action is one `input` "
+         "CRSF carry 11-bit values, us = 880 + 0.625 v (172 = 988 us, 992 = 1500 us, 1811 = 2012 us). SBUS `failsafe_s: [from, to]`: the frames "
+         "starting in [from, to) carry the frame-lost and failsafe flags (a receiver that lost its transmitter). The action is one `input` "
          "event; the serial protocols take the USART's RX for themselves (no other bytes, no baud in serial_ports).\n";
     return o.str();
 }

@@ -45,7 +45,9 @@ double rc_channel_us(const RcChannel &ch, double t_s, const Case &c);
 // The frames' start times from start_ns, one every interval_ns, before stop_ns.
 std::vector<int64_t> rc_frame_times(int64_t start_ns, int64_t stop_ns, int64_t interval_ns);
 // The bytes of one SBUS or CRSF frame with the channels' values at t_s.
-std::vector<uint8_t> rc_serial_frame(const std::string &protocol, const std::vector<RcChannel> &channels, double t_s, const Case &c);
+// SBUS's flags byte: `sbus_flags` (rc::kSbusFailsafe ...); CRSF has none.
+std::vector<uint8_t> rc_serial_frame(const std::string &protocol, const std::vector<RcChannel> &channels, double t_s, const Case &c,
+                                     uint8_t sbus_flags = 0);
 // The PPM train's edges (rising, falling, ...): each frame 9 marks, channel k the time from mark k's rising edge to mark k+1's.
 std::vector<int64_t> rc_ppm_edges(const std::vector<RcChannel> &channels, const std::vector<int64_t> &frames, const Case &c);
 // One PWM channel pin's edges: a pulse of the channel's width at each frame's start.

@@ -101,6 +101,16 @@ TEST(RcInputs, SbusFramesCarryTheReferenceOnItsChannel) {
     EXPECT_EQ(after[2], 992);    // a channel not given: 1500 us
 }
 
+TEST(RcInputs, SbusFailsafeFlagsOnlyInTheirWindow) {
+    const Case c = parse("board: paper-rig-rc-sbus\ninputs:\n  - {at_s: 0, rc: sbus, usart: usart2, frame_interval_ms: 10, failsafe_s: [0.5, 0.6]}\n");
+    ASSERT_EQ(c.inputs.sends.size(), 100u);
+    EXPECT_EQ(c.inputs.sends[49].bytes[23], 0x00);
+    EXPECT_EQ(c.inputs.sends[50].bytes[23], rc::kSbusFailsafe | rc::kSbusFrameLost);
+    EXPECT_EQ(c.inputs.sends[59].bytes[23], rc::kSbusFailsafe | rc::kSbusFrameLost);
+    EXPECT_EQ(c.inputs.sends[60].bytes[23], 0x00);
+    EXPECT_TRUE(has(error("link: false\ninputs:\n  - {at_s: 0, rc: ppm, pin: PA0, failsafe_s: [0.1, 0.2]}\n"), ":5: 'failsafe_s' is SBUS's"));
+}
+
 TEST(RcInputs, PpmAndPwmEdgesAreTheChannelsWidths) {
     const Case c = parse(
         "link: false\ninputs:\n  - {at_s: 0.01, rc: ppm, pin: PA0, channels: {1: 1000, 2: {points: [[0, 1100], [0.5, 1100], [0.5, 1900]]}}}\n"
