@@ -64,13 +64,18 @@ lines = ["# Tuning study: the CNF and the PD each tuned by `hil tune`, against t
          f"{OVERSHOOT_PCT:g} %. Search space (the box; the printed gains lie inside it):", "",
          "- CNF: " + ", ".join(f"{n} in [{lo:g}, {hi:g}]" for n, lo, hi in CNF_SPACE),
          "- PD: " + ", ".join(f"{n} in [{lo:g}, {hi:g}]" for n, lo, hi in PD_SPACE), "",
-         "The paper's Fig. 8 claim: the PD with the CNF's overshoot takes over twice as long to settle.", ""]
+         "The paper's Fig. 8 claim: the PD with the CNF's overshoot takes over twice as long to settle.",
+         "COBYLA is a local method and the budget is small for five gains: the claim is judged on the best "
+         "each search found (`start_runs` in each tune.json says why each start stopped), not on a proven optimum.", ""]
 ok = True
 for plant, cnf_case, pd_case in [("Bullet rig (paper-450)", cnf_rig, pd_rig), ("paper's model (7)", cnf_model, pd_model)]:
     tag = "rig" if "rig" in plant else "model"
     printed = run(cnf_case, f"{out}/{tag}_cnf_printed")
     cnf_summary, cnf, cnf_cmd = tune(cnf_case, CNF_SPACE, f"{out}/{tag}_cnf_tune")
     pd_summary, pd, pd_cmd = tune(pd_case, PD_SPACE, f"{out}/{tag}_pd_tune")
+    def found(summary):
+        b = summary["best"]
+        return f"start {b['start']} evaluation {b['evaluation']}" if b else "none"
     lines += [f"## {plant}", "", "| law | gains | evaluations (feasible) | " + " | ".join(KEYS) + " |",
               "|---" * (len(KEYS) + 3) + "|"]
     rows = [("CNF printed", "kp 0.1, kdu 0.01, kdd 0.1, beta 35, gamma 0.785", "1", printed),
@@ -80,7 +85,8 @@ for plant, cnf_case, pd_case in [("Bullet rig (paper-450)", cnf_rig, pd_rig), ("
         lines.append(f"| {law} | {g} | {n} | " + " | ".join(fmt(m[k]) if m else "-" for k in KEYS) + " |")
     lines += ["", f"- commands: `hil tune {cnf_cmd}` and `hil tune {pd_cmd}`",
               f"- tables of every evaluation: `{tag}_cnf_tune/evaluations.csv`, `{tag}_pd_tune/evaluations.csv`; "
-              f"the best as cases: `{tag}_cnf_tune/best.yaml`, `{tag}_pd_tune/best.yaml`"]
+              f"the best as cases: `{tag}_cnf_tune/best.yaml`, `{tag}_pd_tune/best.yaml` (found at: CNF "
+              f"{found(cnf_summary)}, PD {found(pd_summary)})"]
     if cnf and pd and cnf["settling_time_s"] and pd["settling_time_s"]:
         ratio = pd["settling_time_s"] / cnf["settling_time_s"]
         verdict = "holds" if ratio > 2 else "does not hold"
