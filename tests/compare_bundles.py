@@ -18,7 +18,8 @@
 What legitimately differs between the two recordings is taken out before comparing, and
 nothing else: the source, build and output folders (absolute paths in run.json and the
 logs) become <SRC>, <BUILD> and <OUT>, and run.json's parent_pid (the pid of the hil run
-that spawned QEMU) is dropped, and so is the wall time on hil run's closing line. A run that is cut at the timeout counts as a difference.
+that spawned QEMU) is dropped, and so is the wall time on hil run's closing line; between two
+build folders, also the image digest hil run prints (an ELF holds its build folder). A run that is cut at the timeout counts as a difference.
 """
 import argparse
 import json
@@ -34,6 +35,9 @@ VOLATILE = [
     (re.compile(rb'"parent_pid": *[0-9]+,?'), b''),
     (re.compile(rb' in [0-9.]+ s wall \([0-9.]+x real time\)'), b' in <WALL>'),  # hil run's closing line
 ]
+# An ELF holds the folders it was built in (DWARF), so the same sources built in another folder
+# hash differently: with two build folders, the image digest hil run prints is left out.
+IMAGE_DIGEST = (re.compile(rb'(: image \S+ \(\w+, [0-9]+ bytes, )sha256 [0-9a-f]+\.\.\.\)'), rb'\1sha256 <IMAGE>)')
 TEXT_SUFFIXES = ('.json', '.yaml', '.yml', '.tsv', '.csv', '.txt', '.xml', '.html', '.svg', '.log', '.vcd',
                  '.info', '.md', '_rc', '_stdout', '_stderr')
 
@@ -121,13 +125,13 @@ def record(args):
     print(f'recorded {len(ran)} runs in {out}')
 
 
-def normalised(path, roots):
+def normalised(path, roots, volatile):
     with open(path, 'rb') as f:
         data = f.read()
     if path.endswith(TEXT_SUFFIXES) or os.path.basename(path) in ('_rc', '_stdout', '_stderr'):
         for root, token in roots:  # the longest first, so a folder inside another is replaced whole
             data = data.replace(root.encode(), token)
-        for pattern, repl in VOLATILE:
+        for pattern, repl in volatile:
             data = pattern.sub(repl, data)
     return data
 
@@ -155,6 +159,7 @@ def compare(args):
     ma, roots_a = load_manifest(args.a)
     mb, roots_b = load_manifest(args.b)
     ignore = re.compile(args.ignore_test) if args.ignore_test else None
+    volatile = VOLATILE + ([IMAGE_DIGEST] if ma['build'] != mb['build'] else [])
     diffs, same_files, compared_tests = [], 0, 0
     ta, tb = set(ma['tests']), set(mb['tests'])
     for name in sorted(ta ^ tb):
@@ -169,7 +174,7 @@ def compare(args):
         for rel in sorted(la ^ lb):
             diffs.append(f'{name}/{rel}: only in {args.a if rel in la else args.b}')
         for rel in sorted(la & lb):
-            if normalised(os.path.join(fa, rel), roots_a) != normalised(os.path.join(fb, rel), roots_b):
+            if normalised(os.path.join(fa, rel), roots_a, volatile) != normalised(os.path.join(fb, rel), roots_b, volatile):
                 diffs.append(f'{name}/{rel}: differs (compare {os.path.join(fa, rel)} {os.path.join(fb, rel)})')
             else:
                 same_files += 1
