@@ -33,14 +33,16 @@
  *    entry (B1.5.6): a frame of its own that keeps the TB before it; the handler level's
  *    return is the exception return, after which the next TB is judged as the successor of
  *    the interrupted TB (so a call whose callee had not started yet still pushes; tail-chained
- *    handlers each get a frame).
+ *    handlers each get a frame);
+ *  - a TB at the reset handler (reset=) that is not its predecessor's static successor is a reset:
+ *    every frame but the reset path's goes, and a focus activation it cuts short is abandoned.
  * Per call path and TB: executions; per call path: the lowest SP-relative store made while it
  * was the innermost (its measured stack depth). With focus=ADDR, each activation of the
  * function at ADDR (from its entry to its return, its callees and the interrupts taken inside
  * included) is counted apart and the one with the most instructions is kept: the worst period.
  *
  * Arguments: out=FILE (required): written at exit, sorted by address, so the same run
- * gives the same file; handlers=HEX:HEX:... (exception entries); jumps=HEX:... (switch helpers);
+ * gives the same file; handlers=HEX:HEX:... (exception entries); reset=HEX; jumps=HEX:... (switch helpers);
  * focus=HEX; until=HEX (with focus:
  * an activation runs from focus's entry to the next entry of the function at until, a period
  * that two calls mark, such as begin_period ... end_period).
@@ -117,6 +119,8 @@ static char *out_path;
 static uint64_t handlers[MAX_HANDLERS], jumps[MAX_HANDLERS];
 static unsigned n_handlers, n_jumps;
 static uint64_t focus;             /* 0: none */
+static uint64_t reset_entry;       /* the reset vector's handler: a reset starts the call paths anew */
+static uint64_t resets, abandoned; /* resets seen; focus activations a reset cut short (not judged) */
 static struct frame frames[MAX_DEPTH];
 static unsigned depth;             /* frames[0] is the reset path, never popped */
 static uint64_t phantom;           /* frames pushed beyond MAX_DEPTH, popped first */
@@ -250,6 +254,17 @@ static void flow(struct tb_rec *p, struct tb_rec *r)
         } else if (p->flow == FLOW_RETURN) {
             phantom--;
         }
+        return;
+    }
+    if (reset_entry && r->start == reset_entry && !(p->flow != FLOW_RETURN && p->static_next == r->start)) {
+        resets++;                  /* a reset (NRST, a watchdog, SYSRESETREQ): no frame survives it */
+        if (active) {
+            abandoned++;
+            active = 0;
+            focus_depth = 0;
+        }
+        depth = 1;
+        phantom = 0;
         return;
     }
     if (listed(handlers, n_handlers, r->start) && !(p->flow != FLOW_RETURN && p->static_next == r->start)) {
@@ -506,7 +521,7 @@ static int by_count(const void *a, const void *b)
 }
 
 /* cn ID PARENT ENTRY KIND LOWEST; cp NODE START END EXECS WORST; cw FOCUS ACTIVATIONS WORST_INSNS;
- * cs UNMATCHED_RETURNS OVERFLOWS EXCEPTIONS */
+ * cs UNMATCHED_RETURNS OVERFLOWS EXCEPTIONS RESETS ABANDONED */
 static void write_paths(FILE *f)
 {
     size_t n = 0, i;
@@ -543,7 +558,8 @@ static void write_paths(FILE *f)
     if (focus) {
         fprintf(f, "cw %08" PRIx64 " %" PRIu64 " %" PRIu64 "\n", focus, activations, worst_insns);
     }
-    fprintf(f, "cs %" PRIu64 " %" PRIu64 " %" PRIu64 "\n", unmatched_returns, overflows, exceptions);
+    fprintf(f, "cs %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 "\n", unmatched_returns, overflows, exceptions,
+            resets, abandoned);
 }
 
 static void at_exit(qemu_plugin_id_t id, void *udata)
@@ -633,6 +649,13 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
             if (!address_list(argv[i] + 6, jumps, &n_jumps, "jumps")) {
                 return -1;
             }
+        } else if (strncmp(argv[i], "reset=", 6) == 0) {
+            char *end;
+            reset_entry = strtoull(argv[i] + 6, &end, 16) & ~1ull;
+            if (end == argv[i] + 6 || *end) {
+                fprintf(stderr, "hil_coverage: reset= takes a hex address\n");
+                return -1;
+            }
         } else if (strncmp(argv[i], "until=", 6) == 0) {
             char *end;
             until = strtoull(argv[i] + 6, &end, 16) & ~1ull;
@@ -648,7 +671,7 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
                 return -1;
             }
         } else {
-            fprintf(stderr, "hil_coverage: unknown argument '%s' (takes out=FILE, handlers=HEX:..., jumps=HEX:..., focus=HEX, until=HEX)\n", argv[i]);
+            fprintf(stderr, "hil_coverage: unknown argument '%s' (takes out=FILE, handlers=HEX:..., reset=HEX, jumps=HEX:..., focus=HEX, until=HEX)\n", argv[i]);
             return -1;
         }
     }

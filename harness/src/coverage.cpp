@@ -66,7 +66,7 @@ RawCoverage read_raw_coverage(const std::string &path) {
         } else if (tag == "cw") {
             if (!(s >> std::hex >> raw.focus >> std::dec >> raw.focus_activations >> raw.focus_worst_instructions)) fail();
         } else if (tag == "cs") {
-            if (!(s >> std::dec >> raw.unmatched_returns >> raw.stack_overflows >> raw.exceptions)) fail();
+            if (!(s >> std::dec >> raw.unmatched_returns >> raw.stack_overflows >> raw.exceptions >> raw.resets >> raw.focus_abandoned)) fail();
         } else if (tag == "end") {
             ended = true;
         } else {
@@ -219,7 +219,8 @@ json coverage_json(const Coverage &c) {
               {"stack", {{"top", c.stack_top}, {"bottom", c.stack_bottom}, {"deepest_bytes", c.stack_deepest_bytes}, {"deepest_in", c.stack_deepest_in}}},
               {"files", json::object()}, {"function_list", json::array()},
               {"call_paths", json::array()}, {"unmatched_returns", c.unmatched_returns},
-              {"focus", {{"function", c.focus}, {"activations", c.focus_activations}, {"worst_instructions", c.focus_worst_instructions}}}};
+              {"focus", {{"function", c.focus}, {"activations", c.focus_activations}, {"abandoned", c.focus_abandoned},
+                         {"worst_instructions", c.focus_worst_instructions}}}};
     for (const auto &p : c.call_paths)
         j["call_paths"].push_back({{"frames", p.frames}, {"instructions", p.instructions}, {"worst_instructions", p.worst_instructions},
                                    {"stack_bytes", p.stack_bytes}});
@@ -279,6 +280,7 @@ Coverage coverage_from_json(const json &j) {
         c.unmatched_returns = j.at("unmatched_returns").get<uint64_t>();
         c.focus = j.at("focus").at("function").get<std::string>();
         c.focus_activations = j.at("focus").at("activations").get<uint64_t>();
+        c.focus_abandoned = j.at("focus").at("abandoned").get<uint64_t>();
         c.focus_worst_instructions = j.at("focus").at("worst_instructions").get<uint64_t>();
         return c;
     } catch (const json::exception &e) {
@@ -323,6 +325,7 @@ Coverage merge_coverage(const std::vector<Coverage> &runs) {
     for (const auto &c : runs) {
         m.unmatched_returns += c.unmatched_returns;
         m.focus_activations += c.focus_activations;
+        m.focus_abandoned += c.focus_abandoned;
         if (!c.focus.empty() && (!worst || c.focus_worst_instructions > worst->focus_worst_instructions)) worst = &c;
         for (const auto &p : c.call_paths) {
             CallPath &q = paths[p.frames];

@@ -31,7 +31,7 @@ struct RawCoverage {
     std::vector<PathNode> nodes;
     std::vector<PathCount> path_counts;
     uint64_t focus = 0, focus_activations = 0, focus_worst_instructions = 0;  // focus 0: none asked
-    uint64_t unmatched_returns = 0, stack_overflows = 0, exceptions = 0;
+    uint64_t unmatched_returns = 0, stack_overflows = 0, exceptions = 0, resets = 0, focus_abandoned = 0;
 };
 // Throws InputError naming the file and line of anything it does not expect (a run killed
 // before QEMU's exit leaves no "end" line).
@@ -87,6 +87,7 @@ struct Coverage {
     std::vector<CallPath> call_paths;    // sorted by frames
     std::string focus;                   // the function whose worst activation is profiled ("" none)
     uint64_t focus_activations = 0, focus_worst_instructions = 0;
+    uint64_t focus_abandoned = 0;        // activations a reset cut short (not judged)
     uint64_t unmatched_returns = 0;      // returns the shadow stack could not pair with a call
 };
 
@@ -95,9 +96,10 @@ struct Coverage {
 Coverage map_coverage(const std::string &elf_path, const RawCoverage &raw, const std::string &focus_name = "");
 
 // What the plugin needs of the image: the exception handlers' entries (the vector table's
-// words 1.. that point into the image's code) and a function's entry by name (demangled
+// words 2.. that point into the image's code), the reset handler's and a function's entry by name (demangled
 // without parameters, or as linked); throws InputError naming the functions it knows if none.
 std::vector<uint64_t> exception_entries(const std::vector<uint8_t> &flash);
+uint64_t reset_entry(const std::vector<uint8_t> &flash);  // vector 1's handler; 0 if none in the image
 uint64_t function_entry(const std::string &elf_path, const std::string &name);
 // GCC's Thumb-1 switch helpers in the image (__gnu_thumb1_case_sqi, _uqi, _shi, _uhi, _si):
 // called by BL, they return to the computed case, not to their return address.

@@ -390,23 +390,31 @@ Coverage map_coverage(const std::string &elf_path, const RawCoverage &raw, const
     map_call_paths(code, raw, cov);
     if (raw.focus) cov.focus = focus_name.empty() ? function_name_at(code, flash_address(raw.focus)) : focus_name;
     cov.focus_activations = raw.focus_activations;
+    cov.focus_abandoned = raw.focus_abandoned;
     cov.focus_worst_instructions = raw.focus_worst_instructions;
     return cov;
 }
 
+// Vector i of the table at the start of flash (RM0091 11.1.3; ARMv6-M ARM B1.5.3: word 0 the
+// initial SP, 1 reset, 2-15 the system exceptions, 16-47 the STM32F072's 32 IRQs) if it is a
+// Thumb address in the image; 0 if not.
+static uint64_t vector_entry(const std::vector<uint8_t> &flash, size_t i) {
+    if (4 * i + 4 > flash.size()) return 0;
+    const uint64_t w = static_cast<uint64_t>(flash[4 * i]) | static_cast<uint64_t>(flash[4 * i + 1]) << 8 |
+                       static_cast<uint64_t>(flash[4 * i + 2]) << 16 | static_cast<uint64_t>(flash[4 * i + 3]) << 24;
+    const uint64_t a = flash_address(w & ~1ull);
+    return (w & 1u) && a >= kFlashBase && a < kFlashBase + flash.size() ? a : 0;
+}
+
 std::vector<uint64_t> exception_entries(const std::vector<uint8_t> &flash) {
-    // The vector table at the start of flash (RM0091 11.1.3; ARMv6-M ARM B1.5.3): word 0 the
-    // initial SP, words 1-15 the system exceptions, 16-47 the STM32F072's 32 IRQs.
     constexpr size_t kVectors = 48;
     std::set<uint64_t> entries;
-    for (size_t i = 1; i < kVectors && 4 * i + 4 <= flash.size(); ++i) {
-        const uint64_t w = static_cast<uint64_t>(flash[4 * i]) | static_cast<uint64_t>(flash[4 * i + 1]) << 8 |
-                           static_cast<uint64_t>(flash[4 * i + 2]) << 16 | static_cast<uint64_t>(flash[4 * i + 3]) << 24;
-        const uint64_t a = flash_address(w & ~1ull);
-        if ((w & 1u) && a >= kFlashBase && a < kFlashBase + flash.size()) entries.insert(a);  // a Thumb address in the image
-    }
+    for (size_t i = 2; i < kVectors; ++i)
+        if (const uint64_t a = vector_entry(flash, i)) entries.insert(a);
     return {entries.begin(), entries.end()};
 }
+
+uint64_t reset_entry(const std::vector<uint8_t> &flash) { return vector_entry(flash, 1); }
 
 std::vector<uint64_t> switch_helpers(const std::string &elf_path) {
     std::vector<uint64_t> out;

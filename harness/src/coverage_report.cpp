@@ -90,7 +90,8 @@ std::string flame_svg(const Coverage &c, const std::string &root, unsigned instr
     std::ostringstream o;
     char buf[1024];
     const std::string what = worst ? "the worst activation of " + c.focus + " (the most instructions, of " +
-                                         std::to_string(c.focus_activations) + ")"
+                                         std::to_string(c.focus_activations) +
+                                         (c.focus_abandoned ? "; " + std::to_string(c.focus_abandoned) + " cut short by a reset, not judged" : "") + ")"
                                    : std::string("the whole run");
     std::snprintf(buf, sizeof buf,
                   "<svg xmlns='http://www.w3.org/2000/svg' width='%.0f' height='%.0f' font-family='monospace' font-size='11'>\n"

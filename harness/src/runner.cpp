@@ -174,6 +174,10 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
             handlers += (handlers.empty() ? "" : ":") + std::string(hex);
         }
         if (!handlers.empty()) plugin += ",handlers=" + handlers;
+        if (const uint64_t reset = reset_entry(image.flash)) {
+            std::snprintf(hex, sizeof hex, "%llx", static_cast<unsigned long long>(reset));
+            plugin += ",reset=" + std::string(hex);
+        }
         std::string jumps;
         for (const uint64_t a : c.switch_helpers) {
             std::snprintf(hex, sizeof hex, "%llx", static_cast<unsigned long long>(a));
