@@ -274,7 +274,7 @@ TEST(RcInputs, NoIdleLineBetweenBackToBackBytes) {
 // An independent decoder on the bench's SBUS wire: the frame of a case, each byte as the
 // bench's transmitter puts it on the pin (UartFrame::wire_bits, 8E2, the line inverted), sampled
 // at 1 MHz and decoded by sigrok-cli's uart decoder (100000 baud, even parity, RX inverted):
-// the same 25 bytes, no parity error. Skipped where sigrok-cli is not installed.
+// the same 25 bytes, no parity error. Skipped where sigrok-cli is not installed (./hilbench setup installs it).
 TEST(RcInputs, SigrokDecodesTheBenchsSbusWire) {
     if (std::system("sigrok-cli --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "sigrok-cli not installed";
     const Case c = parse("board: paper-rig-rc-sbus\ninputs:\n  - {at_s: 0, rc: sbus, usart: usart2, channels: {1: 1000, 2: 2000, 16: 1234}}\n");
