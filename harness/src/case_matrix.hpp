@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "hil/sensor_truth.hpp"  // splitmix64
+#include "hil/sensor_truth.hpp"  // splitmix64 (Steele, Lea, Flood 2014): the draws' hash, as the sensor noise's
 #include "yaml_reader.hpp"
 
 namespace hil {
@@ -72,9 +72,6 @@ struct MatrixInstance {
 // Instance k of the matrix; `base` is the parsed base case (a relative axis's nominal value).
 // Throws InputError naming the axis's line for a path the case does not have.
 MatrixInstance matrix_instance(const Reader &r, const YAML::Node &root, const CaseMatrix &m, size_t k, const Case &base);
-
-// The draws' hash: SplitMix64 (Steele, Lea, Flood 2014), the one the sensor noise uses.
-using hil::splitmix64;
 
 // "pass_fraction", "min", ...: the statistics a campaign criterion may name.
 const std::vector<std::string> &campaign_stat_names();
