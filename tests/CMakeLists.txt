@@ -493,6 +493,11 @@ add_test(NAME coverage.profile_call_paths
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/profile_check.py ${HIL} ${CMAKE_CURRENT_SOURCE_DIR}/emulator/profile_probe.yaml
           ${IMAGES}/profile_probe.elf ${TEST_OUT}/profile_check)
 set_tests_properties(coverage.profile_call_paths PROPERTIES LABELS coverage TIMEOUT 120)
+# Across a HardFault and the reset it ends in: the period cut short is abandoned, not judged.
+add_test(NAME coverage.profile_across_a_reset
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/profile_reset_check.py ${HIL} ${CMAKE_SOURCE_DIR}/cases/fault/hardfault_bus_error.yaml
+          ${TEST_OUT}/profile_reset)
+set_tests_properties(coverage.profile_across_a_reset PROPERTIES LABELS coverage TIMEOUT 120)
 add_test(NAME coverage.probe_names_the_uncovered
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/coverage_probe.yaml;--image;${IMAGES}/coverage_probe.elf;--out;${TEST_OUT}/coverage_probe"
           -DEXPECT_EXIT=1 "-DEXPECT_REGEX=FAIL coverage of function main: branches [0-9.]+ % .*coverage_probe.c:[0-9]+: branch (always|never) taken.*FAIL coverage of function never_called: lines 0.0 % .*coverage_probe.c: lines [0-9, -]+ never executed.*PASS coverage of function counted: lines 100.0 %"
