@@ -614,6 +614,18 @@ static void at_exit(qemu_plugin_id_t id, void *udata)
     free(s);
 }
 
+/* HEX: one non-zero address (the Thumb bit cleared). */
+static int address_arg(const char *p, uint64_t *out, const char *what)
+{
+    char *end;
+    *out = strtoull(p, &end, 16) & ~1ull;
+    if (end == p || *end || !*out) {
+        fprintf(stderr, "hil_coverage: %s= takes a non-zero hex address\n", what);
+        return 0;
+    }
+    return 1;
+}
+
 /* HEX:HEX:...: at most MAX_HANDLERS addresses (the Thumb bit cleared). */
 static int address_list(const char *p, uint64_t *list, unsigned *n, const char *what)
 {
@@ -650,24 +662,15 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
                 return -1;
             }
         } else if (strncmp(argv[i], "reset=", 6) == 0) {
-            char *end;
-            reset_entry = strtoull(argv[i] + 6, &end, 16) & ~1ull;
-            if (end == argv[i] + 6 || *end) {
-                fprintf(stderr, "hil_coverage: reset= takes a hex address\n");
+            if (!address_arg(argv[i] + 6, &reset_entry, "reset")) {
                 return -1;
             }
         } else if (strncmp(argv[i], "until=", 6) == 0) {
-            char *end;
-            until = strtoull(argv[i] + 6, &end, 16) & ~1ull;
-            if (end == argv[i] + 6 || *end || !until) {
-                fprintf(stderr, "hil_coverage: until= takes a hex address\n");
+            if (!address_arg(argv[i] + 6, &until, "until")) {
                 return -1;
             }
         } else if (strncmp(argv[i], "focus=", 6) == 0) {
-            char *end;
-            focus = strtoull(argv[i] + 6, &end, 16) & ~1ull;
-            if (end == argv[i] + 6 || *end || !focus) {
-                fprintf(stderr, "hil_coverage: focus= takes a hex address\n");
+            if (!address_arg(argv[i] + 6, &focus, "focus")) {
                 return -1;
             }
         } else {
