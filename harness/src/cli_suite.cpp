@@ -335,7 +335,8 @@ void add_suite_options(CLI::App &cmd, SuiteOptions &o, const char *default_out) 
     cmd.add_option("--profile-function", o.profile_function,
                    "with coverage (implied): every run profiles the worst activation of this\n"
                    "function apart (hil run --profile-function); the worst of all runs is kept")
-        ->type_name("NAME");
+        ->type_name("NAME")
+        ->check([](const std::string &v) { return v.empty() ? std::string("an empty name") : std::string(); });
     o.out = default_out;
     add_jobs(cmd, o.jobs);
     add_shard(cmd, o.shard);

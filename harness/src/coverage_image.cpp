@@ -442,7 +442,7 @@ uint64_t function_entry(const std::string &elf_path, const std::string &name) {
         for (const auto &[n, a] : by_suffix) which += (which.empty() ? "" : ", ") + n;
         throw InputError(elf_path + ": '" + name + "' names " + std::to_string(by_suffix.size()) + " functions: " + which + " (give the whole name)");
     }
-    throw InputError(elf_path + ": no function named '" + name + "' (its functions: " + known + (known.size() >= 400 ? ", ..." : "") + ")");
+    throw InputError(elf_path + ": no function named '" + name.substr(0, 80) + (name.size() > 80 ? "...'" : "'") + " (its functions: " + known + (known.size() >= 400 ? ", ..." : "") + ")");
 }
 
 }  // namespace hil

@@ -525,7 +525,8 @@ void add_commands(CLI::App &hil, Action &chosen) {
                     "(the one with the most instructions, its callees and interrupts included):\n"
                     "profile_worst.folded and profile_worst.svg. FROM..TO: from each entry of FROM\n"
                     "to the next entry of TO (the flight firmware's period: begin_period..end_period)")
-        ->type_name("NAME|FROM..TO");
+        ->type_name("NAME|FROM..TO")
+        ->check([](const std::string &v) { return v.empty() ? std::string("an empty name") : std::string(); });
     cmd->add_flag("--no-coverage-html", run->no_coverage_html,
                   "with coverage, no genhtml report (suite and gate make one merged report)");
     cmd->add_option("--instruction-ns", run->instruction_ns, "cost of one guest instruction: 32 (nominal 48 MHz), 64, 128, 256")
