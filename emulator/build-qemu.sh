@@ -69,7 +69,7 @@ config HIL_BRIDGE
     bool
 EOF
 echo "arm_ss.add(when: 'CONFIG_STM32F072_RIG', if_true: files('stm32f072_rig.c'))" >> "$src/hw/arm/meson.build"
-echo "specific_ss.add(when: 'CONFIG_HIL_BRIDGE', if_true: files('hil_bridge.c'))" >> "$src/hw/misc/meson.build"
+echo "specific_ss.add(when: 'CONFIG_HIL_BRIDGE', if_true: files('hil_bridge.c', 'hil_fastfwd.c'))" >> "$src/hw/misc/meson.build"
 printf 'CONFIG_STM32F072_RIG=y\n' > "$src/configs/devices/arm-softmmu/hilbench.mak"
 # The dfsg tarball lacks the edk2 blobs that pc-bios/meson.build would unpack.
 sed -i 's/unpack_edk2_blobs = bzip2.found()/unpack_edk2_blobs = false/' "$src/meson.build"

@@ -131,6 +131,21 @@ hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/rtc_pwr.yaml IMAGE ${IMAGES}/r
 # The low-power modes (RM0091 5.3): Stop until the RTC wakeup timer, Standby left by WKUP1, sleep-on-exit.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/lowpower.yaml IMAGE ${IMAGES}/lowpower.elf NAME emulator.lowpower)
 
+# The fast-forward of polling loops (issue 18; emulator/overlay/hw/misc/hil_fastfwd.c). Loops of
+# many instruction forms give their results and SysTick count; most of their instructions are
+# run forward (QEMU's own count, HIL_FFWD_STATS); and every `hil run` test gives the same bundle
+# with --fast-forward=off, where QEMU runs every instruction itself.
+hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/ffwd_forms.yaml IMAGE ${IMAGES}/ffwd_forms.elf NAME emulator.ffwd_forms)
+add_test(NAME ffwd.skips_polling_loops
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/ffwd_share.py ${HIL} ${TEST_OUT}/ffwd_share
+          ${CMAKE_CURRENT_SOURCE_DIR}/emulator/ffwd_forms.yaml ${IMAGES}/ffwd_forms.elf 0.9
+          ${CMAKE_CURRENT_SOURCE_DIR}/emulator/hal_poll.yaml ${IMAGES}/hal_poll.elf 0.9)
+set_tests_properties(ffwd.skips_polling_loops PROPERTIES LABELS emulator TIMEOUT 300)
+add_test(NAME ffwd.bundles_identical_on_and_off
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_bundles.py switch ${CMAKE_BINARY_DIR} ${TEST_OUT}/ffwd_switch
+          --hil-arg=--fast-forward=off)
+set_tests_properties(ffwd.bundles_identical_on_and_off PROPERTIES LABELS "emulator;harness" TIMEOUT 3600)
+
 # The comparators (RM0091 15): thresholds with hysteresis against the DAC, EXTI 21, tD on TIM2 IC4.
 hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/comp.yaml IMAGE ${IMAGES}/comp.elf NAME emulator.comp)
 # I2C1 as a slave (RM0091 26.4.8) towards the bench's bus master, with clock stretching.

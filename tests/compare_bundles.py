@@ -11,6 +11,10 @@
       per difference, 2 when a recording is missing or not one.
   compare_bundles.py check BASELINE BUILD OUT [--ignore-test REGEX]
       record BUILD into OUT, then compare BASELINE with OUT (the ctest test of a refactor).
+  compare_bundles.py switch BUILD OUT --hil-arg=ARG [--hil-arg=ARG ...] [--only REGEX]
+      records BUILD twice, as it is (OUT/default) and with ARGs added to every `hil run`
+      (OUT/switched), and compares the two: a switch that must not change a bundle, such as
+      --fast-forward=off (issue 18 item 3).
   compare_bundles.py selftest BUILD OUT
       that the comparison can fail: one case recorded twice is identical, and a byte
       changed or a file removed in one recording is a difference naming the file.
@@ -106,7 +110,8 @@ def record(args):
         folder = os.path.join(out, name)
         cwd = next((p['value'] for p in t.get('properties', []) if p['name'] == 'WORKING_DIRECTORY'), build)
         try:
-            r = subprocess.run(with_out(argv, os.path.join(folder, 'bundle')), cwd=cwd, capture_output=True,
+            r = subprocess.run(with_out(argv, os.path.join(folder, 'bundle')) + list(args.hil_arg or []), cwd=cwd,
+                               capture_output=True,
                                timeout=args.timeout)
             rc, so, se = str(r.returncode), r.stdout, r.stderr
         except subprocess.TimeoutExpired as e:
@@ -188,7 +193,7 @@ def selftest(args):
     only = r'^emulator\.gpio_inputs$'
     a, b = os.path.join(args.out, 'a'), os.path.join(args.out, 'b')
     for folder in (a, b):
-        record(argparse.Namespace(build=args.build, out=folder, only=only, timeout=300))
+        record(argparse.Namespace(build=args.build, out=folder, only=only, timeout=300, hil_arg=[]))
     ok = True
     if compare(argparse.Namespace(a=a, b=b, ignore_test=None)) != 0:
         print('selftest: two recordings of the same case differ', file=sys.stderr)
@@ -218,6 +223,12 @@ def main():
     r.add_argument('out')
     r.add_argument('--only', help='only the tests whose name matches this regex')
     r.add_argument('--timeout', type=float, default=600, help='seconds a run may take (default 600)')
+    r.add_argument('--hil-arg', action='append', help='an argument added to every hil run (repeatable)')
+    w = sub.add_parser('switch')
+    w.add_argument('build')
+    w.add_argument('out')
+    w.add_argument('--hil-arg', action='append', required=True, help='an argument added to every hil run of the second recording')
+    w.add_argument('--only', help='only the tests whose name matches this regex')
     c = sub.add_parser('compare')
     c.add_argument('a')
     c.add_argument('b')
@@ -235,8 +246,16 @@ def main():
         record(args)
         return 0
     if args.what == 'check':
-        record(argparse.Namespace(build=args.build, out=args.out, only=None, timeout=600))
+        record(argparse.Namespace(build=args.build, out=args.out, only=None, timeout=600, hil_arg=[]))
         return compare(argparse.Namespace(a=args.baseline, b=args.out, ignore_test=args.ignore_test))
+    if args.what == 'switch':
+        for arg in args.hil_arg:  # options only, each a plain token: nothing reaches a shell
+            if not re.fullmatch(r'--[a-z][a-z0-9-]*(=[A-Za-z0-9_.:/-]+)?', arg):
+                fail(f'--hil-arg {arg!r}: not an option of the form --name or --name=value')
+        a, b = os.path.join(args.out, 'default'), os.path.join(args.out, 'switched')
+        record(argparse.Namespace(build=args.build, out=a, only=args.only, timeout=600, hil_arg=[]))
+        record(argparse.Namespace(build=args.build, out=b, only=args.only, timeout=600, hil_arg=args.hil_arg))
+        return compare(argparse.Namespace(a=a, b=b, ignore_test=None))
     if args.what == 'selftest':
         return selftest(args)
     return compare(args)

@@ -53,12 +53,21 @@ int write(void *inst, uint32_t addr, unsigned size, uint32_t value, int64_t now)
     return static_cast<hil::Session *>(inst)->write(addr, size, value, now);
 }
 
+int peek_stable(void *inst, uint32_t addr, unsigned size, uint32_t pc, int64_t now, uint32_t *value, int64_t *until) {
+    return static_cast<hil::Session *>(inst)->peek_stable(addr, size, pc, now, *value, *until);
+}
+
+void reads_skipped(void *inst, uint32_t addr, unsigned size, uint32_t pc, uint64_t count, int64_t now) {
+    static_cast<hil::Session *>(inst)->reads_skipped(addr, size, pc, count, now);
+}
+
 void on_timer(void *inst, int64_t now) { static_cast<hil::Session *>(inst)->on_timer(now); }
 void on_reset(void *inst, int64_t now) { static_cast<hil::Session *>(inst)->on_reset(now); }
 void on_sleep(void *inst, int64_t now, unsigned how) { static_cast<hil::Session *>(inst)->on_sleep(now, how); }
 void destroy(void *inst) { delete static_cast<hil::Session *>(inst); }
 
-const hil_library kLibrary = {HIL_BRIDGE_ABI_VERSION, create, read, write, on_timer, on_reset, on_sleep, destroy};
+const hil_library kLibrary = {HIL_BRIDGE_ABI_VERSION, create,   read,          write, on_timer, on_reset, on_sleep,
+                              peek_stable,            reads_skipped, destroy};
 
 }  // namespace
 

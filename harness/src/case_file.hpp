@@ -111,6 +111,9 @@ struct Case {
     bool null_plant = false;
     // Record firmware coverage (hil run --coverage; a case with coverage criteria asks for it too).
     bool coverage = false;
+    // Polling loops run forward to the next event (hil run --fast-forward; QEMU's
+    // hil-bridge.fast-forward, emulator/overlay/hw/misc/hil_fastfwd.c): the same bundle, faster.
+    bool fast_forward = true;
     // With coverage: the function whose worst activation is profiled apart (hil run
     // --profile-function NAME, or FROM..TO: from FROM's entry to TO's) and the entries in the
     // image (found from the ELF before the run; profile_until 0: to NAME's return).

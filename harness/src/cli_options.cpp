@@ -140,6 +140,17 @@ CLI::Option *add_out(CLI::App &cmd, std::string &out, const char *kind, const st
     return cmd.add_option("--out", out, what)->type_name(kind);
 }
 
+CLI::Option *add_fast_forward(CLI::App &cmd, std::string &on_off) {
+    return cmd
+        .add_option("--fast-forward", on_off,
+                    "on (default): a polling loop whose iteration changes nothing runs forward to the\n"
+                    "next event in QEMU, counted as executed: the same bundle, faster; off: every\n"
+                    "instruction is run (to compare, or to rule it out). Off by itself under\n"
+                    "--coverage and a debugger's breakpoints")
+        ->type_name("on|off")
+        ->check(CLI::IsMember({"on", "off"}));
+}
+
 CLI::Option *add_jobs(CLI::App &cmd, unsigned &jobs) {
     return cmd.add_option("--jobs", jobs, "cases run at once, 1.." + std::to_string(kMaxJobs) + " (default: all cores)")
         ->type_name("N")

@@ -40,6 +40,7 @@ CLI::Option *add_out(CLI::App &cmd, std::string &out, const char *kind, const st
 CLI::Option *add_jobs(CLI::App &cmd, unsigned &jobs);
 CLI::Option *add_shard(CLI::App &cmd, ShardSlice &slice);
 CLI::Option *add_board(CLI::App &cmd, std::string &board, const std::string &what);
+CLI::Option *add_fast_forward(CLI::App &cmd, std::string &on_off);
 
 // The top level: the help layout, its help and version flags, the closing text of its help.
 void set_up_hil(CLI::App &hil, const char *version, const char *footer);

@@ -226,6 +226,7 @@ struct SuiteOptions {
     bool coverage = false;          // --coverage: every run records it; merged into OUT
     std::string coverage_criteria;  // gate --coverage-criteria FILE (implies --coverage)
     std::string profile_function;   // --profile-function NAME (implies --coverage)
+    std::string fast_forward = "on";  // --fast-forward on|off, passed to every run
 };
 
 // The suite's coverage: every bundle's coverage.json merged into OUT (coverage.info,
@@ -337,6 +338,7 @@ void add_suite_options(CLI::App &cmd, SuiteOptions &o, const char *default_out) 
                    "function apart (hil run --profile-function); the worst of all runs is kept")
         ->type_name("NAME")
         ->check([](const std::string &v) { return v.empty() ? std::string("an empty name") : std::string(); });
+    add_fast_forward(cmd, o.fast_forward);
     o.out = default_out;
     add_jobs(cmd, o.jobs);
     add_shard(cmd, o.shard);
@@ -477,6 +479,7 @@ int cmd_suite(const SuiteOptions &o) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::string> extra = board_args(o);
     const bool coverage = o.coverage || !o.profile_function.empty();
+    if (o.fast_forward != "on") extra.insert(extra.end(), {"--fast-forward", o.fast_forward});
     if (coverage) extra.insert(extra.end(), {"--coverage", "--no-coverage-html"});  // one merged report
     if (!o.profile_function.empty()) extra.insert(extra.end(), {"--profile-function", o.profile_function});
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, extra);
@@ -532,6 +535,7 @@ int cmd_gate(const SuiteOptions &o) {
     std::printf("gate: %s (sha256 %s) on %zu cases of %s\n", o.image.c_str(), image.sha256.c_str(), cases.size(), o.dir.c_str());
     std::vector<std::string> extra = {"--image", o.image};
     for (const auto &a : board_args(o)) extra.push_back(a);
+    if (o.fast_forward != "on") extra.insert(extra.end(), {"--fast-forward", o.fast_forward});
     if (coverage) extra.insert(extra.end(), {"--coverage", "--no-coverage-html"});  // one merged report
     if (!o.profile_function.empty()) extra.insert(extra.end(), {"--profile-function", o.profile_function});
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, extra);

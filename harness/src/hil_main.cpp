@@ -125,6 +125,7 @@ struct RunOptions {
     std::string case_path, out, image_override;
     bool quiet = false, null_plant = false, no_record = false, coverage = false, no_coverage_html = false;
     std::string profile_function;  // --profile-function (implies --coverage)
+    std::string fast_forward = "on";  // --fast-forward on|off
     CaseOptions case_options;
     unsigned gdb_port = 0, instruction_ns = 0;
     std::vector<std::string> params;  // NAME=VALUE, each checked by parse_param
@@ -195,6 +196,7 @@ int cmd_run(const RunOptions &o) {
     c.record = !o.no_record;
     c.gdb_port = o.gdb_port;
     c.coverage = c.coverage || o.coverage || !o.profile_function.empty();
+    c.fast_forward = o.fast_forward == "on";
     for (const std::string &text : o.params) {
         std::string name;
         double value = 0;
@@ -527,6 +529,7 @@ void add_commands(CLI::App &hil, Action &chosen) {
                     "to the next entry of TO (the flight firmware's period: begin_period..end_period)")
         ->type_name("NAME|FROM..TO")
         ->check([](const std::string &v) { return v.empty() ? std::string("an empty name") : std::string(); });
+    add_fast_forward(*cmd, run->fast_forward);
     cmd->add_flag("--no-coverage-html", run->no_coverage_html,
                   "with coverage, no genhtml report (suite and gate make one merged report)");
     cmd->add_option("--instruction-ns", run->instruction_ns, "cost of one guest instruction: 32 (nominal 48 MHz), 64, 128, 256")

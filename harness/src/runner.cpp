@@ -194,6 +194,7 @@ RunOutcome run_emulator(const Installation &inst, const Case &c, const FlashImag
         }
         args.insert(args.end(), {"-plugin", plugin});
     }
+    if (!c.fast_forward) args.insert(args.end(), {"-global", "hil-bridge.fast-forward=off"});
     if (c.gdb_port) {  // loopback only: nothing the bench opens listens beyond this machine
         args.insert(args.end(), {"-gdb", "tcp:127.0.0.1:" + std::to_string(c.gdb_port), "-S"});
         std::printf("hil: QEMU waits for gdb: gdb-multiarch %s -ex 'target remote 127.0.0.1:%u'\n",

@@ -182,6 +182,42 @@ int Session::read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
     return ok ? HIL_BUS_OK : HIL_BUS_ERROR;
 }
 
+// A read the fast-forward would skip: stable by the chip's word (Stm32f072::peek_stable), not
+// answered by a fault, and if it reports a finding, one that is by now only counted. Nothing
+// it settles may move the next event: the QEMU side has planned up to it.
+int Session::peek_stable(uint32_t addr, unsigned size, uint32_t pc, Time now, uint32_t &value, Time &until) {
+    until = kNever;
+    if (faults_.any() && faults_.block_at(addr, now).accesses_fail) return 0;
+    const Time next = sched_.next();
+    if (next <= now) return 0;  // an event is due: it runs first (a guest read cannot come before it)
+    Stm32f072::ReadReport report;
+    debugger_access_ = true;  // the peek reports nothing
+    const bool stable = chip_->peek_stable(addr, size, now, value, until, report);
+    debugger_access_ = false;
+    if (sched_.next() != next) {
+        after_activity();
+        return 0;
+    }
+    if (!stable) return 0;
+    if (report.any && !findings_.only_counted(report.unmodelled ? Finding::unmodelled : Finding::guest_error,
+                                              chip_->block_at(addr), addr, report.scope, pc))
+        return 0;
+    return 1;
+}
+
+void Session::reads_skipped(uint32_t addr, unsigned size, uint32_t pc, uint64_t count, Time now) {
+    accesses_ += count;
+    uint32_t value = 0;
+    Time until = kNever;
+    Stm32f072::ReadReport report;
+    debugger_access_ = true;
+    chip_->peek_stable(addr, size, now, value, until, report);
+    debugger_access_ = false;
+    if (report.any)
+        findings_.count_skipped(report.unmodelled ? Finding::unmodelled : Finding::guest_error, chip_->block_at(addr), addr,
+                                report.scope, pc, count);
+}
+
 int Session::write(uint32_t addr, unsigned size, uint32_t value, Time now) {
     const bool debugger = from_debugger();  // a debugger's write is the user's: done, not counted
     if (debugger) {
@@ -214,6 +250,7 @@ void Session::on_timer(Time now) {
 }
 
 void Session::on_sleep(Time now, unsigned how) {
+    if (!(how & HIL_SLEEP_WFE)) ++sleeps_;  // QEMU halts the core for it (a WFE runs on)
     if (!(how & HIL_SLEEP_DEEP)) return;  // Sleep mode: QEMU halts the core, the chip's clocks run on
     access_t_ = now;
     chip_->core_sleep(now, true, (how & HIL_SLEEP_WFE) != 0);
@@ -296,7 +333,11 @@ void Session::finish(Time now, const char *why) {
     RunStatus st;
     st.ended = why;
     st.virtual_ns = now;
-    host_.cpu_stats(host_.ctx, &st.guest_instructions, &st.guest_sleeps);
+    // The sleeps as the core entered them: QEMU's count of its clock warps could miss one
+    // that its main loop made first under load (seen once in 230 runs).
+    uint64_t warps = 0;
+    host_.cpu_stats(host_.ctx, &st.guest_instructions, &warps);
+    st.guest_sleeps = sleeps_;
     st.bus_accesses = accesses_;
     st.bus_writes = writes_;
     st.unmodelled_accesses = findings_.total(Finding::unmodelled);

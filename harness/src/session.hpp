@@ -32,6 +32,9 @@ public:
     ~Session() override;
     int read(uint32_t addr, unsigned size, Time now, uint32_t &value);
     int write(uint32_t addr, unsigned size, uint32_t value, Time now);
+    // The fast-forward of polling loops (bridge_abi.h: peek_stable, reads_skipped).
+    int peek_stable(uint32_t addr, unsigned size, uint32_t pc, Time now, uint32_t &value, Time &until);
+    void reads_skipped(uint32_t addr, unsigned size, uint32_t pc, uint64_t count, Time now);
     void on_timer(Time now);
     void on_reset(Time now);
     // The core goes to sleep (HIL_SLEEP_* bits): Stop or Standby with SLEEPDEEP.
@@ -83,6 +86,7 @@ private:
     std::array<bool, HIL_BRIDGE_NUM_IRQS> irq_seen_{};   // what the NVIC was last given
     uint64_t accesses_ = 0, resets_ = 0, timer_calls_ = 0, watchdog_resets_ = 0;
     uint64_t writes_ = 0;      // of accesses_ (bus_accesses), the writes
+    uint64_t sleeps_ = 0;      // WFIs and sleep-on-exits that halted the core (on_sleep)
     uint64_t irq_raises_ = 0;  // peripheral IRQ lines gone high (each one wakes or preempts the core if enabled)
     BusAccess access_;         // the bus access being served
     // Accesses an attached debugger made (the gdbstub, the monitor): neither counted nor

@@ -940,6 +940,34 @@ bool Stm32f072::peek(uint32_t addr, unsigned size, Time now, uint32_t &value) {
     return true;
 }
 
+bool Stm32f072::peek_stable(uint32_t addr, unsigned size, Time now, uint32_t &value, Time &until, ReadReport &report) {
+    report = {};
+    if (addr < 0x40000000u) {  // system memory: constants, or an unmodelled read of the bootloader ROM
+        const uint32_t word = addr & ~3u;
+        const bool known = (word >= kUidBase && word < kUidBase + 12) ||
+                           (word >= flash::kOptionBytesBase && word < flash::kOptionBytesBase + 4 * flash::kOptionWords) ||
+                           word == kFlashSizeAddr || word == adc::kTsCal1Addr || word == (adc::kTsCal2Addr & ~3u);
+        if (!known) report = {true, true, GapScope::access};
+        return peek(addr, size, now, value);
+    }
+    if (addr >= kDbgmcuBase && addr < kDbgmcuBase + 0x400) return peek(addr, size, now, value);
+    const Mapping *m = find(addr);
+    if (!m) return false;  // a bus error: the fault is the guest's next step, not a loop
+    if (!m->block) {
+        report = {true, true, m->gap_scope};
+        value = 0;
+        return true;
+    }
+    if (m->clocked && !m->clocked()) {  // the clock comes back only with a write to RCC
+        report = {true, false, GapScope::access};
+        value = 0;
+        return true;
+    }
+    const uint32_t offset = addr - m->base;
+    if (!m->block->read_is_stable(offset & ~3u, now, until)) return false;
+    return peek(addr, size, now, value);
+}
+
 Stm32f072::BlockAt Stm32f072::block_at(uint32_t addr) const {
     if (addr >= flash::kBase && addr - flash::kBase < flash::kSize) return {"FLASH_ARRAY", flash::kBase};
     if (addr < 0x40000000u) return {"SYSTEM_MEMORY", addr & ~0xFFFu};

@@ -45,6 +45,14 @@ void Stm32f0Flash::update_irq() {
     drive_irq((EOPIE.on(cr_) && EOP.on(sr_)) || (ERRIE.on(cr_) && (PGERR.on(sr_) || WRPRTERR.on(sr_))));
 }
 
+// SR's BSY and EOP change at the scheduled end of a programming or erase operation.
+bool Stm32f0Flash::read_is_stable(uint32_t offset, Time, Time &) {
+    switch (offset) {
+    case ACR: case KEYR: case OPTKEYR: case SR: case CR: case AR: case OBR: case WRPR: return true;
+    default: return false;
+    }
+}
+
 uint32_t Stm32f0Flash::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
     case ACR: return acr_;

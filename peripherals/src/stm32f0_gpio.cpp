@@ -79,6 +79,9 @@ int Stm32f0Gpio::pin_level(unsigned pin) const {
     return pull == kPullUp ? 1 : pull == kPullDown ? 0 : -1;
 }
 
+// Every register holds its value between writes and the pin changes the bench schedules.
+bool Stm32f0Gpio::read_is_stable(uint32_t offset, Time, Time &) { return offset <= BRR && offset % 4 == 0; }
+
 uint32_t Stm32f0Gpio::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
     case MODER: return moder_;

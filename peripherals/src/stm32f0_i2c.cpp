@@ -274,6 +274,15 @@ void Stm32f0I2c::schedule() {
     else sched_.at(event_, phase_end_);
 }
 
+// Every phase of a transfer ends at a scheduled event (schedule()); reading RXDR takes the byte.
+bool Stm32f0I2c::read_is_stable(uint32_t offset, Time, Time &) {
+    switch (offset) {
+    case CR1: case CR2: case OAR1: case OAR2: case TIMINGR: case TIMEOUTR: case ISR: case ICR: case PECR: case TXDR:
+        return true;
+    default: return false;
+    }
+}
+
 uint32_t Stm32f0I2c::peek(uint32_t offset, Time now) { return offset == RXDR ? rxdr_ : read(offset, 4, now); }
 
 uint32_t Stm32f0I2c::read(uint32_t offset, unsigned, Time now) {

@@ -357,6 +357,21 @@ void Stm32f0Rcc::write_bdcr(uint32_t v, Time now) {
     check_ready(now);
 }
 
+// The registers hold between writes, but a ready flag rises at its oscillator's start-up end
+// without an event (check_ready() watches only enabled interrupts): until the next one.
+bool Stm32f0Rcc::read_is_stable(uint32_t offset, Time now, Time &until) {
+    switch (offset) {
+    case CR: case CFGR: case CIR: case APB2RSTR: case APB1RSTR: case AHBENR: case APB2ENR: case APB1ENR: case BDCR:
+    case CSR: case AHBRSTR: case CFGR2: case CFGR3: case CR2:
+        for (unsigned f = 0; f < 7; ++f) {
+            const Time at = ready_at(f);
+            if (at != kNever && at > now) until = std::min(until, at);
+        }
+        return true;  // crystal_fails (a case's fault) changes only at the fault's scheduled start and end
+    default: return false;
+    }
+}
+
 uint32_t Stm32f0Rcc::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
     case CR: {

@@ -367,6 +367,20 @@ void Stm32f0Usart::schedule() {
     else sched_.cancel(event_);
 }
 
+// A frame's end is a scheduled event; IDLE and RTOF, without their interrupts, are settled at
+// each access (schedule()), so they bound how long ISR holds. Reading RDR takes the byte.
+bool Stm32f0Usart::read_is_stable(uint32_t offset, Time now, Time &until) {
+    switch (offset) {
+    case CR1: case CR2: case CR3: case BRR: case GTPR: case RTOR: case RQR: case ICR: case TDR: return true;
+    case ISR:
+        advance(now);
+        if (idle_at_ != kNever) until = std::min(until, idle_at_);
+        if (rto_at_ != kNever) until = std::min(until, rto_at_);
+        return true;
+    default: return false;
+    }
+}
+
 uint32_t Stm32f0Usart::peek(uint32_t offset, Time now) { return offset == RDR ? rdr_ : read(offset, 4, now); }
 
 uint32_t Stm32f0Usart::read(uint32_t offset, unsigned, Time now) {

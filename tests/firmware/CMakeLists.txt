@@ -17,6 +17,8 @@ foreach(image systick_wfi unmodelled_access lockup spin_irq_off iwdg_reset dma h
               poll_unmodelled gpio_inputs tim_capture)
   test_image(${image})
 endforeach()
+# Polling loops of many instruction forms for the fast-forward (issue 18).
+test_image(ffwd_forms)
 # Known call paths, a worst activation and a measured deepest stack for the profile (issue 19).
 test_image(profile_probe)
 # The ADC on its calibration values, timed by TIM3.

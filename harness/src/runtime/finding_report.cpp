@@ -13,7 +13,7 @@ void FindingReport::report(Finding kind, Time t, const Stm32f072::BlockAt &at, u
     const bool whole_block = scope == GapScope::block;
     // The PC is asked for only when it is part of the key.
     uint32_t pc = whole_block ? 0 : guest_pc_();
-    const uint64_t n = counter_.count({kind, at.name, whole_block ? 0 : addr - at.base, pc, whole_block}, t);
+    const uint64_t n = counter_.count(key(kind, at, addr, scope, pc), t);
     if (n > (whole_block ? 1 : FindingCounter::kLoggedPerKey)) return;
     if (whole_block) pc = guest_pc_();
     char b[160];

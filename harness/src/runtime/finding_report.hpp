@@ -30,10 +30,22 @@ public:
     void report(Finding kind, Time t, const Stm32f072::BlockAt &at, uint32_t addr, const std::string &what, GapScope scope,
                 const BusAccess &access);
     uint64_t total(Finding kind) const { return counter_.total(kind); }
+    // Reads the fast-forward skips (emulator/overlay/hw/misc/hil_fastfwd.c): whether a report
+    // from the load at pc would now only be counted, and counting n of them.
+    bool only_counted(Finding kind, const Stm32f072::BlockAt &at, uint32_t addr, GapScope scope, uint32_t pc) const {
+        return counter_.only_counted(key(kind, at, addr, scope, pc));
+    }
+    void count_skipped(Finding kind, const Stm32f072::BlockAt &at, uint32_t addr, GapScope scope, uint32_t pc, uint64_t n) {
+        counter_.count_more(key(kind, at, addr, scope, pc), n);
+    }
     // status.json's "findings": the number of keys and the most counted ones.
     nlohmann::ordered_json json() const;
 
 private:
+    static FindingCounter::Key key(Finding kind, const Stm32f072::BlockAt &at, uint32_t addr, GapScope scope, uint32_t pc) {
+        const bool whole_block = scope == GapScope::block;
+        return {kind, at.name, whole_block ? 0 : addr - at.base, whole_block ? 0 : pc, whole_block};
+    }
     static constexpr uint64_t kLoggedToStderr = 20;  // of the reports logged whole, the first few also on stderr
     static constexpr size_t kRowsInStatus = 32;
 

@@ -20,8 +20,9 @@
 extern "C" {
 #endif
 
-#define HIL_BRIDGE_ABI_VERSION 6u  /* 2: guest memory (DMA); 3: flash programming; 4: CPU counters; 5: NMI;
-                                      6: the core's sleep (on_sleep) and the NVIC's enables (irq_enabled) */
+#define HIL_BRIDGE_ABI_VERSION 7u  /* 2: guest memory (DMA); 3: flash programming; 4: CPU counters; 5: NMI;
+                                      6: the core's sleep (on_sleep) and the NVIC's enables (irq_enabled);
+                                      7: fast-forward of polling loops (peek_stable, reads_skipped) */
 #define HIL_BRIDGE_NUM_IRQS 33u    /* NVIC inputs 0..31, then the NMI */
 #define HIL_BRIDGE_IRQ_NMI 32u     /* the Cortex-M0 NMI input (RM0091: the RCC's clock security system) */
 #define HIL_BRIDGE_ENTRY "hil_bridge_entry"
@@ -80,6 +81,15 @@ typedef struct hil_library {
      * return with SLEEPONEXIT; `how` is HIL_SLEEP_* bits.  The vCPU halts once this returns
      * (except for HIL_SLEEP_WFE); an interrupt line the NVIC takes wakes it. */
     void (*on_sleep)(void *inst, int64_t now_ns, unsigned how);
+    /* Fast-forward of polling loops (emulator/overlay/hw/misc/hil_fastfwd.c). The value a read
+     * of `size` bytes at `addr` by the load at `pc` would return at now_ns, without its effects;
+     * 1 if every such read from now_ns until *stable_until_ns would return that value and do
+     * nothing but count findings (unless the library's next event or a write comes first: either
+     * ends the fast-forward anyway); 0 if the library cannot promise it (then *value is unspecified). */
+    int (*peek_stable)(void *inst, uint32_t addr, unsigned size, uint32_t pc, int64_t now_ns,
+                       uint32_t *value, int64_t *stable_until_ns);
+    /* `count` reads that peek_stable promised were run forward, not made: count what they report. */
+    void (*reads_skipped)(void *inst, uint32_t addr, unsigned size, uint32_t pc, uint64_t count, int64_t now_ns);
     void (*destroy)(void *inst);
 } hil_library;
 

@@ -54,6 +54,18 @@ public:
         }
         return ++it->second.count;
     }
+    // Whether a further report of the key is only counted (logged kLoggedPerKey times, a whole
+    // block's once), and n such reports counted at once (the fast-forward's skipped reads).
+    bool only_counted(const Key &key) const {
+        const auto it = rows_.find(key);
+        return it != rows_.end() && it->second.count >= (key.whole_block ? 1 : kLoggedPerKey);
+    }
+    void count_more(const Key &key, uint64_t n) {
+        const auto it = rows_.find(key);
+        if (it == rows_.end()) return;
+        totals_[static_cast<size_t>(key.kind)] += n;
+        it->second.count += n;
+    }
     uint64_t total(Finding kind) const { return totals_[static_cast<size_t>(kind)]; }
     size_t keys() const { return rows_.size(); }
     // The n most counted keys (ties: the first seen first), overflow rows included.

@@ -61,6 +61,13 @@ public:
     // default serves blocks whose reads change nothing; a block with a read that does (a data
     // register that clears RXNE or pops a FIFO) overrides it.
     virtual uint32_t peek(uint32_t offset, Time now) { return read(offset, 4, now); }
+    // For the fast-forward of polling loops (emulator/overlay/hw/misc/hil_fastfwd.c): whether
+    // every read of the register at `offset` from now until `until` returns what peek() returns
+    // now and changes nothing, as long as the block's next scheduled event and every write come
+    // later (either ends the fast-forward). A model whose value changes at a time it computes
+    // rather than schedules (a ready flag, an idle timer) lowers `until` to that time. The
+    // default promises nothing: such reads are run, not skipped.
+    virtual bool read_is_stable(uint32_t /*offset*/, Time /*now*/, Time & /*until*/) { return false; }
     virtual void reset(Time now) = 0;
 };
 

@@ -76,6 +76,15 @@ public:
     bool write(uint32_t addr, unsigned size, uint32_t value, Time now);
     // What a debugger reads at addr: no effect of the read on the models (BusBlock::peek).
     bool peek(uint32_t addr, unsigned size, Time now, uint32_t &value);
+    // For the fast-forward of polling loops: whether every read of addr from now until `until`
+    // (lowered by the block: BusBlock::read_is_stable) returns `value` and changes nothing but a
+    // count of findings; `report` says which finding such a read reports, if any.
+    struct ReadReport {
+        bool any = false;
+        bool unmodelled = false;  // else a guest error
+        GapScope scope = GapScope::access;
+    };
+    bool peek_stable(uint32_t addr, unsigned size, Time now, uint32_t &value, Time &until, ReadReport &report);
     // The block addr decodes to, for reports: its name ("none" if nothing) and base.
     struct BlockAt {
         const char *name;

@@ -41,6 +41,7 @@ class Stm32f0Flash : public TimedBlock {
 public:
     Stm32f0Flash(EventSink &sink, Scheduler &sched, IrqFn irq, FlashArray array, FlashTiming timing = {});
     uint32_t read(uint32_t offset, unsigned size, Time now) override;
+    bool read_is_stable(uint32_t offset, Time now, Time &until) override;
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     // Registers only: the array keeps what was programmed across a system reset.
     void reset(Time now) override;

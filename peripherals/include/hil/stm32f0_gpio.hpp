@@ -23,6 +23,7 @@ public:
     Stm32f0Gpio(EventSink &sink, char port);
     const char *name() const override { return name_; }
     uint32_t read(uint32_t offset, unsigned size, Time now) override;
+    bool read_is_stable(uint32_t offset, Time now, Time &until) override;
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
 

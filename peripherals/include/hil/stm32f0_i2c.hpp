@@ -40,6 +40,7 @@ public:
                std::function<uint64_t()> kernel_hz);
     uint32_t read(uint32_t offset, unsigned size, Time now) override;
     uint32_t peek(uint32_t offset, Time now) override;  // a debugger reads RXDR (RXNE stays set, a held byte stays held)
+    bool read_is_stable(uint32_t offset, Time now, Time &until) override;
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
     // One SCL period as TIMINGR and I2CCLK give it (RM0091 26.4.9).

@@ -68,6 +68,7 @@ public:
     Stm32f0Rcc(EventSink &sink, Scheduler &sched, std::function<void(Time)> clocks_changed, RccTiming timing = {});
     const char *name() const override { return "RCC"; }
     uint32_t read(uint32_t offset, unsigned size, Time now) override;
+    bool read_is_stable(uint32_t offset, Time now, Time &until) override;
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
     // Why the last reset happened, for CSR (RM0091 6.4.10).

@@ -64,6 +64,7 @@ public:
     Stm32f0Usart(const char *name, EventSink &sink, Scheduler &sched, IrqFn irq, std::function<uint64_t()> kernel_hz);
     uint32_t read(uint32_t offset, unsigned size, Time now) override;
     uint32_t peek(uint32_t offset, Time now) override;  // a debugger reads RDR (RXNE stays set)
+    bool read_is_stable(uint32_t offset, Time now, Time &until) override;
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
     // Baud rate from BRR and the kernel clock (RM0091 27.5.4); 0 when BRR is unset.

@@ -23,6 +23,7 @@
 #include "sysemu/cpu-timers.h"
 #include "exec/address-spaces.h"
 #include "hw/misc/hil_bridge.h"
+#include "hw/misc/hil_fastfwd.h"
 #include "hw/intc/armv7m_nvic.h"
 #include <dlfcn.h>
 
@@ -116,10 +117,18 @@ static void hil_request_reset(void *ctx)
     bql_give(taken);
 }
 
+/*
+ * The run's end: the vCPU stops at once, not when the main loop gets round to the request
+ * (it ran on for a wall-time-dependent stretch, which the coverage plugin counted).
+ */
 static void hil_request_shutdown(void *ctx)
 {
     bool taken = bql_take();
     qemu_system_shutdown_request(SHUTDOWN_CAUSE_GUEST_SHUTDOWN);
+    if (current_cpu) {
+        current_cpu->stop = true;
+        cpu_exit(current_cpu);
+    }
     bql_give(taken);
 }
 
@@ -175,6 +184,26 @@ static void hil_on_sleep(void *opaque, bool deep, bool on_exit, bool wfe)
                    (wfe ? HIL_SLEEP_WFE : 0u);
     if (s->inst) {
         s->lib->on_sleep(s->inst, qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL), how);
+    }
+}
+
+/* hil-fastfwd's questions (hw/misc/hil_fastfwd.c): a bridge register's value and how long it holds. */
+bool hil_bridge_peek_stable(HilBridgeState *s, uint32_t addr, unsigned size, uint32_t pc,
+                            uint32_t *value, int64_t *stable_until_ns)
+{
+    for (int i = 0; i < HIL_BRIDGE_NUM_WINDOWS; i++) {
+        if (addr >= hil_windows[i].base && addr - hil_windows[i].base < hil_windows[i].size) {
+            return s->inst && s->lib->peek_stable(s->inst, addr, size, pc, qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL),
+                                                  value, stable_until_ns) == 1;
+        }
+    }
+    return false;
+}
+
+void hil_bridge_reads_skipped(HilBridgeState *s, uint32_t addr, unsigned size, uint32_t pc, uint64_t count)
+{
+    if (s->inst) {
+        s->lib->reads_skipped(s->inst, addr, size, pc, count, qemu_clock_get_ns(QEMU_CLOCK_VIRTUAL));
     }
 }
 
@@ -323,6 +352,7 @@ static void hil_bridge_realize(DeviceState *dev, Error **errp)
         return;
     }
     arm_m_set_sleep_hook(hil_on_sleep, s);
+    hil_fastfwd_start(s, s->fast_forward);
 }
 
 static void hil_bridge_init(Object *obj)
@@ -353,6 +383,7 @@ static void hil_bridge_finalize(Object *obj)
     HilBridgeState *s = HIL_BRIDGE(obj);
     if (s->inst) {
         arm_m_set_sleep_hook(NULL, NULL);
+        hil_fastfwd_stop();
         s->lib->destroy(s->inst);
         s->inst = NULL;
     }
@@ -361,6 +392,7 @@ static void hil_bridge_finalize(Object *obj)
 static Property hil_bridge_properties[] = {
     DEFINE_PROP_STRING("lib", HilBridgeState, lib_path),
     DEFINE_PROP_STRING("config", HilBridgeState, config),
+    DEFINE_PROP_BOOL("fast-forward", HilBridgeState, fast_forward, true),  /* hw/misc/hil_fastfwd.c */
     DEFINE_PROP_END_OF_LIST(),
 };
 

@@ -30,6 +30,7 @@ struct HilBridgeState {
     struct NVICState *nvic; /* set by the board: whose enables say which lines wake the core */
     char *lib_path;
     char *config;
+    bool fast_forward;      /* property fast-forward: polling loops run forward (hil_fastfwd.c) */
     void *dl;
     const hil_library *lib;
     void *inst;
