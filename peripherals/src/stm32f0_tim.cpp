@@ -638,6 +638,28 @@ void Stm32f0Tim::report_unmodelled_outputs(Time now, uint32_t offset) {
                                     " (centre-aligned) not modelled; the channel shows no wave");
 }
 
+// The counter and its flags move between events (schedule() asks only for what an interrupt,
+// a DMA request or a pin sees): a read holds until the next tick that sets a flag or changes a
+// register (the segment's end, a compare match) or the next input edge. Not followed: CNT while
+// it counts, a slave mode or an external clock (a master's trigger), reads that clear a flag.
+bool Stm32f0Tim::read_is_stable(uint32_t offset, Time now, Time &until) {
+    if (!present(offset) || offset == DMAR) return false;
+    if (offset >= CCR1 && offset <= CCR4 && input_mode((offset - CCR1) / 4)) return false;  // clears CCxIF
+    advance(now);
+    if (externally_clocked() || SMS.get(smcr_) != 0) return false;
+    until = std::min(until, next_input_time(false));
+    const uint64_t segment = CEN.on(cr1_) && hz_ ? segment_ticks() : 0;
+    if (segment == 0) return true;  // stopped, gated or blocked: nothing moves
+    if (offset == CNT) return false;
+    Time next = time_at_tick(segment);
+    for (unsigned ch = 0; ch < shape_.channels; ++ch) {
+        const uint64_t k = match_tick(ch, segment);
+        if (k > done_ticks_) next = std::min(next, time_at_tick(k));
+    }
+    until = std::min(until, next);
+    return true;
+}
+
 uint32_t Stm32f0Tim::read(uint32_t offset, unsigned, Time now) {
     advance(now);
     uint32_t v = 0;

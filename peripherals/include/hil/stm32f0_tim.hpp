@@ -149,6 +149,7 @@ public:
     Stm32f0Tim(const char *name, EventSink &sink, Scheduler &sched, IrqFn irq, std::function<uint64_t()> kernel_hz,
                const tim::Shape &shape = tim::kTim3Shape);
     uint32_t read(uint32_t offset, unsigned size, Time now) override;
+    bool read_is_stable(uint32_t offset, Time now, Time &until) override;
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
     // TIM1_CC (RM0091 vector table, IRQ 14): CCxIF & CCxIE drive `cc_irq` instead of `irq`.
