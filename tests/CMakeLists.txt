@@ -112,7 +112,8 @@ set_tests_properties(firmware.crash_record_names_the_faulting_function PROPERTIE
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)
 foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma hal_poll gyro_drdy
-              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi poll_unmodelled spi_crc gpio_inputs tim_capture)
+              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi poll_unmodelled spi_crc gpio_inputs tim_capture
+              hal_delay i2c_poll poll_idle_gpio poll_idle_usb)
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
 # The ADC (RM0091 13) with the temperature sensor, VREFINT and a pin the board drives.

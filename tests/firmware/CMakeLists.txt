@@ -12,7 +12,7 @@ function(test_image image)
   target_compile_options(${image} PRIVATE ${common_flags})
   target_link_options(${image} PRIVATE ${link_flags})
 endfunction()
-foreach(image systick_wfi unmodelled_access lockup spin_irq_off iwdg_reset dma hal_poll link_flood gyro_drdy
+foreach(image systick_wfi unmodelled_access lockup spin_irq_off iwdg_reset dma link_flood gyro_drdy
               i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi clock_walk spi_crc clock_walk2
               poll_unmodelled gpio_inputs tim_capture)
   test_image(${image})
@@ -49,3 +49,16 @@ foreach(probe 1 2 3 4 5)
 endforeach()
 # Pins as a logic analyser sees them: a GPIO LED, TIM3 PWM, TIM1 complementary outputs with dead time, a debug pin per period.
 test_image(pins)
+# ST HAL's polling idioms (hal_lite.c): the HAL-style image, a SysTick HAL_Delay loop, a
+# flag-polling I2C read, and one loop polling a modelled (GPIOC_IDR) and an unmodelled
+# (USB_ISTR) register: the speed benchmark's polling rows (issue 18).
+foreach(image hal_poll hal_delay i2c_poll)
+  test_image(${image})
+  target_sources(${image} PRIVATE hal_lite.c)
+endforeach()
+foreach(polled gpio usb)
+  add_executable(poll_idle_${polled} poll_idle.c hal_lite.c testlib.c)
+  target_compile_definitions(poll_idle_${polled} PRIVATE POLLED=$<IF:$<STREQUAL:${polled},gpio>,1,2>)
+  target_compile_options(poll_idle_${polled} PRIVATE ${common_flags})
+  target_link_options(poll_idle_${polled} PRIVATE ${link_flags})
+endforeach()
