@@ -508,6 +508,12 @@ add_test(NAME coverage.gate_fails_on_a_coverage_limit
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/coverage_gate.py ${HIL} ${FLIGHT} ${CMAKE_SOURCE_DIR}/cases/firmware
           ${CMAKE_CURRENT_SOURCE_DIR}/cases/coverage_gate.yaml ${TEST_OUT}/coverage_gate)
 set_tests_properties(coverage.gate_fails_on_a_coverage_limit PROPERTIES LABELS "coverage;gate" TIMEOUT 900)
+# Coverage across shards (issue 19): two gate shards merged give the unsharded gate's coverage
+# files and criteria, checked against lcov -a and the cases' own counts; bad shard folders refused.
+add_test(NAME coverage.shards_match_unsharded
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/coverage_shards.py ${HIL} ${FLIGHT} ${CMAKE_SOURCE_DIR}/cases/firmware
+          ${CMAKE_CURRENT_SOURCE_DIR}/cases/coverage_gate.yaml ${TEST_OUT}/coverage_shards)
+set_tests_properties(coverage.shards_match_unsharded PROPERTIES LABELS "coverage;gate;harness" TIMEOUT 900)
 add_test(NAME coverage.needs_an_elf
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/coverage_probe.yaml;--image;${CMAKE_BINARY_DIR}/firmware/flight.bin;--out;${TEST_OUT}/coverage_bin"
           -DEXPECT_EXIT=2 "-DEXPECT_REGEX=coverage needs the ELF image .*not bin" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)

@@ -348,11 +348,24 @@ static void paths_exec(struct tb_rec *r)
     }
 }
 
+/*
+ * The run's end: hil's session calls this (in QEMU's process, from the bridge's timer
+ * callback at the end's virtual time) before it asks QEMU to shut down. What the guest runs
+ * until QEMU's main loop acts on that request depends on wall time; not counting it keeps a
+ * case's coverage the same on every run.
+ */
+static int stopped;
+QEMU_PLUGIN_EXPORT void hil_coverage_stop(void);
+QEMU_PLUGIN_EXPORT void hil_coverage_stop(void) { stopped = 1; }
+
 static void tb_exec(unsigned int vcpu, void *udata)
 {
     struct tb_rec *r = udata;
     struct tb_rec *p = previous;
     (void)vcpu;
+    if (stopped) {
+        return;
+    }
     r->execs++;
     if (p && p->kind == END_COND_BRANCH) {
         if (r->start == p->target) {
@@ -372,6 +385,9 @@ static void sp_store(unsigned int vcpu, qemu_plugin_meminfo_t info, uint64_t vad
     struct store_rec *s = udata;
     (void)vcpu;
     (void)info;
+    if (stopped) {
+        return;
+    }
     s->count++;
     if (vaddr < s->lowest) {
         s->lowest = vaddr;

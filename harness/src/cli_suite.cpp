@@ -187,6 +187,7 @@ int write_suite_files(const std::string &out, const ShardInfo &info, const std::
     if (info.kind == "gate")
         suite.update({{"image", info.image}, {"image_sha256", info.image_sha256}, {"flash_sha256", info.flash_sha256},
                       {"trailer", info.trailer}, {"allow_unsealed", info.allow_unsealed}});
+    if (info.coverage) suite["coverage"] = shard_coverage_json(info);
     std::string junit = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n";
     int failed = 0, errors = 0;
     // A matrix case's instances count as their campaign's verdict (a shard's by its errors only).
@@ -229,7 +230,8 @@ struct SuiteOptions {
 };
 
 // The suite's coverage: every bundle's coverage.json merged into OUT (coverage.info,
-// coverage.json, coverage_html/, profile.*), and the gate's criteria judged on it.
+// coverage.json, coverage_html/, profile.*), and the gate's criteria judged on it. A shard
+// of several leaves the criteria to `hil merge`, which judges them on every shard's cases.
 struct SuiteCoverage {
     bool recorded = false;
     size_t runs = 0;
@@ -238,24 +240,44 @@ struct SuiteCoverage {
     CoverageSummary summary;
     nlohmann::json rows = nlohmann::json::array();  // the criteria's
     bool pass = true;
+    size_t deferred = 0;  // criteria left to hil merge (a shard of several)
     std::string html_error;
 };
 
-SuiteCoverage merge_suite_coverage(const std::string &out, const std::vector<CaseResult> &results,
-                                   const std::vector<CoverageLimit> &limits, const std::string &title) {
+// A case's coverage.json, read back; throws InputError naming the file.
+Coverage read_case_coverage(const std::string &bundle) {
+    const std::string path = bundle + "/coverage.json";
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw InputError(path + ": missing");
+    if (fs::file_size(path, ec) > (256u << 20)) throw InputError(path + ": larger than 256 MiB");
+    std::ifstream in(path);
+    try {
+        return coverage_from_json(nlohmann::json::parse(in, nullptr, false));
+    } catch (const InputError &e) {
+        const std::string why = e.what();
+        const std::string prefix = "coverage.json: ";
+        throw InputError(path + ": " + (why.rfind(prefix, 0) == 0 ? why.substr(prefix.size()) : why));
+    }
+}
+
+// strict (merge: a shard folder is untrusted): a case with a verdict must have a readable
+// coverage.json, or InputError; otherwise a bundle without one is listed as missing.
+SuiteCoverage merge_suite_coverage(const std::string &out, const std::vector<CaseResult> &results, const ShardInfo &info,
+                                   bool strict) {
     SuiteCoverage sc;
     std::vector<Coverage> runs;
     for (const auto &r : results) {
-        std::ifstream in(r.bundle + "/coverage.json");
         try {
-            if (!in) throw InputError("no coverage.json");
-            runs.push_back(coverage_from_json(nlohmann::json::parse(in, nullptr, false)));
+            runs.push_back(read_case_coverage(r.bundle));
         } catch (const InputError &) {
+            if (strict && r.code != kHarnessError) throw;
             sc.missing.push_back(r.rel);
         }
     }
     sc.runs = runs.size();
     sc.recorded = !runs.empty();
+    const std::vector<CoverageLimit> none, &limits = info.count == 1 ? info.coverage_limits : none;
+    sc.deferred = info.coverage_limits.size() - limits.size();
     if (!sc.recorded) {
         sc.pass = limits.empty();
         for (const auto &l : limits)
@@ -266,6 +288,7 @@ SuiteCoverage merge_suite_coverage(const std::string &out, const std::vector<Cas
     coverage_summary(sc.merged, "", "", sc.summary);
     sc.rows = judge_coverage(sc.merged, limits);
     for (const auto &row : sc.rows) sc.pass = sc.pass && row["pass"].get<bool>();
+    const std::string title = info.kind == "gate" ? "gate " + fs::path(info.image).filename().string() : "suite " + info.dir;
     sc.html_error = write_coverage_files(out, sc.merged, title, kInstructionNs.front());
     return sc;
 }
@@ -300,6 +323,8 @@ void append_gate_coverage(const std::string &out, const SuiteCoverage &sc) {
             md << "\n";
         }
     }
+    if (sc.deferred)
+        md << "- coverage criteria (" << sc.deferred << "): judged by `hil merge` on the coverage of every shard, not on this one's\n";
     if (!sc.rows.empty()) {
         md << "\n| coverage criterion | verdict | detail |\n|---|---|---|\n";
         for (const auto &row : sc.rows) {
@@ -317,7 +342,8 @@ void append_gate_coverage(const std::string &out, const SuiteCoverage &sc) {
         md << (n ? "" : " none") << "\n";
     }
     if (gate.is_object()) {
-        nlohmann::json cov = {{"recorded", sc.recorded}, {"runs", sc.runs}, {"missing", sc.missing}, {"criteria", sc.rows}, {"pass", sc.pass}};
+        nlohmann::json cov = {{"recorded", sc.recorded}, {"runs", sc.runs}, {"missing", sc.missing}, {"criteria", sc.rows},
+                              {"criteria_left_to_merge", sc.deferred}, {"pass", sc.pass}};
         if (sc.recorded)
             cov.update({{"lines_pct", sc.summary.lines.pct()}, {"branches_pct", sc.summary.branches.pct()},
                         {"functions_pct", sc.summary.functions.pct()}, {"report", "coverage_html/index.html"}});
@@ -477,12 +503,14 @@ int cmd_suite(const SuiteOptions &o) {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::string> extra = board_args(o);
     const bool coverage = o.coverage || !o.profile_function.empty();
+    info.coverage = coverage;
+    info.profile_function = o.profile_function;
     if (coverage) extra.insert(extra.end(), {"--coverage", "--no-coverage-html"});  // one merged report
     if (!o.profile_function.empty()) extra.insert(extra.end(), {"--profile-function", o.profile_function});
     const std::vector<CaseResult> results = run_cases(cases, o.out, o.jobs, extra);
     const int code = write_suite_files(o.out, info, results, shard);
     if (coverage) {
-        const SuiteCoverage sc = merge_suite_coverage(o.out, results, {}, "suite " + o.dir);
+        const SuiteCoverage sc = merge_suite_coverage(o.out, results, info, false);
         std::printf("coverage: %s; %s/coverage_html/index.html\n", sc.recorded ? coverage_line(sc).c_str() : "none recorded", o.out.c_str());
     }
     int passed = 0;
@@ -492,6 +520,15 @@ int cmd_suite(const SuiteOptions &o) {
                 o.dir.c_str(), shard.c_str(), cases.size(), info.suite_cases.size(), passed, results.size() - passed, wall,
                 o.jobs, o.out.c_str());
     return code;
+}
+
+// The gate's coverage in gate.md and gate.json, and on the terminal.
+void report_gate_coverage(const std::string &out, const SuiteCoverage &sc) {
+    append_gate_coverage(out, sc);
+    std::printf("gate: coverage: %s\n", sc.recorded ? coverage_line(sc).c_str() : "none recorded");
+    for (const auto &row : sc.rows)
+        std::printf("  %s %s\n", row.value("pass", false) ? "PASS" : "FAIL", row.value("message", std::string()).c_str());
+    if (sc.deferred) std::printf("  coverage criteria (%zu): judged by hil merge on every shard's coverage\n", sc.deferred);
 }
 
 int cmd_gate(const SuiteOptions &o) {
@@ -526,6 +563,9 @@ int cmd_gate(const SuiteOptions &o) {
         }
     }
     const bool coverage = o.coverage || !coverage_limits.empty() || !o.profile_function.empty();
+    info.coverage = coverage;
+    info.profile_function = o.profile_function;
+    info.coverage_limits = coverage_limits;
     std::vector<SuiteCase> cases;
     if (!plan_shard("gate", o, info, cases)) return refuse("no case to run under " + o.dir + " (see above)");
     const std::string shard = std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count);
@@ -538,17 +578,12 @@ int cmd_gate(const SuiteOptions &o) {
     int code = write_suite_files(o.out, info, results, shard);
     SuiteCoverage sc;
     if (coverage) {
-        sc = merge_suite_coverage(o.out, results, coverage_limits, "gate " + fs::path(o.image).filename().string());
+        sc = merge_suite_coverage(o.out, results, info, false);
         if (!sc.pass && code == kPass) code = kFail;  // a coverage criterion failed: not releasable
     }
     write_gate_report(o.out, info, image.format, image.flash.size(), results, shard, code);
     append_campaigns_to_gate(o.out);
-    if (coverage) {
-        append_gate_coverage(o.out, sc);
-        std::printf("gate: coverage: %s\n", sc.recorded ? coverage_line(sc).c_str() : "none recorded");
-        for (const auto &row : sc.rows)
-            std::printf("  %s %s\n", row.value("pass", false) ? "PASS" : "FAIL", row.value("message", std::string()).c_str());
-    }
+    if (coverage) report_gate_coverage(o.out, sc);
     int passed = 0;
     for (const auto &r : results) passed += r.code == kPass;
     std::printf("GATE: %s: %d of %zu cases passed; report %s/gate.md\n", code == kPass ? "RELEASABLE" : "NOT RELEASABLE", passed,
@@ -593,10 +628,25 @@ int cmd_merge(const std::string &out, const std::vector<std::string> &dirs) {
             }
         }
     }
-    const int code = write_suite_files(out, merged, results, "merged");
+    // Coverage merged from the cases' own bundles, as the unsharded run merges it, and the
+    // gate's coverage criteria judged on the whole suite.
+    SuiteCoverage sc;
+    if (merged.coverage) {
+        try {
+            sc = merge_suite_coverage(out, results, merged, true);
+        } catch (const InputError &e) {
+            std::fprintf(stderr, "hil merge: %s\nMERGE: NOT RELEASABLE (harness error)\n", e.what());
+            return kHarnessError;
+        }
+    }
+    int code = write_suite_files(out, merged, results, "merged");
+    if (!sc.pass && code == kPass) code = kFail;  // a coverage criterion failed: not releasable
     if (merged.kind == "gate") {
         write_gate_report(out, merged, format, flash_bytes, results, "merged from " + std::to_string(shards.size()), code);
         append_campaigns_to_gate(out);
+        if (merged.coverage) report_gate_coverage(out, sc);
+    } else if (merged.coverage) {
+        std::printf("coverage: %s; %s/coverage_html/index.html\n", sc.recorded ? coverage_line(sc).c_str() : "none recorded", out.c_str());
     }
     int passed = 0;
     for (const auto &r : results) passed += r.code == kPass;
@@ -711,9 +761,12 @@ void add_suite_commands(CLI::App &hil, Action &chosen) {
     auto merge = std::make_shared<std::pair<std::string, std::vector<std::string>>>();
     cmd = add_command(hil, "merge", "join the results of suite or gate shards",
                       "Joins the shards of one `hil suite` or `hil gate` run (--shard i/n) into DIR (suite.json,\n"
-                      "junit.xml, and for a gate gate.json and gate.md). Exit 0 only if every case of every\n"
-                      "shard passed. A harness error (2): a shard missing or given twice, shards of another\n"
-                      "suite or image, a case missing from its slice, a verdict that its bundle does not back.");
+                      "junit.xml, and for a gate gate.json and gate.md). Shards run with --coverage: the cases'\n"
+                      "coverage merged into DIR (coverage.info, coverage.json, coverage_html/, profiles) and the\n"
+                      "gate's --coverage-criteria judged on it. Exit 0 only if every case of every shard passed\n"
+                      "(and every coverage criterion). A harness error (2): a shard missing or given twice, shards\n"
+                      "of another suite, image or coverage setting, a case missing from its slice, a verdict that\n"
+                      "its bundle does not back, a case's coverage.json missing or malformed.");
     cmd->add_option("SHARD_DIR", merge->second, "the shards' --out folders")->required();
     add_out(*cmd, merge->first, "DIR", "the merged results' folder")->required();
     when_chosen(cmd, chosen, [merge] { return cmd_merge(merge->first, merge->second); });

@@ -237,6 +237,36 @@ json coverage_json(const Coverage &c) {
     return j;
 }
 
+namespace {
+// A coverage.json may come from another machine (a shard): its names go into the lcov
+// tracefile, genhtml's report and the flame graphs, so each must be one printable line, and
+// a branch count at least -1 (never reached).
+void check_names(const Coverage &c) {
+    const auto check = [](const std::string &what, const std::string &t) {
+        const auto control = [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F; };
+        if (t.size() <= 4096 && std::none_of(t.begin(), t.end(), control)) return;
+        std::string shown = t.substr(0, 80);
+        std::replace_if(shown.begin(), shown.end(), control, '?');
+        throw InputError("coverage.json: " + what + " '" + shown + "' holds a control character or is over 4096 bytes");
+    };
+    const auto check_branches = [](const std::vector<CovBranch> &bs) {
+        for (const auto &b : bs)
+            if (b.taken < -1 || b.not_taken < -1) throw InputError("coverage.json: a branch count below -1 at " + b.file.substr(0, 80));
+    };
+    check("image", c.image);
+    check("function", c.stack_deepest_in);
+    check("focus", c.focus);
+    for (const auto &[file, lines] : c.files) check("file", file);
+    for (const auto &[file, bs] : c.file_branches) check_branches(bs);
+    for (const auto &f : c.functions) {
+        for (const auto *t : {&f.symbol, &f.name, &f.pretty, &f.file}) check("function", *t);
+        check_branches(f.branches);
+    }
+    for (const auto &p : c.call_paths)
+        for (const auto &frame : p.frames) check("call path frame", frame);
+}
+}  // namespace
+
 Coverage coverage_from_json(const json &j) {
     try {
         if (!j.is_object() || j.value("format", "") != "hil-coverage 2") throw InputError("not a coverage.json the bench wrote");
@@ -282,6 +312,7 @@ Coverage coverage_from_json(const json &j) {
         c.focus_activations = j.at("focus").at("activations").get<uint64_t>();
         c.focus_abandoned = j.at("focus").at("abandoned").get<uint64_t>();
         c.focus_worst_instructions = j.at("focus").at("worst_instructions").get<uint64_t>();
+        check_names(c);
         return c;
     } catch (const json::exception &e) {
         throw InputError(std::string("coverage.json: ") + e.what());

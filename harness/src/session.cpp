@@ -4,6 +4,9 @@
 // writes the run's status when it ends.
 #include "session.hpp"
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -288,9 +291,30 @@ void Session::flip_flash_bits(uint32_t offset, uint8_t bits) {
     host_.flash_store(host_.ctx, offset, &b, 1);
 }
 
+namespace {
+// The coverage plugin (emulator/plugins/hil_coverage.c), if this QEMU loaded it, stops
+// counting at the run's end: the guest runs on until QEMU acts on the shutdown request, for
+// as long as the wall clock takes, and that must not reach the case's coverage. Found by its
+// exported hil_coverage_stop among the loaded objects (QEMU loads plugins privately).
+void stop_coverage_plugin() {
+    dl_iterate_phdr(
+        [](struct dl_phdr_info *info, size_t, void *) {
+            if (!info->dlpi_name || !*info->dlpi_name) return 0;
+            void *h = dlopen(info->dlpi_name, RTLD_NOW | RTLD_NOLOAD);
+            if (!h) return 0;
+            void *stop = dlsym(h, "hil_coverage_stop");
+            if (stop) reinterpret_cast<void (*)()>(stop)();
+            dlclose(h);
+            return stop ? 1 : 0;
+        },
+        nullptr);
+}
+}  // namespace
+
 void Session::finish(Time now, const char *why) {
     if (finished_) return;
     finished_ = true;
+    stop_coverage_plugin();
     plant_.advance_to(now);
     event(now, "end", why);
     RunStatus st;

@@ -23,6 +23,53 @@ int with_trailer(int code, const ShardInfo &info) {
 
 namespace {
 Shard read_shard_json(const std::string &folder);
+
+// Text from a shard that goes into a report or a tracefile: printable, bounded.
+bool plain_text(const std::string &t) {
+    return t.size() <= 4096 && std::none_of(t.begin(), t.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F; });
+}
+
+// suite.json's "coverage": what every case recorded and the limits merge judges.
+void read_shard_coverage(const std::string &path, const nlohmann::json &c, ShardInfo &info) {
+    const auto bad = [&](const std::string &why) { throw InputError(path + ": 'coverage' " + why); };
+    if (!c.is_object() || !c.contains("profile_function") || !c["profile_function"].is_string() || !c.contains("criteria") ||
+        !c["criteria"].is_array())
+        bad("is not {profile_function, criteria} (a corrupt or older suite.json)");
+    info.coverage = true;
+    info.profile_function = c["profile_function"].get<std::string>();
+    if (!plain_text(info.profile_function)) bad("names a profile function with control characters or over 4096 bytes");
+    if (c["criteria"].size() > 10000) bad("holds over 10000 criteria");
+    for (const auto &x : c["criteria"]) {
+        if (!x.is_object() || !x.contains("share") || !x["share"].is_string() || !x.contains("scope_kind") || !x["scope_kind"].is_string() ||
+            !x.contains("scope") || !x["scope"].is_string() || !x.contains("min") || !x["min"].is_number() || !x.contains("line") ||
+            !x["line"].is_number_unsigned())
+            bad("holds a criterion that is not {share, scope_kind, scope, min, line}");
+        CoverageLimit l;
+        l.share = x["share"].get<std::string>();
+        l.scope_kind = x["scope_kind"].get<std::string>();
+        l.scope = x["scope"].get<std::string>();
+        l.min = x["min"].get<double>();
+        l.line = static_cast<int>(std::min<uint64_t>(x["line"].get<uint64_t>(), 1u << 30));
+        if (l.share != "lines_pct" && l.share != "branches_pct" && l.share != "functions_pct") bad("criterion share '" + l.share.substr(0, 40) + "' is unknown");
+        if (l.scope_kind != "" && l.scope_kind != "file" && l.scope_kind != "function") bad("criterion scope '" + l.scope_kind.substr(0, 40) + "' is unknown");
+        if (!(l.min >= 0 && l.min <= 100)) bad("criterion minimum is outside [0, 100] %");
+        if (!plain_text(l.scope)) bad("criterion names a file or function with control characters or over 4096 bytes");
+        info.coverage_limits.push_back(l);
+    }
+}
+
+bool same_limits(const std::vector<CoverageLimit> &a, const std::vector<CoverageLimit> &b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const CoverageLimit &x, const CoverageLimit &y) {
+        return x.share == y.share && x.scope_kind == y.scope_kind && x.scope == y.scope && x.min == y.min && x.line == y.line;
+    });
+}
+}  // namespace
+
+nlohmann::json shard_coverage_json(const ShardInfo &info) {
+    nlohmann::json criteria = nlohmann::json::array();
+    for (const auto &l : info.coverage_limits)
+        criteria.push_back({{"share", l.share}, {"scope_kind", l.scope_kind}, {"scope", l.scope}, {"min", l.min}, {"line", l.line}});
+    return {{"profile_function", info.profile_function}, {"criteria", criteria}};
 }
 
 Shard read_shard(const std::string &folder) {
@@ -61,6 +108,7 @@ Shard read_shard_json(const std::string &folder) {
         if (!c.is_string()) throw InputError(path + ": 'suite_cases' holds a non-string");
         sh.info.suite_cases.push_back(c.get<std::string>());
     }
+    if (s.contains("coverage")) read_shard_coverage(path, s["coverage"], sh.info);
     if (sh.info.kind == "gate") {
         sh.info.image = field("image", &nlohmann::json::is_string).get<std::string>();
         sh.info.image_sha256 = field("image_sha256", &nlohmann::json::is_string).get<std::string>();
@@ -117,6 +165,11 @@ std::string check_shards(const std::vector<Shard> &shards) {
             return where + "ran another suite (its case list or case files differ from " + shards.front().folder + "'s)";
         if (i.allow_unsealed != first.allow_unsealed) return where + "gated with another --allow-unsealed";
         if (i.board != first.board) return where + "ran on board '" + i.board + "', the others on '" + first.board + "'";
+        if (i.coverage != first.coverage)
+            return where + (i.coverage ? "recorded coverage (--coverage), " : "recorded no coverage, ") + shards.front().folder +
+                   (first.coverage ? " did" : " did not");
+        if (i.profile_function != first.profile_function || !same_limits(i.coverage_limits, first.coverage_limits))
+            return where + "recorded coverage with another --profile-function or other --coverage-criteria than " + shards.front().folder;
         if (i.image_sha256 != first.image_sha256 || i.flash_sha256 != first.flash_sha256)
             return where + "gated another image (sha256 " + i.image_sha256 + ", not " + first.image_sha256 + ")";
         if (i.index < 1 || i.index > i.count) return where + "shard index " + std::to_string(i.index) + " out of 1.." + std::to_string(i.count);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "coverage.hpp"
+
 namespace hil {
 
 // One case's run in a suite: its file, its path under the suite folder without ".yaml"
@@ -31,6 +33,11 @@ struct ShardInfo {
     std::string image, image_sha256, flash_sha256;  // gate
     std::string trailer;          // gate: "" if the image's trailer matches it, else what is wrong
     bool allow_unsealed = false;  // gate: an image without a matching trailer may still pass
+    // --coverage: every case recorded firmware coverage; merge merges the bundles' and judges
+    // the gate's coverage limits on the whole suite (a shard of several leaves them to it).
+    bool coverage = false;
+    std::string profile_function;
+    std::vector<CoverageLimit> coverage_limits;
 };
 
 // The exit code once the gate's trailer check is counted: an image without a trailer
@@ -47,6 +54,8 @@ struct Shard {
 
 // Throws InputError naming the file and the field at fault.
 Shard read_shard(const std::string &folder);
+// suite.json's "coverage" for a run that recorded it (read back by read_shard).
+nlohmann::json shard_coverage_json(const ShardInfo &info);
 // The first reason the shards do not make one trustworthy result, or "".
 std::string check_shards(const std::vector<Shard> &shards);
 
