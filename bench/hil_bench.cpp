@@ -8,11 +8,19 @@
 //   (e) cost probes (tests/firmware/cost_probe.c): the cost model of one instruction,
 //       one MMIO read and one rescheduling write, one guest wake, one model event and one
 //       plant step, and its prediction of (b)
+//   (f) polling images (tests/firmware/hal_lite.c's HAL idioms): a SysTick HAL_Delay loop,
+//       a flag-polling I2C read, and one loop polling a modelled (GPIOC_IDR) and an
+//       unmodelled (USB_ISTR) register; with hil's --fast-forward, (c) and the HAL_Delay
+//       image again with it off, so one run shows the speed-up
+//   --scaling: wall time against virtual length (the case cut to 1, 10 and 100 s) and
+//       against the number of cases in a suite (1, 4, 16 copies of a short case on 1 and
+//       2 jobs); the generated cases in a temporary folder
 // Prints min/median/max wall time, real-time factor (virtual s per wall s), guest
 // instructions per wall second, bus (MMIO) accesses, model events (the library's
 // timer callbacks: a byte's end, an I2C phase, a timer update) and peripheral IRQ
-// raises (guest wakes) per virtual second, peak memory of one emulator instance, and
-// the ratios.
+// raises (guest wakes) per virtual second, peak memory of one emulator instance, the
+// share of guest instructions fast-forward skipped (QEMU's HIL_FFWD_STATS line; blank when
+// QEMU wrote none), and the ratios.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -24,6 +32,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -37,10 +47,26 @@ struct Sample {
     double virtual_s = 0;
     double accesses = 0, writes = 0, instructions = 0, sleeps = 0, events = 0, irqs = 0;
     long max_rss_kib = 0;
+    double skipped_share = -1;  // fast-forward's skipped / all guest instructions; -1: not reported
 };
 
+// QEMU's HIL_FFWD_STATS file: one line `fast_forward skips=K skipped_instructions=S
+// instructions=T`. -1 if absent or not that line.
+double skipped_share(const std::string &path) {
+    std::ifstream in(path);
+    std::string line;
+    if (!in || !std::getline(in, line)) return -1;
+    unsigned long long skips = 0, skipped = 0, total = 0;
+    if (std::sscanf(line.c_str(), "fast_forward skips=%llu skipped_instructions=%llu instructions=%llu", &skips, &skipped,
+                    &total) != 3 || total == 0 || skipped > total)
+        return -1;
+    return static_cast<double>(skipped) / static_cast<double>(total);
+}
+
 // Runs a command to completion; its wall time and the largest RSS of its process tree.
-Sample run_once(const std::vector<std::string> &args, const std::string &bundle) {
+// ffwd_stats: the file QEMU writes its fast-forward line to ("": none asked).
+Sample run_once(const std::vector<std::string> &args, const std::string &bundle, const std::string &ffwd_stats = "") {
+    if (!ffwd_stats.empty()) std::remove(ffwd_stats.c_str());
     // The previous run's files written back first, outside the timing: after the suite's
     // hundreds of megabytes, the kernel's writeback otherwise lands on the next run.
     sync();
@@ -51,6 +77,7 @@ Sample run_once(const std::vector<std::string> &args, const std::string &bundle)
         for (const auto &a : args) argv.push_back(const_cast<char *>(a.c_str()));
         argv.push_back(nullptr);
         if (!std::freopen("/dev/null", "w", stdout)) _exit(126);
+        if (!ffwd_stats.empty()) setenv("HIL_FFWD_STATS", ffwd_stats.c_str(), 1);  // hil passes it on to QEMU
         execv(argv[0], argv.data());
         _exit(127);
     }
@@ -65,6 +92,7 @@ Sample run_once(const std::vector<std::string> &args, const std::string &bundle)
                      args.size() > 1 ? args[1].c_str() : "");
         std::exit(2);
     }
+    if (!ffwd_stats.empty()) s.skipped_share = skipped_share(ffwd_stats);
     if (bundle.empty()) return s;
     nlohmann::json st;
     std::ifstream(bundle + "/status.json") >> st;
@@ -92,6 +120,94 @@ struct Config {
     std::string bundle;  // empty: a suite (no single status.json)
 };
 
+// Whether `hil run --help` lists an option (the fast-forward switch lands with QEMU's
+// fast-forward; until then its rows are left out, not failed).
+bool hil_has_option(const std::string &hil, const std::string &option) {
+    FILE *p = popen((hil + " run --help 2>&1").c_str(), "r");
+    if (!p) return false;
+    std::string text;
+    char buf[4096];
+    for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, n);
+    pclose(p);
+    return text.find(option + " ") != std::string::npos || text.find(option + ",") != std::string::npos;
+}
+
+std::string read_text(const std::string &path) {
+    std::ifstream in(path);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// A case's text with its top-level `key: value` line replaced (or added).
+std::string with_key(const std::string &yaml, const std::string &key, const std::string &value) {
+    const std::regex line("^" + key + ":.*$", std::regex::multiline);
+    if (std::regex_search(yaml, line)) return std::regex_replace(yaml, line, key + ": " + value);
+    return yaml + "\n" + key + ": " + value + "\n";
+}
+
+// Runs each configuration `repeats` times, interleaved; the samples per configuration.
+std::vector<std::vector<Sample>> measure(const std::vector<Config> &configs, int repeats, const std::string &out) {
+    std::vector<std::vector<Sample>> samples(configs.size());
+    for (int r = 0; r < repeats; ++r) {
+        for (size_t c = 0; c < configs.size(); ++c) {
+            std::fprintf(stderr, "\rhil_bench: repeat %d/%d: %-32s", r + 1, repeats, configs[c].name.c_str());
+            const std::string stats = configs[c].bundle.empty() ? "" : out + "/ffwd_" + std::to_string(c) + ".txt";
+            samples[c].push_back(run_once(configs[c].args, configs[c].bundle, stats));
+        }
+    }
+    std::fprintf(stderr, "\n");
+    return samples;
+}
+
+// --scaling: wall time against a case's virtual length, and against a suite's size and jobs.
+int scaling(const std::string &hil, const std::string &case_file, const std::string &short_case, int repeats,
+            const std::string &out) {
+    fs::create_directories(out + "/cases");
+    const std::string image = fs::path(hil).parent_path().parent_path() / "firmware" / "flight.elf";
+    std::vector<Config> configs;
+    const std::string text = read_text(case_file);
+    for (const int seconds : {1, 10, 100}) {
+        const std::string file = out + "/cases/length_" + std::to_string(seconds) + "s.yaml";
+        std::string yaml = with_key(with_key(text, "duration_s", std::to_string(seconds)), "name", "length_" + std::to_string(seconds) + "s");
+        if (seconds < 2) {  // the headline arms at 1.5 s and steps at 2 s: its first second is disarmed, with no reference
+            yaml = with_key(yaml, "arm_at_s", "null");
+            yaml = std::regex_replace(yaml, std::regex("^reference:\\n(  - .*\\n)+", std::regex::multiline), "");
+        }
+        std::ofstream(file) << yaml;
+        configs.push_back({"case cut to " + std::to_string(seconds) + " s",
+                           {hil, "run", file, "--image", image, "--out", out + "/length" + std::to_string(seconds), "--quiet"},
+                           out + "/length" + std::to_string(seconds)});
+    }
+    const std::string short_text = read_text(short_case);
+    for (const int copies : {1, 4, 16}) {
+        const std::string dir = out + "/cases/suite" + std::to_string(copies);
+        fs::create_directories(dir);
+        for (int k = 0; k < copies; ++k)
+            std::ofstream(dir + "/copy" + std::to_string(k) + ".yaml") << with_key(short_text, "name", "copy" + std::to_string(k));
+        for (const int jobs : {1, 2})
+            configs.push_back({"suite of " + std::to_string(copies) + ", " + std::to_string(jobs) + " job" + (jobs > 1 ? "s" : ""),
+                               {hil, "suite", dir, "--out", out + "/suite" + std::to_string(copies) + "_" + std::to_string(jobs),
+                                "--jobs", std::to_string(jobs)},
+                               ""});
+    }
+    const auto samples = measure(configs, repeats, out);
+    std::printf("scaling: %s cut to 1, 10, 100 s; suites of copies of %s; %d repeats each, interleaved\n",
+                case_file.c_str(), short_case.c_str(), repeats);
+    std::printf("%-28s %8s %8s %8s %12s\n", "configuration", "wall min", "median", "max", "per unit");
+    for (size_t c = 0; c < configs.size(); ++c) {
+        std::vector<double> wall;
+        for (const auto &x : samples[c]) wall.push_back(x.wall_s);
+        const Stats w = stats(wall);
+        // Per virtual second for a case, per case for a suite.
+        const double units = c < 3 ? samples[c].front().virtual_s : static_cast<double>(std::vector<int>{1, 4, 16}[(c - 3) / 2]);
+        std::printf("%-28s %7.3fs %7.3fs %7.3fs %9.4f s/%s\n", configs[c].name.c_str(), w.min, w.median, w.max,
+                    w.median / std::max(units, 1e-9), c < 3 ? "vs" : "case");
+    }
+    fs::remove_all(out);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -101,25 +217,30 @@ int main(int argc, char **argv) {
     std::string case_file = src + "/cases/paper/fig7_cnf.yaml";
     std::string hal_image = (bin.parent_path() / "test-images" / "hal_poll.elf").string();
     int repeats = 5;
-    bool suite = true;
+    bool suite = true, scale = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
         else if (a == "--case" && i + 1 < argc) case_file = argv[++i];
         else if (a == "--no-suite") suite = false;
+        else if (a == "--scaling") scale = true;
         else {
-            std::printf("usage: hil_bench [--repeats N] [--case CASE.yaml] [--no-suite]\n"
+            std::printf("usage: hil_bench [--repeats N] [--case CASE.yaml] [--no-suite] [--scaling]\n"
                         "  (a) the case on the full bench, (b) with a null plant and no recording, (a') with the\n"
                         "  rig but no recording,\n"
                         "  (c) the polling-heavy HAL-style image and the flight firmware, (d) hil suite cases/\n"
                         "  on 1 job and on every core, (e) cost probes (start-up, instruction, MMIO read and write, wake,\n"
-                        "  model event) and the cost model they give; N runs each, interleaved (the suite runs N\n"
-                        "  times too)\n");
+                        "  model event) and the cost model they give, (f) polling images (HAL_Delay, I2C flags, a\n"
+                        "  modelled and an unmodelled register; with --fast-forward off too); N runs each,\n"
+                        "  interleaved (the suite runs N times too)\n"
+                        "  --scaling: instead, wall time of the case cut to 1, 10 and 100 s of virtual time, and of\n"
+                        "  suites of 1, 4 and 16 copies of a short case on 1 and 2 jobs\n");
             return a == "--help" ? 0 : 64;
         }
     }
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const std::string out = (fs::temp_directory_path() / ("hil_bench_" + std::to_string(getpid()))).string();
+    if (scale) return scaling(hil, case_file, src + "/tests/cases/short_step.yaml", repeats, out);
     std::vector<Config> configs = {
         {"(a) full bench", {hil, "run", case_file, "--out", out + "/full", "--quiet"}, out + "/full"},
         {"(b) null plant, no record", {hil, "run", case_file, "--out", out + "/null", "--null-plant", "--no-record"}, out + "/null"},
@@ -133,6 +254,21 @@ int main(int argc, char **argv) {
         return Config{name, {hil, "run", src + "/bench/cases/" + yaml, "--image", images + "/" + image, "--out", out + dir,
                              "--null-plant", "--no-record"}, out + dir};
     };
+    // (f) polling images, each 2 s of virtual time; the fast-forward pairs only once hil has the switch.
+    const auto polling = [&](const std::string &name, const std::string &image, const std::string &dir, bool ffwd_off) {
+        Config c{name, {hil, "run", src + "/tests/emulator/" + image + ".yaml", "--image", images + "/" + image + ".elf", "--out",
+                        out + dir, "--null-plant", "--no-record"}, out + dir};
+        if (ffwd_off) c.args.insert(c.args.end(), {"--fast-forward", "off"});
+        return c;
+    };
+    const bool ffwd_switch = hil_has_option(hil, "--fast-forward");
+    if (ffwd_switch) configs.push_back(polling("(c) HAL polling, ffwd off", "hal_poll", "/hal_off", true));
+    configs.push_back(polling("(f) HAL_Delay on SysTick", "hal_delay", "/delay", false));
+    if (ffwd_switch) configs.push_back(polling("(f) HAL_Delay, ffwd off", "hal_delay", "/delay_off", true));
+    configs.push_back(polling("(f) I2C flag polling", "i2c_poll", "/i2c", false));
+    if (ffwd_switch) configs.push_back(polling("(f) I2C flag polling, ffwd off", "i2c_poll", "/i2c_off", true));
+    configs.push_back(polling("(f) poll GPIOC_IDR (modelled)", "poll_idle_gpio", "/gpio", false));
+    configs.push_back(polling("(f) poll USB_ISTR (unmodelled)", "poll_idle_usb", "/usb", false));
     const size_t first_probe = configs.size();
     configs.push_back(probe("(e) start-up (10 ms ALU)", "cost_startup.yaml", "cost_probe1.elf", "/p0"));
     configs.push_back(probe("(e) ALU loop", "cost_probe.yaml", "cost_probe1.elf", "/p1"));
@@ -146,17 +282,11 @@ int main(int argc, char **argv) {
         configs.push_back({"(d) suite, " + std::to_string(cores) + " jobs",
                            {hil, "suite", src + "/cases", "--out", out + "/suiteN", "--jobs", std::to_string(cores)}, ""});
     }
-    std::vector<std::vector<Sample>> samples(configs.size());
-    for (int r = 0; r < repeats; ++r) {
-        for (size_t c = 0; c < configs.size(); ++c) {
-            std::fprintf(stderr, "\rhil_bench: repeat %d/%d: %-28s", r + 1, repeats, configs[c].name.c_str());
-            samples[c].push_back(run_once(configs[c].args, configs[c].bundle));
-        }
-    }
-    std::fprintf(stderr, "\n");
-    std::printf("case: %s; %d repeats each, interleaved; %u cores\n", case_file.c_str(), repeats, cores);
-    std::printf("%-28s %8s %8s %8s %8s %9s %9s %9s %9s %8s\n", "configuration", "wall min", "median", "max", "RTF med",
-                "Minsn/s", "MMIO/vs", "events/vs", "IRQs/vs", "RSS MiB");
+    const std::vector<std::vector<Sample>> samples = measure(configs, repeats, out);
+    std::printf("case: %s; %d repeats each, interleaved; %u cores%s\n", case_file.c_str(), repeats, cores,
+                ffwd_switch ? "" : "; hil has no --fast-forward yet: no rows with it off");
+    std::printf("%-30s %8s %8s %8s %8s %9s %9s %9s %9s %8s %7s\n", "configuration", "wall min", "median", "max", "RTF med",
+                "Minsn/s", "MMIO/vs", "events/vs", "IRQs/vs", "RSS MiB", "ffwd %");
     std::vector<double> medians, minima;
     long peak_rss = 0;
     for (size_t c = 0; c < configs.size(); ++c) {
@@ -172,15 +302,35 @@ int main(int argc, char **argv) {
         peak_rss = std::max(peak_rss, rss);
         const Sample &s0 = samples[c].front();
         if (configs[c].bundle.empty()) {
-            std::printf("%-28s %7.3fs %7.3fs %7.3fs %8s %9s %9s %9s %9s %8.1f\n", configs[c].name.c_str(), w.min, w.median,
+            std::printf("%-30s %7.3fs %7.3fs %7.3fs %8s %9s %9s %9s %9s %8.1f\n", configs[c].name.c_str(), w.min, w.median,
                         w.max, "-", "-", "-", "-", "-", rss / 1024.0);
             continue;
         }
         const double vs = s0.virtual_s > 0 ? s0.virtual_s : 1;
-        std::printf("%-28s %7.3fs %7.3fs %7.3fs %7.1fx %9.1f %9.0f %9.0f %9.0f %8.1f\n", configs[c].name.c_str(), w.min,
+        char skipped[16] = "";  // blank: QEMU reported no fast-forward
+        if (s0.skipped_share >= 0) std::snprintf(skipped, sizeof skipped, "%.1f", 100 * s0.skipped_share);
+        std::printf("%-30s %7.3fs %7.3fs %7.3fs %7.1fx %9.1f %9.0f %9.0f %9.0f %8.1f %7s\n", configs[c].name.c_str(), w.min,
                     w.median, w.max, s0.virtual_s / w.median, s0.instructions / w.median / 1e6, s0.accesses / vs,
-                    s0.events / vs, s0.irqs / vs, rss / 1024.0);
+                    s0.events / vs, s0.irqs / vs, rss / 1024.0, skipped);
     }
+    // Fast-forward's speed-up, each image against itself with the switch off, and polling an
+    // unmodelled register against polling a modelled one (issue 18 item 4); from the fastest
+    // repeats, as the targets below.
+    const auto row = [&](const std::string &name) {
+        for (size_t c = 0; c < configs.size(); ++c)
+            if (configs[c].name == name) return c;
+        return configs.size();
+    };
+    const auto wall_ratio = [&](const std::string &slow, const std::string &fast) {
+        const size_t a = row(slow), b = row(fast);
+        return a < configs.size() && b < configs.size() ? minima[a] / minima[b] : -1.0;
+    };
+    struct Speedup { const char *what, *off, *on; double target; };
+    const Speedup speedups[] = {
+        {"HAL polling image", "(c) HAL polling, ffwd off", "(c) HAL polling image", 4},
+        {"HAL_Delay image", "(f) HAL_Delay, ffwd off", "(f) HAL_Delay on SysTick", 10},
+        {"I2C flag polling image", "(f) I2C flag polling, ffwd off", "(f) I2C flag polling", 10},
+    };
     const double rtf_hal = samples[2].front().virtual_s / medians[2], rtf_flight = samples[1].front().virtual_s / medians[1];
     std::printf("ratio RTF (b) flight firmware / (c) HAL polling image: %.2f\n", rtf_flight / rtf_hal);
     if (suite) std::printf("suite speed-up, %u jobs over 1 job: %.2fx\n", cores, medians[first_suite] / medians[first_suite + 1]);
@@ -202,6 +352,15 @@ int main(int argc, char **argv) {
     }
     std::printf("  memory per instance < 100 MiB      %7.1f MiB          %s\n", peak_rss / 1024.0,
                 verdict(peak_rss < 100 * 1024));
+    // Issue 18's: fast-forward's speed-up as wall with it off over wall with it on.
+    for (const auto &sp : speedups) {
+        const double x = wall_ratio(sp.off, sp.on);
+        if (x < 0) std::printf("  %-22s fast-forward >= %2.0fx   (no --fast-forward switch: not measured)\n", sp.what, sp.target);
+        else std::printf("  %-22s fast-forward >= %2.0fx %6.2fx            %s\n", sp.what, sp.target, x, verdict(x >= sp.target));
+    }
+    const double unmodelled = wall_ratio("(f) poll USB_ISTR (unmodelled)", "(f) poll GPIOC_IDR (modelled)");
+    std::printf("  unmodelled register polled no slower %6.3f (wall USB_ISTR / GPIOC_IDR)  %s\n", unmodelled,
+                verdict(unmodelled <= 1));
 
     // Cost model: wall = start-up + instructions c_insn + MMIO reads c_mmio + writes c_write + IRQ wakes c_wake
     // + model events c_event (+ plant steps c_step and recording on the full bench). From the
