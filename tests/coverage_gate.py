@@ -85,4 +85,5 @@ def main():
     print(f"ok: {len(cases)} cases merged; hit/found {ours} as lcov -a merges them")
 
 
-main()
+if __name__ == "__main__":
+    main()

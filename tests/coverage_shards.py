@@ -22,6 +22,9 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from coverage_gate import summary as lcov_totals  # noqa: E402  (lcov --summary's hit/found)
+
 FOCUS = "begin_period..end_period"
 COVERAGE_FILES = ("coverage.info", "coverage.json", "profile.folded", "profile.svg", "profile_worst.folded", "profile_worst.svg")
 
@@ -46,20 +49,6 @@ def read(path):
 def load(path):
     with open(path) as f:
         return json.load(f)
-
-
-def lcov_totals(info):
-    r = subprocess.run(["lcov", "--summary", info, "--rc", "lcov_branch_coverage=1"], capture_output=True, text=True)
-    text = r.stdout + r.stderr
-    if r.returncode != 0:
-        fail(f"lcov --summary {info} exited {r.returncode}: {text}")
-    totals = {}
-    for what in ("lines", "functions", "branches"):
-        m = re.search(what + r"\.+: [0-9.]+% \((\d+) of (\d+)", text)
-        if not m:
-            fail(f"lcov --summary {info} printed no {what} share:\n{text}")
-        totals[what] = (int(m.group(1)), int(m.group(2)))
-    return totals
 
 
 def case_bundles(shards):
