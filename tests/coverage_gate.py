@@ -35,6 +35,17 @@ def summary(info):
     return shares
 
 
+def lcov_merged(tracefiles, merged):
+    """lcov's own merge (lcov -a) of the tracefiles into `merged`, and its hit/found totals."""
+    args = ["lcov", "--quiet", "--rc", "lcov_branch_coverage=1", "-o", merged]
+    for t in tracefiles:
+        args += ["-a", t]
+    r = subprocess.run(args, capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"lcov -a failed: {r.stdout}{r.stderr}")
+    return summary(merged)
+
+
 def main():
     hil, image, suite, criteria, out = sys.argv[1:6]
     cmd = [hil, "gate", image, "--suite", suite, "--coverage-criteria", criteria, "--out", out, "--jobs", "2"]
@@ -58,14 +69,7 @@ def main():
     cases = [c for c in cases if os.path.dirname(c) != out]
     if len(cases) < 2:
         fail(f"expected a tracefile per case, found {cases}")
-    merged_by_lcov = os.path.join(out, "lcov_merged.info")
-    args = ["lcov", "--quiet", "--rc", "lcov_branch_coverage=1", "-o", merged_by_lcov]
-    for c in cases:
-        args += ["-a", c]
-    r = subprocess.run(args, capture_output=True, text=True)
-    if r.returncode != 0:
-        fail(f"lcov -a failed: {r.stdout}{r.stderr}")
-    ours, theirs = summary(os.path.join(out, "coverage.info")), summary(merged_by_lcov)
+    ours, theirs = summary(os.path.join(out, "coverage.info")), lcov_merged(cases, os.path.join(out, "lcov_merged.info"))
     if ours != theirs:
         fail(f"the gate's merge {ours} differs from lcov -a's {theirs}")
     # The deepest stack the plugin measured against the firmware's own painted watermark

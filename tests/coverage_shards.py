@@ -23,7 +23,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from coverage_gate import summary as lcov_totals  # noqa: E402  (lcov --summary's hit/found)
+from coverage_gate import lcov_merged, summary as lcov_totals  # noqa: E402  (lcov's hit/found totals)
 
 FOCUS = "begin_period..end_period"
 COVERAGE_FILES = ("coverage.info", "coverage.json", "profile.folded", "profile.svg", "profile_worst.folded", "profile_worst.svg")
@@ -89,14 +89,8 @@ def check_against_cases(merged_dir, bundles):
     if worst <= 0:
         fail("no case profiled a worst period")
     # lcov's own merge of the cases' tracefiles gives the same totals.
-    by_lcov = os.path.join(merged_dir, "lcov_merged.info")
-    args = ["lcov", "--quiet", "--rc", "lcov_branch_coverage=1", "-o", by_lcov]
-    for b in bundles:
-        args += ["-a", os.path.join(b, "coverage.info")]
-    r = subprocess.run(args, capture_output=True, text=True)
-    if r.returncode != 0:
-        fail(f"lcov -a failed: {r.stdout}{r.stderr}")
-    ours, theirs = lcov_totals(os.path.join(merged_dir, "coverage.info")), lcov_totals(by_lcov)
+    ours = lcov_totals(os.path.join(merged_dir, "coverage.info"))
+    theirs = lcov_merged([os.path.join(b, "coverage.info") for b in bundles], os.path.join(merged_dir, "lcov_merged.info"))
     if ours != theirs:
         fail(f"the merged tracefile's totals {ours} differ from lcov -a's {theirs}")
     return ours, worst
