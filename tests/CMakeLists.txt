@@ -112,7 +112,8 @@ set_tests_properties(firmware.crash_record_names_the_faulting_function PROPERTIE
 # Emulator tests: register-level test images (tests/firmware) on their cases.
 set(IMAGES ${CMAKE_BINARY_DIR}/test-images)
 foreach(image systick_wfi unmodelled_access spin_irq_off iwdg_reset dma hal_poll gyro_drdy
-              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi poll_unmodelled spi_crc gpio_inputs tim_capture)
+              i2c_nack gyro_bdu pwm_ccr uart_timing pll_timer flash_persist css_nmi poll_unmodelled spi_crc gpio_inputs tim_capture
+              hal_delay i2c_poll poll_idle_gpio poll_idle_usb)
   hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/${image}.yaml IMAGE ${IMAGES}/${image}.elf NAME emulator.${image})
 endforeach()
 # The ADC (RM0091 13) with the temperature sensor, VREFINT and a pin the board drives.
@@ -522,6 +523,12 @@ add_test(NAME coverage.gate_fails_on_a_coverage_limit
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/coverage_gate.py ${HIL} ${FLIGHT} ${CMAKE_SOURCE_DIR}/cases/firmware
           ${CMAKE_CURRENT_SOURCE_DIR}/cases/coverage_gate.yaml ${TEST_OUT}/coverage_gate)
 set_tests_properties(coverage.gate_fails_on_a_coverage_limit PROPERTIES LABELS "coverage;gate" TIMEOUT 900)
+# Coverage across shards (issue 19): two gate shards merged give the unsharded gate's coverage
+# files and criteria, checked against lcov -a and the cases' own counts; bad shard folders refused.
+add_test(NAME coverage.shards_match_unsharded
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/coverage_shards.py ${HIL} ${FLIGHT} ${CMAKE_SOURCE_DIR}/cases/firmware
+          ${CMAKE_CURRENT_SOURCE_DIR}/cases/coverage_gate.yaml ${TEST_OUT}/coverage_shards)
+set_tests_properties(coverage.shards_match_unsharded PROPERTIES LABELS "coverage;gate;harness" TIMEOUT 900)
 add_test(NAME coverage.needs_an_elf
   COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${HIL};run;${CMAKE_CURRENT_SOURCE_DIR}/emulator/coverage_probe.yaml;--image;${CMAKE_BINARY_DIR}/firmware/flight.bin;--out;${TEST_OUT}/coverage_bin"
           -DEXPECT_EXIT=2 "-DEXPECT_REGEX=coverage needs the ELF image .*not bin" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.cmake)
