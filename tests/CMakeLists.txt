@@ -140,7 +140,11 @@ hil_add_case(${CMAKE_CURRENT_SOURCE_DIR}/emulator/ffwd_forms.yaml IMAGE ${IMAGES
 add_test(NAME ffwd.skips_polling_loops
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/ffwd_share.py ${HIL} ${TEST_OUT}/ffwd_share
           ${CMAKE_CURRENT_SOURCE_DIR}/emulator/ffwd_forms.yaml ${IMAGES}/ffwd_forms.elf 0.9
-          ${CMAKE_CURRENT_SOURCE_DIR}/emulator/hal_poll.yaml ${IMAGES}/hal_poll.elf 0.9)
+          ${CMAKE_CURRENT_SOURCE_DIR}/emulator/hal_poll.yaml ${IMAGES}/hal_poll.elf 0.9
+          ${CMAKE_CURRENT_SOURCE_DIR}/emulator/hal_delay.yaml ${IMAGES}/hal_delay.elf 0.9
+          ${CMAKE_CURRENT_SOURCE_DIR}/emulator/i2c_poll.yaml ${IMAGES}/i2c_poll.elf 0.7
+          ${CMAKE_CURRENT_SOURCE_DIR}/emulator/poll_idle_gpio.yaml ${IMAGES}/poll_idle_gpio.elf 0.9
+          ${CMAKE_CURRENT_SOURCE_DIR}/emulator/poll_idle_usb.yaml ${IMAGES}/poll_idle_usb.elf 0.9)
 set_tests_properties(ffwd.skips_polling_loops PROPERTIES LABELS emulator TIMEOUT 300)
 add_test(NAME ffwd.bundles_identical_on_and_off
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_bundles.py switch ${CMAKE_BINARY_DIR} ${TEST_OUT}/ffwd_switch
