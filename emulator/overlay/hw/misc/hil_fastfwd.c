@@ -36,7 +36,7 @@
 enum {
     kMaxIterationInsns = 1024, /* a longer iteration is not a polling loop worth proving */
     kMaxReads = 16,            /* distinct stable bridge reads in one iteration */
-    kFirstChunk = 64,          /* instructions after an event before the first look */
+    kFirstChunk = 16,          /* instructions after an event before the first look */
     kMaxChunk = 0xffff,        /* the decrementer's own chunk: the look's cost halves each miss */
 };
 
