@@ -352,11 +352,19 @@ int main(int argc, char **argv) {
     }
     std::printf("  memory per instance < 100 MiB      %7.1f MiB          %s\n", peak_rss / 1024.0,
                 verdict(peak_rss < 100 * 1024));
-    // Issue 18's: fast-forward's speed-up as wall with it off over wall with it on.
+    // Issue 18's: fast-forward's speed-up as wall with it off over wall with it on, whole and
+    // beyond the fixed start-up (QEMU, the library, the evaluation: probe (e)'s 10 ms run).
+    const double t_fixed = minima[first_probe];
     for (const auto &sp : speedups) {
         const double x = wall_ratio(sp.off, sp.on);
-        if (x < 0) std::printf("  %-22s fast-forward >= %2.0fx   (no --fast-forward switch: not measured)\n", sp.what, sp.target);
-        else std::printf("  %-22s fast-forward >= %2.0fx %6.2fx            %s\n", sp.what, sp.target, x, verdict(x >= sp.target));
+        if (x < 0) {
+            std::printf("  %-22s fast-forward >= %2.0fx   (no --fast-forward switch: not measured)\n", sp.what, sp.target);
+            continue;
+        }
+        const double off = minima[row(sp.off)], on = minima[row(sp.on)];
+        const double beyond = on > t_fixed ? (off - t_fixed) / (on - t_fixed) : 0;
+        std::printf("  %-22s fast-forward >= %2.0fx %6.2fx (%.1fx beyond the %.0f ms start-up)   %s\n", sp.what, sp.target, x,
+                    beyond, t_fixed * 1e3, verdict(x >= sp.target));
     }
     const double unmodelled = wall_ratio("(f) poll USB_ISTR (unmodelled)", "(f) poll GPIOC_IDR (modelled)");
     std::printf("  unmodelled register polled no slower %6.3f (wall USB_ISTR / GPIOC_IDR)  %s\n", unmodelled,
@@ -401,6 +409,13 @@ int main(int argc, char **argv) {
     std::printf("  (b) predicted %.3f s = %.0f ms start + %.0f ms instructions + %.0f ms MMIO + %.0f ms IRQ wakes"
                 " + %.0f ms model events; fastest measured %.3f s\n",
                 predicted_b, parts_b[0] * 1e3, parts_b[1] * 1e3, parts_b[2] * 1e3, parts_b[3] * 1e3, parts_b[4] * 1e3, minima[1]);
+    // Issue 18 item 1: the headline's floor is what its guest alone costs (start-up, its
+    // instructions, its wakes), from this run's probes; the full bench should be within 1.5x.
+    const double floor_a = t_start + a.instructions * c_insn + a.irqs * c_wake;
+    std::printf("  (a) floor %.3f s = %.0f ms start + %.0f ms instructions + %.0f ms IRQ wakes; full bench %.3f s = %.2fx the"
+                " floor (target <= 1.5: %s)\n",
+                floor_a, t_start * 1e3, a.instructions * c_insn * 1e3, a.irqs * c_wake * 1e3, minima[0], minima[0] / floor_a,
+                verdict(minima[0] <= 1.5 * floor_a));
     fs::remove_all(out);
     return 0;
 }
