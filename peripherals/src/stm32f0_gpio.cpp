@@ -15,10 +15,16 @@ Stm32f0Gpio::Stm32f0Gpio(EventSink &sink, char port) : sink_(sink), port_(port) 
 
 void Stm32f0Gpio::reset(Time now) {
     // RM0091 8.4.1/8.4.3/8.4.4: port A keeps PA13/PA14 as SWDIO/SWCLK after reset.
-    moder_ = port_ == 'A' ? 0x28000000u : 0;
-    ospeedr_ = port_ == 'A' ? 0x0C000000u : 0;
-    pupdr_ = port_ == 'A' ? 0x24000000u : 0;
-    otyper_ = odr_ = afrl_ = afrh_ = lckr_ = lock_seq_ = 0;
+    const bool a = port_ == 'A';
+    moder_ = (a ? kModerA : kModer).reset();
+    ospeedr_ = (a ? kOspeedrA : kOspeedr).reset();
+    pupdr_ = (a ? kPupdrA : kPupdr).reset();
+    otyper_ = kOtyper.reset();
+    odr_ = kOdr.reset();
+    afrl_ = kAfrl.reset();
+    afrh_ = kAfrh.reset();
+    lckr_ = kLckr.reset();
+    lock_seq_ = 0;
     locked_ = false;
     for (int &e : external_) e = -1;
     for (unsigned &st : states_) st = kPinUndriven;
@@ -38,7 +44,7 @@ void Stm32f0Gpio::notify(Time now) {
     }
     if (!on_pin_change) return;
     uint32_t changed = 0;
-    for (unsigned pin = 0; pin < 16; ++pin) {
+    for (unsigned pin = 0; pin < kPins; ++pin) {
         const unsigned st = pin_state(pin);
         if (st != states_[pin]) changed |= 1u << pin;
         states_[pin] = st;
@@ -48,12 +54,12 @@ void Stm32f0Gpio::notify(Time now) {
 
 uint32_t Stm32f0Gpio::input_levels() const {
     uint32_t v = 0;
-    for (unsigned pin = 0; pin < 16; ++pin) {
+    for (unsigned pin = 0; pin < kPins; ++pin) {
         int level;
         if (mode(pin) == kAnalog) level = 0;
         else if (output_drive(pin) >= 0) level = output_drive(pin);
         else if (external_[pin] >= 0) level = external_[pin];
-        else level = ((pupdr_ >> (2 * pin)) & 3u) == kPullUp;
+        else level = kPupdrFields[pin].get(pupdr_) == kPullUp;
         v |= static_cast<uint32_t>(level) << pin;
     }
     return v;
@@ -61,7 +67,7 @@ uint32_t Stm32f0Gpio::input_levels() const {
 
 int Stm32f0Gpio::output_drive(unsigned pin) const {
     if (mode(pin) != kOutput) return -1;
-    const bool high = (odr_ >> pin) & 1u, open_drain = (otyper_ >> pin) & 1u;
+    const bool high = kOdrFields[pin].on(odr_), open_drain = kOtyperFields[pin].on(otyper_);
     return high ? (open_drain ? -1 : 1) : 0;
 }
 
@@ -75,23 +81,23 @@ int Stm32f0Gpio::pin_level(unsigned pin) const {
     if (output_drive(pin) >= 0) return output_drive(pin);
     if (external_[pin] >= 0) return external_[pin];
     if (mode(pin) == kAnalog) return -1;  // 8.3.12: the pulls are disconnected in analog mode
-    const uint32_t pull = (pupdr_ >> (2 * pin)) & 3u;
+    const uint32_t pull = kPupdrFields[pin].get(pupdr_);
     return pull == kPullUp ? 1 : pull == kPullDown ? 0 : -1;
 }
 
 uint32_t Stm32f0Gpio::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
-    case MODER: return moder_;
-    case OTYPER: return otyper_;
-    case OSPEEDR: return ospeedr_;
-    case PUPDR: return pupdr_;
-    case IDR: return input_levels();
-    case ODR: return odr_;
-    case BSRR: return 0;  // write-only
-    case LCKR: return lckr_ | (locked_ ? LCKK.bit() : 0);
-    case AFRL: return afrl_;
-    case AFRH: return afrh_;
-    case BRR: return 0;  // write-only
+    case MODER: return kModer.read(moder_);
+    case OTYPER: return kOtyper.read(otyper_);
+    case OSPEEDR: return kOspeedr.read(ospeedr_);
+    case PUPDR: return kPupdr.read(pupdr_);
+    case IDR: return kIdr.read(input_levels());
+    case ODR: return kOdr.read(odr_);
+    case BSRR: return kBsrr.read(0);  // write-only: reads its reset value
+    case LCKR: return kLckr.read(LCKK.put(lckr_, locked_));
+    case AFRL: return kAfrl.read(afrl_);
+    case AFRH: return kAfrh.read(afrh_);
+    case BRR: return kBrr.read(0);
     }
     sink_.guest_error(now, offset, std::string(name_) + " read of reserved offset");
     return 0;
@@ -103,33 +109,28 @@ void Stm32f0Gpio::write(uint32_t offset, unsigned size, uint32_t v, Time now) {
 }
 
 void Stm32f0Gpio::write_reg(uint32_t offset, unsigned, uint32_t v, Time now) {
-    // RM0091 8.4.8: a locked pin's configuration bits cannot change until reset.
-    const uint32_t locked_pins = locked_ ? (lckr_ & 0xFFFFu) : 0;
-    const auto keep2 = [&](uint32_t old, uint32_t val) {
-        uint32_t m = 0;
-        for (unsigned p = 0; p < 16; ++p) if ((locked_pins >> p) & 1u) m |= 3u << (2 * p);
-        return (old & m) | (val & ~m);
-    };
-    const auto keep4 = [&](uint32_t old, uint32_t val, unsigned first) {
-        uint32_t m = 0;
-        for (unsigned p = 0; p < 8; ++p) if ((locked_pins >> (p + first)) & 1u) m |= 0xFu << (4 * p);
-        return (old & m) | (val & ~m);
+    // RM0091 8.4.8: a locked pin's configuration fields cannot change until reset.
+    const auto keep_locked = [&](const Reg &r, const auto &pin_fields, unsigned first_pin, uint32_t old) {
+        uint32_t frozen = 0;
+        for (unsigned y = 0; y < sizeof pin_fields.at / sizeof pin_fields.at[0]; ++y)
+            if (locked_ && ((LCK.get(lckr_) >> (first_pin + y)) & 1u)) frozen |= pin_fields[y].mask();
+        return (old & frozen) | (r.write(old, v) & ~frozen);
     };
     switch (offset) {
-    case MODER: moder_ = keep2(moder_, v); return;
-    case OTYPER: otyper_ = (otyper_ & locked_pins) | (v & 0xFFFFu & ~locked_pins); return;
-    case OSPEEDR: ospeedr_ = keep2(ospeedr_, v); return;
-    case PUPDR: pupdr_ = keep2(pupdr_, v); return;
+    case MODER: moder_ = keep_locked(kModer, kModerFields, 0, moder_); return;
+    case OTYPER: otyper_ = keep_locked(kOtyper, kOtyperFields, 0, otyper_); return;
+    case OSPEEDR: ospeedr_ = keep_locked(kOspeedr, kOspeedrFields, 0, ospeedr_); return;
+    case PUPDR: pupdr_ = keep_locked(kPupdr, kPupdrFields, 0, pupdr_); return;
     case IDR: sink_.guest_error(now, offset, std::string(name_) + "_IDR is read-only"); return;
-    case ODR: odr_ = v & 0xFFFFu; return;
-    case BSRR: odr_ = ((odr_ & ~(v >> 16)) | v) & 0xFFFFu; return;  // RM0091 8.4.7: BSx wins over BRx
-    case BRR: odr_ &= ~(v & 0xFFFFu); return;
-    case AFRL: afrl_ = keep4(afrl_, v, 0); return;
-    case AFRH: afrh_ = keep4(afrh_, v, 8); return;
+    case ODR: odr_ = kOdr.write(odr_, v); return;
+    case BSRR: odr_ = kOdr.write(odr_, (odr_ & ~BR.get(v)) | BS.get(v)); return;  // RM0091 8.4.7: BSy wins over BRy
+    case BRR: odr_ &= ~BRR_BR.get(v); return;
+    case AFRL: afrl_ = keep_locked(kAfrl, kAfrFields, 0, afrl_); return;
+    case AFRH: afrh_ = keep_locked(kAfrh, kAfrFields, kPins / 2, afrh_); return;
     case LCKR: {
         // Lock key sequence: write LCKK=1, LCKK=0, LCKK=1 with the same pin mask, then read.
         const bool k = LCKK.on(v);
-        const uint32_t pins = v & 0xFFFFu;
+        const uint32_t pins = LCK.get(v);
         if (locked_) return;
         if (lock_seq_ == 0 && k) { lckr_ = pins; lock_seq_ = 1; }
         else if (lock_seq_ == 1 && !k && pins == lckr_) lock_seq_ = 2;

@@ -13,6 +13,7 @@
 
 #include "chip_host.hpp"
 #include "hil/stm32f0_crc.hpp"
+#include "hil/stm32f0_gpio.hpp"
 #include "hil/stm32f0_syscfg.hpp"
 #include "hil/stm32f0_wwdg.hpp"
 #include "hil/stm32f072.hpp"
@@ -211,7 +212,12 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
     } maps[] = {{crc::kDr, 0x40023000},    {crc::kIdr, 0x40023000},       {crc::kCr, 0x40023000},
                 {crc::kInit, 0x40023000},  {crc::kPol, 0x40023000},       {wwdg::kCr, 0x40002C00},
                 {wwdg::kCfr, 0x40002C00},  {wwdg::kSr, 0x40002C00},       {syscfg::kCfgr1, 0x40010000},
-                {syscfg::kExticr, 0x40010000}, {syscfg::kCfgr2, 0x40010000}};
+                {syscfg::kExticr, 0x40010000}, {syscfg::kCfgr2, 0x40010000},
+                // GPIO: port A with its SWD pins, port B as every other port
+                {gpio::kModerA, 0x48000000}, {gpio::kOspeedrA, 0x48000000}, {gpio::kPupdrA, 0x48000000},
+                {gpio::kModer, 0x48000400}, {gpio::kOspeedr, 0x48000400}, {gpio::kPupdr, 0x48000400},
+                {gpio::kOtyper, 0x48000400}, {gpio::kOdr, 0x48000400}, {gpio::kLckr, 0x48000400},
+                {gpio::kAfrl, 0x48000400}, {gpio::kAfrh, 0x48000400}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {
@@ -245,4 +251,19 @@ TEST(ResetValues, AccessTypesActAsRm0091Defines) {
     EXPECT_EQ(r.read(0xFFFF0000u), 0x00013000u);                  // reserved bits read 0
     EXPECT_EQ(r.write(0, 0xFFFE0000u), 0u);                       // and take no write
     EXPECT_EQ(r.reserved_ones(0xFFFFFFFFu), 0xFFFE0000u);
+}
+
+// RM0091's FIELDy, y = 0..N-1: fields side by side, each taking its bits of the register's reset.
+TEST(ResetValues, RepeatedFieldsSplitTheRegisterResetValue) {
+    static constexpr auto moder = repeat<16>(Field{0, 2}, 0x28000000u);
+    constexpr Reg r = reg("GPIOA_MODER", 0, moder);
+    EXPECT_EQ(r.reset(), 0x28000000u);
+    EXPECT_EQ(r.defined(), 0xFFFFFFFFu);
+    EXPECT_EQ(moder[15].shift, 30u);
+    EXPECT_EQ(moder[13].reset, 2u) << "PA13 alternate (SWDIO)";
+    EXPECT_EQ(moder[14].reset, 2u) << "PA14 alternate (SWCLK)";
+    EXPECT_EQ(moder[12].reset, 0u);
+    static constexpr auto afr = repeat<8>(Field{0, 4, Access::r});
+    EXPECT_EQ(reg("AFR", 0, afr).bits(Access::r), 0xFFFFFFFFu);
+    EXPECT_EQ(afr[7].mask(), 0xF0000000u);
 }

@@ -86,10 +86,33 @@ struct Reg {
     constexpr uint32_t reserved_ones(uint32_t v) const { return v & ~defined(); }
 };
 
+// RM0091's FIELDy for y = 0..N-1, a field per pin, line or channel (GPIOx_MODER's MODERy[1:0]):
+// N copies of `first`, each `first.width` bits above the one before.
+template <std::size_t N>
+struct Fields {
+    Field at[N];
+    constexpr const Field &operator[](std::size_t y) const { return at[y]; }
+};
+// `reset` is the register's reset value as the manual prints it; each field takes its bits.
+template <std::size_t N>
+constexpr Fields<N> repeat(Field first, uint32_t reset = 0) {
+    Fields<N> f{};
+    for (std::size_t y = 0; y < N; ++y) {
+        f.at[y] = first;
+        f.at[y].shift = first.shift + static_cast<unsigned>(y) * first.width;
+        f.at[y].reset = f.at[y].get(reset);
+    }
+    return f;
+}
+
 // reg("CRC_CR", 0x08, kCrFields): a Reg over a constexpr array of fields.
 template <std::size_t N>
 constexpr Reg reg(const char *name, uint32_t offset, const Field (&fields)[N]) {
     return Reg{name, offset, fields, N};
+}
+template <std::size_t N>
+constexpr Reg reg(const char *name, uint32_t offset, const Fields<N> &fields) {
+    return Reg{name, offset, fields.at, N};
 }
 
 }  // namespace hil

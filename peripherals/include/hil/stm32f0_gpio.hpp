@@ -14,7 +14,32 @@ enum Offset : uint32_t {
 };
 enum Mode : uint32_t { kInput = 0, kOutput = 1, kAlternate = 2, kAnalog = 3 };
 enum Pull : uint32_t { kNoPull = 0, kPullUp = 1, kPullDown = 2 };
-constexpr Field LCKK{16};
+constexpr unsigned kPins = 16;
+// The registers (8.4.1-8.4.11), all reset 0 but port A's MODER, OSPEEDR and PUPDR: PA13 (SWDIO)
+// and PA14 (SWCLK) are alternate functions, PA13 high speed and pulled up, PA14 pulled down.
+constexpr auto kModerFields = repeat<kPins>(Field{0, 2});                  // MODERy[1:0] rw
+constexpr auto kModerAFields = repeat<kPins>(Field{0, 2}, 0x28000000u);
+constexpr auto kOtyperFields = repeat<kPins>(Field{0});                    // OTy rw
+constexpr auto kOspeedrFields = repeat<kPins>(Field{0, 2});                // OSPEEDRy[1:0] rw
+constexpr auto kOspeedrAFields = repeat<kPins>(Field{0, 2}, 0x0C000000u);
+constexpr auto kPupdrFields = repeat<kPins>(Field{0, 2});                  // PUPDRy[1:0] rw
+constexpr auto kPupdrAFields = repeat<kPins>(Field{0, 2}, 0x24000000u);
+constexpr auto kIdrFields = repeat<kPins>(Field{0, 1, Access::r});         // IDRy r
+constexpr auto kOdrFields = repeat<kPins>(Field{0});                       // ODRy rw
+constexpr Field BS{0, 16, Access::w}, BR{16, 16, Access::w};               // BSRR: BSy, BRy w
+constexpr Field kBsrrFields[] = {BS, BR};
+constexpr Field LCK{0, 16}, LCKK{16}, kLckrFields[] = {LCK, LCKK};         // LCKR: LCKy, LCKK rw
+constexpr auto kAfrFields = repeat<kPins / 2>(Field{0, 4});                // AFRL, AFRH: AFSELy[3:0] rw
+constexpr Field BRR_BR{0, 16, Access::w}, kBrrFields[] = {BRR_BR};         // BRR: BRy w
+constexpr Reg kModer = reg("GPIOx_MODER", MODER, kModerFields), kModerA = reg("GPIOA_MODER", MODER, kModerAFields),
+              kOtyper = reg("GPIOx_OTYPER", OTYPER, kOtyperFields),
+              kOspeedr = reg("GPIOx_OSPEEDR", OSPEEDR, kOspeedrFields),
+              kOspeedrA = reg("GPIOA_OSPEEDR", OSPEEDR, kOspeedrAFields),
+              kPupdr = reg("GPIOx_PUPDR", PUPDR, kPupdrFields), kPupdrA = reg("GPIOA_PUPDR", PUPDR, kPupdrAFields),
+              kIdr = reg("GPIOx_IDR", IDR, kIdrFields), kOdr = reg("GPIOx_ODR", ODR, kOdrFields),
+              kBsrr = reg("GPIOx_BSRR", BSRR, kBsrrFields), kLckr = reg("GPIOx_LCKR", LCKR, kLckrFields),
+              kAfrl = reg("GPIOx_AFRL", AFRL, kAfrFields), kAfrh = reg("GPIOx_AFRH", AFRH, kAfrFields),
+              kBrr = reg("GPIOx_BRR", BRR, kBrrFields);
 }  // namespace gpio
 
 class Stm32f0Gpio : public BusBlock {
@@ -26,9 +51,9 @@ public:
     void write(uint32_t offset, unsigned size, uint32_t value, Time now) override;
     void reset(Time now) override;
 
-    gpio::Mode mode(unsigned pin) const { return static_cast<gpio::Mode>((moder_ >> (2 * pin)) & 3u); }
+    gpio::Mode mode(unsigned pin) const { return static_cast<gpio::Mode>(gpio::kModerFields[pin].get(moder_)); }
     unsigned alternate(unsigned pin) const {
-        return pin < 8 ? (afrl_ >> (4 * pin)) & 0xFu : (afrh_ >> (4 * (pin - 8))) & 0xFu;
+        return gpio::kAfrFields[pin % (gpio::kPins / 2)].get(pin < gpio::kPins / 2 ? afrl_ : afrh_);
     }
     // True when `pin` is routed to alternate function `af`: the only way a peripheral reaches the pin.
     bool routed(unsigned pin, unsigned af) const { return mode(pin) == gpio::kAlternate && alternate(pin) == af; }
