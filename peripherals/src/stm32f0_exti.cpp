@@ -10,9 +10,12 @@ using namespace exti;
 Stm32f0Exti::Stm32f0Exti(EventSink &sink, std::function<void(unsigned, bool)> irq) : sink_(sink), irq_(std::move(irq)) {}
 
 void Stm32f0Exti::reset(Time) {
-    imr_ = kImrReset;
-    emr_ = rtsr_ = ftsr_ = swier_ = 0;
-    pr_ = 0;  // 11.3.6 says "undefined"; no edge has been seen after a reset
+    imr_ = kImr.reset();
+    emr_ = kEmr.reset();
+    rtsr_ = kRtsr.reset();
+    ftsr_ = kFtsr.reset();
+    swier_ = kSwier.reset();
+    pr_ = kPr.reset();  // 11.3.6 says "undefined"; no edge has been seen after a reset
     update_irq();
 }
 
@@ -49,43 +52,42 @@ void Stm32f0Exti::update_irq() {
 
 uint32_t Stm32f0Exti::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
-    case IMR: return imr_;
-    case EMR: return emr_;
-    case RTSR: return rtsr_;
-    case FTSR: return ftsr_;
-    case SWIER: return swier_;
-    case PR: return pr_;
+    case IMR: return kImr.read(imr_);
+    case EMR: return kEmr.read(emr_);
+    case RTSR: return kRtsr.read(rtsr_);
+    case FTSR: return kFtsr.read(ftsr_);
+    case SWIER: return kSwier.read(swier_);
+    case PR: return kPr.read(pr_);
     }
     sink_.guest_error(now, offset, "EXTI read of reserved offset");
     return 0;
 }
 
 void Stm32f0Exti::write(uint32_t offset, unsigned, uint32_t v, Time now) {
-    const auto configurable = [&](const char *reg) {
-        if (v & ~kConfigurable) {
+    const auto configurable = [&](const Reg &r, uint32_t old) {
+        if (r.reserved_ones(v)) {
             char msg[112];
-            std::snprintf(msg, sizeof msg, "EXTI_%s bits 0x%08X are reserved (lines without edge triggers); ignored", reg,
-                          v & ~kConfigurable);
+            std::snprintf(msg, sizeof msg, "%s bits 0x%08X are reserved (lines without edge triggers); ignored", r.name,
+                          r.reserved_ones(v));
             sink_.guest_error(now, offset, msg);
         }
-        return v & kConfigurable;
+        return r.write(old, v);
     };
     switch (offset) {
-    case IMR: imr_ = v; update_irq(); return;
-    case EMR: emr_ = v; return;
-    case RTSR: rtsr_ = configurable("RTSR"); return;
-    case FTSR: ftsr_ = configurable("FTSR"); return;
+    case IMR: imr_ = kImr.write(imr_, v); update_irq(); return;
+    case EMR: emr_ = kEmr.write(emr_, v); return;
+    case RTSR: rtsr_ = configurable(kRtsr, rtsr_); return;
+    case FTSR: ftsr_ = configurable(kFtsr, ftsr_); return;
     case SWIER: {
         // 11.3.5: writing 1 to a bit at 0 triggers the line; the bit clears with its pending bit.
-        const uint32_t rising = configurable("SWIER") & ~swier_;
+        const uint32_t rising = configurable(kSwier, swier_) & ~swier_;
         swier_ |= rising;
         trigger(rising, now);
         return;
     }
     case PR: {
-        const uint32_t clear = v & kConfigurable;  // rc_w1
-        pr_ &= ~clear;
-        swier_ &= ~clear;
+        pr_ = kPr.write(pr_, v);
+        swier_ &= ~(v & kPr.bits(Access::rc_w1));
         update_irq();
         return;
     }

@@ -13,6 +13,7 @@
 
 #include "chip_host.hpp"
 #include "hil/stm32f0_crc.hpp"
+#include "hil/stm32f0_exti.hpp"
 #include "hil/stm32f0_gpio.hpp"
 #include "hil/stm32f0_syscfg.hpp"
 #include "hil/stm32f0_wwdg.hpp"
@@ -217,7 +218,10 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
                 {gpio::kModerA, 0x48000000}, {gpio::kOspeedrA, 0x48000000}, {gpio::kPupdrA, 0x48000000},
                 {gpio::kModer, 0x48000400}, {gpio::kOspeedr, 0x48000400}, {gpio::kPupdr, 0x48000400},
                 {gpio::kOtyper, 0x48000400}, {gpio::kOdr, 0x48000400}, {gpio::kLckr, 0x48000400},
-                {gpio::kAfrl, 0x48000400}, {gpio::kAfrh, 0x48000400}};
+                {gpio::kAfrl, 0x48000400}, {gpio::kAfrh, 0x48000400},
+                // EXTI: IMR differs by device line-up, PR is undefined
+                {exti::kEmr, 0x40010400}, {exti::kRtsr, 0x40010400}, {exti::kFtsr, 0x40010400},
+                {exti::kSwier, 0x40010400}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {

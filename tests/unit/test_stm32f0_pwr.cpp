@@ -88,7 +88,7 @@ TEST(PwrChip, ClockEnableAndPvdInterrupt) {
     chip.write(0x40007000u, 4, DBP.bit(), 0);
     EXPECT_EQ(sink.errors.size(), 1u) << "PWR written with its clock off";
     chip.write(0x4002101Cu, 4, 1u << 28, 0);
-    chip.write(0x40010400u + 0x00, 4, exti::kImrReset | 1u << 16, 0);
+    chip.write(0x40010400u + 0x00, 4, exti::kImr.reset() | 1u << 16, 0);
     chip.write(0x40010400u + 0x08, 4, 1u << 16, 0);
     chip.write(0x40007000u, 4, PVDE.bit() | PLS.put(0, 3), 0);  // 2.48 / 2.38 V
     chip.pwr.set_vdd(2.30, 1);

@@ -12,8 +12,16 @@ namespace hil {
 
 namespace exti {
 enum Offset : uint32_t { IMR = 0x00, EMR = 0x04, RTSR = 0x08, FTSR = 0x0C, SWIER = 0x10, PR = 0x14 };
-constexpr uint32_t kImrReset = 0x7F840000u;     // 11.3.1, STM32F07x: the internal lines unmasked
-constexpr uint32_t kConfigurable = 0x807BFFFFu; // 11.3.3: lines 0-17, 19-22 and 31 have triggers
+// EXTI_IMR (11.3.1): MRx rw, x = 0..31; reset as on the STM32F07x, the internal lines unmasked
+// EXTI_EMR (11.3.2): MRx rw, x = 0..31
+constexpr Field kMaskFields[] = {{0, 32}}, kImrFields[] = {{0, 32, Access::rw, 0x7F840000u}};
+// EXTI_RTSR, EXTI_FTSR, EXTI_SWIER (11.3.3-11.3.5) rw and EXTI_PR (11.3.6) rc_w1: bits x of the
+// lines with edge triggers, 0-17, 19-22 and 31; 18 and 23-30 are direct lines with none
+constexpr Field kTriggerFields[] = {{0, 18}, {19, 4}, {31, 1}};
+constexpr Field kPendingFields[] = {{0, 18, Access::rc_w1}, {19, 4, Access::rc_w1}, {31, 1, Access::rc_w1}};
+constexpr Reg kImr = reg("EXTI_IMR", IMR, kImrFields), kEmr = reg("EXTI_EMR", EMR, kMaskFields),
+              kRtsr = reg("EXTI_RTSR", RTSR, kTriggerFields), kFtsr = reg("EXTI_FTSR", FTSR, kTriggerFields),
+              kSwier = reg("EXTI_SWIER", SWIER, kTriggerFields), kPr = reg("EXTI_PR", PR, kPendingFields);
 constexpr unsigned kGpioLines = 16;
 // The NVIC line each group of EXTI lines drives (RM0091 table 37).
 struct IrqGroup {
@@ -51,7 +59,7 @@ private:
 
     EventSink &sink_;
     std::function<void(unsigned, bool)> irq_;
-    uint32_t imr_ = exti::kImrReset, emr_ = 0, rtsr_ = 0, ftsr_ = 0, swier_ = 0, pr_ = 0;
+    uint32_t imr_ = exti::kImr.reset(), emr_ = 0, rtsr_ = 0, ftsr_ = 0, swier_ = 0, pr_ = 0;
     uint32_t level_ = 0;
     bool group_level_[sizeof exti::kIrqGroups / sizeof exti::kIrqGroups[0]] = {};
 };
