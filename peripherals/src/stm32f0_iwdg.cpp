@@ -25,8 +25,9 @@ Stm32f0Iwdg::Stm32f0Iwdg(EventSink &sink, Scheduler &sched, std::function<void(T
 
 void Stm32f0Iwdg::reset(Time) {
     running_ = unlocked_ = false;
-    pr_ = active_pr_ = 0;
-    rlr_ = winr_ = 0xFFF;
+    pr_ = active_pr_ = kPr.reset();
+    rlr_ = kRlr.reset();
+    winr_ = kWinr.reset();
     reloaded_at_ = 0;
     for (Time &b : busy_until_) b = 0;
     sched_.cancel(timeout_);
@@ -51,17 +52,13 @@ void Stm32f0Iwdg::reload(Time now) {
 
 uint32_t Stm32f0Iwdg::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
-    case KR: return 0;  // write-only
-    case PR: return pr_;
-    case RLR: return rlr_;
-    case WINR: return winr_;
-    case SR: {
-        uint32_t v = 0;
-        if (now < busy_until_[0]) v |= PVU.bit();
-        if (now < busy_until_[1]) v |= RVU.bit();
-        if (now < busy_until_[2]) v |= WVU.bit();
-        return v;
-    }
+    case KR: return kKr.read(0);  // write-only: reads its reset value
+    case PR: return kPr.read(pr_);
+    case RLR: return kRlr.read(rlr_);
+    case WINR: return kWinr.read(winr_);
+    case SR:
+        return kSr.read(PVU.put(0, now < busy_until_[0]) | RVU.put(0, now < busy_until_[1]) |
+                        WVU.put(0, now < busy_until_[2]));
     }
     sink_.guest_error(now, offset, "IWDG read of reserved offset");
     return 0;
@@ -71,7 +68,7 @@ void Stm32f0Iwdg::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     const Time update = static_cast<Time>(std::llround(kUpdateLsiCycles / lsi_hz_ * 1e9));
     switch (offset) {
     case KR:
-        switch (v & 0xFFFFu) {
+        switch (KEY.get(v)) {
         case kKeyAccess: unlocked_ = true; return;
         case kKeyStart:
             unlocked_ = false;
@@ -86,7 +83,7 @@ void Stm32f0Iwdg::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             unlocked_ = false;
             if (!running_) return;
             // RM0091 25.3.3: with the window enabled, a reload while the counter is above WINR resets.
-            if (winr_ != 0xFFF && counter(now) > winr_) {
+            if (winr_ != kWinr.reset() && counter(now) > winr_) {
                 running_ = false;
                 sched_.cancel(timeout_);
                 sink_.event(now, "watchdog", "IWDG reloaded outside its window");
@@ -104,10 +101,10 @@ void Stm32f0Iwdg::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             sink_.guest_error(now, offset, "IWDG register written without the 0x5555 access key; ignored");
             return;
         }
-        if (offset == PR) { pr_ = PRESCALER.get(v); busy_until_[0] = now + update; }
-        if (offset == RLR) { rlr_ = RELOAD.get(v); busy_until_[1] = now + update; }
+        if (offset == PR) { pr_ = kPr.write(pr_, v); busy_until_[0] = now + update; }
+        if (offset == RLR) { rlr_ = kRlr.write(rlr_, v); busy_until_[1] = now + update; }
         if (offset == WINR) {
-            winr_ = WINDOW.get(v);
+            winr_ = kWinr.write(winr_, v);
             busy_until_[2] = now + update;
             if (running_) reload(now);  // RM0091 25.3.3: writing WINR reloads the counter
         }

@@ -15,6 +15,7 @@
 #include "hil/stm32f0_crc.hpp"
 #include "hil/stm32f0_exti.hpp"
 #include "hil/stm32f0_gpio.hpp"
+#include "hil/stm32f0_iwdg.hpp"
 #include "hil/stm32f0_syscfg.hpp"
 #include "hil/stm32f0_wwdg.hpp"
 #include "hil/stm32f072.hpp"
@@ -221,7 +222,8 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
                 {gpio::kAfrl, 0x48000400}, {gpio::kAfrh, 0x48000400},
                 // EXTI: IMR differs by device line-up, PR is undefined
                 {exti::kEmr, 0x40010400}, {exti::kRtsr, 0x40010400}, {exti::kFtsr, 0x40010400},
-                {exti::kSwier, 0x40010400}};
+                {exti::kSwier, 0x40010400},
+                {iwdg::kPr, 0x40003000}, {iwdg::kRlr, 0x40003000}, {iwdg::kSr, 0x40003000}, {iwdg::kWinr, 0x40003000}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {

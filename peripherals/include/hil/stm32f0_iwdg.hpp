@@ -8,8 +8,15 @@ namespace hil {
 namespace iwdg {
 enum Offset : uint32_t { KR = 0x00, PR = 0x04, RLR = 0x08, SR = 0x0C, WINR = 0x10 };
 constexpr uint32_t kKeyStart = 0xCCCC, kKeyReload = 0xAAAA, kKeyAccess = 0x5555;  // RM0091 25.4.1
-constexpr Field PVU{0}, RVU{1}, WVU{2};
-constexpr Field PRESCALER{0, 3}, RELOAD{0, 12}, WINDOW{0, 12};
+constexpr Field KEY{0, 16, Access::w}, kKrFields[] = {KEY};                          // IWDG_KR (25.4.1)
+constexpr Field PRESCALER{0, 3}, kPrFields[] = {PRESCALER};                            // IWDG_PR (25.4.2): PR[2:0]
+constexpr Field RELOAD{0, 12, Access::rw, 0xFFF}, kRlrFields[] = {RELOAD};             // IWDG_RLR (25.4.3): RL[11:0]
+constexpr Field PVU{0, 1, Access::r}, RVU{1, 1, Access::r}, WVU{2, 1, Access::r};      // IWDG_SR (25.4.4)
+constexpr Field kSrFields[] = {PVU, RVU, WVU};
+constexpr Field WINDOW{0, 12, Access::rw, 0xFFF}, kWinrFields[] = {WINDOW};            // IWDG_WINR (25.4.5): WIN[11:0]
+constexpr Reg kKr = reg("IWDG_KR", KR, kKrFields), kPr = reg("IWDG_PR", PR, kPrFields),
+              kRlr = reg("IWDG_RLR", RLR, kRlrFields), kSr = reg("IWDG_SR", SR, kSrFields),
+              kWinr = reg("IWDG_WINR", WINR, kWinrFields);
 }  // namespace iwdg
 
 class Stm32f0Iwdg : public BusBlock {
@@ -37,7 +44,7 @@ private:
     double lsi_hz_;
     Scheduler::Id timeout_;
     bool running_ = false, unlocked_ = false;
-    uint32_t pr_ = 0, rlr_ = 0xFFF, winr_ = 0xFFF;
+    uint32_t pr_ = iwdg::kPr.reset(), rlr_ = iwdg::kRlr.reset(), winr_ = iwdg::kWinr.reset();
     uint32_t active_pr_ = 0;
     Time reloaded_at_ = 0;
     Time busy_until_[3] = {0, 0, 0};  // PVU, RVU, WVU: register update in the LSI domain
