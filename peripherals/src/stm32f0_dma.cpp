@@ -12,7 +12,8 @@ using namespace dma;
 
 namespace {
 unsigned bytes_of(uint32_t size_code) { return size_code == 0 ? 1 : size_code == 1 ? 2 : 4; }
-constexpr uint32_t kCcrWritable = 0x7FFFu;
+// RM0091 10.6.3: with EN = 1 only EN and the interrupt enables may change.
+constexpr uint32_t kCcrLive = EN.mask() | TCIE.mask() | HTIE.mask() | TEIE.mask();
 }  // namespace
 
 Stm32f0Dma::Stm32f0Dma(EventSink &sink, DmaBus bus, std::function<void(unsigned, bool)> irq)
@@ -26,14 +27,14 @@ void Stm32f0Dma::reset(Time) {
         if (level_[c]) irq_(c, false);
         level_[c] = false;
     }
-    isr_ = 0;
+    isr_ = kIsr.reset();
 }
 
 void Stm32f0Dma::update_irq(unsigned c) {
-    const uint32_t flags = (isr_ >> (4 * c)) & 0xFu;
+    const uint32_t flags = kIsrFields[c].get(isr_);
     const uint32_t ccr = ch_[c].ccr;
-    const bool level = ((flags & kTcif) && TCIE.on(ccr)) || ((flags & kHtif) && HTIE.on(ccr)) ||
-                       ((flags & kTeif) && TEIE.on(ccr));
+    const bool level = (TCIF.on(flags) && TCIE.on(ccr)) || (HTIF.on(flags) && HTIE.on(ccr)) ||
+                       (TEIF.on(flags) && TEIE.on(ccr));
     if (level != level_[c]) {
         level_[c] = level;
         irq_(c, level);
@@ -51,7 +52,7 @@ bool Stm32f0Dma::transfer(unsigned c, Time now) {
     const uint32_t out = dsize >= ssize ? value : value & ((1u << (8 * dsize)) - 1u);  // RM0091 table 27
     const bool ok_write = ok_read && bus_.write(dst, dsize, out, now);
     if (!ok_read || !ok_write) {
-        isr_ |= (kTeif | kGif) << (4 * c);  // RM0091 10.4.6: a bus error disables the channel
+        isr_ |= kIsrFields[c].put(0, TEIF.bit() | GIF.bit());  // RM0091 10.4.6: a bus error disables the channel
         k.ccr &= ~EN.bit();
         char b[96];
         std::snprintf(b, sizeof b, "DMA1 channel %u transfer error at 0x%08X -> 0x%08X", c + 1, src, dst);
@@ -62,9 +63,9 @@ bool Stm32f0Dma::transfer(unsigned c, Time now) {
     if (PINC.on(k.ccr)) k.pcur += psize;
     if (MINC.on(k.ccr)) k.mcur += msize;
     --k.cndtr;
-    if (k.cndtr == k.reload / 2) isr_ |= (kHtif | kGif) << (4 * c);
+    if (k.cndtr == k.reload / 2) isr_ |= kIsrFields[c].put(0, HTIF.bit() | GIF.bit());
     if (k.cndtr == 0) {
-        isr_ |= (kTcif | kGif) << (4 * c);
+        isr_ |= kIsrFields[c].put(0, TCIF.bit() | GIF.bit());
         if (on_end_of_transfer) on_end_of_transfer(c);
         if (CIRC.on(k.ccr)) {  // reload count and addresses
             k.cndtr = k.reload;
@@ -93,15 +94,15 @@ void Stm32f0Dma::service(Time now) {
 }
 
 uint32_t Stm32f0Dma::read(uint32_t offset, unsigned, Time now) {
-    if (offset == ISR) return isr_;
-    if (offset == IFCR) return 0;
+    if (offset == ISR) return kIsr.read(isr_);
+    if (offset == IFCR) return kIfcr.read(0);  // write-only: reads its reset value
     if (offset >= CCR1 && offset < CCR1 + kChannelStride * kChannels) {
         const unsigned c = (offset - CCR1) / kChannelStride;
         switch ((offset - CCR1) % kChannelStride) {
-        case CCR: return ch_[c].ccr;
-        case CNDTR: return ch_[c].cndtr;
-        case CPAR: return ch_[c].cpar;
-        case CMAR: return ch_[c].cmar;
+        case CCR: return kCcr.read(ch_[c].ccr);
+        case CNDTR: return kCndtr.read(ch_[c].cndtr);
+        case CPAR: return kCpar.read(ch_[c].cpar);
+        case CMAR: return kCmar.read(ch_[c].cmar);
         default: break;
         }
     }
@@ -113,12 +114,12 @@ void Stm32f0Dma::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     if (offset == ISR) { sink_.guest_error(now, offset, "DMA_ISR is read-only"); return; }
     if (offset == IFCR) {
         for (unsigned c = 0; c < kChannels; ++c) {
-            uint32_t clear = (v >> (4 * c)) & 0xFu;
-            if (clear & kGif) clear = 0xFu;  // CGIF clears all of the channel's flags
-            isr_ &= ~(clear << (4 * c));
+            uint32_t clear = kIfcrFields[c].get(v);
+            if (GIF.on(clear)) clear = GIF.bit() | TCIF.bit() | HTIF.bit() | TEIF.bit();  // CGIF clears all four
+            uint32_t flags = kIsrFields[c].get(isr_) & ~clear;
             // GIF stays while any other flag of the channel remains.
-            if ((isr_ >> (4 * c)) & 0xEu) isr_ |= kGif << (4 * c);
-            else isr_ &= ~(kGif << (4 * c));
+            flags = GIF.put(flags, TCIF.on(flags) || HTIF.on(flags) || TEIF.on(flags));
+            isr_ = kIsrFields[c].put(isr_, flags);
             update_irq(c);
         }
         return;
@@ -134,8 +135,7 @@ void Stm32f0Dma::write(uint32_t offset, unsigned, uint32_t v, Time now) {
                 k.pcur = k.cpar;
                 k.mcur = k.cmar;
             }
-            // RM0091 10.6.3: with EN = 1 only EN and the interrupt enables may change.
-            k.ccr = enabled ? ((k.ccr & ~0xFu) | (v & 0xFu)) : (v & kCcrWritable);
+            k.ccr = enabled ? ((k.ccr & ~kCcrLive) | (kCcr.write(k.ccr, v) & kCcrLive)) : kCcr.write(k.ccr, v);
             update_irq(c);
             service(now);
             return;
@@ -144,9 +144,9 @@ void Stm32f0Dma::write(uint32_t offset, unsigned, uint32_t v, Time now) {
                 sink_.guest_error(now, offset, "DMA1 channel " + std::to_string(c + 1) + " configured while EN=1; ignored");
                 return;
             }
-            if ((offset - CCR1) % kChannelStride == CNDTR) k.cndtr = v & 0xFFFFu;
-            else if ((offset - CCR1) % kChannelStride == CPAR) k.cpar = v;
-            else k.cmar = v;
+            if ((offset - CCR1) % kChannelStride == CNDTR) k.cndtr = kCndtr.write(k.cndtr, v);
+            else if ((offset - CCR1) % kChannelStride == CPAR) k.cpar = kCpar.write(k.cpar, v);
+            else k.cmar = kCmar.write(k.cmar, v);
             return;
         default: break;
         }

@@ -13,6 +13,7 @@
 
 #include "chip_host.hpp"
 #include "hil/stm32f0_crc.hpp"
+#include "hil/stm32f0_dma.hpp"
 #include "hil/stm32f0_exti.hpp"
 #include "hil/stm32f0_gpio.hpp"
 #include "hil/stm32f0_iwdg.hpp"
@@ -223,7 +224,10 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
                 // EXTI: IMR differs by device line-up, PR is undefined
                 {exti::kEmr, 0x40010400}, {exti::kRtsr, 0x40010400}, {exti::kFtsr, 0x40010400},
                 {exti::kSwier, 0x40010400},
-                {iwdg::kPr, 0x40003000}, {iwdg::kRlr, 0x40003000}, {iwdg::kSr, 0x40003000}, {iwdg::kWinr, 0x40003000}};
+                {iwdg::kPr, 0x40003000}, {iwdg::kRlr, 0x40003000}, {iwdg::kSr, 0x40003000}, {iwdg::kWinr, 0x40003000},
+                // DMA: channel 1 for all seven
+                {dma::kIsr, 0x40020000}, {dma::kCcr, 0x40020008}, {dma::kCndtr, 0x40020008}, {dma::kCpar, 0x40020008},
+                {dma::kCmar, 0x40020008}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {

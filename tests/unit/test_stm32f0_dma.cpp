@@ -47,9 +47,9 @@ TEST_F(DmaTest, TransfersOnlyWhileRequested) {
     ASSERT_EQ(periph_writes.size(), 4u);
     EXPECT_EQ(periph_writes[3], static_cast<uint32_t>('d'));
     EXPECT_EQ(dma.read(ccr2() + CNDTR, 4, 1), 0u);
-    EXPECT_TRUE(dma.read(ISR, 4, 1) & (kTcif << 4));
+    EXPECT_TRUE(dma.read(ISR, 4, 1) & (1u << 5));  // TCIF2
     EXPECT_TRUE(irq);
-    dma.write(IFCR, 4, kGif << 4, 2);  // CGIF2 clears the channel's flags
+    dma.write(IFCR, 4, 1u << 4, 2);  // CGIF2 clears the channel's flags
     EXPECT_EQ(dma.read(ISR, 4, 2) & (0xFu << 4), 0u);
     EXPECT_FALSE(irq);
 }
@@ -59,8 +59,8 @@ TEST_F(DmaTest, HalfTransferFlag) {
     int served = 0;
     dma.request[1] = [&] { return served++ < 2; };
     dma.service(0);
-    EXPECT_TRUE(dma.read(ISR, 4, 0) & (kHtif << 4));
-    EXPECT_FALSE(dma.read(ISR, 4, 0) & (kTcif << 4));
+    EXPECT_TRUE(dma.read(ISR, 4, 0) & (1u << 6));   // HTIF2
+    EXPECT_FALSE(dma.read(ISR, 4, 0) & (1u << 5));  // TCIF2
 }
 
 TEST_F(DmaTest, CircularModeReloads) {

@@ -12,11 +12,20 @@ constexpr unsigned kChannels = 7;
 enum Offset : uint32_t { ISR = 0x00, IFCR = 0x04, CCR1 = 0x08 };
 constexpr uint32_t kChannelStride = 0x14;  // CCRx, CNDTRx, CPARx, CMARx, reserved
 enum ChannelOffset : uint32_t { CCR = 0x0, CNDTR = 0x4, CPAR = 0x8, CMAR = 0xC };
-// DMA_CCRx (10.6.3)
+// DMA_ISR (10.6.1): GIFx, TCIFx, HTIFx, TEIFx r, four bits a channel x = 1..7 (0-based here);
+// DMA_IFCR (10.6.2): CGIFx, CTCIFx, CHTIFx, CTEIFx w, the same bits
+constexpr auto kIsrFields = repeat<kChannels>(Field{0, 4, Access::r});
+constexpr auto kIfcrFields = repeat<kChannels>(Field{0, 4, Access::w});
+constexpr Field GIF{0}, TCIF{1}, HTIF{2}, TEIF{3};  // within a channel's four
+// DMA_CCRx (10.6.3), all rw
 constexpr Field EN{0}, TCIE{1}, HTIE{2}, TEIE{3}, DIR{4}, CIRC{5}, PINC{6}, MINC{7}, PSIZE{8, 2}, MSIZE{10, 2},
     PL{12, 2}, MEM2MEM{14};
-// DMA_ISR per channel x (0-based): GIF, TCIF, HTIF, TEIF at 4x .. 4x+3 (10.6.1)
-constexpr uint32_t kGif = 1, kTcif = 2, kHtif = 4, kTeif = 8;
+constexpr Field kCcrFields[] = {EN, TCIE, HTIE, TEIE, DIR, CIRC, PINC, MINC, PSIZE, MSIZE, PL, MEM2MEM};
+constexpr Field kCndtrFields[] = {{0, 16}};                      // DMA_CNDTRx (10.6.4): NDT[15:0] rw
+constexpr Field kCparFields[] = {{0, 32}}, kCmarFields[] = {{0, 32}};  // DMA_CPARx, DMA_CMARx (10.6.5-10.6.6): PA, MA rw
+constexpr Reg kIsr = reg("DMA_ISR", ISR, kIsrFields), kIfcr = reg("DMA_IFCR", IFCR, kIfcrFields),
+              kCcr = reg("DMA_CCRx", CCR, kCcrFields), kCndtr = reg("DMA_CNDTRx", CNDTR, kCndtrFields),
+              kCpar = reg("DMA_CPARx", CPAR, kCparFields), kCmar = reg("DMA_CMARx", CMAR, kCmarFields);
 }  // namespace dma
 
 // Who moves the data: peripheral registers through the chip's own bus, memory through the host.
@@ -43,7 +52,7 @@ public:
 
 private:
     struct Channel {
-        uint32_t ccr = 0, cndtr = 0, cpar = 0, cmar = 0;
+        uint32_t ccr = dma::kCcr.reset(), cndtr = dma::kCndtr.reset(), cpar = dma::kCpar.reset(), cmar = dma::kCmar.reset();
         uint32_t reload = 0, pcur = 0, mcur = 0;  // programmed count; current addresses
     };
     bool transfer(unsigned ch, Time now);
@@ -53,7 +62,7 @@ private:
     DmaBus bus_;
     std::function<void(unsigned, bool)> irq_;
     std::array<Channel, dma::kChannels> ch_{};
-    uint32_t isr_ = 0;
+    uint32_t isr_ = dma::kIsr.reset();
     std::array<bool, dma::kChannels> level_{};
     bool serving_ = false;
 };
