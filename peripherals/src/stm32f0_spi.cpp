@@ -27,7 +27,6 @@ uint32_t crc_step(uint32_t crc, uint32_t wire, unsigned bits, uint32_t poly, uns
     }
     return crc;
 }
-constexpr uint32_t kCr1Writable = 0xFFFFu, kCr2Writable = 0x7FFFu;
 constexpr uint32_t kDsMin = 3;  // DS 0000-0010 are not allowed and are forced to 0111 (28.9.2)
 }  // namespace
 
@@ -38,10 +37,13 @@ Stm32f0Spi::Stm32f0Spi(const char *name, EventSink &sink, Scheduler &sched, IrqF
 }
 
 void Stm32f0Spi::reset(Time) {
-    cr1_ = rxcrc_ = txcrc_ = i2scfgr_ = 0;
-    cr2_ = kCr2Reset;
-    crcpr_ = kCrcprReset;
-    i2spr_ = kI2sprReset;
+    cr1_ = kCr1.reset();
+    cr2_ = kCr2.reset();
+    crcpr_ = kCrcpr.reset();
+    rxcrc_ = kRxcrcr.reset();
+    txcrc_ = kTxcrcr.reset();
+    i2scfgr_ = kI2scfgr.reset();
+    i2spr_ = kI2spr.reset();
     ovr_ = modf_ = crcerr_ = ovr_dr_read_ = modf_sr_seen_ = false;
     txf_.clear();
     rxf_.clear();
@@ -208,10 +210,10 @@ uint32_t Stm32f0Spi::read(uint32_t offset, unsigned size, Time now) {
     advance(now);
     uint32_t v = 0;
     switch (offset) {
-    case CR1: v = cr1_; break;
-    case CR2: v = cr2_; break;
+    case CR1: v = kCr1.read(cr1_); break;
+    case CR2: v = kCr2.read(cr2_); break;
     case SR:
-        v = status();
+        v = kSr.read(status());
         if (modf_) modf_sr_seen_ = true;
         if (ovr_ && ovr_dr_read_) ovr_ = ovr_dr_read_ = false;  // DR read, then SR read (28.5.10)
         break;
@@ -221,11 +223,11 @@ uint32_t Stm32f0Spi::read(uint32_t offset, unsigned size, Time now) {
         v = pop_rx(size == 1 ? 1 : 2);
         if (ovr_) ovr_dr_read_ = true;
         break;
-    case CRCPR: v = crcpr_; break;
-    case RXCRCR: v = rxcrc_ & low_mask(CRCL.on(cr1_) ? 16 : 8); break;
-    case TXCRCR: v = txcrc_ & low_mask(CRCL.on(cr1_) ? 16 : 8); break;
-    case I2SCFGR: v = i2scfgr_; break;
-    case I2SPR: v = i2spr_; break;
+    case CRCPR: v = kCrcpr.read(crcpr_); break;
+    case RXCRCR: v = kRxcrcr.read(rxcrc_ & low_mask(CRCL.on(cr1_) ? 16 : 8)); break;
+    case TXCRCR: v = kTxcrcr.read(txcrc_ & low_mask(CRCL.on(cr1_) ? 16 : 8)); break;
+    case I2SCFGR: v = kI2scfgr.read(i2scfgr_); break;
+    case I2SPR: v = kI2spr.read(i2spr_); break;
     default: sink_.guest_error(now, offset, std::string(name_) + " read of reserved offset"); break;
     }
     update();
@@ -237,7 +239,7 @@ void Stm32f0Spi::write(uint32_t offset, unsigned size, uint32_t v, Time now) {
     switch (offset) {
     case CR1: {
         const uint32_t old = cr1_;
-        uint32_t next = v & kCr1Writable;
+        uint32_t next = kCr1.write(old, v);
         if (modf_ && modf_sr_seen_) modf_ = modf_sr_seen_ = false;  // SR access, then a CR1 write
         const bool busy = shifting_ || (master_running() && !txf_.empty());
         const uint32_t timing = BR.mask() | CPOL.mask() | CPHA.mask() | LSBFIRST.mask();
@@ -259,7 +261,7 @@ void Stm32f0Spi::write(uint32_t offset, unsigned size, uint32_t v, Time now) {
         break;
     }
     case CR2: {
-        uint32_t next = v & kCr2Writable;
+        uint32_t next = kCr2.write(cr2_, v);
         if (DS.get(next) < kDsMin) next = DS.put(next, 7);
         if (FRF.on(next)) report_once(ti_reported_, now, offset, "TI frame format: NSS pulses and FRE not modelled; frames shift as in Motorola mode");
         if (SSOE.on(next) || NSSP.on(next))
@@ -272,7 +274,7 @@ void Stm32f0Spi::write(uint32_t offset, unsigned size, uint32_t v, Time now) {
     }
     case SR:
         if (modf_) modf_sr_seen_ = true;
-        if (!CRCERR.on(v)) crcerr_ = false;  // CRCERR is cleared by writing 0 (28.9.3)
+        crcerr_ = CRCERR.on(kSr.write(status(), v));  // CRCERR rc_w0; the other flags are read-only
         break;
     case DR: {
         // The data come in their byte lanes; fold them back. SPIx_DR is 16 bits wide: a word
@@ -285,14 +287,14 @@ void Stm32f0Spi::write(uint32_t offset, unsigned size, uint32_t v, Time now) {
     }
     case CRCPR:
         if (SPE.on(cr1_)) sink_.guest_error(now, offset, std::string(name_) + "_CRCPR written with SPE = 1");
-        crcpr_ = v & 0xFFFFu;
+        crcpr_ = kCrcpr.write(crcpr_, v);
         break;
     case RXCRCR: case TXCRCR: sink_.guest_error(now, offset, std::string(name_) + " write of read-only CRC register"); break;
     case I2SCFGR:
-        i2scfgr_ = v & 0x0FBFu;
+        i2scfgr_ = kI2scfgr.write(i2scfgr_, v);
         if (I2SMOD.on(i2scfgr_)) report_once(i2s_reported_, now, offset, "I2S mode (I2SMOD) not modelled");
         break;
-    case I2SPR: i2spr_ = v & 0x03FFu; break;
+    case I2SPR: i2spr_ = kI2spr.write(i2spr_, v); break;
     default: sink_.guest_error(now, offset, std::string(name_) + " write of reserved offset"); break;
     }
     update();

@@ -17,6 +17,7 @@
 #include "hil/stm32f0_exti.hpp"
 #include "hil/stm32f0_gpio.hpp"
 #include "hil/stm32f0_iwdg.hpp"
+#include "hil/stm32f0_spi.hpp"
 #include "hil/stm32f0_syscfg.hpp"
 #include "hil/stm32f0_wwdg.hpp"
 #include "hil/stm32f072.hpp"
@@ -227,7 +228,10 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
                 {iwdg::kPr, 0x40003000}, {iwdg::kRlr, 0x40003000}, {iwdg::kSr, 0x40003000}, {iwdg::kWinr, 0x40003000},
                 // DMA: channel 1 for all seven
                 {dma::kIsr, 0x40020000}, {dma::kCcr, 0x40020008}, {dma::kCndtr, 0x40020008}, {dma::kCpar, 0x40020008},
-                {dma::kCmar, 0x40020008}};
+                {dma::kCmar, 0x40020008},
+                {spi::kCr1, 0x40013000}, {spi::kCr2, 0x40013000}, {spi::kSr, 0x40013000}, {spi::kCrcpr, 0x40013000},
+                {spi::kRxcrcr, 0x40013000}, {spi::kTxcrcr, 0x40013000}, {spi::kI2scfgr, 0x40013000},
+                {spi::kI2spr, 0x40013000}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {
