@@ -17,7 +17,6 @@ using namespace dac;
 namespace {
 constexpr uint32_t kFull = 0xFFFu;
 constexpr uint32_t kLfsrReset = 0xAAAu;  // 14.5.5: the LFSR's preload
-Field chan(Field f, unsigned ch) { return Field{f.shift + kChannelShift * ch, f.width}; }
 }  // namespace
 
 Stm32f0Dac::Stm32f0Dac(EventSink &sink, IrqFn irq, std::function<double()> vdda)
@@ -26,7 +25,8 @@ Stm32f0Dac::Stm32f0Dac(EventSink &sink, IrqFn irq, std::function<double()> vdda)
 }
 
 void Stm32f0Dac::reset(Time now) {
-    cr_ = sr_ = 0;
+    cr_ = kCr.reset();
+    sr_ = kSr.reset();
     dhr_ = dor_ = triangle_ = {};
     lfsr_ = {kLfsrReset, kLfsrReset};
     triangle_down_ = dma_pending_ = {};
@@ -119,20 +119,20 @@ void Stm32f0Dac::update_irq() {
 
 uint32_t Stm32f0Dac::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
-    case CR: return cr_;
-    case SWTRIGR: return 0;  // 14.10.2: cleared by hardware once DHR is loaded
-    case DHR12R1: return dhr_[0];
-    case DHR12L1: return dhr_[0] << 4;
-    case DHR8R1: return dhr_[0] >> 4;
-    case DHR12R2: return dhr_[1];
-    case DHR12L2: return dhr_[1] << 4;
-    case DHR8R2: return dhr_[1] >> 4;
-    case DHR12RD: return dhr_[0] | dhr_[1] << 16;
-    case DHR12LD: return dhr_[0] << 4 | dhr_[1] << 20;
-    case DHR8RD: return dhr_[0] >> 4 | (dhr_[1] >> 4) << 8;
-    case DOR1: return dor_[0];
-    case DOR2: return dor_[1];
-    case SR: return sr_;
+    case CR: return kCr.read(cr_);
+    case SWTRIGR: return kSwtrigr.read(0);  // 14.10.2: cleared by hardware once DHR is loaded
+    case DHR12R1: return kDhr12r1.read(DHR12R.put(0, dhr_[0]));
+    case DHR12L1: return kDhr12l1.read(DHR12L.put(0, dhr_[0]));
+    case DHR8R1: return kDhr8r1.read(DHR8R.put(0, dhr_[0] >> 4));
+    case DHR12R2: return kDhr12r2.read(DHR12R.put(0, dhr_[1]));
+    case DHR12L2: return kDhr12l2.read(DHR12L.put(0, dhr_[1]));
+    case DHR8R2: return kDhr8r2.read(DHR8R.put(0, dhr_[1] >> 4));
+    case DHR12RD: return kDhr12rd.read(DHR12R.put(0, dhr_[0]) | chan(DHR12R, 1).put(0, dhr_[1]));
+    case DHR12LD: return kDhr12ld.read(DHR12L.put(0, dhr_[0]) | chan(DHR12L, 1).put(0, dhr_[1]));
+    case DHR8RD: return kDhr8rd.read(DHR8R.put(0, dhr_[0] >> 4) | DHR8RD_2.put(0, dhr_[1] >> 4));
+    case DOR1: return kDor1.read(dor_[0]);
+    case DOR2: return kDor2.read(dor_[1]);
+    case SR: return kSr.read(sr_);
     default: break;
     }
     sink_.guest_error(now, offset, "DAC read of reserved offset");
@@ -143,7 +143,7 @@ void Stm32f0Dac::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     switch (offset) {
     case CR: {
         const uint32_t old = cr_;
-        cr_ = v & (kCrChannel | kCrChannel << kChannelShift);
+        cr_ = kCr.write(cr_, v);
         for (unsigned ch = 0; ch < 2; ++ch) {
             const uint32_t c = channel_cr(ch);
             if (WAVE.get(c) == 3) sink_.guest_error(now, offset, "DAC_CR WAVE" + std::to_string(ch + 1) + " = 11 is reserved");
@@ -152,7 +152,7 @@ void Stm32f0Dac::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             if (TSEL.get(c) == 5 && TEN.on(c)) sink_.guest_error(now, offset, "DAC_CR TSEL" + std::to_string(ch + 1) + " = 101 is reserved");
             if (TSEL.get(c) == 6 && TEN.on(c) && EN.on(c))
                 sink_.unmodelled(now, offset, "DAC trigger on EXTI line 9 (TSEL" + std::to_string(ch + 1) + " = 110) not modelled");
-            const bool was = EN.on((old >> (kChannelShift * ch)) & kCrChannel);
+            const bool was = EN.on(kCrChannels[ch].get(old));
             if (EN.on(c) != was && on_output) on_output(now, ch, output_v(ch));
         }
         update_irq();
@@ -161,19 +161,19 @@ void Stm32f0Dac::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     }
     case SWTRIGR:
         for (unsigned ch = 0; ch < 2; ++ch)
-            if ((v >> ch) & 1u && TSEL.get(channel_cr(ch)) == kSoftwareTrigger) trigger(ch, now);
+            if (kSwtrigrFields[ch].on(v) && TSEL.get(channel_cr(ch)) == kSoftwareTrigger) trigger(ch, now);
         return;
-    case DHR12R1: set_dhr(0, v, now); return;
-    case DHR12L1: set_dhr(0, v >> 4, now); return;
-    case DHR8R1: set_dhr(0, (v & 0xFFu) << 4, now); return;
-    case DHR12R2: set_dhr(1, v, now); return;
-    case DHR12L2: set_dhr(1, v >> 4, now); return;
-    case DHR8R2: set_dhr(1, (v & 0xFFu) << 4, now); return;
-    case DHR12RD: set_dhr(0, v, now); set_dhr(1, v >> 16, now); return;
-    case DHR12LD: set_dhr(0, v >> 4, now); set_dhr(1, v >> 20, now); return;
-    case DHR8RD: set_dhr(0, (v & 0xFFu) << 4, now); set_dhr(1, ((v >> 8) & 0xFFu) << 4, now); return;
+    case DHR12R1: set_dhr(0, DHR12R.get(v), now); return;
+    case DHR12L1: set_dhr(0, DHR12L.get(v), now); return;
+    case DHR8R1: set_dhr(0, DHR8R.get(v) << 4, now); return;
+    case DHR12R2: set_dhr(1, DHR12R.get(v), now); return;
+    case DHR12L2: set_dhr(1, DHR12L.get(v), now); return;
+    case DHR8R2: set_dhr(1, DHR8R.get(v) << 4, now); return;
+    case DHR12RD: set_dhr(0, DHR12R.get(v), now); set_dhr(1, chan(DHR12R, 1).get(v), now); return;
+    case DHR12LD: set_dhr(0, DHR12L.get(v), now); set_dhr(1, chan(DHR12L, 1).get(v), now); return;
+    case DHR8RD: set_dhr(0, DHR8R.get(v) << 4, now); set_dhr(1, DHR8RD_2.get(v) << 4, now); return;
     case SR:
-        sr_ &= ~(v & (DMAUDR.bit() | chan(DMAUDR, 1).bit()));
+        sr_ = kSr.write(sr_, v);
         update_irq();
         return;
     case DOR1: case DOR2: sink_.guest_error(now, offset, "DAC_DORx is read-only"); return;

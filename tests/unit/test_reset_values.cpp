@@ -13,6 +13,7 @@
 
 #include "chip_host.hpp"
 #include "hil/stm32f0_crc.hpp"
+#include "hil/stm32f0_dac.hpp"
 #include "hil/stm32f0_dma.hpp"
 #include "hil/stm32f0_exti.hpp"
 #include "hil/stm32f0_gpio.hpp"
@@ -231,7 +232,8 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
                 {dma::kCmar, 0x40020008},
                 {spi::kCr1, 0x40013000}, {spi::kCr2, 0x40013000}, {spi::kSr, 0x40013000}, {spi::kCrcpr, 0x40013000},
                 {spi::kRxcrcr, 0x40013000}, {spi::kTxcrcr, 0x40013000}, {spi::kI2scfgr, 0x40013000},
-                {spi::kI2spr, 0x40013000}};
+                {spi::kI2spr, 0x40013000},
+                {dac::kCr, 0x40007400}, {dac::kDhr12r1, 0x40007400}, {dac::kDor1, 0x40007400}, {dac::kSr, 0x40007400}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {
