@@ -34,8 +34,15 @@ Stm32f0Adc::Stm32f0Adc(EventSink &sink, Scheduler &sched, IrqFn irq, std::functi
 }
 
 void Stm32f0Adc::reset(Time now) {
-    isr_ = ier_ = cfgr1_ = cfgr2_ = smpr_ = tr_ = chselr_ = dr_ = ccr_ = 0;
-    tr_ = HT.put(0, 0xFFF);  // 13.12.7: ADC_TR resets to 0x0FFF 0000
+    isr_ = kIsr.reset();
+    ier_ = kIer.reset();
+    cfgr1_ = kCfgr1.reset();
+    cfgr2_ = kCfgr2.reset();
+    smpr_ = kSmpr.reset();
+    tr_ = kTr.reset();
+    chselr_ = kChselr.reset();
+    dr_ = kDr.reset();
+    ccr_ = kCcr.reset();
     state_ = State::off;
     adstart_ = converting_ = sampled_ = wait_dr_ = dma_pending_ = dma_done_ = sequence_started_ = false;
     channel_ = -1;
@@ -84,7 +91,7 @@ bool Stm32f0Adc::next_channel(bool first) {
     const bool down = SCANDIR.on(cfgr1_);
     int ch = first ? (down ? static_cast<int>(kChannels) - 1 : 0) : channel_ + (down ? -1 : 1);
     for (; ch >= 0 && ch < static_cast<int>(kChannels); ch += down ? -1 : 1)
-        if (chselr_ & (1u << ch)) {
+        if (kChselrFields[ch].on(chselr_)) {
             channel_ = ch;
             return true;
         }
@@ -176,7 +183,7 @@ void Stm32f0Adc::on_event(Time t) {
     switch (state_) {
     case State::calibrating:
         state_ = State::off;
-        dr_ = silicon_.calibration_factor & 0x7Fu;  // 13.4.1: CALFACT in DR[6:0]
+        dr_ = CALFACT.put(0, silicon_.calibration_factor);
         break;
     case State::powering_up:
         state_ = State::ready;
@@ -196,7 +203,7 @@ void Stm32f0Adc::on_event(Time t) {
     update_irq();
 }
 
-void Stm32f0Adc::update_irq() { drive_irq((isr_ & ier_ & kIsrFlags) != 0); }
+void Stm32f0Adc::update_irq() { drive_irq((kIsr.read(isr_) & kIer.read(ier_)) != 0); }  // a flag's enable shares its bit
 
 void Stm32f0Adc::external_trigger(unsigned trg, Time t) {
     if (listens_to(trg)) start(t);
@@ -208,22 +215,18 @@ bool Stm32f0Adc::listens_to(unsigned trg) const {
 
 uint32_t Stm32f0Adc::peek(uint32_t offset, Time now) {
     switch (offset) {
-    case ISR: return isr_ | (converting_ && now >= sample_at_ ? EOSMP.bit() : 0u);
-    case IER: return ier_;
-    case CR: {
-        uint32_t v = 0;
-        if (state_ == State::powering_up || state_ == State::ready) v |= ADEN.bit();
-        if (adstart_) v |= ADSTART.bit();
-        if (state_ == State::calibrating) v |= ADCAL.bit();
-        return v;
-    }
-    case CFGR1: return cfgr1_;
-    case CFGR2: return cfgr2_;
-    case SMPR: return smpr_;
-    case TR: return tr_;
-    case CHSELR: return chselr_;
-    case DR: return dr_;
-    case CCR: return ccr_;
+    case ISR: return kIsr.read(isr_ | EOSMP.put(0, converting_ && now >= sample_at_));
+    case IER: return kIer.read(ier_);
+    case CR:
+        return kCr.read(ADEN.put(0, state_ == State::powering_up || state_ == State::ready) | ADSTART.put(0, adstart_) |
+                        ADCAL.put(0, state_ == State::calibrating));
+    case CFGR1: return kCfgr1.read(cfgr1_);
+    case CFGR2: return kCfgr2.read(cfgr2_);
+    case SMPR: return kSmpr.read(smpr_);
+    case TR: return kTr.read(tr_);
+    case CHSELR: return kChselr.read(chselr_);
+    case DR: return kDr.read(dr_);
+    case CCR: return kCcr.read(ccr_);
     default: return 0;
     }
 }
@@ -232,9 +235,9 @@ uint32_t Stm32f0Adc::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
     case ISR:
         if (converting_ && now >= sample_at_) isr_ |= EOSMP.bit();  // settled here when no interrupt wants it
-        return isr_;
+        return kIsr.read(isr_);
     case DR: {
-        const uint32_t v = dr_;
+        const uint32_t v = kDr.read(dr_);
         isr_ &= ~EOC.bit();  // 13.12.1: reading DR clears EOC
         dma_pending_ = false;
         if (wait_dr_) {
@@ -259,11 +262,11 @@ void Stm32f0Adc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     };
     switch (offset) {
     case ISR:
-        isr_ &= ~(v & kIsrFlags);
+        isr_ = kIsr.write(isr_, v);
         if (OVR.on(v) && EOC.on(isr_) && DMAEN.on(cfgr1_) && !dma_done_) dma_pending_ = true;
         update_irq();
         return;
-    case IER: ier_ = v & kIsrFlags; update_irq(); return;
+    case IER: ier_ = kIer.write(ier_, v); update_irq(); return;
     case CR: {
         const bool enabled = state_ == State::powering_up || state_ == State::ready;
         if (ADCAL.on(v)) {
@@ -309,9 +312,9 @@ void Stm32f0Adc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     }
     case CFGR1:
         if (!idle("CFGR1")) return;
-        if (v & ~kCfgr1Writable) report(now, offset, "ADC_CFGR1 reserved bits written");
+        if (kCfgr1.reserved_ones(v)) report(now, offset, "ADC_CFGR1 reserved bits written");
         if (EXTEN.get(v) != 0 && EXTSEL.get(v) > 4) report(now, offset, "ADC_CFGR1 EXTSEL TRG5-TRG7 are reserved (RM0091 13.6.1, external triggers)");
-        cfgr1_ = v & kCfgr1Writable;
+        cfgr1_ = kCfgr1.write(cfgr1_, v);
         dma_done_ = false;
         listening_changed(now);
         return;
@@ -321,12 +324,12 @@ void Stm32f0Adc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             return;
         }
         if (CKMODE.get(v) == 3) report(now, offset, "ADC_CFGR2 CKMODE = 11 is reserved");
-        cfgr2_ = v & CKMODE.mask();
+        cfgr2_ = kCfgr2.write(cfgr2_, v);
         return;
-    case SMPR: if (idle("SMPR")) smpr_ = v & SMP.mask(); return;
-    case TR: if (idle("TR")) tr_ = v & (LT.mask() | HT.mask()); return;
-    case CHSELR: if (idle("CHSELR")) chselr_ = v & kChselWritable; return;
-    case CCR: if (idle("CCR")) ccr_ = v & (VREFEN.mask() | TSEN.mask() | VBATEN.mask()); return;
+    case SMPR: if (idle("SMPR")) smpr_ = kSmpr.write(smpr_, v); return;
+    case TR: if (idle("TR")) tr_ = kTr.write(tr_, v); return;
+    case CHSELR: if (idle("CHSELR")) chselr_ = kChselr.write(chselr_, v); return;
+    case CCR: if (idle("CCR")) ccr_ = kCcr.write(ccr_, v); return;
     case DR: report(now, offset, "ADC_DR is read-only"); return;
     default: break;
     }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "chip_host.hpp"
+#include "hil/stm32f0_adc.hpp"
 #include "hil/stm32f0_crc.hpp"
 #include "hil/stm32f0_dac.hpp"
 #include "hil/stm32f0_dma.hpp"
@@ -233,7 +234,10 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
                 {spi::kCr1, 0x40013000}, {spi::kCr2, 0x40013000}, {spi::kSr, 0x40013000}, {spi::kCrcpr, 0x40013000},
                 {spi::kRxcrcr, 0x40013000}, {spi::kTxcrcr, 0x40013000}, {spi::kI2scfgr, 0x40013000},
                 {spi::kI2spr, 0x40013000},
-                {dac::kCr, 0x40007400}, {dac::kDhr12r1, 0x40007400}, {dac::kDor1, 0x40007400}, {dac::kSr, 0x40007400}};
+                {dac::kCr, 0x40007400}, {dac::kDhr12r1, 0x40007400}, {dac::kDor1, 0x40007400}, {dac::kSr, 0x40007400},
+                {adc::kIsr, 0x40012400}, {adc::kIer, 0x40012400}, {adc::kCr, 0x40012400}, {adc::kCfgr1, 0x40012400},
+                {adc::kCfgr2, 0x40012400}, {adc::kSmpr, 0x40012400}, {adc::kTr, 0x40012400},
+                {adc::kChselr, 0x40012400}, {adc::kDr, 0x40012400}, {adc::kCcr, 0x40012400}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {

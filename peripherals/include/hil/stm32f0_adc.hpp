@@ -16,24 +16,39 @@ enum Offset : uint32_t {
     ISR = 0x00, IER = 0x04, CR = 0x08, CFGR1 = 0x0C, CFGR2 = 0x10, SMPR = 0x14, TR = 0x20, CHSELR = 0x28, DR = 0x40,
     CCR = 0x308,
 };
-// ADC_ISR (13.12.1) and ADC_IER (13.12.2): the same bit for a flag and its enable.
-constexpr Field ADRDY{0}, EOSMP{1}, EOC{2}, EOSEQ{3}, OVR{4}, AWD{7};
-constexpr uint32_t kIsrFlags = 0x9Fu;
-// ADC_CR (13.12.3)
-constexpr Field ADEN{0}, ADDIS{1}, ADSTART{2}, ADSTP{4}, ADCAL{31};
-// ADC_CFGR1 (13.12.4)
+// ADC_ISR (13.12.1), reset 0: the flags, rc_w1
+constexpr Field ADRDY{0, 1, Access::rc_w1}, EOSMP{1, 1, Access::rc_w1}, EOC{2, 1, Access::rc_w1},
+    EOSEQ{3, 1, Access::rc_w1}, OVR{4, 1, Access::rc_w1}, AWD{7, 1, Access::rc_w1};
+constexpr Field kIsrFields[] = {ADRDY, EOSMP, EOC, EOSEQ, OVR, AWD};
+// ADC_IER (13.12.2), rw, reset 0: each flag's enable at the flag's bit
+constexpr Field ADRDYIE{0}, EOSMPIE{1}, EOCIE{2}, EOSEQIE{3}, OVRIE{4}, AWDIE{7};
+constexpr Field kIerFields[] = {ADRDYIE, EOSMPIE, EOCIE, EOSEQIE, OVRIE, AWDIE};
+// ADC_CR (13.12.3), reset 0: all rs (hardware clears them)
+constexpr Field ADEN{0, 1, Access::rs}, ADDIS{1, 1, Access::rs}, ADSTART{2, 1, Access::rs}, ADSTP{4, 1, Access::rs},
+    ADCAL{31, 1, Access::rs};
+constexpr Field kCrFields[] = {ADEN, ADDIS, ADSTART, ADSTP, ADCAL};
+// ADC_CFGR1 (13.12.4), all rw, reset 0
 constexpr Field DMAEN{0}, DMACFG{1}, SCANDIR{2}, RES{3, 2}, ALIGN{5}, EXTSEL{6, 3}, EXTEN{10, 2}, OVRMOD{12},
     CONT{13}, WAIT{14}, AUTOFF{15}, DISCEN{16}, AWDSGL{22}, AWDEN{23}, AWDCH{26, 5};
-constexpr uint32_t kCfgr1Writable = 0x7CC1FDFFu;
-// ADC_CFGR2 (13.12.5): the clock: 0 the asynchronous HSI14, 1 PCLK/2, 2 PCLK/4.
-constexpr Field CKMODE{30, 2};
-// ADC_SMPR (13.12.6), ADC_TR (13.12.7), ADC_CCR (13.12.11)
-constexpr Field SMP{0, 3};
-constexpr Field LT{0, 12}, HT{16, 12};
-constexpr Field VREFEN{22}, TSEN{23}, VBATEN{24};
+constexpr Field kCfgr1Fields[] = {DMAEN, DMACFG, SCANDIR, RES,    ALIGN,  EXTSEL, EXTEN, OVRMOD,
+                                  CONT,  WAIT,   AUTOFF,  DISCEN, AWDSGL, AWDEN,  AWDCH};
+// ADC_CFGR2 (13.12.5), rw, reset 0: the clock: 0 the asynchronous HSI14, 1 PCLK/2, 2 PCLK/4.
+constexpr Field CKMODE{30, 2}, kCfgr2Fields[] = {CKMODE};
+constexpr Field SMP{0, 3}, kSmprFields[] = {SMP};  // ADC_SMPR (13.12.6): SMP[2:0] rw
+// ADC_TR (13.12.7), rw, reset 0x0FFF0000: LT[11:0], HT[11:0]
+constexpr Field LT{0, 12}, HT{16, 12, Access::rw, 0xFFF}, kTrFields[] = {LT, HT};
 constexpr unsigned kChannels = 19;  // 0-15 the pins, 16 the temperature sensor, 17 VREFINT, 18 VBAT/2
 constexpr unsigned kChTemp = 16, kChVrefint = 17, kChVbat = 18;
-constexpr uint32_t kChselWritable = (1u << kChannels) - 1u;
+constexpr auto kChselrFields = repeat<kChannels>(Field{0});  // ADC_CHSELR (13.12.8): CHSELx rw
+constexpr Field kDrFields[] = {{0, 16, Access::r}};           // ADC_DR (13.12.9): DATA[15:0] r
+constexpr Field CALFACT{0, 7};  // what DR holds after a calibration (13.4.1)
+// ADC_CCR (13.12.11), rw, reset 0
+constexpr Field VREFEN{22}, TSEN{23}, VBATEN{24}, kCcrFields[] = {VREFEN, TSEN, VBATEN};
+constexpr Reg kIsr = reg("ADC_ISR", ISR, kIsrFields), kIer = reg("ADC_IER", IER, kIerFields), kCr = reg("ADC_CR", CR, kCrFields),
+              kCfgr1 = reg("ADC_CFGR1", CFGR1, kCfgr1Fields), kCfgr2 = reg("ADC_CFGR2", CFGR2, kCfgr2Fields),
+              kSmpr = reg("ADC_SMPR", SMPR, kSmprFields), kTr = reg("ADC_TR", TR, kTrFields),
+              kChselr = reg("ADC_CHSELR", CHSELR, kChselrFields), kDr = reg("ADC_DR", DR, kDrFields),
+              kCcr = reg("ADC_CCR", CCR, kCcrFields);
 
 // System memory (DS9826 3.10.1 temperature sensor, 3.10.2 VREFINT): calibration values written in the factory at
 // VDDA = 3.3 V, the temperature sensor's at 30 and 110 degC, VREFINT's at 30 degC.
@@ -114,7 +129,9 @@ private:
     std::function<uint64_t(uint32_t)> clock_;
     AdcInputs inputs_;
     AdcSilicon silicon_;
-    uint32_t isr_ = 0, ier_ = 0, cfgr1_ = 0, cfgr2_ = 0, smpr_ = 0, tr_ = 0, chselr_ = 0, dr_ = 0, ccr_ = 0;
+    uint32_t isr_ = adc::kIsr.reset(), ier_ = adc::kIer.reset(), cfgr1_ = adc::kCfgr1.reset(), cfgr2_ = adc::kCfgr2.reset();
+    uint32_t smpr_ = adc::kSmpr.reset(), tr_ = adc::kTr.reset(), chselr_ = adc::kChselr.reset(), dr_ = adc::kDr.reset();
+    uint32_t ccr_ = adc::kCcr.reset();
     State state_ = State::off;
     bool adstart_ = false;
     bool converting_ = false;    // a conversion runs: sampled at sample_at_, ends at event time
