@@ -63,10 +63,15 @@ Stm32f0Rtc::Stm32f0Rtc(EventSink &sink, Scheduler &sched, std::function<Clock()>
 // 22.7: the reset values of a backup domain reset; the backup registers clear (22.7.17, backup
 // registers: "reset when a tamper event occurs or by a backup domain reset").
 void Stm32f0Rtc::reset(Time now) {
-    cr_ = isr_flags_ = alrmar_ = alrmassr_ = calr_ = tafcr_ = 0;
-    prer_ = kPrerReset;
-    wutr_ = 0xFFFF;
-    for (auto &b : bkp_) b = 0;
+    cr_ = kCr.reset();
+    isr_flags_ = 0;  // the flags software clears; the rest of RTC_ISR follows the state
+    prer_ = kPrer.reset();
+    wutr_ = kWutr.reset();
+    alrmar_ = kAlrmar.reset();
+    alrmassr_ = kAlrmassr.reset();
+    calr_ = kCalr.reset();
+    tafcr_ = kTafcr.reset();
+    for (auto &b : bkp_) b = kBkp.reset();
     inits_ = false;
     init_at_ = kNever;
     rsf_clear_at_ = now;
@@ -244,22 +249,23 @@ uint32_t Stm32f0Rtc::read(uint32_t offset, unsigned, Time now) {
         }
         return offset == TR ? shadow_tr_ : c.ssr;
     }
-    case CR: return cr_;
-    case ISR: return isr_read(now);
-    case PRER: return prer_;
-    case WUTR: return wutr_;
-    case ALRMAR: return alrmar_;
-    case WPR: return 0;  // 22.7.8: reads 0
-    case SHIFTR: return 0;
-    case TSTR:
-    case TSDR:
-    case TSSSR: return 0;  // no timestamp is ever taken (TSE is reported as not modelled)
-    case CALR: return calr_;
-    case TAFCR: return tafcr_;
-    case ALRMASSR: return alrmassr_;
+    case CR: return kCr.read(cr_);
+    case ISR: return kIsr.read(isr_read(now));
+    case PRER: return kPrer.read(prer_);
+    case WUTR: return kWutr.read(wutr_);
+    case ALRMAR: return kAlrmar.read(alrmar_);
+    case WPR: return kWpr.read(0);  // write-only: reads 0 (22.7.8)
+    case SHIFTR: return kShiftr.read(0);
+    // No timestamp is ever taken (TSE is reported as not modelled).
+    case TSTR: return kTstr.read(0);
+    case TSDR: return kTsdr.read(0);
+    case TSSSR: return kTsssr.read(0);
+    case CALR: return kCalr.read(calr_);
+    case TAFCR: return kTafcr.read(tafcr_);
+    case ALRMASSR: return kAlrmassr.read(alrmassr_);
     default: break;
     }
-    if (offset >= BKP0R && offset < BKP0R + 4 * kBackupRegisters) return bkp_[(offset - BKP0R) / 4];
+    if (offset >= BKP0R && offset < BKP0R + 4 * kBackupRegisters) return kBkp.read(bkp_[(offset - BKP0R) / 4]);
     sink_.guest_error(now, offset, "RTC read of reserved offset");
     return 0;
 }
@@ -282,7 +288,7 @@ void Stm32f0Rtc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     const bool initf = (isr_read(now) & INITF.bit()) != 0;
     switch (offset) {
     case WPR:
-        wpr_state_ = (v & 0xFF) == kKey1 ? 1 : (wpr_state_ == 1 && (v & 0xFF) == kKey2) ? 2 : 0;
+        wpr_state_ = KEY.get(v) == kKey1 ? 1 : (wpr_state_ == 1 && KEY.get(v) == kKey2) ? 2 : 0;
         return;
     case TR:
     case DR: {
@@ -307,7 +313,7 @@ void Stm32f0Rtc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     }
     case CR: {
         if (write_protected(offset, now)) return;
-        uint32_t next = v & kCrWritable & ~(ADD1H.bit() | SUB1H.bit());
+        uint32_t next = kCr.write(cr_, v) & ~kCr.bits(Access::w);  // ADD1H and SUB1H act below, not kept
         constexpr uint32_t kInitOnly = FMT.mask() | REFCKON.mask();  // 22.7.3 note: bits 6 and 4 in init mode only
         if (((next ^ cr_) & kInitOnly) && !initf) {
             sink_.guest_error(now, offset, "RTC_CR.FMT/REFCKON written outside init mode; kept");
@@ -333,10 +339,9 @@ void Stm32f0Rtc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         return;
     }
     case ISR: {
-        // 22.7.4: the flags are cleared by writing 0 (rc_w0), writing 1 leaves them.
-        constexpr uint32_t kClearable = ALRAF.mask() | WUTF.mask() | TSF.mask() | TSOVF.mask() | TAMP1F.mask() |
-                                        TAMP2F.mask() | TAMP3F.mask();
-        isr_flags_ &= v | ~kClearable;
+        // 22.7.4: the flags are cleared by writing 0 (rc_w0), writing 1 leaves them (RSF is not among
+        // isr_flags_: it follows the shadow copies, below).
+        isr_flags_ &= v | ~kIsr.bits(Access::rc_w0);
         const bool want_init = INIT.on(v), clear_rsf = !RSF.on(v) && (isr_read(now) & RSF.bit());
         if ((want_init != frozen_ || clear_rsf) && !write_protected(offset, now)) {
             if (clear_rsf) rsf_clear_at_ = now;
@@ -364,7 +369,7 @@ void Stm32f0Rtc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             sink_.guest_error(now, offset, "RTC_PRER written outside init mode (INITF = 0); ignored");
             return;
         }
-        prer_ = v & (PREDIV_S.mask() | PREDIV_A.mask());
+        prer_ = kPrer.write(prer_, v);
         return;
     case WUTR:
         if (write_protected(offset, now)) return;
@@ -372,7 +377,7 @@ void Stm32f0Rtc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             sink_.guest_error(now, offset, "RTC_WUTR written while WUTWF = 0 (WUTE = 1); ignored");
             return;
         }
-        wutr_ = WUT.get(v);
+        wutr_ = kWutr.write(wutr_, v);
         return;
     case ALRMAR:
     case ALRMASSR:
@@ -381,9 +386,9 @@ void Stm32f0Rtc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             sink_.guest_error(now, offset, "RTC alarm A written while ALRAWF = 0 (ALRAE = 1); ignored");
             return;
         }
-        if (offset == ALRMAR) alrmar_ = v;
+        if (offset == ALRMAR) alrmar_ = kAlrmar.write(alrmar_, v);
         else {
-            alrmassr_ = v & (ALARM_SS.mask() | MASKSS.mask());
+            alrmassr_ = kAlrmassr.write(alrmassr_, v);
             if (MASKSS.get(v)) sink_.unmodelled(now, offset, "RTC_ALRMASSR.MASKSS != 0: alarm A on sub-seconds not modelled (it matches on whole seconds)");
         }
         schedule(now);
@@ -394,11 +399,11 @@ void Stm32f0Rtc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         return;
     case CALR:
         if (write_protected(offset, now)) return;
-        calr_ = v & 0x0000E1FFu;
+        calr_ = kCalr.write(calr_, v);
         if (calr_) sink_.unmodelled(now, offset, "RTC_CALR smooth calibration not modelled");
         return;
     case TAFCR:
-        tafcr_ = v & 0x00FCFFFFu;
+        tafcr_ = kTafcr.write(tafcr_, v);
         if (tafcr_) sink_.unmodelled(now, offset, "RTC_TAFCR (tamper detection, PC13-PC15 control) not modelled");
         return;
     case TSTR:
@@ -409,7 +414,7 @@ void Stm32f0Rtc::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     default: break;
     }
     if (offset >= BKP0R && offset < BKP0R + 4 * kBackupRegisters) {  // 22.7.17: not write-protected by WPR
-        bkp_[(offset - BKP0R) / 4] = v;
+        bkp_[(offset - BKP0R) / 4] = kBkp.write(bkp_[(offset - BKP0R) / 4], v);
         return;
     }
     sink_.guest_error(now, offset, "RTC write of reserved offset: " + hex(v));

@@ -19,6 +19,7 @@
 #include "hil/stm32f0_exti.hpp"
 #include "hil/stm32f0_gpio.hpp"
 #include "hil/stm32f0_iwdg.hpp"
+#include "hil/stm32f0_rtc.hpp"
 #include "hil/stm32f0_spi.hpp"
 #include "hil/stm32f0_syscfg.hpp"
 #include "hil/stm32f0_wwdg.hpp"
@@ -237,7 +238,9 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
                 {dac::kCr, 0x40007400}, {dac::kDhr12r1, 0x40007400}, {dac::kDor1, 0x40007400}, {dac::kSr, 0x40007400},
                 {adc::kIsr, 0x40012400}, {adc::kIer, 0x40012400}, {adc::kCr, 0x40012400}, {adc::kCfgr1, 0x40012400},
                 {adc::kCfgr2, 0x40012400}, {adc::kSmpr, 0x40012400}, {adc::kTr, 0x40012400},
-                {adc::kChselr, 0x40012400}, {adc::kDr, 0x40012400}, {adc::kCcr, 0x40012400}};
+                {adc::kChselr, 0x40012400}, {adc::kDr, 0x40012400}, {adc::kCcr, 0x40012400},
+                {rtc::kTr, 0x40002800}, {rtc::kDr, 0x40002800}, {rtc::kCr, 0x40002800}, {rtc::kPrer, 0x40002800},
+                {rtc::kAlrmar, 0x40002800}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {

@@ -16,29 +16,60 @@ enum Offset : uint32_t {
     ALRMASSR = 0x44, BKP0R = 0x50,
 };
 constexpr unsigned kBackupRegisters = 5;  // RTC_BKP0R..RTC_BKP4R (22.7.17)
-// RTC_TR (22.7.1) and the time fields of RTC_ALRMAR (22.7.7)
+// RTC_TR (22.7.1), rw, reset 0; its time fields are RTC_ALRMAR's too (22.7.7)
 constexpr Field SU{0, 4}, ST{4, 3}, MNU{8, 4}, MNT{12, 3}, HU{16, 4}, HT{20, 2}, PM{22};
-// RTC_DR (22.7.2)
-constexpr Field DU{0, 4}, DT{4, 2}, MU{8, 4}, MT{12}, WDU{13, 3}, YU{16, 4}, YT{20, 4};
-// RTC_CR (22.7.3)
+constexpr Field kTrFields[] = {SU, ST, MNU, MNT, HU, HT, PM};
+// RTC_DR (22.7.2), rw, reset 0x00002101: Monday 1 January 2000
+constexpr Field DU{0, 4, Access::rw, 1}, DT{4, 2}, MU{8, 4, Access::rw, 1}, MT{12}, WDU{13, 3, Access::rw, 1}, YU{16, 4},
+    YT{20, 4};
+constexpr Field kDrFields[] = {DU, DT, MU, MT, WDU, YU, YT};
+// RTC_CR (22.7.3), reset 0: rw but ADD1H and SUB1H, w (they act at once)
 constexpr Field WUCKSEL{0, 3}, TSEDGE{3}, REFCKON{4}, BYPSHAD{5}, FMT{6}, ALRAE{8}, WUTE{10}, TSE{11}, ALRAIE{12},
-    WUTIE{14}, TSIE{15}, ADD1H{16}, SUB1H{17}, BKP{18}, COSEL{19}, POL{20}, OSEL{21, 2}, COE{23};
-constexpr uint32_t kCrWritable = 0x00FFDD7Fu;  // bits 0-6, 8, 10-12, 14-23
-// RTC_ISR (22.7.4)
-constexpr Field ALRAWF{0}, WUTWF{2}, SHPF{3}, INITS{4}, RSF{5}, INITF{6}, INIT{7}, ALRAF{8}, WUTF{10}, TSF{11},
-    TSOVF{12}, TAMP1F{13}, TAMP2F{14}, TAMP3F{15}, RECALPF{16};
-// RTC_PRER (22.7.5)
-constexpr Field PREDIV_S{0, 15}, PREDIV_A{16, 7};
-constexpr uint32_t kPrerReset = 0x007F00FFu;  // 127 and 255: 1 Hz from the LSE
-// RTC_WUTR (22.7.6)
-constexpr Field WUT{0, 16};
-// RTC_ALRMAR (22.7.7): the masks and the date/weekday selection besides the time fields
+    WUTIE{14}, TSIE{15}, ADD1H{16, 1, Access::w}, SUB1H{17, 1, Access::w}, BKP{18}, COSEL{19}, POL{20}, OSEL{21, 2},
+    COE{23};
+constexpr Field kCrFields[] = {WUCKSEL, TSEDGE, REFCKON, BYPSHAD, FMT,   ALRAE, WUTE, TSE,  ALRAIE,
+                               WUTIE,   TSIE,   ADD1H,   SUB1H,   BKP,   COSEL, POL,  OSEL, COE};
+// RTC_ISR (22.7.4): the write flags, INITS, INITF and RECALPF r; INIT rw; RSF and the event flags rc_w0
+constexpr Field ALRAWF{0, 1, Access::r}, WUTWF{2, 1, Access::r}, SHPF{3, 1, Access::r}, INITS{4, 1, Access::r},
+    RSF{5, 1, Access::rc_w0}, INITF{6, 1, Access::r}, INIT{7}, ALRAF{8, 1, Access::rc_w0}, WUTF{10, 1, Access::rc_w0},
+    TSF{11, 1, Access::rc_w0}, TSOVF{12, 1, Access::rc_w0}, TAMP1F{13, 1, Access::rc_w0}, TAMP2F{14, 1, Access::rc_w0},
+    TAMP3F{15, 1, Access::rc_w0}, RECALPF{16, 1, Access::r};
+constexpr Field kIsrFields[] = {ALRAWF, WUTWF, SHPF,  INITS,  RSF,    INITF,  INIT,   ALRAF,
+                                WUTF,   TSF,   TSOVF, TAMP1F, TAMP2F, TAMP3F, RECALPF};
+// RTC_PRER (22.7.5), rw, reset 0x007F00FF: 127 and 255, 1 Hz from the LSE
+constexpr Field PREDIV_S{0, 15, Access::rw, 0xFF}, PREDIV_A{16, 7, Access::rw, 0x7F}, kPrerFields[] = {PREDIV_S, PREDIV_A};
+constexpr Field WUT{0, 16, Access::rw, 0xFFFF}, kWutrFields[] = {WUT};  // RTC_WUTR (22.7.6), reset 0xFFFF
+// RTC_ALRMAR (22.7.7), rw, reset 0: RTC_TR's time fields with the masks and the date/weekday selection
 constexpr Field MSK1{7}, MSK2{15}, MSK3{23}, ADU{24, 4}, ADT{28, 2}, WDSEL{30}, MSK4{31};
-// RTC_ALRMASSR (22.7.16)
-constexpr Field ALARM_SS{0, 15}, MASKSS{24, 4};
+constexpr Field kAlrmarFields[] = {SU, ST, MSK1, MNU, MNT, MSK2, HU, HT, PM, MSK3, ADU, ADT, WDSEL, MSK4};
+constexpr Field KEY{0, 8, Access::w}, kWprFields[] = {KEY};     // RTC_WPR (22.7.8)
+constexpr Field SS{0, 16, Access::r}, kSsrFields[] = {SS};      // RTC_SSR (22.7.9)
+constexpr Field SUBFS{0, 15, Access::w}, ADD1S{31, 1, Access::w}, kShiftrFields[] = {SUBFS, ADD1S};  // RTC_SHIFTR (22.7.10)
+// RTC_TSTR, RTC_TSDR, RTC_TSSSR (22.7.11-22.7.13): RTC_TR's, RTC_DR's (no year) and RTC_SSR's fields, r
+constexpr Field kTstrFields[] = {{0, 7, Access::r}, {8, 7, Access::r}, {16, 7, Access::r}},
+                kTsdrFields[] = {{0, 6, Access::r}, {8, 8, Access::r}}, kTsssrFields[] = {SS};
+// RTC_CALR (22.7.14), rw, reset 0
+constexpr Field CALM{0, 9}, CALW16{13}, CALW8{14}, CALP{15}, kCalrFields[] = {CALM, CALW16, CALW8, CALP};
+// RTC_TAFCR (22.7.15), rw, reset 0: the tamper inputs and the PC13-PC15 controls
+constexpr Field TAMP1E{0}, TAMP1TRG{1}, TAMPIE{2}, TAMP2E{3}, TAMP2TRG{4}, TAMP3E{5}, TAMP3TRG{6}, TAMPTS{7},
+    TAMPFREQ{8, 3}, TAMPFLT{11, 2}, TAMPPRCH{13, 2}, TAMPPUDIS{15}, PC13VALUE{18}, PC13MODE{19}, PC14VALUE{20},
+    PC14MODE{21}, PC15VALUE{22}, PC15MODE{23};
+constexpr Field kTafcrFields[] = {TAMP1E,   TAMP1TRG,  TAMPIE,    TAMP2E,   TAMP2TRG,  TAMP3E,
+                                  TAMP3TRG, TAMPTS,    TAMPFREQ,  TAMPFLT,  TAMPPRCH,  TAMPPUDIS,
+                                  PC13VALUE, PC13MODE, PC14VALUE, PC14MODE, PC15VALUE, PC15MODE};
+// RTC_ALRMASSR (22.7.16), rw, reset 0
+constexpr Field ALARM_SS{0, 15}, MASKSS{24, 4}, kAlrmassrFields[] = {ALARM_SS, MASKSS};
+constexpr Field kBkpFields[] = {{0, 32}};  // RTC_BKPxR (22.7.17): BKP[31:0] rw
+constexpr Reg kTr = reg("RTC_TR", TR, kTrFields), kDr = reg("RTC_DR", DR, kDrFields), kCr = reg("RTC_CR", CR, kCrFields),
+              kIsr = reg("RTC_ISR", ISR, kIsrFields), kPrer = reg("RTC_PRER", PRER, kPrerFields),
+              kWutr = reg("RTC_WUTR", WUTR, kWutrFields), kAlrmar = reg("RTC_ALRMAR", ALRMAR, kAlrmarFields),
+              kWpr = reg("RTC_WPR", WPR, kWprFields), kSsr = reg("RTC_SSR", SSR, kSsrFields),
+              kShiftr = reg("RTC_SHIFTR", SHIFTR, kShiftrFields), kTstr = reg("RTC_TSTR", TSTR, kTstrFields),
+              kTsdr = reg("RTC_TSDR", TSDR, kTsdrFields), kTsssr = reg("RTC_TSSSR", TSSSR, kTsssrFields),
+              kCalr = reg("RTC_CALR", CALR, kCalrFields), kTafcr = reg("RTC_TAFCR", TAFCR, kTafcrFields),
+              kAlrmassr = reg("RTC_ALRMASSR", ALRMASSR, kAlrmassrFields), kBkp = reg("RTC_BKPxR", BKP0R, kBkpFields);
 // RTC_WPR keys (22.3.7 write protection, 22.7.8)
 constexpr uint32_t kKey1 = 0xCA, kKey2 = 0x53;
-constexpr uint32_t kDrReset = 0x00002101u;  // Monday 1 January 2000 (22.7.2)
 // The RTC's lines to EXTI (RM0091 11.2.5 table 35; all three on NVIC line 2).
 constexpr unsigned kExtiAlarm = 17, kExtiTamperTimestamp = 19, kExtiWakeup = 20;
 }  // namespace rtc
@@ -107,8 +138,8 @@ private:
     uint64_t clock_hz_ = 0;       // RTCCLK as last seen
     Time clock_since_ = kNever;
     Time change_at_ = 0;          // when RTCCLK last may have changed (clock_changing)
-    uint32_t cr_ = 0, isr_flags_ = 0, prer_ = rtc::kPrerReset, wutr_ = 0xFFFF, alrmar_ = 0, alrmassr_ = 0;
-    uint32_t calr_ = 0, tafcr_ = 0;
+    uint32_t cr_ = rtc::kCr.reset(), isr_flags_ = 0, prer_ = rtc::kPrer.reset(), wutr_ = rtc::kWutr.reset();
+    uint32_t alrmar_ = rtc::kAlrmar.reset(), alrmassr_ = rtc::kAlrmassr.reset(), calr_ = rtc::kCalr.reset(), tafcr_ = rtc::kTafcr.reset();
     uint32_t bkp_[rtc::kBackupRegisters] = {};
     bool inits_ = false;
     Time init_at_ = kNever;    // INIT set (INITF follows after 2 RTCCLK cycles)
