@@ -23,7 +23,7 @@ Stm32f0Comp::Stm32f0Comp(EventSink &sink, Scheduler &sched, CompInputs inputs, C
 }
 
 void Stm32f0Comp::reset(Time now) {
-    csr_ = 0;
+    csr_ = kCsr.reset();
     raw_ = {};
     pending_at_ = {kNever, kNever};
     next_poll_ = kNever;
@@ -39,7 +39,7 @@ void Stm32f0Comp::reset(Time now) {
 void Stm32f0Comp::block_reset(Time now) {
     for (unsigned c = 0; c < 2; ++c) {
         if (LOCK.on(half(c))) continue;
-        csr_ &= ~(kHalf << (c * kComp2Shift));
+        csr_ &= ~kHalves[c].mask();
         raw_[c] = false;
         pending_at_[c] = kNever;
         warned_[c] = 0;
@@ -128,23 +128,23 @@ void Stm32f0Comp::schedule(Time now) {
 }
 
 uint32_t Stm32f0Comp::read_csr(Time) {
-    return csr_ | (out_[0] ? OUT.bit() : 0) | (out_[1] ? OUT.bit() << kComp2Shift : 0);
+    return kCsr.read(csr_ | OUT.put(0, out_[0]) | comp2(OUT).put(0, out_[1]));
 }
 
 void Stm32f0Comp::write_csr(uint32_t v, Time now) {
     char msg[160];
-    if (v & (SW1.bit() << kComp2Shift)) {
+    if (comp2(SW1).on(v)) {
         sink_.guest_error(now, kCsrOffset, "COMP_CSR bit 17 is reserved (COMP2 has no SW1, RM0091 15.5.1); ignored");
     }
     uint32_t next = csr_;
     for (unsigned c = 0; c < 2; ++c) {
         const unsigned shift = c * kComp2Shift;
-        const uint32_t writable = c == 0 ? kComp1Writable : kComp2Writable;
-        uint32_t want = (v & writable) | (csr_ & ~writable & (c == 0 ? kHalf : ~kHalf));
+        const uint32_t writable = comp::writable(c);
+        uint32_t want = (v & writable) | (csr_ & ~writable & kHalves[c].mask());
         if (LOCK.on(half(c))) {  // 15.3.8: COMP_CSR[15:0] (COMP1) or [31:16] (COMP2) read-only until a system reset
             if ((want & writable) != (csr_ & writable)) {
                 std::snprintf(msg, sizeof msg, "COMP_CSR: COMP%u is locked (COMP%uLOCK, RM0091 15.5.1); write 0x%04X ignored", c + 1,
-                              c + 1, (v >> shift) & kHalf);
+                              c + 1, kHalves[c].get(v));
                 sink_.guest_error(now, kCsrOffset, msg);
             }
             continue;

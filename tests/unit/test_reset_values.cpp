@@ -13,6 +13,7 @@
 
 #include "chip_host.hpp"
 #include "hil/stm32f0_adc.hpp"
+#include "hil/stm32f0_comp.hpp"
 #include "hil/stm32f0_crc.hpp"
 #include "hil/stm32f0_dac.hpp"
 #include "hil/stm32f0_dma.hpp"
@@ -85,6 +86,7 @@ std::vector<Row> gated_rows() {
         {"SYSCFG_EXTICR3", 0x40010010, 0},
         {"SYSCFG_EXTICR4", 0x40010014, 0},
         {"SYSCFG_CFGR2", 0x40010018, 0},
+        {"COMP_CSR", 0x4001001C, 0},  // COMP (15.5.1), in the SYSCFG page
         {"DMA_ISR", 0x40020000, 0},
         {"CRC_DR", 0x40023000, 0xFFFFFFFF},
         {"CRC_IDR", 0x40023004, 0},
@@ -240,7 +242,8 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
                 {adc::kCfgr2, 0x40012400}, {adc::kSmpr, 0x40012400}, {adc::kTr, 0x40012400},
                 {adc::kChselr, 0x40012400}, {adc::kDr, 0x40012400}, {adc::kCcr, 0x40012400},
                 {rtc::kTr, 0x40002800}, {rtc::kDr, 0x40002800}, {rtc::kCr, 0x40002800}, {rtc::kPrer, 0x40002800},
-                {rtc::kAlrmar, 0x40002800}};
+                {rtc::kAlrmar, 0x40002800},
+                {comp::kCsr, 0x40010000}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {

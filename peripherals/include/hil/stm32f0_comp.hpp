@@ -14,16 +14,23 @@ namespace hil {
 
 namespace comp {
 constexpr uint32_t kCsrOffset = 0x1C;  // in the SYSCFG + COMP block, RM0091 15.5.1
-// COMP_CSR (15.5.1): COMP1's fields; COMP2's are the same 16 bits up, except SW1 (COMP1 only,
-// bit 17 is reserved) and WNDWEN (bit 23, in COMP2's half).
-constexpr Field EN{0}, SW1{1}, MODE{2, 2}, INSEL{4, 3}, OUTSEL{8, 3}, POL{11}, HYST{12, 2}, OUT{14}, LOCK{15};
-constexpr Field WNDWEN{23};
+// COMP_CSR (15.5.1), reset 0: COMP1's fields, then COMP2's the same 16 bits up, except SW1 (COMP1
+// only, bit 17 is reserved) and WNDWEN (bit 23, in COMP2's half). All rw but OUT, r, and LOCK,
+// rwo (once set, its half is read-only until a system reset: the model keeps that).
 constexpr unsigned kComp2Shift = 16;
-constexpr uint32_t kHalf = 0xFFFFu;
-constexpr uint32_t kComp1Writable = EN.mask() | SW1.mask() | MODE.mask() | INSEL.mask() | OUTSEL.mask() | POL.mask() |
-                                    HYST.mask() | LOCK.mask();
-constexpr uint32_t kComp2Writable = ((EN.mask() | MODE.mask() | INSEL.mask() | OUTSEL.mask() | POL.mask() | HYST.mask() |
-                                      LOCK.mask()) << kComp2Shift) | WNDWEN.mask();
+constexpr Field comp2(Field f) {
+    f.shift += kComp2Shift;
+    return f;
+}
+constexpr Field EN{0}, SW1{1}, MODE{2, 2}, INSEL{4, 3}, OUTSEL{8, 3}, POL{11}, HYST{12, 2}, OUT{14, 1, Access::r}, LOCK{15};
+constexpr Field WNDWEN{23};
+constexpr Field kCsrFields[] = {EN,          SW1,          MODE,         INSEL,         OUTSEL,       POL,
+                                HYST,        OUT,          LOCK,         comp2(EN),     comp2(MODE),  comp2(INSEL),
+                                WNDWEN,      comp2(OUTSEL), comp2(POL),  comp2(HYST),   comp2(OUT),   comp2(LOCK)};
+constexpr Reg kCsr = reg("COMP_CSR", kCsrOffset, kCsrFields);
+constexpr auto kHalves = repeat<2>(Field{0, 16});  // COMP1's bits, COMP2's
+// What software may write of comparator c's half (OUT is the comparator's own).
+constexpr uint32_t writable(unsigned c) { return kHalves[c].mask() & kCsr.defined() & ~kCsr.bits(Access::r); }
 // COMPxINSEL, the inverting input (15.3.3, 15.5.1).
 enum Insel : uint32_t {
     kQuarterVrefint = 0, kHalfVrefint = 1, kThreeQuarterVrefint = 2, kVrefint = 3,
@@ -88,7 +95,7 @@ public:
     std::function<void(unsigned comp, bool level, Time t)> on_output;
 
 private:
-    uint32_t half(unsigned c) const { return (csr_ >> (c * comp::kComp2Shift)) & comp::kHalf; }
+    uint32_t half(unsigned c) const { return comp::kHalves[c].get(csr_); }
     double inp_v(unsigned c, Time t) const;
     double inm_v(unsigned c, Time t) const;
     bool uses_pin(unsigned c) const;
@@ -101,7 +108,7 @@ private:
     CompInputs inputs_;
     CompSilicon silicon_;
     Scheduler::Id event_;
-    uint32_t csr_ = 0;
+    uint32_t csr_ = comp::kCsr.reset();
     std::array<bool, 2> raw_{};          // the comparator's state before polarity (with hysteresis)
     std::array<bool, 2> out_{};          // what the output shows now (after polarity)
     std::array<bool, 2> pending_out_{};  // the output a decision will show at pending_at_
