@@ -12,7 +12,16 @@
 #include <vector>
 
 #include "chip_host.hpp"
+#include "hil/stm32f0_adc.hpp"
+#include "hil/stm32f0_comp.hpp"
 #include "hil/stm32f0_crc.hpp"
+#include "hil/stm32f0_dac.hpp"
+#include "hil/stm32f0_dma.hpp"
+#include "hil/stm32f0_exti.hpp"
+#include "hil/stm32f0_gpio.hpp"
+#include "hil/stm32f0_iwdg.hpp"
+#include "hil/stm32f0_rtc.hpp"
+#include "hil/stm32f0_spi.hpp"
 #include "hil/stm32f0_syscfg.hpp"
 #include "hil/stm32f0_wwdg.hpp"
 #include "hil/stm32f072.hpp"
@@ -77,6 +86,7 @@ std::vector<Row> gated_rows() {
         {"SYSCFG_EXTICR3", 0x40010010, 0},
         {"SYSCFG_EXTICR4", 0x40010014, 0},
         {"SYSCFG_CFGR2", 0x40010018, 0},
+        {"COMP_CSR", 0x4001001C, 0},  // COMP (15.5.1), in the SYSCFG page
         {"DMA_ISR", 0x40020000, 0},
         {"CRC_DR", 0x40023000, 0xFFFFFFFF},
         {"CRC_IDR", 0x40023004, 0},
@@ -211,7 +221,29 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
     } maps[] = {{crc::kDr, 0x40023000},    {crc::kIdr, 0x40023000},       {crc::kCr, 0x40023000},
                 {crc::kInit, 0x40023000},  {crc::kPol, 0x40023000},       {wwdg::kCr, 0x40002C00},
                 {wwdg::kCfr, 0x40002C00},  {wwdg::kSr, 0x40002C00},       {syscfg::kCfgr1, 0x40010000},
-                {syscfg::kExticr, 0x40010000}, {syscfg::kCfgr2, 0x40010000}};
+                {syscfg::kExticr, 0x40010000}, {syscfg::kCfgr2, 0x40010000},
+                // GPIO: port A with its SWD pins, port B as every other port
+                {gpio::kModerA, 0x48000000}, {gpio::kOspeedrA, 0x48000000}, {gpio::kPupdrA, 0x48000000},
+                {gpio::kModer, 0x48000400}, {gpio::kOspeedr, 0x48000400}, {gpio::kPupdr, 0x48000400},
+                {gpio::kOtyper, 0x48000400}, {gpio::kOdr, 0x48000400}, {gpio::kLckr, 0x48000400},
+                {gpio::kAfrl, 0x48000400}, {gpio::kAfrh, 0x48000400},
+                // EXTI: IMR differs by device line-up, PR is undefined
+                {exti::kEmr, 0x40010400}, {exti::kRtsr, 0x40010400}, {exti::kFtsr, 0x40010400},
+                {exti::kSwier, 0x40010400},
+                {iwdg::kPr, 0x40003000}, {iwdg::kRlr, 0x40003000}, {iwdg::kSr, 0x40003000}, {iwdg::kWinr, 0x40003000},
+                // DMA: channel 1 for all seven
+                {dma::kIsr, 0x40020000}, {dma::kCcr, 0x40020008}, {dma::kCndtr, 0x40020008}, {dma::kCpar, 0x40020008},
+                {dma::kCmar, 0x40020008},
+                {spi::kCr1, 0x40013000}, {spi::kCr2, 0x40013000}, {spi::kSr, 0x40013000}, {spi::kCrcpr, 0x40013000},
+                {spi::kRxcrcr, 0x40013000}, {spi::kTxcrcr, 0x40013000}, {spi::kI2scfgr, 0x40013000},
+                {spi::kI2spr, 0x40013000},
+                {dac::kCr, 0x40007400}, {dac::kDhr12r1, 0x40007400}, {dac::kDor1, 0x40007400}, {dac::kSr, 0x40007400},
+                {adc::kIsr, 0x40012400}, {adc::kIer, 0x40012400}, {adc::kCr, 0x40012400}, {adc::kCfgr1, 0x40012400},
+                {adc::kCfgr2, 0x40012400}, {adc::kSmpr, 0x40012400}, {adc::kTr, 0x40012400},
+                {adc::kChselr, 0x40012400}, {adc::kDr, 0x40012400}, {adc::kCcr, 0x40012400},
+                {rtc::kTr, 0x40002800}, {rtc::kDr, 0x40002800}, {rtc::kCr, 0x40002800}, {rtc::kPrer, 0x40002800},
+                {rtc::kAlrmar, 0x40002800},
+                {comp::kCsr, 0x40010000}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {
@@ -245,4 +277,19 @@ TEST(ResetValues, AccessTypesActAsRm0091Defines) {
     EXPECT_EQ(r.read(0xFFFF0000u), 0x00013000u);                  // reserved bits read 0
     EXPECT_EQ(r.write(0, 0xFFFE0000u), 0u);                       // and take no write
     EXPECT_EQ(r.reserved_ones(0xFFFFFFFFu), 0xFFFE0000u);
+}
+
+// RM0091's FIELDy, y = 0..N-1: fields side by side, each taking its bits of the register's reset.
+TEST(ResetValues, RepeatedFieldsSplitTheRegisterResetValue) {
+    static constexpr auto moder = repeat<16>(Field{0, 2}, 0x28000000u);
+    constexpr Reg r = reg("GPIOA_MODER", 0, moder);
+    EXPECT_EQ(r.reset(), 0x28000000u);
+    EXPECT_EQ(r.defined(), 0xFFFFFFFFu);
+    EXPECT_EQ(moder[15].shift, 30u);
+    EXPECT_EQ(moder[13].reset, 2u) << "PA13 alternate (SWDIO)";
+    EXPECT_EQ(moder[14].reset, 2u) << "PA14 alternate (SWCLK)";
+    EXPECT_EQ(moder[12].reset, 0u);
+    static constexpr auto afr = repeat<8>(Field{0, 4, Access::r});
+    EXPECT_EQ(reg("AFR", 0, afr).bits(Access::r), 0xFFFFFFFFu);
+    EXPECT_EQ(afr[7].mask(), 0xF0000000u);
 }
