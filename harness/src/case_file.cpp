@@ -593,6 +593,10 @@ const std::vector<FaultTypeSpec> &fault_type_specs() {
         {"clock_stretch", "gyro, accel or mag (on I2C)", sensor, nullptr, 0, 0, "holds SCL low until end_s (a hung bus)"},
         {"sda_low", "an I2C bus (i2c1, i2c2, or a sensor's: accel_bus ...)", i2c_bus, nullptr, 0, 0,
          "SDA held low until end_s: no START can be made, the bus stays busy"},
+        {"i2c_bus_held", "an I2C bus (i2c1, i2c2, or a sensor's: accel_bus ...)", i2c_bus, nullptr, 0, 0,
+         "another master takes the bus at start_s and holds it until end_s, its transfers chained by a repeated START "
+         "every 115 us: the controller, enabled before such a START, reads BUSY (RM0091 26.7.7; PE = 0 clears it until "
+         "the next one), and its own START waits for the bus"},
         {"i2c_arbitration_lost", "an I2C bus (i2c1, i2c2, or a sensor's: accel_bus ...)", i2c_bus, nullptr, 0, 0,
          "another driver pulls SDA low while the MCU sends a 1 (EMI, a second master): each address or byte on "
          "the lines in the window ends in ARLO, the bus released with no STOP (RM0091 26.4.15)"},
@@ -616,12 +620,22 @@ const std::vector<FaultTypeSpec> &fault_type_specs() {
         {"link_lost", "rx (the bytes the bench sends)", rx, nullptr, 0, 0, "the bytes never arrive"},
         {"link_corrupt", "rx (the bytes the bench sends)", rx, nullptr, 0, 0, "bit 4 of every byte flipped"},
         {"link_delay", "rx (the bytes the bench sends)", rx, "s", 0, 10, "what is sent in the window arrives this much later"},
+        {"link_baud_error", "rx (the bytes the bench sends)", rx, "fraction", -0.5, 0.5,
+         "the bench's transmitter runs at (1 + value) x the link's baud; the USART samples each bit at its own rate "
+         "(RM0091 27.5.3, 27.5.4: tolerated up to 3.4-4.4 %): past it bits are misread, FE set when the stop bit is "
+         "sampled low, NF when a bit's three samples disagree"},
         {"crystal_failure", "hse (the board's crystal)", [](T t) { return t == "hse"; }, nullptr, 0, 0,
          "the crystal stops oscillating: at start, HSERDY never set and no PLL from HSE; later, the clock security system (CSSON) moves SYSCLK to HSI and raises the NMI"},
+        {"pll_no_lock", "pll (the MCU's PLL)", [](T t) { return t == "pll"; }, nullptr, 0, 0,
+         "a PLL switched on in the window does not lock: PLLRDY stays 0 and SYSCLK cannot switch to it (RM0091 6.2.3, 6.2.6); "
+         "a PLL locked before start_s keeps its lock"},
         {"mcu_reset", "pin (NRST) or power (a brown-out: SRAM lost)", [](T t) { return t == "pin" || t == "power"; }, nullptr, 0, 0,
          "a reset at start_s"},
         {"flash_corrupt", "params (the parameter page)", [](T t) { return t == "params"; }, nullptr, 0, 0,
          "one bit of the parameter page flipped at start_s"},
+        {"flash_erase_stuck", "flash (the main flash interface)", [](T t) { return t == "flash"; }, nullptr, 0, 0,
+         "a page or mass erase started in the window keeps BSY set until end_s, then ends with EOP (RM0091 3.2.2, 3.5.4); "
+         "the bench does not stall the CPU's flash fetches meanwhile (silicon does: code polling BSY from flash stops until the erase ends)"},
         {"irq_stuck", "a block with an NVIC line: tim1-3, tim14-17, i2c1-2, spi1-2, usart1-2, dma1_ch1, dma1_ch2_3, dma1_ch4_7; "
                       "or by its role on the board: esc_timer, link_usart, gyro_bus, accel_bus, mag_bus",
          irq_block, nullptr, 0, 0, "the NVIC line held active (an interrupt storm)"},

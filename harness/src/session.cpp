@@ -48,10 +48,20 @@ Session::Session(const hil_host &host, const std::string &config_path)
         faults_.apply("hse", t, hse);
         return !hse.oscillates;
     };
+    chip_->rcc.pll_fails = [this](Time t) {
+        Pll pll;
+        faults_.apply("pll", t, pll);
+        return !pll.locks;
+    };
+    chip_->flash.erase_held_until = [this](Time t) {
+        FlashErase erase(t);
+        faults_.apply("flash", t, erase);
+        return erase.held_until;
+    };
     wire_board();
 
     link_.emplace(cfg_.link_tx, cfg_.link_baud, faults_, *this);
-    link_->start(sched_, [this](Time t, uint8_t b) { wiring_->link_rx(t, b); });
+    link_->start(sched_, [this](Time t, uint8_t b, double baud) { wiring_->link_rx(t, b, baud); });
     end_event_ = sched_.add([this](Time t) { finish(t, "duration"); });
     irq_refresh_event_ = sched_.add([this](Time t) {
         for (unsigned line = 0; line < HIL_BRIDGE_NUM_IRQS; ++line) {

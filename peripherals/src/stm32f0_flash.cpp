@@ -69,6 +69,14 @@ void Stm32f0Flash::begin(Time now, double seconds, const char *what) {
     sink_.event(now, "flash", what);
 }
 
+// An erase that does not end in its time (a fault): BSY stays set until the hold's end.
+void Stm32f0Flash::hold_erase(Time now, double seconds) {
+    const Time until = erase_held_until ? erase_held_until(now) : now;
+    if (until <= now + static_cast<Time>(std::llround(seconds * 1e9))) return;
+    sched_.at(event_, until);
+    sink_.event(now, "flash", "the erase does not complete in its time: BSY stays set");
+}
+
 void Stm32f0Flash::on_event(Time t) {
     // The operation ends: BSY and STRT clear, EOP is set (RM0091 3.5.4).
     sr_ = (sr_ & ~BSY.bit()) | EOP.bit();
@@ -83,6 +91,7 @@ void Stm32f0Flash::start_erase(Time now) {
         ones.assign(kSize, 0xFF);
         array_.store(0, ones.data(), kSize);
         begin(now, timing_.mass_erase_s, "mass erase");
+        hold_erase(now, timing_.mass_erase_s);
         return;
     }
     // PER: FLASH_AR holds any address inside the page (RM0091 3.5.6).
@@ -96,6 +105,7 @@ void Stm32f0Flash::start_erase(Time now) {
     ones.assign(kPageSize, 0xFF);
     array_.store(page * kPageSize, ones.data(), kPageSize);
     begin(now, timing_.page_erase_s, ("page erase " + std::to_string(page) + " at " + hex(kBase + page * kPageSize)).c_str());
+    hold_erase(now, timing_.page_erase_s);
 }
 
 void Stm32f0Flash::write(uint32_t offset, unsigned, uint32_t v, Time now) {

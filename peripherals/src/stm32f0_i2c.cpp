@@ -33,6 +33,7 @@ void Stm32f0I2c::reset(Time) {
     isr_ = 0;
     phase_ = Phase::Idle;
     phase_end_ = kNever;
+    enabled_at_ = kNever;
     target_ = nullptr;
     remaining_ = 0;
     txdr_full_ = rxne_ = false;
@@ -249,6 +250,13 @@ void Stm32f0I2c::finish_phase(Time t) {
     }
 }
 
+// 26.7.7 BUSY: set when a START is detected, cleared by a STOP or PE = 0; a disabled
+// controller detects nothing, so a START made before PE was set is not seen.
+bool Stm32f0I2c::foreign_busy(Time now) const {
+    const Time start = bus_.foreign_start_at(now);
+    return start != kNever && enabled_at_ != kNever && start >= enabled_at_;
+}
+
 void Stm32f0I2c::advance(Time now) {
     while (phase_end_ <= now) finish_phase(phase_end_);
 }
@@ -288,7 +296,7 @@ uint32_t Stm32f0I2c::read(uint32_t offset, unsigned, Time now) {
     case TIMEOUTR: v = timeoutr_; break;
     case ISR:
         v = isr_ | (txdr_full_ ? 0 : TXE.bit()) | (rxne_ ? RXNE.bit() : 0) |
-            (phase_ != Phase::Idle || bus_busy_ ? BUSY.bit() : 0) | (slave_dir_ ? DIR.bit() : 0) | ADDCODE.put(0, addcode_);
+            (phase_ != Phase::Idle || bus_busy_ || foreign_busy(now) ? BUSY.bit() : 0) | (slave_dir_ ? DIR.bit() : 0) | ADDCODE.put(0, addcode_);
         break;
     case ICR: v = 0; break;  // write-only
     case PECR: v = 0; break;
@@ -324,6 +332,8 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case CR1: {
         const bool was_on = PE.on(cr1_);
         cr1_ = v & kCr1Writable;
+        if (!was_on && PE.on(cr1_)) enabled_at_ = now;
+        if (!PE.on(cr1_)) enabled_at_ = kNever;
         if (was_on && !PE.on(cr1_)) {
             // RM0091 26.4.5: software reset releases the lines and clears the state flags.
             isr_ = 0;

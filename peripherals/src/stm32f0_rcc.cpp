@@ -88,7 +88,8 @@ bool Stm32f0Rcc::ready(Source s, Time now) const {
     case kHse:
         return hse_on_ != kNever && now >= hse_on_ + timing_.hse_startup && !(crystal_fails && crystal_fails(now));
     case kPll:  // the PLL locks only on a running input clock
-        return pll_on_ != kNever && now >= pll_on_ + timing_.pll_lock && (PLLSRC.get(cfgr_) != 2 || ready(kHse, now));
+        return pll_on_ != kNever && now >= pll_on_ + timing_.pll_lock && (PLLSRC.get(cfgr_) != 2 || ready(kHse, now)) &&
+               !(pll_fails && pll_fails(pll_on_));
     case kHsi48: return hsi48_on_ != kNever && now >= hsi48_on_ + timing_.hsi48_startup;
     }
     return false;
@@ -182,7 +183,11 @@ void Stm32f0Rcc::try_switch(Time now) {
     Time on = want == kHse ? hse_on_ : want == kPll ? pll_on_ : want == kHsi48 ? hsi48_on_ : hsi_on_;
     Time startup = want == kHse ? timing_.hse_startup : want == kPll ? timing_.pll_lock
                                                       : want == kHsi48 ? timing_.hsi48_startup : timing_.hsi_startup;
-    if (on != kNever) sched_.at(switch_event_, on + startup);
+    Time at = on == kNever ? kNever : on + startup;
+    if (at != kNever && want == kPll && PLLSRC.get(cfgr_) == 2) at = std::max(at, ready_at(3));  // and its crystal
+    // A source past its start-up and still not ready has failed (a fault): no event that would
+    // find it so again at once; the next write to RCC tries the switch anew.
+    if (at != kNever && at > now) sched_.at(switch_event_, at);
 }
 
 Time Stm32f0Rcc::ready_at(unsigned flag) const {

@@ -184,6 +184,6 @@ TEST(BoardWiring, ThePaperRigsSensorsAnswerAtTheirAddressesAndAnUnroutedRxLosesT
     wiring.wire_link([](Time, uint8_t) {}, [](Time, uint8_t) {}, [](unsigned, Time, uint8_t) {});
     for (const SensorWiring &s : cfg.board.sensors) EXPECT_NE(i2c1.find(static_cast<uint8_t>(s.address)), nullptr) << s.role;
     EXPECT_TRUE(wiring.console_is_link());
-    wiring.link_rx(5000, 0x42);  // out of reset PA10 is an input, not USART1_RX
+    wiring.link_rx(5000, 0x42, cfg.link_baud);  // out of reset PA10 is an input, not USART1_RX
     EXPECT_EQ(log.events.back(), "uart_rx_lost: PA10 not routed to USART1_RX");
 }

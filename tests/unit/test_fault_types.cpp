@@ -167,6 +167,40 @@ TEST(FaultInjector, DeviceAndLineFaultsSayHowTheBusAnswers) {
     EXPECT_EQ(held.sda_held_until, 750 * kMs);
 }
 
+TEST(FaultInjector, AHeldBusHasARepeatedStartEvery115UsUntilItsEnd) {
+    const std::vector<FaultSpec> f = {fault("i2c_bus_held", "i2c1", 0.010, 0.020)};
+    const FaultInjector injector(f);
+    const auto lines = [&](Time t) {
+        I2cLines l(t);
+        injector.apply("i2c1", t, l);
+        return l;
+    };
+    EXPECT_EQ(lines(9 * kMs).foreign_start, kNever);
+    EXPECT_EQ(lines(9 * kMs).held_until, 9 * kMs);
+    EXPECT_EQ(lines(10 * kMs).foreign_start, 10 * kMs);
+    EXPECT_EQ(lines(10 * kMs + 114'999).foreign_start, 10 * kMs);
+    EXPECT_EQ(lines(10 * kMs + 115'000).foreign_start, 10 * kMs + 115'000);
+    EXPECT_EQ(lines(15 * kMs).held_until, 20 * kMs);
+    EXPECT_EQ(lines(20 * kMs).foreign_start, kNever);  // its STOP
+    EXPECT_TRUE(injector.has("i2c1", "i2c_bus_held"));
+    EXPECT_FALSE(injector.has("i2c2", "i2c_bus_held"));
+}
+
+TEST(FaultInjector, ThePllAndFlashFaultsActWhileTheyLast) {
+    const std::vector<FaultSpec> f = {fault("pll_no_lock", "pll", 0, 0.5), fault("flash_erase_stuck", "flash", 1, 2)};
+    const FaultInjector injector(f);
+    Pll early, late;
+    injector.apply("pll", 0, early);
+    injector.apply("pll", 500 * kMs, late);
+    EXPECT_FALSE(early.locks);
+    EXPECT_TRUE(late.locks);
+    FlashErase before(999 * kMs), during(1500 * kMs);
+    injector.apply("flash", 999 * kMs, before);
+    injector.apply("flash", 1500 * kMs, during);
+    EXPECT_EQ(before.held_until, 999 * kMs);
+    EXPECT_EQ(during.held_until, 2000 * kMs);
+}
+
 TEST(FaultInjector, ATransferEndsByTheFirstLineFaultTheCaseListsInItsWindow) {
     const std::vector<FaultSpec> f = {fault("sda_low", "i2c1", 0, 1), fault("i2c_bus_error", "i2c1", 0.010, 0.011),
                                       fault("i2c_arbitration_lost", "i2c1", 0.0105, 0.020)};

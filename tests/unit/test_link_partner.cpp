@@ -29,7 +29,7 @@ std::vector<std::pair<Time, uint8_t>> delivered(const std::vector<TimedBytes> &m
     LinkPartner link(messages, kBaud, injector, log);
     Scheduler sched;
     std::vector<std::pair<Time, uint8_t>> got;
-    link.start(sched, [&](Time t, uint8_t b) { got.emplace_back(t, b); });
+    link.start(sched, [&](Time t, uint8_t b, double) { got.emplace_back(t, b); });
     sched.run_due(10'000'000'000);
     return got;
 }
@@ -67,6 +67,23 @@ TEST(LinkPartner, ALostLinkDropsTheBytesAndACorruptOneFlipsBit4) {
     const auto got = delivered({{0, {0x41, 0x42}, "a"}, {10'000'000, {0x43}, "b"}},
                                {{"link_lost", "rx", 0, 0.005, 0}, {"link_corrupt", "rx", 0.005, 1, 0}}, log);
     EXPECT_EQ(got, (std::vector<std::pair<Time, uint8_t>>{{10'000'000 + kFrame_ns, 0x53}}));
+}
+
+TEST(LinkPartner, ATransmitterOffItsBaudSendsItsBytesAtItsOwnRate) {
+    TestSink log;
+    const std::vector<FaultSpec> faults = {{"link_baud_error", "rx", 0.001, 0.002, -0.08}};
+    const FaultInjector injector(faults);
+    LinkPartner link({{0, {1}, "before"}, {1'000'000, {2, 3}, "slow"}, {2'000'000, {4}, "after"}}, kBaud, injector, log);
+    Scheduler sched;
+    std::vector<std::pair<Time, double>> got;
+    link.start(sched, [&](Time t, uint8_t, double baud) { got.emplace_back(t, baud); });
+    sched.run_due(10'000'000);
+    const Time slow_frame = 47'177;  // 10 bits at 0.92 x 230400 baud: 47.1769 us
+    const std::vector<std::pair<Time, double>> expected = {{kFrame_ns, kBaud},
+                                                           {1'000'000 + slow_frame, kBaud * 0.92},
+                                                           {1'000'000 + 2 * slow_frame, kBaud * 0.92},
+                                                           {2'000'000 + kFrame_ns, kBaud}};
+    EXPECT_EQ(got, expected);
 }
 
 TEST(FirmwareReports, ABootFrameIsAnEventAndTheFirmwaresFacts) {

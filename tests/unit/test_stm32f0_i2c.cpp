@@ -137,6 +137,32 @@ TEST_F(I2cTest, SdaHeldLowDelaysStartAndKeepsBusy) {
     EXPECT_TRUE(BUSY.on(isr()));
 }
 
+// RM0091 26.7.7: BUSY is set when a START is detected and cleared by a STOP or PE = 0; a
+// controller that is off sees no START.
+TEST_F(I2cTest, AnotherMastersStartSetsBusyOnlyIfSeenWhileEnabled) {
+    const Time first = 100'000, every = 115'000, stop = 1'000'000;
+    bus.foreign_start = [&](Time t) { return t < first || t >= stop ? kNever : first + (t - first) / every * every; };
+    now = 50'000;
+    setup();  // PE set at 50 us, before the other master's first START
+    EXPECT_FALSE(BUSY.on(isr()));
+    now = 120'000;
+    EXPECT_TRUE(BUSY.on(isr())) << "the START at 100 us was seen";
+    i2c.write(CR1, 4, 0, now);  // software reset (26.4.5)
+    i2c.write(CR1, 4, PE.bit(), now);
+    EXPECT_FALSE(BUSY.on(isr())) << "PE = 0 clears BUSY, and the START before it is not seen again";
+    now = 215'000;
+    EXPECT_TRUE(BUSY.on(isr())) << "the repeated START at 215 us";
+    now = stop;
+    EXPECT_FALSE(BUSY.on(isr())) << "its STOP";
+}
+
+TEST_F(I2cTest, AStartMadeBeforeTheControllerWasEnabledIsNotSeen) {
+    bus.foreign_start = [&](Time t) { return t < 1'000'000 ? Time{0} : kNever; };  // one START at 0, held 1 ms
+    now = 10'000;
+    setup();
+    EXPECT_FALSE(BUSY.on(isr()));
+}
+
 TEST_F(I2cTest, StretchingTargetDelaysItsByte) {
     setup();
     struct Slow : I2cTarget {

@@ -156,6 +156,30 @@ TEST(Flash, PageEraseClearsOnePageAndTakesMilliseconds) {
     EXPECT_FALSE(flash::STRT.on(fb.f.read(flash::CR, 4, 40'000'000)));
 }
 
+TEST(Flash, AHeldEraseKeepsBsyUntilTheHoldEndsThenSetsEop) {
+    FlashBench fb;
+    const Time hold_end = 500'000'000;
+    fb.f.erase_held_until = [&](Time t) { return t < hold_end ? hold_end : t; };
+    fb.unlock();
+    fb.f.write(flash::CR, 4, flash::PER.bit(), 0);
+    fb.f.write(flash::AR, 4, flash::kBase + 63 * flash::kPageSize, 0);
+    fb.f.write(flash::CR, 4, flash::PER.bit() | flash::STRT.bit(), 0);
+    run_until(fb.sched, 499'000'000);  // far past the 40 ms an erase takes at most
+    uint32_t sr = fb.f.read(flash::SR, 4, 499'000'000);
+    EXPECT_TRUE(flash::BSY.on(sr));
+    EXPECT_FALSE(flash::EOP.on(sr));
+    run_until(fb.sched, hold_end);
+    sr = fb.f.read(flash::SR, 4, hold_end);
+    EXPECT_FALSE(flash::BSY.on(sr));
+    EXPECT_TRUE(flash::EOP.on(sr));
+    // An erase started after the hold takes its usual 40 ms again.
+    fb.f.write(flash::SR, 4, flash::EOP.bit(), hold_end);
+    fb.f.write(flash::CR, 4, flash::PER.bit() | flash::STRT.bit(), hold_end);
+    run_until(fb.sched, hold_end + 40'000'000);
+    EXPECT_FALSE(flash::BSY.on(fb.f.read(flash::SR, 4, hold_end + 40'000'000)));
+    EXPECT_TRUE(fb.sink.errors.empty()) << fb.sink.errors.front();
+}
+
 TEST(Flash, ContentsSurviveResetRegistersDoNot) {
     FlashBench fb;
     fb.unlock();

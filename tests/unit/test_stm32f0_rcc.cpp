@@ -80,6 +80,30 @@ TEST_F(RccTest, FailedCrystalNeverReadyAndItsPllNeverLocks) {
     EXPECT_FALSE(PLLRDY.on(rcc.read(CR, 4, 60'000'000))) << "a PLL without an input clock must not lock";
 }
 
+TEST_F(RccTest, APllSwitchedOnWhileItFailsNeverLocksAndSysclkStaysOnHsi) {
+    const Time fails_until = 100'000'000;
+    rcc.pll_fails = [&](Time t) { return t < fails_until; };
+    rcc.write(CFGR, 4, PLLMUL.put(0, 10), 0);  // HSI/2 x12
+    rcc.write(CR, 4, rcc.read(CR, 4, 0) | PLLON.bit(), 0);
+    rcc.write(CFGR, 4, SW.put(PLLMUL.put(0, 10), kPll), 0);
+    run_until(sched, 150'000'000);  // past the fault's end too: PLLON came while it held
+    EXPECT_FALSE(PLLRDY.on(rcc.read(CR, 4, 150'000'000)));
+    EXPECT_EQ(SWS.get(rcc.read(CFGR, 4, 150'000'000)), kHsi) << "RM0091 6.2.6: no switch to a source that is not ready";
+    EXPECT_EQ(rcc.sysclk_hz(), 8'000'000u);
+    // Off and on again once the fault is over: it locks in its 200 us.
+    rcc.write(CFGR, 4, PLLMUL.put(0, 10), 150'000'000);
+    rcc.write(CR, 4, rcc.read(CR, 4, 150'000'000) & ~PLLON.bit(), 150'000'000);
+    rcc.write(CR, 4, rcc.read(CR, 4, 150'000'000) | PLLON.bit(), 150'000'000);
+    EXPECT_TRUE(PLLRDY.on(rcc.read(CR, 4, 150'200'000)));
+}
+
+TEST_F(RccTest, APllThatLockedKeepsItsLockWhenTheFaultStartsLater) {
+    rcc.pll_fails = [](Time t) { return t >= 1'000'000; };
+    rcc.write(CFGR, 4, PLLMUL.put(0, 10), 0);
+    rcc.write(CR, 4, rcc.read(CR, 4, 0) | PLLON.bit(), 0);
+    EXPECT_TRUE(PLLRDY.on(rcc.read(CR, 4, 5'000'000)));
+}
+
 namespace {
 // SYSCLK = HSE / 2 x 12 = 48 MHz at 2.2 ms, as the flight firmware sets it.
 void run_on_hse_pll(Stm32f0Rcc &rcc) {

@@ -90,8 +90,14 @@ void BoardWiring::wire_i2c_lines() {
         lines.sda_low_until = [this, bus](Time t) {
             I2cLines l(t);
             faults_.apply(bus, t, l);
-            return l.sda_held_until;
+            return std::max(l.sda_held_until, l.held_until);
         };
+        if (faults_.has(bus, "i2c_bus_held"))  // the controller asks at every ISR read
+            lines.foreign_start = [this, bus](Time t) {
+                I2cLines l(t);
+                faults_.apply(bus, t, l);
+                return l.foreign_start;
+            };
         if (faults_.acts_on_lines(bus))
             lines.disturbance = [this, bus](Time from, Time to) { return faults_.transfer_fault(bus, from, to); };
     }
@@ -202,11 +208,11 @@ void BoardWiring::wire_link(std::function<void(Time, uint8_t)> link_tx, std::fun
     }
 }
 
-void BoardWiring::link_rx(Time t, uint8_t byte) {
+void BoardWiring::link_rx(Time t, uint8_t byte, double sender_baud) {
     // SWAP or half-duplex (RM0091 27.8.2, 27.5.13): the receiver listens on the other pin, not the one the bench drives.
     if (link_usart_ && link_usart_->receives_on_tx_pin())
         log_.event(t, "uart_rx_lost", cfg_.board.link.rx.name() + ": USART" + std::to_string(cfg_.board.link.usart) + " receives on its TX pin (SWAP/HDSEL)");
-    else if (link_usart_ && routed(cfg_.board.link.rx)) link_usart_->receive(t, byte, cfg_.link_baud);
+    else if (link_usart_ && routed(cfg_.board.link.rx)) link_usart_->receive(t, byte, sender_baud);
     else log_.event(t, "uart_rx_lost", cfg_.board.link.rx.name() + " not routed to USART" + std::to_string(cfg_.board.link.usart) + "_RX");
 }
 

@@ -42,7 +42,7 @@ public:
     // The pulses the ESCs see now (their pins, their faults at the plant's time) to the plant.
     void apply_esc_inputs();
     // A byte the link partner sends, at the firmware's RX pin.
-    void link_rx(Time t, uint8_t byte);
+    void link_rx(Time t, uint8_t byte, double sender_baud);
     bool routed(const BoardPin &p) const;
 
 private:

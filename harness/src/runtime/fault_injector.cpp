@@ -72,6 +72,12 @@ I2cBus::LineFault FaultInjector::transfer_fault(std::string_view bus, Time from,
     return I2cBus::LineFault::none;
 }
 
+bool FaultInjector::has(std::string_view target, std::string_view type) const {
+    for (const Armed &a : armed_)
+        if (a.spec->target == target && a.spec->type == type) return true;
+    return false;
+}
+
 bool FaultInjector::acts_on_lines(std::string_view bus) const {
     for (const Armed &a : armed_)
         if (a.spec->target == bus && std::holds_alternative<FaultType::Effect<I2cLines>>(a.type->effect)) return true;

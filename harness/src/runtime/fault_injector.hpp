@@ -40,6 +40,7 @@ public:
     // fault the case lists on the bus whose window overlaps it and that ends it.
     I2cBus::LineFault transfer_fault(std::string_view bus, Time from, Time to) const;
     bool acts_on_lines(std::string_view bus) const;  // a fault of the bus's lines is in the case
+    bool has(std::string_view target, std::string_view type) const;  // a fault of this type on target is in the case
 
 private:
     struct Armed {

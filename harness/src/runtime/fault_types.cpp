@@ -20,6 +20,9 @@ constexpr uint8_t kLinkCorruptBits = 0x10;  // link_corrupt: bit 4 of every byte
 constexpr uint32_t kParamPageOffset = hlink::kParamPageAddress - flash::kBase;
 constexpr uint32_t kCorruptByte = hlink::kParamValuesOffset;
 constexpr uint8_t kCorruptBits = 0x01;
+// i2c_bus_held: the other master's transfers follow each other by a repeated START this often
+// (a 4-byte read at 400 kHz is 1 + 5 x 9 = 46 clocks, 115 us).
+constexpr Time kForeignTransfer_ns = 115'000;
 
 // A sensor's input.
 void scale_input(const FaultSpec &f, SensedInput &in) {
@@ -50,6 +53,11 @@ void refuse_data(const FaultSpec &, DeviceAnswers &d) { d.takes_data = false; }
 void corrupt_reads(const FaultSpec &, DeviceAnswers &d) { d.read_flips = kI2cCorruptBits; }
 void stretch_scl(const FaultSpec &f, DeviceAnswers &d) { d.scl_held_until = ns_from_seconds(f.end_s); }
 void hold_sda(const FaultSpec &f, I2cLines &l) { l.sda_held_until = ns_from_seconds(f.end_s); }
+void hold_bus(const FaultSpec &f, I2cLines &l) {
+    const Time from = ns_from_seconds(f.start_s);
+    l.held_until = ns_from_seconds(f.end_s);
+    l.foreign_start = l.t < from ? kNever : from + (l.t - from) / kForeignTransfer_ns * kForeignTransfer_ns;
+}
 void lose_arbitration(const FaultSpec &, I2cLines &l) { l.transfer = I2cBus::LineFault::arbitration_lost; }
 void glitch_lines(const FaultSpec &, I2cLines &l) { l.transfer = I2cBus::LineFault::bus_error; }
 
@@ -64,9 +72,12 @@ void weaken_pulse(const FaultSpec &f, EscPulse &p) {  // value: the fraction of 
 void drop_byte(const FaultSpec &, LinkByte &b) { b.arrives = false; }
 void corrupt_byte(const FaultSpec &, LinkByte &b) { b.value = static_cast<uint8_t>(b.value ^ kLinkCorruptBits); }
 void delay_message(const FaultSpec &f, LinkByte &b) { b.delay_ns = ns_from_seconds(f.value); }
+void skew_baud(const FaultSpec &f, LinkByte &b) { b.baud_factor = 1.0 + f.value; }
 
 // The MCU.
 void stop_oscillating(const FaultSpec &, Crystal &c) { c.oscillates = false; }
+void lose_lock(const FaultSpec &, Pll &p) { p.locks = false; }
+void stall_erase(const FaultSpec &f, FlashErase &e) { e.held_until = ns_from_seconds(f.end_s); }
 void hold_irq(const FaultSpec &, BlockState &b) { b.irq_held = true; }
 void fail_accesses(const FaultSpec &f, BlockState &b) { b.accesses_fail = &f; }
 
@@ -97,6 +108,7 @@ const std::vector<FaultType> &fault_types() {
         {"i2c_corrupt", corrupt_reads},
         {"clock_stretch", stretch_scl},
         {"sda_low", hold_sda},
+        {"i2c_bus_held", hold_bus},
         {"i2c_arbitration_lost", lose_arbitration},
         {"i2c_bus_error", glitch_lines},
         {"motor_out", cut_pulse},
@@ -105,9 +117,12 @@ const std::vector<FaultType> &fault_types() {
         {"link_lost", drop_byte},
         {"link_corrupt", corrupt_byte},
         {"link_delay", delay_message},
+        {"link_baud_error", skew_baud},
         {"crystal_failure", stop_oscillating, stop_crystal},
+        {"pll_no_lock", lose_lock},
         {"mcu_reset", {}, reset_mcu},
         {"flash_corrupt", {}, flip_parameter_bit},
+        {"flash_erase_stuck", stall_erase},
         {"irq_stuck", hold_irq, refresh_irq, refresh_irq},
         {"bus_error", fail_accesses},
     };

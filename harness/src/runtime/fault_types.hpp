@@ -44,8 +44,11 @@ struct DeviceAnswers {
 };
 // An I2C bus's lines.
 struct I2cLines {
-    explicit I2cLines(Time now) : sda_held_until(now) {}
+    explicit I2cLines(Time now) : t(now), sda_held_until(now), held_until(now) {}
+    Time t;
     Time sda_held_until;  // SDA held low until then (now: free)
+    Time held_until;      // another master holds the bus until its STOP then (now: none does)
+    Time foreign_start = kNever;  // that master's last START at or before t
     I2cBus::LineFault transfer = I2cBus::LineFault::none;  // how an address or byte on the lines ends
 };
 // The pulse train an ESC input sees.
@@ -58,10 +61,20 @@ struct LinkByte {
     uint8_t value = 0;
     bool arrives = true;
     Time delay_ns = 0;  // the message it is part of goes out this much later
+    double baud_factor = 1.0;  // the bench's transmitter runs at this multiple of the link's baud
 };
 // The HSE crystal on the board.
 struct Crystal {
     bool oscillates = true;
+};
+// The MCU's PLL, as it is switched on.
+struct Pll {
+    bool locks = true;
+};
+// An erase of the MCU's main flash, as it starts.
+struct FlashErase {
+    explicit FlashErase(Time now) : held_until(now) {}
+    Time held_until;  // BSY stays set until then at least (now: the erase takes its usual time)
 };
 // A block of the MCU with an NVIC line of its own.
 struct BlockState {
@@ -89,7 +102,7 @@ struct FaultType {
     // The lasting effect while the fault is active, on what passes the point it acts at; the
     // point is the effect's type (none: a one-shot fault).
     std::variant<std::monostate, Effect<SensedInput>, Effect<SampleStream>, Effect<DeviceAnswers>, Effect<I2cLines>,
-                 Effect<EscPulse>, Effect<LinkByte>, Effect<Crystal>, Effect<BlockState>>
+                 Effect<EscPulse>, Effect<LinkByte>, Effect<Crystal>, Effect<Pll>, Effect<FlashErase>, Effect<BlockState>>
         effect;
     Action begins = nullptr;  // at start_s
     Action ends = nullptr;    // at end_s

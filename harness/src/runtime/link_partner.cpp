@@ -13,8 +13,7 @@ constexpr std::string_view kRx = "rx";  // the link faults' target: the bytes th
 }  // namespace
 
 LinkPartner::LinkPartner(const std::vector<TimedBytes> &messages, double baud, const FaultInjector &faults, EventSink &log)
-    : faults_(faults) {
-    const Time frame_ns = static_cast<Time>(std::llround(kBitsPerFrame * 1e9 / baud));
+    : faults_(faults), baud_(baud) {
     std::vector<TimedBytes> sorted = messages;
     for (TimedBytes &m : sorted) {  // a delayed link holds what is sent in its window back
         LinkByte b;
@@ -26,12 +25,15 @@ LinkPartner::LinkPartner(const std::vector<TimedBytes> &messages, double baud, c
     for (const TimedBytes &m : sorted) {
         Time t = std::max(m.t_ns, line_free);
         log.event(t, "link_tx", m.what);
-        for (uint8_t b : m.bytes) queue_.emplace_back(t += frame_ns, b);
+        LinkByte b;  // a transmitter off its baud sends the whole message at its own rate
+        faults_.apply(kRx, t, b);
+        const Time frame_ns = static_cast<Time>(std::llround(kBitsPerFrame * 1e9 / (baud * b.baud_factor)));
+        for (uint8_t byte : m.bytes) queue_.emplace_back(t += frame_ns, byte);
         line_free = t;
     }
 }
 
-void LinkPartner::start(Scheduler &sched, std::function<void(Time, uint8_t)> rx_pin) {
+void LinkPartner::start(Scheduler &sched, RxPin rx_pin) {
     sched_ = &sched;
     rx_pin_ = std::move(rx_pin);
     deliver_event_ = sched.add([this](Time t) { deliver(t); });
@@ -45,7 +47,7 @@ void LinkPartner::deliver(Time t) {
         LinkByte b;
         b.value = value;
         faults_.apply(kRx, when, b);
-        if (b.arrives) rx_pin_(when, b.value);  // a cut cable: the byte never arrives
+        if (b.arrives) rx_pin_(when, b.value, baud_ * b.baud_factor);  // a cut cable: the byte never arrives
     }
     if (!queue_.empty()) sched_->at(deliver_event_, queue_.front().first);
 }

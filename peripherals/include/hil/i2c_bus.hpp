@@ -56,10 +56,16 @@ class I2cBus {
 public:
     void attach(uint8_t address7, I2cTarget *target) { targets_[address7] = target; }
     void attach10(uint16_t address10, I2cTarget *target) { targets10_[address10] = target; }
-    // Something holds SDA low (a stuck target): no START can be made until the returned
-    // time (t: the line is free). The controller stays BUSY meanwhile.
+    // Something holds SDA low (a stuck target), or another master holds the bus: no START
+    // can be made until the returned time (t: the line is free). The controller stays BUSY
+    // meanwhile.
     std::function<Time(Time)> sda_low_until;
     Time sda_free_at(Time t) const { return sda_low_until ? std::max(t, sda_low_until(t)) : t; }
+    // Another master holding the bus (its transfers chained by repeated STARTs, no STOP): the
+    // last START it made at or before t, kNever while it holds no bus. A controller enabled
+    // before that START has detected it: BUSY (RM0091 26.7.7).
+    std::function<Time(Time)> foreign_start;
+    Time foreign_start_at(Time t) const { return foreign_start ? foreign_start(t) : kNever; }
     // Fault insertion: a disturbance on the lines while the address or a byte moved in
     // [from, to): another driver pulling SDA low while the controller sends a 1 (arbitration
     // lost), or an SDA edge while SCL is high, a START or STOP out of place (bus error).

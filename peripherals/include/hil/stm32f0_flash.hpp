@@ -50,6 +50,9 @@ public:
     uint32_t option_word(unsigned i) const { return i < flash::kOptionWords ? kFactoryOptions[i] : 0xFFFFFFFFu; }
     unsigned wait_states() const { return flash::LATENCY.get(acr_); }
     bool busy() const { return flash::BSY.on(sr_); }
+    // Fault insertion: an erase started at `now` keeps BSY set at least until the returned
+    // time (now: it takes its time from FlashTiming), then ends as usual with EOP.
+    std::function<Time(Time)> erase_held_until;
 
 private:
     // Factory option bytes: RDP level 0 (0xAA / 0x55), USER 0xFF, DATA 0xFF, no write protection.
@@ -57,6 +60,7 @@ private:
     void on_event(Time t) override;
     void start_erase(Time now);
     void begin(Time now, double seconds, const char *what);
+    void hold_erase(Time now, double seconds);
     void update_irq();
 
     FlashArray array_;

@@ -65,6 +65,7 @@ private:
     // SclLow: a target stretches SCL past the bus timeout.
     enum class Phase { Idle, Address, WaitTx, Send, Receive, Held, WaitTc, WaitTcr, SclLow, Stopping };
     void advance(Time now);
+    bool foreign_busy(Time now) const;  // another master's START seen, its STOP not yet
     void finish_phase(Time t);
     void begin_address(Time now);
     unsigned address_clocks() const;
@@ -109,6 +110,7 @@ private:
     // stretched before its ACK), SBC's count, whether the master is waiting on SCL.
     Slave slave_ = Slave::idle;
     bool bus_busy_ = false;          // a START seen on the bus, no STOP yet
+    Time enabled_at_ = kNever;       // PE last set (kNever: PE = 0): STARTs from then on are seen
     bool slave_dir_ = false;         // ISR.DIR: 1 the master reads (slave transmitter)
     uint8_t addcode_ = 0;            // ISR.ADDCODE
     uint8_t header10_ = 0;           // the 10-bit header last ACKed (for a read's repeated START)

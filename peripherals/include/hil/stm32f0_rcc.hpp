@@ -95,6 +95,10 @@ public:
     // Fault insertion: while it holds, the HSE crystal does not oscillate (HSERDY stays 0,
     // a PLL fed from HSE does not lock).
     std::function<bool(Time)> crystal_fails;
+    // Fault insertion: a PLL switched on while it holds does not lock (PLLRDY stays 0 and
+    // SYSCLK cannot switch to it, RM0091 6.2.3, 6.2.6). Asked at the PLLON time: a PLL that
+    // has locked keeps its lock.
+    std::function<bool(Time)> pll_fails;
     // The crystal stopped at `now` (call when crystal_fails starts to hold). With CSSON the
     // clock security system (6.2.7) sets CSSF, raises the NMI, stops HSE (and a PLL fed by
     // it) and moves SYSCLK to HSI; without it a SYSCLK fed by HSE has no clock left.
