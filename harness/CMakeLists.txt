@@ -4,9 +4,10 @@ add_library(hil_runconfig STATIC src/run_config.cpp src/signals.cpp src/input_sc
 target_include_directories(hil_runconfig PUBLIC include)
 target_link_libraries(hil_runconfig PUBLIC hil_plant hil_peripherals nlohmann_json::nlohmann_json)
 target_sources(hil_runconfig PRIVATE src/runtime/esc_protocol.cpp)  # ESC protocols: the board loader's and the session's decoders
+target_sources(hil_runconfig PRIVATE src/runtime/fault_types.cpp)   # the fault table: the case loader's schema and the session's effects
 
 # The library QEMU's hil-bridge loads: chip models + sensors + rig + recorder.
-add_library(hilrig SHARED src/session.cpp src/capped_file.cpp src/bridge_entry.cpp src/runtime/board_sensors.cpp src/runtime/board_wiring.cpp src/runtime/fault_injector.cpp src/runtime/fault_types.cpp src/runtime/finding_report.cpp src/runtime/input_driver.cpp src/runtime/firmware_reports.cpp src/runtime/link_partner.cpp src/runtime/pin_observer.cpp src/runtime/plant_stepper.cpp src/runtime/recorder.cpp src/runtime/run_status.cpp)
+add_library(hilrig SHARED src/session.cpp src/capped_file.cpp src/bridge_entry.cpp src/runtime/board_sensors.cpp src/runtime/board_wiring.cpp src/runtime/fault_injector.cpp src/runtime/finding_report.cpp src/runtime/input_driver.cpp src/runtime/firmware_reports.cpp src/runtime/link_partner.cpp src/runtime/pin_observer.cpp src/runtime/plant_stepper.cpp src/runtime/recorder.cpp src/runtime/run_status.cpp)
 target_link_libraries(hilrig PRIVATE hil_runconfig)
 set_target_properties(hilrig PROPERTIES CXX_VISIBILITY_PRESET hidden)
 

@@ -29,7 +29,7 @@ add_executable(unit_tests
   # the session's parts and its capped recordings (the session itself runs inside QEMU)
   ${CMAKE_SOURCE_DIR}/harness/src/capped_file.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/board_sensors.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/board_wiring.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/fault_injector.cpp
-  ${CMAKE_SOURCE_DIR}/harness/src/runtime/fault_types.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/finding_report.cpp
+  ${CMAKE_SOURCE_DIR}/harness/src/runtime/finding_report.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/firmware_reports.cpp ${CMAKE_SOURCE_DIR}/harness/src/runtime/link_partner.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/input_driver.cpp
   ${CMAKE_SOURCE_DIR}/harness/src/runtime/pin_observer.cpp

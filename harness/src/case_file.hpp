@@ -144,18 +144,6 @@ Case load_bundle_case(const std::string &bundle_dir, const std::string &presets_
 Case parse_case(const std::string &text, const std::string &path, const std::string &presets_dir,
                 const CaseOptions &options = {});
 
-// The fault types a case may insert: targets, the unit and range of `value` (none if
-// value_unit is nullptr), and what the fault does.
-struct FaultTypeSpec {
-    const char *type;
-    const char *targets;
-    bool (*target_ok)(const std::string &target);
-    const char *value_unit;
-    double value_min, value_max;
-    const char *meaning;
-};
-const std::vector<FaultTypeSpec> &fault_type_specs();
-
 // A bound or the default of a number key: a constant, or plus + times x the value of another
 // number key (setup_at_s <= duration_s; wall_timeout_s defaults to 60 + 10 duration_s). That
 // key comes earlier in case_key_specs(), which is the order the loader reads them in.

@@ -35,6 +35,7 @@
 #include "bundle_report.hpp"
 #include "export.hpp"
 #include "report.hpp"
+#include "runtime/fault_types.hpp"
 #include "identify.hpp"
 #include "plot.hpp"
 #include "image.hpp"
@@ -439,8 +440,8 @@ int cmd_report(const ReportOptions &o) {
 // The fault types a case may insert, from the case loader's own table.
 int cmd_faults() {
     std::printf("fault types (case key faults: [{type, target, start_s, end_s, value}]):\n");
-    for (const auto &f : fault_type_specs()) {
-        std::printf("  %-17s %s\n  %-17s   target: %s", f.type, f.meaning, "", f.targets);
+    for (const FaultType &f : fault_types()) {
+        std::printf("  %-17s %s\n  %-17s   target: %s", f.name, f.meaning, "", f.targets);
         if (f.value_unit) std::printf("; value [%s] in [%g, %g]", f.value_unit, f.value_min, f.value_max);
         std::printf("\n");
     }

@@ -60,12 +60,19 @@ struct ActionLog : FaultActions {
 };
 }  // namespace
 
-TEST(FaultTypes, TheRuntimeTableListsExactlyTheSchemaTypes) {
-    std::multiset<std::string> runtime, schema;
-    for (const FaultType &t : fault_types()) runtime.insert(t.name);
-    for (const FaultTypeSpec &t : fault_type_specs()) schema.insert(t.type);
-    EXPECT_EQ(runtime, schema) << "harness/src/runtime/fault_types.cpp and case_file.cpp's fault_type_specs() must list the same types";
-    EXPECT_EQ(std::set<std::string>(runtime.begin(), runtime.end()).size(), runtime.size()) << "a type listed twice";
+TEST(FaultTypes, EachTypeOnceWithAWholeSchema) {
+    std::set<std::string> names;
+    for (const FaultType &t : fault_types()) {
+        EXPECT_TRUE(names.insert(t.name).second) << t.name << " listed twice";
+        EXPECT_NE(t.target_ok, nullptr) << t.name;
+        EXPECT_NE(std::string(t.targets), "") << t.name;
+        EXPECT_NE(std::string(t.meaning), "") << t.name;
+        if (t.value_unit) EXPECT_LT(t.value_min, t.value_max) << t.name;
+        else EXPECT_EQ(t.value_min, t.value_max) << t.name << " takes no value";
+    }
+    EXPECT_TRUE(fault_type("sensor_saturated")->target_ok("gyro"));
+    EXPECT_FALSE(fault_type("sensor_saturated")->target_ok("accel"));
+    EXPECT_EQ(fault_type("no_such_fault"), nullptr);
 }
 
 TEST(FaultTypes, EveryTypeDoesSomething) {

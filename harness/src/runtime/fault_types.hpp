@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The fault types as the running bench applies them: one table, one row per type, with
-// what happens at the fault's start, at its end, and its lasting effect on what passes
-// the one point of the bench it acts at. The case loader's table of the same types
-// (case_file.cpp, fault_type_specs()) is their schema for the user; a unit test holds the
-// two to the same list of names.
+// The fault types: one table, one row per type, with its schema (the targets and the value
+// the case loader accepts, what docs/CASES.md says of it) and what the running bench does:
+// what happens at the fault's start, at its end, and its lasting effect on what passes the
+// one point of the bench it acts at. Linked by the case loader and the in-emulator session
+// alike (hil_runconfig), so the documentation is the table that runs.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -99,6 +99,12 @@ struct FaultType {
     using Action = void (*)(FaultActions &, const FaultSpec &, Time);
 
     const char *name;  // as a case names it
+    // The schema: the loader checks a case's fault against it, `hil schema` documents it.
+    const char *targets;                           // what it may act on, in words
+    bool (*target_ok)(const std::string &target);  // a target it may act on (a board's alias resolved)
+    const char *value_unit;                        // its value's unit; nullptr: it takes no value
+    double value_min, value_max;                   // the value's range
+    const char *meaning;                           // what it does, in words
     // The lasting effect while the fault is active, on what passes the point it acts at; the
     // point is the effect's type (none: a one-shot fault).
     std::variant<std::monostate, Effect<SensedInput>, Effect<SampleStream>, Effect<DeviceAnswers>, Effect<I2cLines>,
@@ -109,7 +115,7 @@ struct FaultType {
 };
 
 // Every type, in the order their effects apply at a point (a sensor's input: the gain error
-// first, then the offsets, noise and saturation).
+// first, then the offsets, noise and saturation); docs/CASES.md lists them in this order.
 const std::vector<FaultType> &fault_types();
 // The row of a type, or nullptr.
 const FaultType *fault_type(const std::string &name);
