@@ -131,8 +131,9 @@ void write_text(const std::string &path, const std::string &text) {
 }  // namespace
 
 std::string run_genhtml(const std::string &dir, const std::string &title) {
-    // SOURCE_DATE_EPOCH: genhtml dates its pages with it, not with the clock, so the same run
-    // gives the same report.
+    // SOURCE_DATE_EPOCH: genhtml dates its pages with it, not with the clock; PERL_HASH_SEED=0:
+    // its sorted pages break ties (files of equal coverage) in Perl's hash order, random per
+    // process otherwise. So the same run gives the same report.
     std::vector<std::string> args = {"genhtml", "--quiet", "--branch-coverage", "--function-coverage", "--demangle-cpp",
                                      "--title", title, "--output-directory", dir + "/coverage_html", dir + "/coverage.info"};
     std::error_code ec;
@@ -140,7 +141,7 @@ std::string run_genhtml(const std::string &dir, const std::string &title) {
     std::vector<char *> argv;
     for (auto &a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    std::vector<std::string> env_s = {"SOURCE_DATE_EPOCH=0", "LC_ALL=C", "PATH=/usr/bin:/bin"};
+    std::vector<std::string> env_s = {"SOURCE_DATE_EPOCH=0", "PERL_HASH_SEED=0", "PERL_PERTURB_KEYS=0", "LC_ALL=C", "PATH=/usr/bin:/bin"};
     std::vector<char *> envp;
     for (auto &e : env_s) envp.push_back(e.data());
     envp.push_back(nullptr);
