@@ -15,7 +15,7 @@ faults:
   - {type: i2c_bus_held, target: accel_bus, start_s: 7.0, end_s: 7.5}
 criteria:
   failsafe_latency_ms: {max: 12}
-  events: {never: "i2c I2C[12] addr", from_s: 7.0, to_s: 7.5}   # no START of its own while the bus is held
+  events: {never: "i2c I2C[12] (addr|START waits)", from_s: 7.0, to_s: 7.5}   # no START of its own while the bus is held
   recovery_ms: {max: 12}
   deadline.missed_periods: {max: 0}
   resets: {max: 0}

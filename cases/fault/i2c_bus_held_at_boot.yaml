@@ -2,7 +2,8 @@
 # chaining its transfers by repeated STARTs. The firmware's sensor checks at boot find the
 # bus BUSY (RM0091 26.7.7) and give up within their bounded wait: Boot carries FaultGyroId,
 # FaultAccelId and FaultI2C (1 + 2 + 4 = 7), Arm at 1.5 s is accepted but the motors are
-# never driven, and the firmware never made a START of its own while the bus was held.
+# never driven. (Just after PE is set the controller has seen no START yet, so the first
+# transfer does start and waits for the bus: as on silicon, BUSY comes with the next START.)
 name: i2c_bus_held_at_boot
 labels: [fault, firmware]
 rig: paper-450
@@ -16,7 +17,6 @@ faults:
 criteria:
   firmware.boot_faults: {min: 7, max: 7}
   max_esc_us: {max: 1000}
-  events: {never: "i2c I2C[12] addr", to_s: 0.5}
   resets: {max: 0}
   guest_errors: {max: 0}
   unmodelled_accesses: {max: 0}   # and nothing the bench does not model

@@ -64,6 +64,8 @@ void Stm32f0I2c::begin_address(Time now) {
     remaining_ = NBYTES.get(cr2_);
     phase_ = Phase::Address;
     phase_start_ = bus_.sda_free_at(now);  // once SDA is free to fall
+    if (phase_start_ > now)
+        sink_.event(now, "i2c", std::string(name_) + " START waits: the bus is not free (SDA held low, or another master's)");
     phase_end_ = phase_start_ + address_clocks() * scl_period();
     // The bench's bus analyser decodes 7-bit frames; a 10-bit one shows in the event log.
     const uint8_t addr = static_cast<uint8_t>((SADD.get(cr2_) >> 1) & 0x7F);
