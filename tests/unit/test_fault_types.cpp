@@ -60,12 +60,19 @@ struct ActionLog : FaultActions {
 };
 }  // namespace
 
-TEST(FaultTypes, TheRuntimeTableListsExactlyTheSchemaTypes) {
-    std::multiset<std::string> runtime, schema;
-    for (const FaultType &t : fault_types()) runtime.insert(t.name);
-    for (const FaultTypeSpec &t : fault_type_specs()) schema.insert(t.type);
-    EXPECT_EQ(runtime, schema) << "harness/src/runtime/fault_types.cpp and case_file.cpp's fault_type_specs() must list the same types";
-    EXPECT_EQ(std::set<std::string>(runtime.begin(), runtime.end()).size(), runtime.size()) << "a type listed twice";
+TEST(FaultTypes, EachTypeOnceWithAWholeSchema) {
+    std::set<std::string> names;
+    for (const FaultType &t : fault_types()) {
+        EXPECT_TRUE(names.insert(t.name).second) << t.name << " listed twice";
+        EXPECT_NE(t.target_ok, nullptr) << t.name;
+        EXPECT_NE(std::string(t.targets), "") << t.name;
+        EXPECT_NE(std::string(t.meaning), "") << t.name;
+        if (t.value_unit) EXPECT_LT(t.value_min, t.value_max) << t.name;
+        else EXPECT_EQ(t.value_min, t.value_max) << t.name << " takes no value";
+    }
+    EXPECT_TRUE(fault_type("sensor_saturated")->target_ok("gyro"));
+    EXPECT_FALSE(fault_type("sensor_saturated")->target_ok("accel"));
+    EXPECT_EQ(fault_type("no_such_fault"), nullptr);
 }
 
 TEST(FaultTypes, EveryTypeDoesSomething) {
@@ -165,6 +172,40 @@ TEST(FaultInjector, DeviceAndLineFaultsSayHowTheBusAnswers) {
     injector.apply("i2c1", 300 * kMs, held);
     EXPECT_EQ(early.sda_held_until, 100);
     EXPECT_EQ(held.sda_held_until, 750 * kMs);
+}
+
+TEST(FaultInjector, AHeldBusHasARepeatedStartEvery115UsUntilItsEnd) {
+    const std::vector<FaultSpec> f = {fault("i2c_bus_held", "i2c1", 0.010, 0.020)};
+    const FaultInjector injector(f);
+    const auto lines = [&](Time t) {
+        I2cLines l(t);
+        injector.apply("i2c1", t, l);
+        return l;
+    };
+    EXPECT_EQ(lines(9 * kMs).foreign_start, kNever);
+    EXPECT_EQ(lines(9 * kMs).held_until, 9 * kMs);
+    EXPECT_EQ(lines(10 * kMs).foreign_start, 10 * kMs);
+    EXPECT_EQ(lines(10 * kMs + 114'999).foreign_start, 10 * kMs);
+    EXPECT_EQ(lines(10 * kMs + 115'000).foreign_start, 10 * kMs + 115'000);
+    EXPECT_EQ(lines(15 * kMs).held_until, 20 * kMs);
+    EXPECT_EQ(lines(20 * kMs).foreign_start, kNever);  // its STOP
+    EXPECT_TRUE(injector.has("i2c1", "i2c_bus_held"));
+    EXPECT_FALSE(injector.has("i2c2", "i2c_bus_held"));
+}
+
+TEST(FaultInjector, ThePllAndFlashFaultsActWhileTheyLast) {
+    const std::vector<FaultSpec> f = {fault("pll_no_lock", "pll", 0, 0.5), fault("flash_erase_stuck", "flash", 1, 2)};
+    const FaultInjector injector(f);
+    Pll early, late;
+    injector.apply("pll", 0, early);
+    injector.apply("pll", 500 * kMs, late);
+    EXPECT_FALSE(early.locks);
+    EXPECT_TRUE(late.locks);
+    FlashErase before(999 * kMs), during(1500 * kMs);
+    injector.apply("flash", 999 * kMs, before);
+    injector.apply("flash", 1500 * kMs, during);
+    EXPECT_EQ(before.held_until, 999 * kMs);
+    EXPECT_EQ(during.held_until, 2000 * kMs);
 }
 
 TEST(FaultInjector, ATransferEndsByTheFirstLineFaultTheCaseListsInItsWindow) {

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// The fault types as the running bench applies them: one table, one row per type, with
-// what happens at the fault's start, at its end, and its lasting effect on what passes
-// the one point of the bench it acts at. The case loader's table of the same types
-// (case_file.cpp, fault_type_specs()) is their schema for the user; a unit test holds the
-// two to the same list of names.
+// The fault types: one table, one row per type, with its schema (the targets and the value
+// the case loader accepts, what docs/CASES.md says of it) and what the running bench does:
+// what happens at the fault's start, at its end, and its lasting effect on what passes the
+// one point of the bench it acts at. Linked by the case loader and the in-emulator session
+// alike (hil_runconfig), so the documentation is the table that runs.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -44,8 +44,11 @@ struct DeviceAnswers {
 };
 // An I2C bus's lines.
 struct I2cLines {
-    explicit I2cLines(Time now) : sda_held_until(now) {}
+    explicit I2cLines(Time now) : t(now), sda_held_until(now), held_until(now) {}
+    Time t;
     Time sda_held_until;  // SDA held low until then (now: free)
+    Time held_until;      // another master holds the bus until its STOP then (now: none does)
+    Time foreign_start = kNever;  // that master's last START at or before t
     I2cBus::LineFault transfer = I2cBus::LineFault::none;  // how an address or byte on the lines ends
 };
 // The pulse train an ESC input sees.
@@ -58,10 +61,20 @@ struct LinkByte {
     uint8_t value = 0;
     bool arrives = true;
     Time delay_ns = 0;  // the message it is part of goes out this much later
+    double baud_factor = 1.0;  // the bench's transmitter runs at this multiple of the link's baud
 };
 // The HSE crystal on the board.
 struct Crystal {
     bool oscillates = true;
+};
+// The MCU's PLL, as it is switched on.
+struct Pll {
+    bool locks = true;
+};
+// An erase of the MCU's main flash, as it starts.
+struct FlashErase {
+    explicit FlashErase(Time now) : held_until(now) {}
+    Time held_until;  // BSY stays set until then at least (now: the erase takes its usual time)
 };
 // A block of the MCU with an NVIC line of its own.
 struct BlockState {
@@ -86,17 +99,23 @@ struct FaultType {
     using Action = void (*)(FaultActions &, const FaultSpec &, Time);
 
     const char *name;  // as a case names it
+    // The schema: the loader checks a case's fault against it, `hil schema` documents it.
+    const char *targets;                           // what it may act on, in words
+    bool (*target_ok)(const std::string &target);  // a target it may act on (a board's alias resolved)
+    const char *value_unit;                        // its value's unit; nullptr: it takes no value
+    double value_min, value_max;                   // the value's range
+    const char *meaning;                           // what it does, in words
     // The lasting effect while the fault is active, on what passes the point it acts at; the
     // point is the effect's type (none: a one-shot fault).
     std::variant<std::monostate, Effect<SensedInput>, Effect<SampleStream>, Effect<DeviceAnswers>, Effect<I2cLines>,
-                 Effect<EscPulse>, Effect<LinkByte>, Effect<Crystal>, Effect<BlockState>>
+                 Effect<EscPulse>, Effect<LinkByte>, Effect<Crystal>, Effect<Pll>, Effect<FlashErase>, Effect<BlockState>>
         effect;
     Action begins = nullptr;  // at start_s
     Action ends = nullptr;    // at end_s
 };
 
 // Every type, in the order their effects apply at a point (a sensor's input: the gain error
-// first, then the offsets, noise and saturation).
+// first, then the offsets, noise and saturation); docs/CASES.md lists them in this order.
 const std::vector<FaultType> &fault_types();
 // The row of a type, or nullptr.
 const FaultType *fault_type(const std::string &name);
