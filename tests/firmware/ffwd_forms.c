@@ -4,7 +4,9 @@
  * instructions on values loaded afresh every iteration (volatile), so every iteration ends
  * with the registers it began with: ALU and shifts with every flag; byte, half-word and
  * signed loads, register offsets; a call that pushes and pops (stores of what the stack
- * already holds); the libgcc divide; a flag-polling read of the I2C1 and GPIOA registers.
+ * already holds); the libgcc divide; a flag-polling read of the I2C1 and GPIOA registers;
+ * TIM3's update and compare flags polled while the counter runs (its SR holds only until the
+ * next update or match, which the model computes rather than schedules).
  * The bench must give the same bundle with fast-forward on and off (ctest ffwd.*), and
  * skip most of the instructions. Each result is checked against the same computation made
  * once outside a loop. ARMv6-M ARM A6.7, B3.3. */
@@ -12,6 +14,8 @@
 
 #define HSI_HZ 8000000u
 #define GPIOA_IDR REG32(0x48000010u)
+#define TIM3_CCR1 REG32(TIM3_BASE + 0x34)
+#define TIM_SR_CC1IF (1u << 1)
 
 static volatile uint32_t ticks;
 void SysTick_Handler(void) { ++ticks; }
@@ -82,11 +86,35 @@ int main(void) {
     WAIT_WITH(poll_regs());
     ok &= sink == 0u;
 
+    /* TIM3 at 1 MHz (PSC 7 on the 8 MHz HSI), a 5 ms update, CC1 matching 2 ms in: the
+     * ticks at each flag are those of the counter's own schedule. */
+    RCC_APB1ENR |= RCC_APB1ENR_TIM3EN;
+    TIM3_PSC = 7u;
+    TIM3_ARR = 4999u;
+    TIM3_CCR1 = 2000u;
+    TIM3_EGR = TIM_EGR_UG;
+    TIM3_SR = 0;
+    TIM3_CR1 = TIM_CR1_CEN;
+    uint32_t seen_cc = 0, tick_at_update[8];
+    for (unsigned u = 0; u < 8; ++u) {
+        while (!(TIM3_SR & TIM_SR_CC1IF)) {
+        }
+        ++seen_cc;
+        TIM3_SR = ~TIM_SR_CC1IF;
+        while (!(TIM3_SR & TIM_SR_UIF)) {
+        }
+        tick_at_update[u] = ticks;
+        TIM3_SR = ~TIM_SR_UIF;
+    }
+    TIM3_CR1 = 0;
+    ok &= seen_cc == 8u;
+    for (unsigned u = 1; u < 8; ++u) ok &= tick_at_update[u] - tick_at_update[u - 1] >= 4u && tick_at_update[u] - tick_at_update[u - 1] <= 6u;
+
     const uint32_t elapsed = ticks - t0;
     uart_puts("ffwd_forms ticks ");
     uart_putu(elapsed);
     uart_puts("\n");
-    report(ok && elapsed >= 6u * kTicksPerLoop && elapsed <= 6u * kTicksPerLoop + 6u, "ffwd_forms",
+    report(ok && elapsed >= 6u * kTicksPerLoop + 40u && elapsed <= 6u * kTicksPerLoop + 48u, "ffwd_forms",
            "a loop's result differs from the same computation outside it, or the ticks are off");
     idle_forever();
 }
