@@ -32,9 +32,10 @@ Stm32f0Flash::Stm32f0Flash(EventSink &sink, Scheduler &sched, IrqFn irq, FlashAr
 }
 
 void Stm32f0Flash::reset(Time) {
-    acr_ = PRFTBE.bit() | PRFTBS.bit();  // RM0091 3.5.1: ACR reset value 0x0000 0030
-    cr_ = LOCK.bit();                    // RM0091 3.5.5: CR reset value 0x0000 0080
-    sr_ = ar_ = 0;
+    acr_ = kAcr.reset();
+    cr_ = kCr.reset();
+    sr_ = kSr.reset();
+    ar_ = kAr.reset();
     key_step_ = 0;
     keys_broken_ = false;
     sched_.cancel(event_);
@@ -55,17 +56,22 @@ bool Stm32f0Flash::read_is_stable(uint32_t offset, Time, Time &) {
 
 uint32_t Stm32f0Flash::read(uint32_t offset, unsigned, Time now) {
     switch (offset) {
-    case ACR: return acr_;
-    case KEYR: case OPTKEYR: return 0;  // write-only
-    case SR: return sr_;
-    case CR: return cr_;
-    case AR: return ar_;
-    case OBR:  // RM0091 3.5.7: DATA1 [31:24], DATA0 [23:16], USER [15:8], RDPRT [2:1] = 00 (level 0)
-        return option_byte(kFactoryOptions, 3) << 24 | option_byte(kFactoryOptions, 2) << 16 |
-               option_byte(kFactoryOptions, 1) << 8;
-    case WRPR:  // RM0091 3.5.8: WRP3..WRP0, a 1 bit leaves its pages writable
-        return option_byte(kFactoryOptions, 7) << 24 | option_byte(kFactoryOptions, 6) << 16 |
-               option_byte(kFactoryOptions, 5) << 8 | option_byte(kFactoryOptions, 4);
+    case ACR: return kAcr.read(acr_);
+    case KEYR: return kKeyr.read(0);
+    case OPTKEYR: return kOptkeyr.read(0);
+    case SR: return kSr.read(sr_);
+    case CR: return kCr.read(cr_);
+    case AR: return kAr.read(ar_);
+    case OBR: {  // RDPRT = 00 (level 0), OPTERR 0
+        uint32_t v = USER.put(0, option_byte(kFactoryOptions, 1));
+        v = DATA0.put(v, option_byte(kFactoryOptions, 2));
+        return kObr.read(DATA1.put(v, option_byte(kFactoryOptions, 3)));
+    }
+    case WRPR: {  // WRP0..WRP3 from the low byte up, a 1 bit leaves its pages writable
+        uint32_t wrp = 0;
+        for (unsigned n = 0; n < 4; ++n) wrp |= option_byte(kFactoryOptions, 4 + n) << (8 * n);
+        return kWrpr.read(wrp);
+    }
     }
     sink_.guest_error(now, offset, "FLASH read of reserved offset");
     return 0;
@@ -126,7 +132,8 @@ void Stm32f0Flash::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case ACR:
         // PRFTBS follows PRFTBE; LATENCY values above 1 are reserved (RM0091 3.5.1).
         if (LATENCY.get(v) > 1) sink_.guest_error(now, offset, "FLASH_ACR.LATENCY > 1 is reserved");
-        acr_ = (v & (LATENCY.mask() | PRFTBE.mask())) | (PRFTBE.on(v) ? PRFTBS.bit() : 0);
+        acr_ = kAcr.write(acr_, v);
+        acr_ = PRFTBS.put(acr_, PRFTBE.get(acr_));
         return;
     case KEYR:
         // RM0091 3.2.2: KEY1 then KEY2 unlocks; any wrong sequence locks until reset.
@@ -138,7 +145,7 @@ void Stm32f0Flash::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         return;
     case OPTKEYR: sink_.unmodelled(now, offset, "FLASH option-byte programming not modelled"); return;
     case SR:
-        sr_ &= ~(v & (EOP.mask() | WRPRTERR.mask() | PGERR.mask()));  // write-1-to-clear
+        sr_ = kSr.write(sr_, v);
         update_irq();
         return;
     case CR: {
@@ -146,10 +153,10 @@ void Stm32f0Flash::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             if (!LOCK.on(v)) sink_.guest_error(now, offset, "FLASH_CR written while locked; ignored");
             return;
         }
-        if (v & (OPTPG.mask() | OPTER.mask() | OBL_LAUNCH.mask()))
-            sink_.unmodelled(now, offset, "FLASH option-byte program/erase/launch not modelled; ignored");
+        const uint32_t options = OPTPG.bit() | OPTER.bit() | OBL_LAUNCH.bit();
+        if (v & options) sink_.unmodelled(now, offset, "FLASH option-byte program/erase/launch not modelled; ignored");
         const bool start = STRT.on(v);
-        cr_ = v & (PG.mask() | PER.mask() | MER.mask() | LOCK.mask() | ERRIE.mask() | EOPIE.mask());
+        cr_ = kCr.write(cr_, v & ~options) & ~STRT.bit();  // STRT is set below when an erase starts
         if (start) {
             if (PER.on(cr_) || MER.on(cr_)) {
                 cr_ |= STRT.bit();
@@ -161,7 +168,7 @@ void Stm32f0Flash::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         update_irq();
         return;
     }
-    case AR: ar_ = v; return;
+    case AR: ar_ = kAr.write(ar_, v); return;
     }
     sink_.guest_error(now, offset, "FLASH write of read-only or reserved offset");
 }

@@ -18,6 +18,7 @@
 #include "hil/stm32f0_dac.hpp"
 #include "hil/stm32f0_dma.hpp"
 #include "hil/stm32f0_exti.hpp"
+#include "hil/stm32f0_flash.hpp"
 #include "hil/stm32f0_gpio.hpp"
 #include "hil/stm32f0_iwdg.hpp"
 #include "hil/stm32f0_rtc.hpp"
@@ -243,7 +244,9 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
                 {adc::kChselr, 0x40012400}, {adc::kDr, 0x40012400}, {adc::kCcr, 0x40012400},
                 {rtc::kTr, 0x40002800}, {rtc::kDr, 0x40002800}, {rtc::kCr, 0x40002800}, {rtc::kPrer, 0x40002800},
                 {rtc::kAlrmar, 0x40002800},
-                {comp::kCsr, 0x40010000}};
+                {comp::kCsr, 0x40010000},
+                {flash::kAcr, 0x40022000}, {flash::kKeyr, 0x40022000}, {flash::kOptkeyr, 0x40022000},
+                {flash::kSr, 0x40022000}, {flash::kCr, 0x40022000}, {flash::kAr, 0x40022000}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {

@@ -11,9 +11,28 @@ namespace hil {
 
 namespace flash {
 enum Offset : uint32_t { ACR = 0x00, KEYR = 0x04, OPTKEYR = 0x08, SR = 0x0C, CR = 0x10, AR = 0x14, OBR = 0x1C, WRPR = 0x20 };
-constexpr Field LATENCY{0, 3}, PRFTBE{4}, PRFTBS{5};
-constexpr Field BSY{0}, PGERR{2}, WRPRTERR{4}, EOP{5};
-constexpr Field PG{0}, PER{1}, MER{2}, OPTPG{4}, OPTER{5}, STRT{6}, LOCK{7}, OPTWRE{9}, ERRIE{10}, EOPIE{12}, OBL_LAUNCH{13};
+// FLASH_ACR (3.5.1), reset 0x30: PRFTBS r
+constexpr Field LATENCY{0, 3}, PRFTBE{4, 1, Access::rw, 1}, PRFTBS{5, 1, Access::r, 1};
+constexpr Field kAcrFields[] = {LATENCY, PRFTBE, PRFTBS};
+constexpr Field kKeyFields[] = {{0, 32, Access::w}};  // FLASH_KEYR, FLASH_OPTKEYR (3.5.2-3): FKEYR, OPTKEYR w
+// FLASH_SR (3.5.4), reset 0: BSY r, the error and end flags rc_w1
+constexpr Field BSY{0, 1, Access::r}, PGERR{2, 1, Access::rc_w1}, WRPRTERR{4, 1, Access::rc_w1}, EOP{5, 1, Access::rc_w1};
+constexpr Field kSrFields[] = {BSY, PGERR, WRPRTERR, EOP};
+// FLASH_CR (3.5.5), reset 0x80 (LOCK): STRT and LOCK rs, OPTWRE rc_w0, OBL_LAUNCH rc_w1
+constexpr Field PG{0}, PER{1}, MER{2}, OPTPG{4}, OPTER{5}, STRT{6, 1, Access::rs}, LOCK{7, 1, Access::rs, 1},
+    OPTWRE{9, 1, Access::rc_w0}, ERRIE{10}, EOPIE{12}, OBL_LAUNCH{13, 1, Access::rc_w1};
+constexpr Field kCrFields[] = {PG, PER, MER, OPTPG, OPTER, STRT, LOCK, OPTWRE, ERRIE, EOPIE, OBL_LAUNCH};
+// FLASH_AR (3.5.6): FAR[31:0]. RM0091 prints it w; the model reads it back, as it always has.
+constexpr Field kArFields[] = {{0, 32}};
+// FLASH_OBR (3.5.7), loaded from the option bytes: all r; USER[15:8] is WDG_SW..BOOT_SEL
+constexpr Field OPTERR{0, 1, Access::r}, RDPRT{1, 2, Access::r}, USER{8, 8, Access::r}, DATA0{16, 8, Access::r},
+    DATA1{24, 8, Access::r};
+constexpr Field kObrFields[] = {OPTERR, RDPRT, USER, DATA0, DATA1};
+constexpr Field WRP{0, 32, Access::r}, kWrprFields[] = {WRP};  // FLASH_WRPR (3.5.8): WRP[31:0] r
+constexpr Reg kAcr = reg("FLASH_ACR", ACR, kAcrFields), kKeyr = reg("FLASH_KEYR", KEYR, kKeyFields),
+              kOptkeyr = reg("FLASH_OPTKEYR", OPTKEYR, kKeyFields), kSr = reg("FLASH_SR", SR, kSrFields),
+              kCr = reg("FLASH_CR", CR, kCrFields), kAr = reg("FLASH_AR", AR, kArFields),
+              kObr = reg("FLASH_OBR", OBR, kObrFields), kWrpr = reg("FLASH_WRPR", WRPR, kWrprFields);
 constexpr uint32_t kKey1 = 0x45670123u, kKey2 = 0xCDEF89ABu;  // RM0091 3.5.2 (FLASH_KEYR)
 constexpr uint32_t kBase = 0x08000000u;   // main flash
 constexpr uint32_t kSize = 128u * 1024u;  // STM32F072RB
@@ -66,7 +85,7 @@ private:
 
     FlashArray array_;
     FlashTiming timing_;
-    uint32_t acr_ = 0, cr_ = 0, sr_ = 0, ar_ = 0;
+    uint32_t acr_ = flash::kAcr.reset(), cr_ = flash::kCr.reset(), sr_ = flash::kSr.reset(), ar_ = flash::kAr.reset();
     unsigned key_step_ = 0;
     bool keys_broken_ = false;
 };
