@@ -14,9 +14,6 @@ namespace hil {
 using namespace i2c;
 
 namespace {
-constexpr uint32_t kCr1Writable = 0x00FFDFFFu;
-constexpr uint32_t kIcrClearable = ADDR.mask() | NACKF.mask() | STOPF.mask() | BERR.mask() | ARLO.mask() |
-                                   OVR.mask() | PECERR.mask() | TIMEOUT.mask() | ALERT.mask();
 // Clock cycles of I2CCLK spent synchronising SCL edges (tSYNC1 + tSYNC2 >= 4 tI2CCLK, RM0091 26.4.9).
 constexpr uint32_t kSyncCycles = 4;
 constexpr unsigned kBitsPerByte = 9;  // 8 data bits and the ACK
@@ -29,8 +26,13 @@ Stm32f0I2c::Stm32f0I2c(const char *name, EventSink &sink, Scheduler &sched, I2cB
 }
 
 void Stm32f0I2c::reset(Time) {
-    cr1_ = cr2_ = oar1_ = oar2_ = timingr_ = timeoutr_ = 0;
-    isr_ = 0;
+    cr1_ = kCr1.reset();
+    cr2_ = kCr2.reset();
+    oar1_ = kOar1.reset();
+    oar2_ = kOar2.reset();
+    timingr_ = kTimingr.reset();
+    timeoutr_ = kTimeoutr.reset();
+    isr_ = 0;  // TXE, the reset's one, is derived from TXDR
     phase_ = Phase::Idle;
     phase_end_ = kNever;
     enabled_at_ = kNever;
@@ -299,20 +301,21 @@ uint32_t Stm32f0I2c::read(uint32_t offset, unsigned, Time now) {
     advance(now);
     uint32_t v = 0;
     switch (offset) {
-    case CR1: v = cr1_; break;
-    case CR2: v = cr2_; break;
-    case OAR1: v = oar1_; break;
-    case OAR2: v = oar2_; break;
-    case TIMINGR: v = timingr_; break;
-    case TIMEOUTR: v = timeoutr_; break;
+    case CR1: v = kCr1.read(cr1_); break;
+    case CR2: v = kCr2.read(cr2_); break;
+    case OAR1: v = kOar1.read(oar1_); break;
+    case OAR2: v = kOar2.read(oar2_); break;
+    case TIMINGR: v = kTimingr.read(timingr_); break;
+    case TIMEOUTR: v = kTimeoutr.read(timeoutr_); break;
     case ISR:
-        v = isr_ | (txdr_full_ ? 0 : TXE.bit()) | (rxne_ ? RXNE.bit() : 0) |
-            (phase_ != Phase::Idle || bus_busy_ || foreign_busy(now) ? BUSY.bit() : 0) | (slave_dir_ ? DIR.bit() : 0) | ADDCODE.put(0, addcode_);
+        v = kIsr.read(isr_ | (txdr_full_ ? 0 : TXE.bit()) | (rxne_ ? RXNE.bit() : 0) |
+                      (phase_ != Phase::Idle || bus_busy_ || foreign_busy(now) ? BUSY.bit() : 0) |
+                      (slave_dir_ ? DIR.bit() : 0) | ADDCODE.put(0, addcode_));
         break;
-    case ICR: v = 0; break;  // write-only
-    case PECR: v = 0; break;
+    case ICR: v = kIcr.read(0); break;
+    case PECR: v = kPecr.read(0); break;  // PEC not modelled
     case RXDR:
-        v = rxdr_;
+        v = kRxdr.read(rxdr_);
         rxne_ = false;
         if (phase_ == Phase::Held) {  // release SCL: the held byte moves into RXDR
             rxdr_ = held_;
@@ -329,7 +332,7 @@ uint32_t Stm32f0I2c::read(uint32_t offset, unsigned, Time now) {
             slave_release(now);
         }
         break;
-    case TXDR: v = txdr_; break;
+    case TXDR: v = kTxdr.read(txdr_); break;
     default: sink_.guest_error(now, offset, std::string(name_) + " read of reserved offset"); break;
     }
     update_irq();
@@ -342,7 +345,7 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     switch (offset) {
     case CR1: {
         const bool was_on = PE.on(cr1_);
-        cr1_ = v & kCr1Writable;
+        cr1_ = kCr1.write(cr1_, v);
         if (!was_on && PE.on(cr1_)) enabled_at_ = now;
         if (!PE.on(cr1_)) enabled_at_ = kNever;
         if (was_on && !PE.on(cr1_)) {
@@ -362,8 +365,8 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         break;
     }
     case CR2: {
-        if (!PE.on(cr1_)) { cr2_ = v & ~(START.bit() | STOP.bit()); break; }
-        cr2_ = v;
+        if (!PE.on(cr1_)) { cr2_ = kCr2.write(cr2_, v & ~(START.bit() | STOP.bit())); break; }
+        cr2_ = kCr2.write(cr2_, v);
         if (slave_write_cr2(v, now)) {
             slave_release(now);
         } else if (phase_ == Phase::WaitTcr && NBYTES.get(v) != 0) {
@@ -381,10 +384,10 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
     case OAR1: case OAR2: write_oar(offset, v, now); break;
     case TIMINGR:
         if (PE.on(cr1_)) sink_.guest_error(now, offset, std::string(name_) + "_TIMINGR written while PE=1 (RM0091: configure with PE=0)");
-        timingr_ = v & 0xF0FFFFFFu;
+        timingr_ = kTimingr.write(timingr_, v);
         break;
     case TIMEOUTR:
-        timeoutr_ = v & (TIMEOUTA.mask() | TIDLE.mask() | TIMOUTEN.mask() | TIMEOUTB.mask() | TEXTEN.mask());
+        timeoutr_ = kTimeoutr.write(timeoutr_, v);
         if (TIMOUTEN.on(v) && TIDLE.on(v))
             sink_.unmodelled(now, offset, std::string(name_) + "_TIMEOUTR.TIDLE: the bus idle timeout is not modelled");
         if (TEXTEN.on(v))
@@ -398,7 +401,7 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
         break;
     case ICR: {
         const bool addr_cleared = ADDR.on(isr_) && ADDR.on(v);
-        isr_ &= ~(v & kIcrClearable);
+        isr_ &= ~(v & kIcr.bits(Access::w));  // each ICR bit clears the ISR flag at its place
         if (addr_cleared) {
             slave_address_cleared(now);
             slave_release(now);
@@ -410,7 +413,7 @@ void Stm32f0I2c::write(uint32_t offset, unsigned, uint32_t v, Time now) {
             sink_.guest_error(now, offset, std::string(name_) + "_TXDR written while TXE=0; byte lost");
             break;
         }
-        txdr_ = static_cast<uint8_t>(v);
+        txdr_ = static_cast<uint8_t>(kTxdr.write(txdr_, v));
         txdr_full_ = true;
         isr_ &= ~TXIS.bit();
         if (phase_ == Phase::WaitTx) start_send(now);

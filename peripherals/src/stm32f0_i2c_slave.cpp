@@ -228,7 +228,7 @@ void Stm32f0I2c::write_oar(uint32_t offset, uint32_t v, Time now) {
             sink_.guest_error(now, offset, std::string(name_) + "_OAR1: OA1/OA1MODE written while OA1EN=1 (RM0091 26.7.3); kept");
             v = (v & ~addr) | (oar1_ & addr);
         }
-        oar1_ = v & (addr | OA1EN.mask());
+        oar1_ = kOar1.write(oar1_, v);
         return;
     }
     const uint32_t addr = OA2.mask() | OA2MSK.mask();
@@ -236,7 +236,7 @@ void Stm32f0I2c::write_oar(uint32_t offset, uint32_t v, Time now) {
         sink_.guest_error(now, offset, std::string(name_) + "_OAR2: OA2/OA2MSK written while OA2EN=1 (RM0091 26.7.4); kept");
         v = (v & ~addr) | (oar2_ & addr);
     }
-    oar2_ = v & (addr | OA2EN.mask());
+    oar2_ = kOar2.write(oar2_, v);
 }
 
 }  // namespace hil

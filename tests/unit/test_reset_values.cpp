@@ -20,6 +20,7 @@
 #include "hil/stm32f0_exti.hpp"
 #include "hil/stm32f0_flash.hpp"
 #include "hil/stm32f0_gpio.hpp"
+#include "hil/stm32f0_i2c.hpp"
 #include "hil/stm32f0_iwdg.hpp"
 #include "hil/stm32f0_rtc.hpp"
 #include "hil/stm32f0_spi.hpp"
@@ -246,7 +247,10 @@ TEST(ResetValues, RegisterMapsCarryRm0091ResetValues) {
                 {rtc::kAlrmar, 0x40002800},
                 {comp::kCsr, 0x40010000},
                 {flash::kAcr, 0x40022000}, {flash::kKeyr, 0x40022000}, {flash::kOptkeyr, 0x40022000},
-                {flash::kSr, 0x40022000}, {flash::kCr, 0x40022000}, {flash::kAr, 0x40022000}};
+                {flash::kSr, 0x40022000}, {flash::kCr, 0x40022000}, {flash::kAr, 0x40022000},
+                {i2c::kCr1, 0x40005400}, {i2c::kCr2, 0x40005400}, {i2c::kOar1, 0x40005400}, {i2c::kOar2, 0x40005400},
+                {i2c::kTimingr, 0x40005400}, {i2c::kTimeoutr, 0x40005400}, {i2c::kIsr, 0x40005400},
+                {i2c::kPecr, 0x40005400}, {i2c::kRxdr, 0x40005400}, {i2c::kTxdr, 0x40005400}};
     std::vector<Row> all = kUngated;
     for (const Row &r : gated_rows()) all.push_back(r);
     for (const auto &m : maps) {

@@ -15,22 +15,46 @@ enum Offset : uint32_t {
     CR1 = 0x00, CR2 = 0x04, OAR1 = 0x08, OAR2 = 0x0C, TIMINGR = 0x10, TIMEOUTR = 0x14,
     ISR = 0x18, ICR = 0x1C, PECR = 0x20, RXDR = 0x24, TXDR = 0x28,
 };
-// I2C_CR1 (26.7.1)
+// I2C_CR1 (26.7.1), all rw, reset 0
 constexpr Field PE{0}, TXIE{1}, RXIE{2}, ADDRIE{3}, NACKIE{4}, STOPIE{5}, TCIE{6}, ERRIE{7}, DNF{8, 4},
-    ANFOFF{12}, TXDMAEN{14}, RXDMAEN{15}, SBC{16}, NOSTRETCH{17}, GCEN{19}, PECEN{23};
-// I2C_OAR1 (26.7.3), I2C_OAR2 (26.7.4)
-constexpr Field OA1{0, 10}, OA1_7{1, 7}, OA1MODE{10}, OA1EN{15};
-constexpr Field OA2{1, 7}, OA2MSK{8, 3}, OA2EN{15};
-// I2C_CR2 (26.7.2)
-constexpr Field SADD{0, 10}, RD_WRN{10}, ADD10{11}, HEAD10R{12}, START{13}, STOP{14}, NACK{15},
-    NBYTES{16, 8}, RELOAD{24}, AUTOEND{25}, PECBYTE{26};
-// I2C_TIMINGR (26.7.5)
+    ANFOFF{12}, TXDMAEN{14}, RXDMAEN{15}, SBC{16}, NOSTRETCH{17}, WUPEN{18}, GCEN{19}, SMBHEN{20}, SMBDEN{21},
+    ALERTEN{22}, PECEN{23};
+constexpr Field kCr1Fields[] = {PE, TXIE, RXIE, ADDRIE, NACKIE, STOPIE, TCIE, ERRIE, DNF, ANFOFF,
+                                TXDMAEN, RXDMAEN, SBC, NOSTRETCH, WUPEN, GCEN, SMBHEN, SMBDEN, ALERTEN, PECEN};
+// I2C_CR2 (26.7.2), reset 0: START, STOP, NACK, PECBYTE rs (hardware clears them)
+constexpr Field SADD{0, 10}, RD_WRN{10}, ADD10{11}, HEAD10R{12}, START{13, 1, Access::rs}, STOP{14, 1, Access::rs},
+    NACK{15, 1, Access::rs}, NBYTES{16, 8}, RELOAD{24}, AUTOEND{25}, PECBYTE{26, 1, Access::rs};
+constexpr Field kCr2Fields[] = {SADD, RD_WRN, ADD10, HEAD10R, START, STOP, NACK, NBYTES, RELOAD, AUTOEND, PECBYTE};
+// I2C_OAR1 (26.7.3), I2C_OAR2 (26.7.4), all rw, reset 0; OA1_7 is OA1[7:1], a 7-bit OA1
+constexpr Field OA1{0, 10}, OA1MODE{10}, OA1EN{15}, kOar1Fields[] = {OA1, OA1MODE, OA1EN}, OA1_7{1, 7};
+constexpr Field OA2{1, 7}, OA2MSK{8, 3}, OA2EN{15}, kOar2Fields[] = {OA2, OA2MSK, OA2EN};
+// I2C_TIMINGR (26.7.5), all rw, reset 0
 constexpr Field SCLL{0, 8}, SCLH{8, 8}, SDADEL{16, 4}, SCLDEL{20, 4}, PRESC{28, 4};
-// I2C_TIMEOUTR (26.7.6)
+constexpr Field kTimingrFields[] = {SCLL, SCLH, SDADEL, SCLDEL, PRESC};
+// I2C_TIMEOUTR (26.7.6), all rw, reset 0
 constexpr Field TIMEOUTA{0, 12}, TIDLE{12}, TIMOUTEN{15}, TIMEOUTB{16, 12}, TEXTEN{31};
-// I2C_ISR (26.7.7) and I2C_ICR (26.7.8)
-constexpr Field TXE{0}, TXIS{1}, RXNE{2}, ADDR{3}, NACKF{4}, STOPF{5}, TC{6}, TCR{7}, BERR{8}, ARLO{9},
-    OVR{10}, PECERR{11}, TIMEOUT{12}, ALERT{13}, BUSY{15}, DIR{16}, ADDCODE{17, 7};
+constexpr Field kTimeoutrFields[] = {TIMEOUTA, TIDLE, TIMOUTEN, TIMEOUTB, TEXTEN};
+// I2C_ISR (26.7.7), reset 0x01 (TXE): TXE, TXIS rs (the model acts on them), the rest r
+constexpr Field TXE{0, 1, Access::rs, 1}, TXIS{1, 1, Access::rs}, RXNE{2, 1, Access::r}, ADDR{3, 1, Access::r},
+    NACKF{4, 1, Access::r}, STOPF{5, 1, Access::r}, TC{6, 1, Access::r}, TCR{7, 1, Access::r}, BERR{8, 1, Access::r},
+    ARLO{9, 1, Access::r}, OVR{10, 1, Access::r}, PECERR{11, 1, Access::r}, TIMEOUT{12, 1, Access::r},
+    ALERT{13, 1, Access::r}, BUSY{15, 1, Access::r}, DIR{16, 1, Access::r}, ADDCODE{17, 7, Access::r};
+constexpr Field kIsrFields[] = {TXE, TXIS, RXNE, ADDR, NACKF, STOPF, TC, TCR, BERR, ARLO, OVR, PECERR, TIMEOUT, ALERT,
+                                BUSY, DIR, ADDCODE};
+// I2C_ICR (26.7.8), all w: each clears its ISR flag
+constexpr Field ADDRCF{3, 1, Access::w}, NACKCF{4, 1, Access::w}, STOPCF{5, 1, Access::w}, BERRCF{8, 1, Access::w},
+    ARLOCF{9, 1, Access::w}, OVRCF{10, 1, Access::w}, PECCF{11, 1, Access::w}, TIMOUTCF{12, 1, Access::w},
+    ALERTCF{13, 1, Access::w};
+constexpr Field kIcrFields[] = {ADDRCF, NACKCF, STOPCF, BERRCF, ARLOCF, OVRCF, PECCF, TIMOUTCF, ALERTCF};
+constexpr Field kPecrFields[] = {{0, 8, Access::r}};  // I2C_PECR (26.7.9): PEC[7:0] r
+constexpr Field kRxdrFields[] = {{0, 8, Access::r}};  // I2C_RXDR (26.7.10): RXDATA[7:0] r
+constexpr Field kTxdrFields[] = {{0, 8}};             // I2C_TXDR (26.7.11): TXDATA[7:0] rw
+constexpr Reg kCr1 = reg("I2Cx_CR1", CR1, kCr1Fields), kCr2 = reg("I2Cx_CR2", CR2, kCr2Fields),
+              kOar1 = reg("I2Cx_OAR1", OAR1, kOar1Fields), kOar2 = reg("I2Cx_OAR2", OAR2, kOar2Fields),
+              kTimingr = reg("I2Cx_TIMINGR", TIMINGR, kTimingrFields),
+              kTimeoutr = reg("I2Cx_TIMEOUTR", TIMEOUTR, kTimeoutrFields), kIsr = reg("I2Cx_ISR", ISR, kIsrFields),
+              kIcr = reg("I2Cx_ICR", ICR, kIcrFields), kPecr = reg("I2Cx_PECR", PECR, kPecrFields),
+              kRxdr = reg("I2Cx_RXDR", RXDR, kRxdrFields), kTxdr = reg("I2Cx_TXDR", TXDR, kTxdrFields);
 }  // namespace i2c
 
 class Stm32f0I2c : public TimedBlock, public I2cSlavePort {
