@@ -798,18 +798,25 @@ void Stm32f072::wake(Time t) {
     release_lines();
 }
 
-bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
-    // System memory: unique ID (RM0091 33.1) and flash size (33.2), read-only.
-    const uint32_t word = addr & ~3u;
-    const unsigned shift = 8 * (addr & 3u);
-    uint32_t w = 0;
+namespace {
+// System memory's modelled words (read-only constants): unique ID (RM0091 33.1), option bytes,
+// flash size (33.2), the ADC calibration values. False for the rest (the bootloader ROM).
+bool system_word(const Stm32f0Flash &flash, const Stm32f0Adc &adc, uint32_t word, uint32_t &w) {
     if (word >= kUidBase && word < kUidBase + 12) w = Stm32f0Identity::kUid[(word - kUidBase) / 4];
     else if (word >= flash::kOptionBytesBase && word < flash::kOptionBytesBase + 4 * flash::kOptionWords)
         w = flash.option_word((word - flash::kOptionBytesBase) / 4);
     else if (word == kFlashSizeAddr) w = 0xFFFF0000u | Stm32f0Identity::kFlashKiB;
     else if (word == adc::kTsCal1Addr) w = adc.ts_cal1() | uint32_t{adc.vrefint_cal()} << 16;  // 0x1FFFF7BA: VREFINT_CAL
     else if (word == (adc::kTsCal2Addr & ~3u)) w = 0x0000FFFFu | uint32_t{adc.ts_cal2()} << 16;
-    else {
+    else return false;
+    return true;
+}
+}  // namespace
+
+bool Stm32f072::system_read(uint32_t addr, unsigned size, Time now, uint32_t &value) {
+    const unsigned shift = 8 * (addr & 3u);
+    uint32_t w = 0;
+    if (!system_word(flash, adc, addr & ~3u, w)) {
         sink_.unmodelled(now, addr, "system memory read outside UID, flash size, ADC calibration and option bytes (bootloader ROM not modelled)");
         value = 0;
         return true;
@@ -943,11 +950,8 @@ bool Stm32f072::peek(uint32_t addr, unsigned size, Time now, uint32_t &value) {
 bool Stm32f072::peek_stable(uint32_t addr, unsigned size, Time now, uint32_t &value, Time &until, ReadReport &report) {
     report = {};
     if (addr < 0x40000000u) {  // system memory: constants, or an unmodelled read of the bootloader ROM
-        const uint32_t word = addr & ~3u;
-        const bool known = (word >= kUidBase && word < kUidBase + 12) ||
-                           (word >= flash::kOptionBytesBase && word < flash::kOptionBytesBase + 4 * flash::kOptionWords) ||
-                           word == kFlashSizeAddr || word == adc::kTsCal1Addr || word == (adc::kTsCal2Addr & ~3u);
-        if (!known) report = {true, true, GapScope::access};
+        uint32_t w = 0;
+        if (!system_word(flash, adc, addr & ~3u, w)) report = {true, true, GapScope::access};
         return peek(addr, size, now, value);
     }
     if (addr >= kDbgmcuBase && addr < kDbgmcuBase + 0x400) return peek(addr, size, now, value);
